@@ -1,0 +1,5 @@
+# The ITK filters: header-only templates.
+add_library(DiscGuidedInterpolationFilters INTERFACE)
+target_include_directories(DiscGuidedInterpolationFilters INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(DiscGuidedInterpolationFilters INTERFACE ${ITK_LIBRARIES})
+target_compile_features(DiscGuidedInterpolationFilters INTERFACE cxx_std_17)

@@ -1,0 +1,334 @@
+/*=========================================================================
+ *  DiscGuidedInterpolation: region-correspondence shape-based interpolation.
+ *  Licensed under the Apache License, Version 2.0.
+ *=========================================================================*/
+#ifndef itkCrossSection_h
+#define itkCrossSection_h
+
+#include "itkSignedChamferDistanceImageFilter.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstddef>
+#include <vector>
+
+namespace itk
+{
+
+/** 3-vector helpers used by the section and distance-function code. */
+namespace section_math
+{
+using Vec3 = std::array<double, 3>;
+inline double
+Dot(const Vec3 & a, const Vec3 & b)
+{
+  return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+}
+inline Vec3
+Sub(const Vec3 & a, const Vec3 & b)
+{
+  return { a[0] - b[0], a[1] - b[1], a[2] - b[2] };
+}
+inline Vec3
+Add(const Vec3 & a, const Vec3 & b)
+{
+  return { a[0] + b[0], a[1] + b[1], a[2] + b[2] };
+}
+inline Vec3
+Scale(const Vec3 & a, double s)
+{
+  return { a[0] * s, a[1] * s, a[2] * s };
+}
+} // namespace section_math
+
+/** \class SectionPose
+ * \brief Where a planar cross-section lies in physical space (ITK's LPS millimetres).
+ *
+ * Pixel (i, j) of the section's grid sits at Origin + i*Spacing[0]*Axis[0] + j*Spacing[1]*Axis[1].
+ * Normal is the unit normal, oriented along the sweep (from this section towards the next).
+ * The in-plane axes are unit vectors orthogonal to the normal.
+ * \ingroup DiscGuidedInterpolation
+ */
+struct SectionPose
+{
+  using Vec3 = section_math::Vec3;
+
+  Vec3                       Origin{};
+  std::array<Vec3, 2>        Axis{ { { 1.0, 0.0, 0.0 }, { 0.0, 1.0, 0.0 } } };
+  Vec3                       Normal{ { 0.0, 0.0, 1.0 } };
+  std::array<double, 2>      Spacing{ { 1.0, 1.0 } };
+  std::array<std::size_t, 2> Size{ { 0, 0 } };
+
+  /** Signed distance of x from the plane along the normal (mm). */
+  double
+  Height(const Vec3 & x) const
+  {
+    return section_math::Dot(Normal, section_math::Sub(x, Origin));
+  }
+
+  /** Continuous pixel coordinates of the orthogonal projection of x onto the plane. */
+  void
+  ToPixel(const Vec3 & x, double & i, double & j) const
+  {
+    const Vec3 r = section_math::Sub(x, Origin);
+    i = section_math::Dot(Axis[0], r) / Spacing[0];
+    j = section_math::Dot(Axis[1], r) / Spacing[1];
+  }
+
+  /** Physical point of continuous pixel coordinates (i, j). */
+  Vec3
+  ToPhysical(double i, double j) const
+  {
+    return section_math::Add(Origin,
+                             section_math::Add(section_math::Scale(Axis[0], i * Spacing[0]),
+                                               section_math::Scale(Axis[1], j * Spacing[1])));
+  }
+};
+
+/** Pose of slice `slice` orthogonal to image axis `axis` of a 3-D image: the in-plane axes are
+ * the two other image axes in increasing order, the normal points along increasing `axis`. */
+template <typename TImage>
+SectionPose
+MakeSlicePose(const TImage * image, unsigned int axis, IndexValueType slice)
+{
+  static_assert(TImage::ImageDimension == 3, "slices are taken from 3-D images");
+  const auto & region = image->GetLargestPossibleRegion();
+  const auto & direction = image->GetDirection();
+  const auto & spacing = image->GetSpacing();
+  typename TImage::IndexType index = region.GetIndex();
+  index[axis] = slice;
+  typename TImage::PointType origin;
+  image->TransformIndexToPhysicalPoint(index, origin);
+  SectionPose  pose;
+  unsigned int in[2];
+  for (unsigned int d = 0, k = 0; d < 3; ++d)
+  {
+    if (d != axis)
+    {
+      in[k++] = d;
+    }
+  }
+  for (unsigned int r = 0; r < 3; ++r)
+  {
+    pose.Origin[r] = origin[r];
+    pose.Axis[0][r] = direction[r][in[0]];
+    pose.Axis[1][r] = direction[r][in[1]];
+    pose.Normal[r] = direction[r][axis];
+  }
+  for (unsigned int k = 0; k < 2; ++k)
+  {
+    pose.Spacing[k] = spacing[in[k]];
+    pose.Size[k] = region.GetSize()[in[k]];
+  }
+  return pose;
+}
+
+/** The pixels of slice `slice` (orthogonal to `axis`) of a 3-D image for which `inside(value)`
+ * holds, as a mask on the section grid of MakeSlicePose (first in-plane index fastest). */
+template <typename TImage, typename TPredicate>
+std::vector<unsigned char>
+ExtractSliceMask(const TImage * image, unsigned int axis, IndexValueType slice, TPredicate inside)
+{
+  const auto & region = image->GetBufferedRegion();
+  const auto & size = region.GetSize();
+  unsigned int in[2];
+  for (unsigned int d = 0, k = 0; d < 3; ++d)
+  {
+    if (d != axis)
+    {
+      in[k++] = d;
+    }
+  }
+  const std::size_t stride[3] = { 1, size[0], size[0] * size[1] };
+  const auto *      buffer = image->GetBufferPointer();
+  const std::size_t base = static_cast<std::size_t>(slice - region.GetIndex()[axis]) * stride[axis];
+  std::vector<unsigned char> mask(size[in[0]] * size[in[1]]);
+  for (std::size_t j = 0; j < size[in[1]]; ++j)
+  {
+    for (std::size_t i = 0; i < size[in[0]]; ++i)
+    {
+      mask[i + j * size[in[0]]] = inside(buffer[base + i * stride[in[0]] + j * stride[in[1]]]) ? 1 : 0;
+    }
+  }
+  return mask;
+}
+
+/** \class CrossSection
+ * \brief A planar cross-section: its pose and its signed distance field (mm, positive inside).
+ *
+ * The distance field covers a box of the section grid (the whole grid, or a crop that holds
+ * every object pixel plus a margin). Outside the box the far-point rule applies (our choice,
+ * the paper defers it): the value at the nearest point of the box minus the in-plane distance
+ * to that point. An empty section is far outside everywhere (-FarValue).
+ * \ingroup DiscGuidedInterpolation
+ */
+class CrossSection
+{
+public:
+  using MaskEnum = SignedChamferDistanceImageFilterEnums::Mask;
+
+  CrossSection() = default;
+
+  /** Signed chamfer distance of `mask` (the section grid of `pose`) on the box
+   * [boxIndex, boxIndex + boxSize). */
+  CrossSection(const SectionPose &                 pose,
+               const std::vector<unsigned char> &   mask,
+               const std::array<std::size_t, 2> & boxIndex,
+               const std::array<std::size_t, 2> & boxSize,
+               MaskEnum                             chamferMask,
+               float                                farValue)
+    : m_Pose(pose)
+    , m_BoxIndex(boxIndex)
+    , m_BoxSize(boxSize)
+    , m_FarValue(farValue)
+  {
+    std::vector<unsigned char> box(boxSize[0] * boxSize[1]);
+    bool                       any = false;
+    for (std::size_t j = 0; j < boxSize[1]; ++j)
+    {
+      for (std::size_t i = 0; i < boxSize[0]; ++i)
+      {
+        const unsigned char v = mask[(i + boxIndex[0]) + (j + boxIndex[1]) * pose.Size[0]];
+        box[i + j * boxSize[0]] = v;
+        any = any || v;
+      }
+    }
+    m_Empty = !any;
+    if (m_Empty)
+    {
+      return;
+    }
+    m_Distance.resize(box.size());
+    SignedChamferTransform<2>(box.data(), boxSize, ChamferMetric<2>(chamferMask, pose.Spacing), farValue,
+                              m_Distance.data());
+  }
+
+  /** An empty section (the object is absent on it). */
+  static CrossSection
+  Empty(const SectionPose & pose, float farValue)
+  {
+    CrossSection s;
+    s.m_Pose = pose;
+    s.m_FarValue = farValue;
+    s.m_Empty = true;
+    return s;
+  }
+
+  const SectionPose &
+  GetPose() const
+  {
+    return m_Pose;
+  }
+  bool
+  IsEmpty() const
+  {
+    return m_Empty;
+  }
+  float
+  GetFarValue() const
+  {
+    return m_FarValue;
+  }
+  const std::array<std::size_t, 2> &
+  GetBoxIndex() const
+  {
+    return m_BoxIndex;
+  }
+  const std::array<std::size_t, 2> &
+  GetBoxSize() const
+  {
+    return m_BoxSize;
+  }
+  /** Distance at a pixel of the box (box coordinates). */
+  float
+  GetBoxValue(std::size_t i, std::size_t j) const
+  {
+    return m_Empty ? -m_FarValue : m_Distance[i + j * m_BoxSize[0]];
+  }
+
+  /** Signed distance at continuous pixel coordinates (i, j) of the section grid: bilinear
+   * between pixel centres, far-point rule outside the box. */
+  double
+  Sample(double i, double j) const
+  {
+    if (m_Empty)
+    {
+      return -m_FarValue;
+    }
+    const double x = i - static_cast<double>(m_BoxIndex[0]);
+    const double y = j - static_cast<double>(m_BoxIndex[1]);
+    const double cx = std::min(std::max(x, 0.0), static_cast<double>(m_BoxSize[0] - 1));
+    const double cy = std::min(std::max(y, 0.0), static_cast<double>(m_BoxSize[1] - 1));
+    double       value = Bilinear(cx, cy);
+    if (cx != x || cy != y)
+    {
+      const double dx = (x - cx) * m_Pose.Spacing[0];
+      const double dy = (y - cy) * m_Pose.Spacing[1];
+      value -= std::sqrt(dx * dx + dy * dy);
+    }
+    return value;
+  }
+
+private:
+  double
+  Bilinear(double x, double y) const
+  {
+    std::size_t i0 = static_cast<std::size_t>(x);
+    std::size_t j0 = static_cast<std::size_t>(y);
+    if (m_BoxSize[0] > 1 && i0 > m_BoxSize[0] - 2)
+    {
+      i0 = m_BoxSize[0] - 2;
+    }
+    if (m_BoxSize[1] > 1 && j0 > m_BoxSize[1] - 2)
+    {
+      j0 = m_BoxSize[1] - 2;
+    }
+    const double      fx = x - static_cast<double>(i0);
+    const double      fy = y - static_cast<double>(j0);
+    const std::size_t i1 = m_BoxSize[0] > 1 ? i0 + 1 : i0;
+    const std::size_t j1 = m_BoxSize[1] > 1 ? j0 + 1 : j0;
+    const float *     d = m_Distance.data();
+    const std::size_t w = m_BoxSize[0];
+    return (1.0 - fy) * ((1.0 - fx) * d[i0 + j0 * w] + fx * d[i1 + j0 * w]) +
+           fy * ((1.0 - fx) * d[i0 + j1 * w] + fx * d[i1 + j1 * w]);
+  }
+
+  SectionPose                m_Pose;
+  std::array<std::size_t, 2> m_BoxIndex{ { 0, 0 } };
+  std::array<std::size_t, 2> m_BoxSize{ { 0, 0 } };
+  std::vector<float>         m_Distance;
+  float                      m_FarValue{ 0.0f };
+  bool                       m_Empty{ true };
+};
+
+/** Bounding box [lo, hi) of the non-zero pixels of a section mask; false for an empty mask. */
+inline bool
+MaskBoundingBox(const std::vector<unsigned char> & mask,
+                const std::array<std::size_t, 2> & size,
+                std::array<std::size_t, 2> &       lo,
+                std::array<std::size_t, 2> &       hi)
+{
+  bool any = false;
+  lo = { size[0], size[1] };
+  hi = { 0, 0 };
+  for (std::size_t j = 0; j < size[1]; ++j)
+  {
+    for (std::size_t i = 0; i < size[0]; ++i)
+    {
+      if (mask[i + j * size[0]])
+      {
+        any = true;
+        lo[0] = std::min(lo[0], i);
+        lo[1] = std::min(lo[1], j);
+        hi[0] = std::max(hi[0], i + 1);
+        hi[1] = std::max(hi[1], j + 1);
+      }
+    }
+  }
+  return any;
+}
+
+} // namespace itk
+
+#endif

@@ -1,0 +1,227 @@
+/*=========================================================================
+ *  DiscGuidedInterpolation: region-correspondence shape-based interpolation.
+ *  Licensed under the Apache License, Version 2.0.
+ *=========================================================================*/
+#ifndef itkDiscGuidedInterpolationImageFilter_h
+#define itkDiscGuidedInterpolationImageFilter_h
+
+#include "itkImageToImageFilter.h"
+#include "itkInterpolatedDistanceFunction.h"
+
+#include <map>
+#include <ostream>
+#include <string>
+#include <vector>
+
+namespace itk
+{
+
+/** \class DiscGuidedInterpolationImageFilterEnums
+ * \ingroup DiscGuidedInterpolation
+ */
+class DiscGuidedInterpolationImageFilterEnums
+{
+public:
+  /** ShapeBased: linear interpolation of the signed distances along the normal (Raya and
+   * Udupa; Herman et al.). CentroidGuided: contours aligned by centroid and bounding box.
+   * DiscGuided1999: local centroids of internal maximal discs (paper figure 4a).
+   * DiscGuided: disc correspondence with internal and external maximal discs (the paper's
+   * new method). */
+  enum class Method : uint8_t
+  {
+    ShapeBased = 0,
+    CentroidGuided = 1,
+    DiscGuided1999 = 2,
+    DiscGuided = 3
+  };
+};
+
+inline std::ostream &
+operator<<(std::ostream & out, const DiscGuidedInterpolationImageFilterEnums::Method value)
+{
+  switch (value)
+  {
+    case DiscGuidedInterpolationImageFilterEnums::Method::ShapeBased:
+      return out << "ShapeBased";
+    case DiscGuidedInterpolationImageFilterEnums::Method::CentroidGuided:
+      return out << "CentroidGuided";
+    case DiscGuidedInterpolationImageFilterEnums::Method::DiscGuided1999:
+      return out << "DiscGuided1999";
+    case DiscGuidedInterpolationImageFilterEnums::Method::DiscGuided:
+      return out << "DiscGuided";
+  }
+  return out << "Unknown";
+}
+
+/** \class DiscGuidedInterpolationImageFilter
+ * \brief Dense label map from a sparsely annotated one, by shape-based interpolation of
+ * signed chamfer distances, guided by region (maximal disc) correspondence.
+ *
+ * Pipeline: the annotated slices become cross-sections with poses (itkCrossSection.h), each
+ * with its signed chamfer distance (itkSignedChamferDistanceImageFilter.h); an interpolated
+ * distance function gives the label at any 3-D point (itkInterpolatedDistanceFunction.h); the
+ * grid sampler evaluates it on the output grid (itkGridSampler.h).
+ *
+ * - Slice axis: SliceAxis = -1 (default) detects the axis along which the annotated slices are
+ *   separated (the axis whose annotated slices fill the smallest fraction of their span).
+ * - Annotated slices: by default, the slices holding a voxel of a label (our choice, as the
+ *   notes say); or an explicit list for all labels (SetAnnotatedSlices) or per label
+ *   (SetLabelAnnotatedSlices). A listed slice may be empty, which caps the object there.
+ *   Adjacent annotated slices are fine.
+ * - Labels: by default every non-zero label present; SetLabels restricts to some. Voxels of
+ *   the other labels are kept as they are; all other voxels are overwritten.
+ * - Several labels: the union is interpolated, then each voxel inside it takes the label of
+ *   largest interpolated distance: no gaps and no overlaps between touching labels.
+ * - Beyond the outermost annotated slices: background (as Slicer's fill between slices).
+ * - Annotated slices are reproduced exactly.
+ *
+ * The output has the input's geometry and pixel type. Errors (an empty map, a single annotated
+ * slice, a label absent from the map, invalid geometry) raise an itk::ExceptionObject whose
+ * message names the problem.
+ *
+ * \ingroup DiscGuidedInterpolation
+ */
+template <typename TLabelImage>
+class ITK_TEMPLATE_EXPORT DiscGuidedInterpolationImageFilter : public ImageToImageFilter<TLabelImage, TLabelImage>
+{
+public:
+  ITK_DISALLOW_COPY_AND_MOVE(DiscGuidedInterpolationImageFilter);
+
+  static constexpr unsigned int ImageDimension = TLabelImage::ImageDimension;
+  static_assert(ImageDimension == 3, "DiscGuidedInterpolationImageFilter interpolates 3-D label maps");
+
+  using Self = DiscGuidedInterpolationImageFilter;
+  using Superclass = ImageToImageFilter<TLabelImage, TLabelImage>;
+  using Pointer = SmartPointer<Self>;
+  using ConstPointer = SmartPointer<const Self>;
+
+  using LabelImageType = TLabelImage;
+  using LabelType = typename TLabelImage::PixelType;
+  using RegionType = typename TLabelImage::RegionType;
+  using MethodEnum = DiscGuidedInterpolationImageFilterEnums::Method;
+  using ChamferMaskEnum = SignedChamferDistanceImageFilterEnums::Mask;
+  using SliceListType = std::vector<IndexValueType>;
+  using LabelListType = std::vector<LabelType>;
+
+  itkNewMacro(Self);
+  itkTypeMacro(DiscGuidedInterpolationImageFilter, ImageToImageFilter);
+
+  /** Interpolation method. Default ShapeBased (the only one implemented so far). */
+  itkSetEnumMacro(Method, MethodEnum);
+  itkGetEnumMacro(Method, MethodEnum);
+
+  /** Axis along which the annotated slices are stacked: 0, 1, 2, or -1 to detect it (default). */
+  itkSetMacro(SliceAxis, int);
+  itkGetConstMacro(SliceAxis, int);
+
+  /** The axis used by the last update (the detected one where SliceAxis is -1). */
+  itkGetConstMacro(UsedSliceAxis, int);
+
+  /** Labels to interpolate; empty (default) means every non-zero label in the input. */
+  void
+  SetLabels(const LabelListType & labels)
+  {
+    m_Labels = labels;
+    this->Modified();
+  }
+  const LabelListType &
+  GetLabels() const
+  {
+    return m_Labels;
+  }
+
+  /** Annotated slices (indices along the slice axis) for all labels; empty (default) detects
+   * them. */
+  void
+  SetAnnotatedSlices(const SliceListType & slices)
+  {
+    m_AnnotatedSlices = slices;
+    this->Modified();
+  }
+  const SliceListType &
+  GetAnnotatedSlices() const
+  {
+    return m_AnnotatedSlices;
+  }
+
+  /** Annotated slices of one label, overriding the list for all labels. */
+  void
+  SetLabelAnnotatedSlices(LabelType label, const SliceListType & slices)
+  {
+    m_LabelAnnotatedSlices[label] = slices;
+    this->Modified();
+  }
+  void
+  ClearLabelAnnotatedSlices()
+  {
+    m_LabelAnnotatedSlices.clear();
+    this->Modified();
+  }
+
+  /** 2-D chamfer mask of the section distances: Chamfer34 (default, the paper's) or Chamfer5711. */
+  itkSetEnumMacro(ChamferMask, ChamferMaskEnum);
+  itkGetEnumMacro(ChamferMask, ChamferMaskEnum);
+
+  /** Margin in pixels around a label's bounding box within which its section distances are
+   * computed where several labels are interpolated (our choice; beyond it the far-point rule
+   * approximates them). The union's distances always cover the whole slice. Default 16. */
+  itkSetMacro(SectionMargin, unsigned int);
+  itkGetConstMacro(SectionMargin, unsigned int);
+
+  /** After an update: the union's annotated slices along the used axis, and the interpolated labels. */
+  const SliceListType &
+  GetUsedSlices() const
+  {
+    return m_UsedSlices;
+  }
+  const LabelListType &
+  GetUsedLabels() const
+  {
+    return m_UsedLabels;
+  }
+
+  /** Parses "shape", "centroid", "disc-1999", "disc" (the command-line names); false if unknown. */
+  static bool
+  MethodFromString(const std::string & name, MethodEnum & method);
+  static std::string
+  MethodToString(MethodEnum method);
+
+protected:
+  DiscGuidedInterpolationImageFilter();
+  ~DiscGuidedInterpolationImageFilter() override = default;
+
+  void
+  VerifyPreconditions() ITKv5_CONST override;
+
+  void
+  GenerateInputRequestedRegion() override;
+
+  void
+  EnlargeOutputRequestedRegion(DataObject * output) override;
+
+  void
+  GenerateData() override;
+
+  void
+  PrintSelf(std::ostream & os, Indent indent) const override;
+
+private:
+  MethodEnum                            m_Method{ MethodEnum::ShapeBased };
+  int                                   m_SliceAxis{ -1 };
+  int                                   m_UsedSliceAxis{ -1 };
+  LabelListType                         m_Labels;
+  SliceListType                         m_AnnotatedSlices;
+  std::map<LabelType, SliceListType>    m_LabelAnnotatedSlices;
+  ChamferMaskEnum                       m_ChamferMask{ ChamferMaskEnum::Chamfer34 };
+  unsigned int                          m_SectionMargin{ 16 };
+  SliceListType                         m_UsedSlices;
+  LabelListType                         m_UsedLabels;
+};
+
+} // namespace itk
+
+#ifndef ITK_MANUAL_INSTANTIATION
+#  include "itkDiscGuidedInterpolationImageFilter.hxx"
+#endif
+
+#endif

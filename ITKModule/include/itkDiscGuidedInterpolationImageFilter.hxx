@@ -1,0 +1,530 @@
+/*=========================================================================
+ *  DiscGuidedInterpolation: region-correspondence shape-based interpolation.
+ *  Licensed under the Apache License, Version 2.0.
+ *=========================================================================*/
+#ifndef itkDiscGuidedInterpolationImageFilter_hxx
+#define itkDiscGuidedInterpolationImageFilter_hxx
+
+#include "itkDiscGuidedInterpolationImageFilter.h"
+
+#include "itkGridSampler.h"
+#include "itkMultiThreaderBase.h"
+#include "itkProgressTransformer.h"
+
+#include <algorithm>
+#include <cmath>
+#include <set>
+#include <sstream>
+
+namespace itk
+{
+
+namespace interpolation_detail
+{
+/** Label value as a number for messages (char types print as numbers). */
+template <typename T>
+typename NumericTraits<T>::PrintType
+Print(T v)
+{
+  return static_cast<typename NumericTraits<T>::PrintType>(v);
+}
+
+/** Occupancy of every slice along every axis, per label, from one pass over the buffer. */
+template <typename TImage>
+struct LabelOccupancy
+{
+  using LabelType = typename TImage::PixelType;
+  std::vector<LabelType>                        Labels; // sorted, non-zero
+  std::vector<std::array<std::vector<char>, 3>> Occupied;
+
+  explicit LabelOccupancy(const TImage * image)
+  {
+    const auto &      size = image->GetBufferedRegion().GetSize();
+    const LabelType * p = image->GetBufferPointer();
+    std::map<LabelType, std::size_t> index;
+    LabelType                        last{};
+    std::size_t                      lastIndex = 0;
+    bool                             haveLast = false;
+    for (std::size_t k = 0; k < size[2]; ++k)
+    {
+      for (std::size_t j = 0; j < size[1]; ++j)
+      {
+        for (std::size_t i = 0; i < size[0]; ++i, ++p)
+        {
+          const LabelType v = *p;
+          if (v == LabelType{})
+          {
+            continue;
+          }
+          if (!haveLast || v != last)
+          {
+            auto it = index.find(v);
+            if (it == index.end())
+            {
+              it = index.emplace(v, Occupied.size()).first;
+              Occupied.push_back({ std::vector<char>(size[0], 0), std::vector<char>(size[1], 0),
+                                   std::vector<char>(size[2], 0) });
+            }
+            last = v;
+            lastIndex = it->second;
+            haveLast = true;
+          }
+          auto & o = Occupied[lastIndex];
+          o[0][i] = 1;
+          o[1][j] = 1;
+          o[2][k] = 1;
+        }
+      }
+    }
+    // Reorder by label value.
+    std::vector<std::array<std::vector<char>, 3>> sorted;
+    for (const auto & e : index)
+    {
+      Labels.push_back(e.first);
+      sorted.push_back(std::move(Occupied[e.second]));
+    }
+    Occupied = std::move(sorted);
+  }
+
+  int
+  Find(LabelType label) const
+  {
+    const auto it = std::lower_bound(Labels.begin(), Labels.end(), label);
+    return it != Labels.end() && *it == label ? static_cast<int>(it - Labels.begin()) : -1;
+  }
+};
+} // namespace interpolation_detail
+
+template <typename TLabelImage>
+DiscGuidedInterpolationImageFilter<TLabelImage>::DiscGuidedInterpolationImageFilter()
+{
+  this->DynamicMultiThreadingOn();
+}
+
+template <typename TLabelImage>
+bool
+DiscGuidedInterpolationImageFilter<TLabelImage>::MethodFromString(const std::string & name, MethodEnum & method)
+{
+  if (name == "shape")
+  {
+    method = MethodEnum::ShapeBased;
+  }
+  else if (name == "centroid")
+  {
+    method = MethodEnum::CentroidGuided;
+  }
+  else if (name == "disc-1999")
+  {
+    method = MethodEnum::DiscGuided1999;
+  }
+  else if (name == "disc")
+  {
+    method = MethodEnum::DiscGuided;
+  }
+  else
+  {
+    return false;
+  }
+  return true;
+}
+
+template <typename TLabelImage>
+std::string
+DiscGuidedInterpolationImageFilter<TLabelImage>::MethodToString(MethodEnum method)
+{
+  switch (method)
+  {
+    case MethodEnum::ShapeBased:
+      return "shape";
+    case MethodEnum::CentroidGuided:
+      return "centroid";
+    case MethodEnum::DiscGuided1999:
+      return "disc-1999";
+    case MethodEnum::DiscGuided:
+      return "disc";
+  }
+  return "unknown";
+}
+
+template <typename TLabelImage>
+void
+DiscGuidedInterpolationImageFilter<TLabelImage>::VerifyPreconditions() ITKv5_CONST
+{
+  Superclass::VerifyPreconditions();
+  if (m_Method != MethodEnum::ShapeBased)
+  {
+    itkExceptionMacro("Interpolation method " << MethodToString(m_Method)
+                                              << " is not implemented yet; use shape (ShapeBased).");
+  }
+  if (m_SliceAxis < -1 || m_SliceAxis > 2)
+  {
+    itkExceptionMacro("Slice axis must be 0, 1, 2 or -1 (detect); got " << m_SliceAxis << ".");
+  }
+  if (m_ChamferMask != ChamferMaskEnum::Chamfer34 && m_ChamferMask != ChamferMaskEnum::Chamfer5711)
+  {
+    itkExceptionMacro("Section distances need a 2-D chamfer mask (Chamfer34 or Chamfer5711); got " << m_ChamferMask
+                                                                                                  << ".");
+  }
+  const LabelImageType * input = this->GetInput();
+  const auto &           spacing = input->GetSpacing();
+  for (unsigned int d = 0; d < ImageDimension; ++d)
+  {
+    if (!(spacing[d] > 0.0) || !std::isfinite(spacing[d]))
+    {
+      itkExceptionMacro("Image spacing must be positive and finite; axis " << d << " has " << spacing[d] << ".");
+    }
+    if (!std::isfinite(input->GetOrigin()[d]))
+    {
+      itkExceptionMacro("Image origin is not finite on axis " << d << ".");
+    }
+  }
+  const auto & direction = input->GetDirection();
+  for (unsigned int r = 0; r < ImageDimension; ++r)
+  {
+    for (unsigned int c = 0; c < ImageDimension; ++c)
+    {
+      double dot = 0.0;
+      for (unsigned int k = 0; k < ImageDimension; ++k)
+      {
+        dot += direction[k][r] * direction[k][c];
+      }
+      if (!std::isfinite(dot) || std::abs(dot - (r == c ? 1.0 : 0.0)) > 1e-4)
+      {
+        itkExceptionMacro("Image direction matrix is not orthonormal (degenerate or sheared axes): "
+                          << direction[0][0] << " " << direction[0][1] << " " << direction[0][2] << " / "
+                          << direction[1][0] << " " << direction[1][1] << " " << direction[1][2] << " / "
+                          << direction[2][0] << " " << direction[2][1] << " " << direction[2][2] << ".");
+      }
+    }
+  }
+  if (input->GetLargestPossibleRegion().GetNumberOfPixels() == 0)
+  {
+    itkExceptionMacro("The label map has no voxels.");
+  }
+}
+
+template <typename TLabelImage>
+void
+DiscGuidedInterpolationImageFilter<TLabelImage>::GenerateInputRequestedRegion()
+{
+  Superclass::GenerateInputRequestedRegion();
+  if (this->GetInput())
+  {
+    const_cast<LabelImageType *>(this->GetInput())->SetRequestedRegionToLargestPossibleRegion();
+  }
+}
+
+template <typename TLabelImage>
+void
+DiscGuidedInterpolationImageFilter<TLabelImage>::EnlargeOutputRequestedRegion(DataObject * output)
+{
+  Superclass::EnlargeOutputRequestedRegion(output);
+  output->SetRequestedRegionToLargestPossibleRegion();
+}
+
+namespace interpolation_detail
+{
+template <typename TImage>
+unsigned int
+DetectSliceAxis(const TImage * image, const LabelOccupancy<TImage> & occupancy,
+                const std::vector<typename TImage::PixelType> & labels)
+{
+  // Our choice: the axis whose occupied slices fill the smallest fraction of their span
+  // (annotations leave empty slices between them); ties go to the coarser spacing, then to
+  // the higher axis (axial for the usual image orientation).
+  const auto & spacing = image->GetSpacing();
+  unsigned int best = 2;
+  double       bestFraction = 2.0;
+  for (int axis = 2; axis >= 0; --axis)
+  {
+    std::vector<char> any(image->GetLargestPossibleRegion().GetSize()[axis], 0);
+    for (const auto label : labels)
+    {
+      const auto & o = occupancy.Occupied[occupancy.Find(label)][axis];
+      for (std::size_t s = 0; s < any.size(); ++s)
+      {
+        any[s] = any[s] || o[s];
+      }
+    }
+    const auto first = std::find(any.begin(), any.end(), 1);
+    const auto last = std::find(any.rbegin(), any.rend(), 1);
+    const double span = static_cast<double>((any.rend() - last) - (first - any.begin()));
+    const double fraction = std::count(any.begin(), any.end(), 1) / span;
+    if (fraction < bestFraction - 1e-12 ||
+        (std::abs(fraction - bestFraction) <= 1e-12 && spacing[axis] > spacing[best] * (1.0 + 1e-9)))
+    {
+      best = static_cast<unsigned int>(axis);
+      bestFraction = fraction;
+    }
+  }
+  return best;
+}
+
+/** Per label, its annotated slices along `axis`: the label's own list, else the list for all
+ * labels, else the slices that hold the label. */
+template <typename TImage>
+std::vector<std::vector<IndexValueType>>
+AnnotatedSlicesPerLabel(const TImage *                                                 image,
+                        const LabelOccupancy<TImage> &                                 occupancy,
+                        const std::vector<typename TImage::PixelType> &                labels,
+                        unsigned int                                                   axis,
+                        const std::vector<IndexValueType> &                            allLabels,
+                        const std::map<typename TImage::PixelType, std::vector<IndexValueType>> & perLabel)
+{
+  using SliceListType = std::vector<IndexValueType>;
+  const auto &         region = image->GetLargestPossibleRegion();
+  const IndexValueType begin = region.GetIndex()[axis];
+  const IndexValueType end = begin + static_cast<IndexValueType>(region.GetSize()[axis]);
+  auto                 check = [&](const SliceListType & list, const std::string & whose) {
+    SliceListType sorted(list);
+    std::sort(sorted.begin(), sorted.end());
+    sorted.erase(std::unique(sorted.begin(), sorted.end()), sorted.end());
+    for (const IndexValueType s : sorted)
+    {
+      if (s < begin || s >= end)
+      {
+        itkGenericExceptionMacro("Annotated slice " << s << whose << " is outside the image: slices along axis " << axis
+                                             << " run from " << begin << " to " << end - 1 << ".");
+      }
+    }
+    return sorted;
+  };
+  std::vector<SliceListType> result;
+  for (const auto label : labels)
+  {
+    const auto it = perLabel.find(label);
+    if (it != perLabel.end())
+    {
+      std::ostringstream whose;
+      whose << " (given for label " << Print(label) << ")";
+      result.push_back(check(it->second, whose.str()));
+    }
+    else if (!allLabels.empty())
+    {
+      result.push_back(check(allLabels, ""));
+    }
+    else
+    {
+      SliceListType detected;
+      const auto &  o = occupancy.Occupied[occupancy.Find(label)][axis];
+      for (std::size_t s = 0; s < o.size(); ++s)
+      {
+        if (o[s])
+        {
+          detected.push_back(begin + static_cast<IndexValueType>(s));
+        }
+      }
+      result.push_back(detected);
+    }
+  }
+  return result;
+}
+} // namespace interpolation_detail
+
+template <typename TLabelImage>
+void
+DiscGuidedInterpolationImageFilter<TLabelImage>::GenerateData()
+{
+  const LabelImageType * input = this->GetInput();
+  this->AllocateOutputs();
+  LabelImageType * output = this->GetOutput();
+
+  // Labels to interpolate.
+  const interpolation_detail::LabelOccupancy<LabelImageType> occupancy(input);
+  if (occupancy.Labels.empty())
+  {
+    itkExceptionMacro("The label map is empty: no voxel has a non-zero label, so there is nothing to interpolate.");
+  }
+  LabelListType labels = m_Labels;
+  if (labels.empty())
+  {
+    labels = occupancy.Labels;
+  }
+  std::sort(labels.begin(), labels.end());
+  labels.erase(std::unique(labels.begin(), labels.end()), labels.end());
+  for (const LabelType label : labels)
+  {
+    if (label == LabelType{})
+    {
+      itkExceptionMacro("Label 0 is the background and cannot be interpolated.");
+    }
+    if (occupancy.Find(label) < 0)
+    {
+      itkExceptionMacro("Label " << interpolation_detail::Print(label) << " does not occur in the label map.");
+    }
+  }
+
+  // Slice axis and annotated slices.
+  const unsigned int axis = m_SliceAxis >= 0 ? static_cast<unsigned int>(m_SliceAxis)
+                                             : interpolation_detail::DetectSliceAxis(input, occupancy, labels);
+  m_UsedSliceAxis = static_cast<int>(axis);
+  const std::vector<SliceListType> labelSlices = interpolation_detail::AnnotatedSlicesPerLabel(
+    input, occupancy, labels, axis, m_AnnotatedSlices, m_LabelAnnotatedSlices);
+  SliceListType                    slices;
+  for (const auto & list : labelSlices)
+  {
+    slices.insert(slices.end(), list.begin(), list.end());
+  }
+  std::sort(slices.begin(), slices.end());
+  slices.erase(std::unique(slices.begin(), slices.end()), slices.end());
+  if (slices.size() < 2)
+  {
+    if (slices.empty())
+    {
+      itkExceptionMacro("No annotated slice along axis " << axis << ": nothing to interpolate.");
+    }
+    itkExceptionMacro("Only one annotated slice (slice " << slices[0] << " along axis " << axis
+                                                         << "); interpolation needs at least two.");
+  }
+  m_UsedSlices = slices;
+  m_UsedLabels = labels;
+
+  // Sections with poses.
+  std::vector<SectionPose> poses;
+  for (const IndexValueType s : slices)
+  {
+    poses.push_back(MakeSlicePose(input, axis, s));
+  }
+  const SectionSequence sequence(poses);
+  const auto &          grid = poses[0].Size;
+  const float           farValue = static_cast<float>(
+    std::hypot(grid[0] * poses[0].Spacing[0], grid[1] * poses[0].Spacing[1]));
+
+  auto inLabelList = [](const SliceListType & list, IndexValueType s) {
+    return std::binary_search(list.begin(), list.end(), s);
+  };
+  auto abortCheck = [this]() {
+    if (this->GetAbortGenerateData())
+    {
+      ProcessAborted e(__FILE__, __LINE__);
+      e.SetDescription(std::string(this->GetNameOfClass()) + ": aborted by the user");
+      throw e;
+    }
+  };
+
+  const std::size_t                      nSections = slices.size();
+  const bool                             multiLabel = labels.size() > 1;
+  std::vector<CrossSection>              unionSections(nSections);
+  std::vector<std::vector<CrossSection>> labelSections(multiLabel ? labels.size()
+                                                                  : 0,
+                                                       std::vector<CrossSection>(nSections));
+  // Each label's box: its bounding box over all its sections plus the margin.
+  std::vector<std::array<std::size_t, 2>> boxLo(labels.size(), { grid[0], grid[1] });
+  std::vector<std::array<std::size_t, 2>> boxHi(labels.size(), { 0, 0 });
+
+  this->GetMultiThreader()->SetNumberOfWorkUnits(this->GetNumberOfWorkUnits());
+  {
+    ProgressTransformer progress(0.0f, multiLabel ? 0.15f : 0.3f, this);
+    this->GetMultiThreader()->ParallelizeArray(
+      0,
+      nSections,
+      [&](SizeValueType k) {
+        abortCheck();
+        const IndexValueType s = slices[k];
+        const auto           mask = ExtractSliceMask(input, axis, s, [&](LabelType v) {
+          if (v == LabelType{} || !std::binary_search(labels.begin(), labels.end(), v))
+          {
+            return false;
+          }
+          const auto l = static_cast<std::size_t>(std::lower_bound(labels.begin(), labels.end(), v) - labels.begin());
+          return inLabelList(labelSlices[l], s);
+        });
+        unionSections[k] = CrossSection(poses[k], mask, { 0, 0 }, grid, m_ChamferMask, farValue);
+      },
+      progress.GetProcessObject());
+  }
+  if (multiLabel)
+  {
+    for (std::size_t l = 0; l < labels.size(); ++l)
+    {
+      for (std::size_t k = 0; k < nSections; ++k)
+      {
+        if (!inLabelList(labelSlices[l], slices[k]))
+        {
+          continue;
+        }
+        const auto mask = ExtractSliceMask(input, axis, slices[k], [&](LabelType v) { return v == labels[l]; });
+        std::array<std::size_t, 2> lo, hi;
+        if (MaskBoundingBox(mask, grid, lo, hi))
+        {
+          for (unsigned int d = 0; d < 2; ++d)
+          {
+            boxLo[l][d] = std::min(boxLo[l][d], lo[d]);
+            boxHi[l][d] = std::max(boxHi[l][d], hi[d]);
+          }
+        }
+      }
+      for (unsigned int d = 0; d < 2; ++d)
+      {
+        boxLo[l][d] = boxLo[l][d] > m_SectionMargin ? boxLo[l][d] - m_SectionMargin : 0;
+        boxHi[l][d] = std::min<std::size_t>(grid[d], boxHi[l][d] + m_SectionMargin);
+      }
+    }
+    ProgressTransformer progress(0.15f, 0.3f, this);
+    this->GetMultiThreader()->ParallelizeArray(
+      0,
+      labels.size() * nSections,
+      [&](SizeValueType job) {
+        abortCheck();
+        const std::size_t l = job / nSections;
+        const std::size_t k = job % nSections;
+        if (!inLabelList(labelSlices[l], slices[k]) || boxHi[l][0] <= boxLo[l][0])
+        {
+          labelSections[l][k] = CrossSection::Empty(poses[k], farValue);
+          return;
+        }
+        const auto mask = ExtractSliceMask(input, axis, slices[k], [&](LabelType v) { return v == labels[l]; });
+        labelSections[l][k] = CrossSection(poses[k], mask, boxLo[l],
+                                           { boxHi[l][0] - boxLo[l][0], boxHi[l][1] - boxLo[l][1] },
+                                           m_ChamferMask, farValue);
+      },
+      progress.GetProcessObject());
+  }
+
+  // Sample the interpolated labels onto the output grid. Voxels of labels that are not
+  // interpolated keep their value.
+  const InterpolatedLabelFunction<LabelType> function(&sequence, &unionSections, labels, &labelSections);
+  ProgressTransformer                        progress(0.3f, 1.0f, this);
+  this->GetMultiThreader()->template ParallelizeImageRegion<ImageDimension>(
+    output->GetRequestedRegion(),
+    [&](const RegionType & region) {
+      SampleOnImageGrid(
+        output,
+        region,
+        [&](const section_math::Vec3 & x, const typename LabelImageType::IndexType & index) {
+          const LabelType original = input->GetPixel(index);
+          if (original != LabelType{} && !std::binary_search(labels.begin(), labels.end(), original))
+          {
+            return original;
+          }
+          double unionDistance;
+          return function.Evaluate(x, unionDistance);
+        },
+        this);
+    },
+    progress.GetProcessObject());
+}
+
+template <typename TLabelImage>
+void
+DiscGuidedInterpolationImageFilter<TLabelImage>::PrintSelf(std::ostream & os, Indent indent) const
+{
+  Superclass::PrintSelf(os, indent);
+  os << indent << "Method: " << m_Method << std::endl;
+  os << indent << "SliceAxis: " << m_SliceAxis << std::endl;
+  os << indent << "UsedSliceAxis: " << m_UsedSliceAxis << std::endl;
+  os << indent << "Labels:";
+  for (const auto l : m_Labels)
+  {
+    os << ' ' << interpolation_detail::Print(l);
+  }
+  os << std::endl;
+  os << indent << "AnnotatedSlices: " << m_AnnotatedSlices.size() << " given" << std::endl;
+  os << indent << "LabelAnnotatedSlices: " << m_LabelAnnotatedSlices.size() << " labels" << std::endl;
+  os << indent << "ChamferMask: " << m_ChamferMask << std::endl;
+  os << indent << "SectionMargin: " << m_SectionMargin << std::endl;
+}
+
+} // namespace itk
+
+#endif

@@ -1,0 +1,252 @@
+/*=========================================================================
+ *  DiscGuidedInterpolation: region-correspondence shape-based interpolation.
+ *  Licensed under the Apache License, Version 2.0.
+ *=========================================================================*/
+#ifndef itkInterpolatedDistanceFunction_h
+#define itkInterpolatedDistanceFunction_h
+
+#include "itkCrossSection.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <vector>
+
+namespace itk
+{
+
+/** \class SectionSequence
+ * \brief An ordered sequence of section poses and, for any 3-D point, the interpolation ray
+ * through it between its neighbouring pair of sections.
+ *
+ * Sections come in sweep order with normals pointing from each section towards the next.
+ * The neighbour pair of a point x is a consecutive pair (i, i+1) with h_i(x) >= 0 >= h_{i+1}(x)
+ * (h: signed height above a plane); where several pairs qualify (fans, crossing planes), the
+ * one with the smallest h_i - h_{i+1}, the first on ties. No pair: x is outside the span of the
+ * sections. Parallel and non-parallel sections take this one code path; for parallel sections
+ * the pair is only found faster (binary search), by the same rule.
+ *
+ * The ray runs along the average of the two normals (the paper's direction for shape-based
+ * interpolation of non-parallel planes; for parallel planes, the normal). It meets plane i at
+ * `a` and plane i+1 at `b` (pixel coordinates of each section's grid); x lies at fraction t
+ * from a to b.
+ * \ingroup DiscGuidedInterpolation
+ */
+class SectionSequence
+{
+public:
+  using Vec3 = section_math::Vec3;
+
+  struct Ray
+  {
+    unsigned int Pair{ 0 }; // sections Pair and Pair + 1
+    double       T{ 0.0 };  // 0 on section Pair, 1 on section Pair + 1
+    double       A[2]{ 0.0, 0.0 };
+    double       B[2]{ 0.0, 0.0 };
+  };
+
+  SectionSequence() = default;
+
+  explicit SectionSequence(std::vector<SectionPose> poses)
+    : m_Poses(std::move(poses))
+  {
+    double minGap = std::numeric_limits<double>::max();
+    m_Parallel = !m_Poses.empty();
+    for (std::size_t i = 0; i < m_Poses.size(); ++i)
+    {
+      const auto & n = m_Poses[i].Normal;
+      if (std::abs(section_math::Dot(n, m_Poses[0].Normal) - 1.0) > 1e-12)
+      {
+        m_Parallel = false;
+      }
+      m_Heights.push_back(section_math::Dot(m_Poses[0].Normal, m_Poses[i].Origin));
+      if (i > 0)
+      {
+        const double gap = std::abs(m_Poses[i - 1].Height(m_Poses[i].Origin));
+        if (gap > 0.0)
+        {
+          minGap = std::min(minGap, gap);
+        }
+        if (!(m_Heights[i] > m_Heights[i - 1]))
+        {
+          m_Parallel = false; // not strictly ordered along the normal: use the general search
+        }
+      }
+    }
+    m_Tolerance = minGap < std::numeric_limits<double>::max() ? 1e-6 * minGap : 1e-9;
+  }
+
+  const std::vector<SectionPose> &
+  GetPoses() const
+  {
+    return m_Poses;
+  }
+  std::size_t
+  GetNumberOfSections() const
+  {
+    return m_Poses.size();
+  }
+  bool
+  IsParallel() const
+  {
+    return m_Parallel;
+  }
+
+  /** The interpolation ray through x; false where x has no neighbour pair. */
+  bool
+  ComputeRay(const Vec3 & x, Ray & ray) const
+  {
+    const std::size_t n = m_Poses.size();
+    if (n < 2)
+    {
+      return false;
+    }
+    std::size_t first = 0;
+    std::size_t last = n - 1; // candidate pairs [first, last)
+    if (m_Parallel)
+    {
+      // The bracketing pair is unique up to points on a plane: test it and its neighbours.
+      const double s = section_math::Dot(m_Poses[0].Normal, x);
+      const auto   it = std::upper_bound(m_Heights.begin(), m_Heights.end(), s);
+      const std::size_t k = static_cast<std::size_t>(it - m_Heights.begin());
+      first = k >= 2 ? k - 2 : 0;
+      last = std::min(n - 1, k + 1);
+    }
+    double       best = std::numeric_limits<double>::infinity();
+    unsigned int bestPair = 0;
+    double       bestA = 0.0;
+    double       bestB = 0.0;
+    for (std::size_t i = first; i < last; ++i)
+    {
+      const double hA = Snap(m_Poses[i].Height(x));
+      if (hA < 0.0)
+      {
+        continue;
+      }
+      const double hB = Snap(m_Poses[i + 1].Height(x));
+      if (hB > 0.0)
+      {
+        continue;
+      }
+      if (hA - hB < best)
+      {
+        best = hA - hB;
+        bestPair = static_cast<unsigned int>(i);
+        bestA = hA;
+        bestB = hB;
+      }
+    }
+    if (!(best < std::numeric_limits<double>::infinity()))
+    {
+      return false;
+    }
+    const SectionPose & pa = m_Poses[bestPair];
+    const SectionPose & pb = m_Poses[bestPair + 1];
+    const Vec3          d = section_math::Add(pa.Normal, pb.Normal);
+    const double        ca = section_math::Dot(pa.Normal, d);
+    const double        cb = section_math::Dot(pb.Normal, d);
+    if (!(ca > 0.0) || !(cb > 0.0))
+    {
+      return false; // the two planes face each other: no consistent direction
+    }
+    const double sa = bestA / ca; // x - sa d lies on plane A
+    const double sb = bestB / cb; // x - sb d lies on plane B (sb <= 0)
+    ray.Pair = bestPair;
+    ray.T = sa - sb > 0.0 ? sa / (sa - sb) : 0.0;
+    pa.ToPixel(section_math::Sub(x, section_math::Scale(d, sa)), ray.A[0], ray.A[1]);
+    pb.ToPixel(section_math::Sub(x, section_math::Scale(d, sb)), ray.B[0], ray.B[1]);
+    return true;
+  }
+
+private:
+  double
+  Snap(double h) const
+  {
+    return std::abs(h) <= m_Tolerance ? 0.0 : h;
+  }
+
+  std::vector<SectionPose> m_Poses;
+  std::vector<double>      m_Heights;
+  bool                     m_Parallel{ false };
+  double                   m_Tolerance{ 1e-9 };
+};
+
+/** Interpolated signed distance along a ray: (1 - t) d_A(a) + t d_B(b). */
+inline double
+InterpolateAlongRay(const SectionSequence::Ray & ray, const CrossSection & a, const CrossSection & b)
+{
+  return (1.0 - ray.T) * a.Sample(ray.A[0], ray.A[1]) + ray.T * b.Sample(ray.B[0], ray.B[1]);
+}
+
+/** \class InterpolatedLabelFunction
+ * \brief The interpolated label at any 3-D point of a multi-label set of sections.
+ *
+ * Holds the sections of the union of the labels (one per pose of the sequence) and, for more
+ * than one label, each label's sections on the same poses. Inside the union (interpolated
+ * union distance > 0) a point takes the label with the largest interpolated distance (the
+ * first on ties); elsewhere background. Labels that touch or tile a region therefore leave no
+ * gaps and no overlaps (the notes' lesson 2: interpolate the union, then assign labels inside
+ * it), and a label missing from one section fades out towards the middle of the gap.
+ * \ingroup DiscGuidedInterpolation
+ */
+template <typename TLabel>
+class InterpolatedLabelFunction
+{
+public:
+  using Vec3 = section_math::Vec3;
+
+  InterpolatedLabelFunction(const SectionSequence *                      sequence,
+                            const std::vector<CrossSection> *            unionSections,
+                            const std::vector<TLabel> &                  labels,
+                            const std::vector<std::vector<CrossSection>> * labelSections)
+    : m_Sequence(sequence)
+    , m_Union(unionSections)
+    , m_Labels(labels)
+    , m_LabelSections(labelSections)
+  {}
+
+  /** The interpolated label at x (0 outside); `unionDistance` receives the union's distance
+   * (-infinity outside the span of the sections). */
+  TLabel
+  Evaluate(const Vec3 & x, double & unionDistance) const
+  {
+    SectionSequence::Ray ray;
+    if (!m_Sequence->ComputeRay(x, ray))
+    {
+      unionDistance = -std::numeric_limits<double>::infinity();
+      return TLabel{};
+    }
+    unionDistance = InterpolateAlongRay(ray, (*m_Union)[ray.Pair], (*m_Union)[ray.Pair + 1]);
+    if (!(unionDistance > 0.0))
+    {
+      return TLabel{};
+    }
+    if (m_Labels.size() == 1)
+    {
+      return m_Labels[0];
+    }
+    TLabel best = m_Labels[0];
+    double bestValue = -std::numeric_limits<double>::infinity();
+    for (std::size_t l = 0; l < m_Labels.size(); ++l)
+    {
+      const auto & s = (*m_LabelSections)[l];
+      const double v = InterpolateAlongRay(ray, s[ray.Pair], s[ray.Pair + 1]);
+      if (v > bestValue)
+      {
+        bestValue = v;
+        best = m_Labels[l];
+      }
+    }
+    return best;
+  }
+
+private:
+  const SectionSequence *                        m_Sequence;
+  const std::vector<CrossSection> *              m_Union;
+  std::vector<TLabel>                            m_Labels;
+  const std::vector<std::vector<CrossSection>> * m_LabelSections;
+};
+
+} // namespace itk
+
+#endif

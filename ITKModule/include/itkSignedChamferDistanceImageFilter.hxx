@@ -1,0 +1,511 @@
+/*=========================================================================
+ *  DiscGuidedInterpolation: region-correspondence shape-based interpolation.
+ *  Licensed under the Apache License, Version 2.0.
+ *=========================================================================*/
+#ifndef itkSignedChamferDistanceImageFilter_hxx
+#define itkSignedChamferDistanceImageFilter_hxx
+
+#include "itkSignedChamferDistanceImageFilter.h"
+
+#include "itkImageRegionIterator.h"
+#include "itkMultiThreaderBase.h"
+#include "itkProgressTransformer.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace itk
+{
+
+namespace chamfer_detail
+{
+// Borgefors' integer weight of a step (by its number of non-zero components and its
+// largest component) and the integer weight of an axis step.
+inline bool
+IntegerWeight(SignedChamferDistanceImageFilterEnums::Mask mask, int nonZero, int maxAbs, double & weight, double & axis)
+{
+  using M = SignedChamferDistanceImageFilterEnums::Mask;
+  switch (mask)
+  {
+    case M::Chamfer34:
+      axis = 3.0;
+      if (maxAbs != 1 || nonZero > 2)
+      {
+        return false;
+      }
+      weight = nonZero == 1 ? 3.0 : 4.0;
+      return true;
+    case M::Chamfer345:
+      axis = 3.0;
+      if (maxAbs != 1)
+      {
+        return false;
+      }
+      weight = nonZero == 1 ? 3.0 : (nonZero == 2 ? 4.0 : 5.0);
+      return true;
+    case M::Chamfer5711:
+      axis = 5.0;
+      if (maxAbs == 1)
+      {
+        weight = nonZero == 1 ? 5.0 : 7.0;
+        return nonZero <= 2;
+      }
+      if (maxAbs == 2 && nonZero == 2)
+      {
+        weight = 11.0; // knight's move (2, 1); (2, 2) is excluded below
+        return true;
+      }
+      return false;
+  }
+  return false;
+}
+} // namespace chamfer_detail
+
+template <unsigned int VDimension>
+ChamferMetric<VDimension>::ChamferMetric(MaskEnum mask, const std::array<double, VDimension> & spacing)
+  : m_Mask(mask)
+  , m_Spacing(spacing)
+{
+  const int reach = mask == MaskEnum::Chamfer5711 ? 2 : 1;
+  OffsetType  offset;
+  std::size_t count = 1;
+  for (unsigned int d = 0; d < VDimension; ++d)
+  {
+    count *= static_cast<std::size_t>(2 * reach + 1);
+  }
+  m_MinimumWeight = std::numeric_limits<double>::max();
+  for (std::size_t k = 0; k < count; ++k)
+  {
+    std::size_t rest = k;
+    int         nonZero = 0;
+    int         maxAbs = 0;
+    int         ones = 0;
+    double      mm2 = 0.0;
+    double      px2 = 0.0;
+    for (unsigned int d = 0; d < VDimension; ++d)
+    {
+      offset[d] = static_cast<int>(rest % (2 * reach + 1)) - reach;
+      rest /= (2 * reach + 1);
+      const int a = std::abs(offset[d]);
+      nonZero += a != 0;
+      ones += a == 1;
+      maxAbs = std::max(maxAbs, a);
+      mm2 += offset[d] * offset[d] * spacing[d] * spacing[d];
+      px2 += offset[d] * offset[d];
+    }
+    if (nonZero == 0)
+    {
+      continue;
+    }
+    if (maxAbs == 2 && ones != 1)
+    {
+      continue; // only knight's moves reach 2
+    }
+    double integerWeight = 0.0;
+    double axisWeight = 1.0;
+    if (!chamfer_detail::IntegerWeight(mask, nonZero, maxAbs, integerWeight, axisWeight))
+    {
+      continue;
+    }
+    const double w = std::sqrt(mm2) * (integerWeight / axisWeight) / std::sqrt(px2);
+    m_Steps.push_back(Step{ offset, w });
+    m_MinimumWeight = std::min(m_MinimumWeight, w);
+  }
+}
+
+template <unsigned int VDimension>
+double
+ChamferMetric<VDimension>::Length(const std::array<double, VDimension> & pixels) const
+{
+  // Decompose the vector into the two (2-D) or three (3-D) mask steps of its cone.
+  std::array<unsigned int, VDimension> order;
+  for (unsigned int d = 0; d < VDimension; ++d)
+  {
+    order[d] = d;
+  }
+  std::sort(order.begin(), order.end(),
+            [&pixels](unsigned int a, unsigned int b) { return std::abs(pixels[a]) > std::abs(pixels[b]); });
+  auto stepLength = [this](const std::array<double, VDimension> & step) {
+    double mm2 = 0.0;
+    double px2 = 0.0;
+    int    nonZero = 0;
+    int    maxAbs = 0;
+    for (unsigned int d = 0; d < VDimension; ++d)
+    {
+      mm2 += step[d] * step[d] * m_Spacing[d] * m_Spacing[d];
+      px2 += step[d] * step[d];
+      nonZero += step[d] != 0.0;
+      maxAbs = std::max(maxAbs, static_cast<int>(std::abs(step[d])));
+    }
+    double integerWeight = 0.0;
+    double axisWeight = 1.0;
+    chamfer_detail::IntegerWeight(m_Mask, nonZero, maxAbs, integerWeight, axisWeight);
+    return std::sqrt(mm2) * (integerWeight / axisWeight) / std::sqrt(px2);
+  };
+  std::array<double, VDimension> a{};
+  for (unsigned int d = 0; d < VDimension; ++d)
+  {
+    a[d] = std::abs(pixels[order[d]]);
+  }
+  // Unit steps along the sorted dimensions: e1 (axis), e1+e2 (diagonal), e1+e2+e3 (3-D).
+  auto make = [&order](std::initializer_list<std::pair<unsigned int, double>> parts) {
+    std::array<double, VDimension> s{};
+    for (const auto & p : parts)
+    {
+      s[order[p.first]] = p.second;
+    }
+    return s;
+  };
+  if (a[0] == 0.0)
+  {
+    return 0.0;
+  }
+  if (VDimension == 2)
+  {
+    if (m_Mask == MaskEnum::Chamfer5711)
+    {
+      if (2.0 * a[1] <= a[0])
+      {
+        return (a[0] - 2.0 * a[1]) * stepLength(make({ { 0, 1.0 } })) + a[1] * stepLength(make({ { 0, 2.0 }, { 1, 1.0 } }));
+      }
+      return (a[0] - a[1]) * stepLength(make({ { 0, 2.0 }, { 1, 1.0 } })) +
+             (2.0 * a[1] - a[0]) * stepLength(make({ { 0, 1.0 }, { 1, 1.0 } }));
+    }
+    return (a[0] - a[1]) * stepLength(make({ { 0, 1.0 } })) +
+           (a[1] > 0.0 ? a[1] * stepLength(make({ { 0, 1.0 }, { 1, 1.0 } })) : 0.0);
+  }
+  double length = (a[0] - a[1]) * stepLength(make({ { 0, 1.0 } }));
+  if (a[1] > 0.0)
+  {
+    length += (a[1] - a[2]) * stepLength(make({ { 0, 1.0 }, { 1, 1.0 } }));
+  }
+  if (VDimension > 2 && a[2] > 0.0)
+  {
+    length += a[2] * stepLength(make({ { 0, 1.0 }, { 1, 1.0 }, { 2, 1.0 } }));
+  }
+  return length;
+}
+
+template <unsigned int VDimension>
+void
+SignedChamferTransform(const unsigned char *                     inside,
+                       const std::array<std::size_t, VDimension> & size,
+                       const ChamferMetric<VDimension> &         metric,
+                       float                                     farValue,
+                       float *                                   out)
+{
+  std::size_t                          n = 1;
+  std::array<std::ptrdiff_t, VDimension> stride;
+  for (unsigned int d = 0; d < VDimension; ++d)
+  {
+    stride[d] = static_cast<std::ptrdiff_t>(n);
+    n *= size[d];
+  }
+  if (n == 0)
+  {
+    return;
+  }
+  struct LinearStep
+  {
+    std::array<int, VDimension> offset;
+    std::ptrdiff_t              linear;
+    float                       weight;
+  };
+  std::vector<LinearStep> backward; // neighbours visited before the pixel in raster order
+  std::vector<LinearStep> all;
+  for (const auto & s : metric.GetSteps())
+  {
+    LinearStep ls{ s.offset, 0, static_cast<float>(s.weight) };
+    for (unsigned int d = 0; d < VDimension; ++d)
+    {
+      ls.linear += s.offset[d] * stride[d];
+    }
+    all.push_back(ls);
+    if (ls.linear < 0)
+    {
+      backward.push_back(ls);
+    }
+  }
+  auto inBounds = [&size](const std::array<std::size_t, VDimension> & c, const std::array<int, VDimension> & o) {
+    for (unsigned int d = 0; d < VDimension; ++d)
+    {
+      const std::ptrdiff_t x = static_cast<std::ptrdiff_t>(c[d]) + o[d];
+      if (x < 0 || x >= static_cast<std::ptrdiff_t>(size[d]))
+      {
+        return false;
+      }
+    }
+    return true;
+  };
+  auto advance = [&size](std::array<std::size_t, VDimension> & c) {
+    for (unsigned int d = 0; d < VDimension; ++d)
+    {
+      if (++c[d] < size[d])
+      {
+        return;
+      }
+      c[d] = 0;
+    }
+  };
+  auto retreat = [&size](std::array<std::size_t, VDimension> & c) {
+    for (unsigned int d = 0; d < VDimension; ++d)
+    {
+      if (c[d] > 0)
+      {
+        --c[d];
+        return;
+      }
+      c[d] = size[d] - 1;
+    }
+  };
+
+  constexpr float inf = std::numeric_limits<float>::infinity();
+  // Two distances: to the nearest boundary crossing, seeded on inside pixels (din) and on
+  // outside pixels (dout). A pixel next to a pixel of the other class is seeded with half the
+  // step between them: the zero level lies halfway.
+  std::vector<float> din(n, inf);
+  std::vector<float> dout(n, inf);
+  std::array<std::size_t, VDimension> c{};
+  for (std::size_t p = 0; p < n; ++p, advance(c))
+  {
+    const unsigned char cls = inside[p] != 0;
+    float               seed = inf;
+    for (const auto & s : all)
+    {
+      if (inBounds(c, s.offset) && (inside[p + s.linear] != 0) != cls)
+      {
+        seed = std::min(seed, 0.5f * s.weight);
+      }
+    }
+    (cls ? din : dout)[p] = seed;
+  }
+  // Two raster passes propagate each seed set over the whole image (no obstacles: the
+  // nearest crossing is reached before leaving the class).
+  auto propagate = [&](std::vector<float> & dist) {
+    std::array<std::size_t, VDimension> q{};
+    for (std::size_t p = 0; p < n; ++p, advance(q))
+    {
+      float v = dist[p];
+      for (const auto & s : backward)
+      {
+        if (inBounds(q, s.offset))
+        {
+          v = std::min(v, dist[p + s.linear] + s.weight);
+        }
+      }
+      dist[p] = v;
+    }
+    for (unsigned int d = 0; d < VDimension; ++d)
+    {
+      q[d] = size[d] - 1;
+    }
+    for (std::size_t k = n; k-- > 0; retreat(q))
+    {
+      float v = dist[k];
+      for (const auto & s : backward)
+      {
+        std::array<int, VDimension> o;
+        for (unsigned int d = 0; d < VDimension; ++d)
+        {
+          o[d] = -s.offset[d];
+        }
+        if (inBounds(q, o))
+        {
+          v = std::min(v, dist[k - s.linear] + s.weight);
+        }
+      }
+      dist[k] = v;
+    }
+  };
+  propagate(din);
+  propagate(dout);
+  for (std::size_t p = 0; p < n; ++p)
+  {
+    if (inside[p] != 0)
+    {
+      out[p] = din[p] == inf ? farValue : din[p];
+    }
+    else
+    {
+      out[p] = dout[p] == inf ? -farValue : -dout[p];
+    }
+  }
+}
+
+template <typename TInputImage, typename TOutputImage>
+SignedChamferDistanceImageFilter<TInputImage, TOutputImage>::SignedChamferDistanceImageFilter()
+  : m_Mask(ImageDimension == 3 ? MaskEnum::Chamfer345 : MaskEnum::Chamfer34)
+{}
+
+template <typename TInputImage, typename TOutputImage>
+void
+SignedChamferDistanceImageFilter<TInputImage, TOutputImage>::VerifyPreconditions() ITKv5_CONST
+{
+  Superclass::VerifyPreconditions();
+  if (m_SliceWise)
+  {
+    if (ImageDimension != 3)
+    {
+      itkExceptionMacro("Slice-wise chamfer distance needs a 3-D image; this one is " << ImageDimension << "-D.");
+    }
+    if (m_SliceAxis >= ImageDimension)
+    {
+      itkExceptionMacro("Slice axis " << m_SliceAxis << " is not an axis of a 3-D image (0, 1 or 2).");
+    }
+    if (!ChamferMetric<2>::IsValidFor(m_Mask))
+    {
+      itkExceptionMacro("Chamfer mask " << m_Mask << " is not a 2-D mask; slice-wise mode takes Chamfer34 or Chamfer5711.");
+    }
+  }
+  else if (!ChamferMetric<ImageDimension>::IsValidFor(m_Mask))
+  {
+    itkExceptionMacro("Chamfer mask " << m_Mask << " is not defined for " << ImageDimension
+                                      << "-D images (2-D: Chamfer34, Chamfer5711; 3-D: Chamfer345).");
+  }
+  const auto & spacing = this->GetInput()->GetSpacing();
+  for (unsigned int d = 0; d < ImageDimension; ++d)
+  {
+    if (!(spacing[d] > 0.0) || !std::isfinite(spacing[d]))
+    {
+      itkExceptionMacro("Image spacing must be positive and finite; axis " << d << " has " << spacing[d] << ".");
+    }
+  }
+}
+
+template <typename TInputImage, typename TOutputImage>
+void
+SignedChamferDistanceImageFilter<TInputImage, TOutputImage>::GenerateInputRequestedRegion()
+{
+  Superclass::GenerateInputRequestedRegion();
+  if (this->GetInput())
+  {
+    auto * input = const_cast<InputImageType *>(this->GetInput());
+    input->SetRequestedRegionToLargestPossibleRegion();
+  }
+}
+
+template <typename TInputImage, typename TOutputImage>
+void
+SignedChamferDistanceImageFilter<TInputImage, TOutputImage>::EnlargeOutputRequestedRegion(DataObject * output)
+{
+  Superclass::EnlargeOutputRequestedRegion(output);
+  output->SetRequestedRegionToLargestPossibleRegion();
+}
+
+template <typename TInputImage, typename TOutputImage>
+void
+SignedChamferDistanceImageFilter<TInputImage, TOutputImage>::GenerateData()
+{
+  const InputImageType * input = this->GetInput();
+  OutputImageType *      output = this->GetOutput();
+  output->SetBufferedRegion(output->GetRequestedRegion());
+  output->Allocate();
+
+  const auto   region = input->GetLargestPossibleRegion();
+  const auto   spacing = input->GetSpacing();
+  const auto   size = region.GetSize();
+  std::size_t  n = region.GetNumberOfPixels();
+  double       diagonal2 = 0.0;
+  for (unsigned int d = 0; d < ImageDimension; ++d)
+  {
+    diagonal2 += (size[d] * spacing[d]) * (size[d] * spacing[d]);
+  }
+  const float farValue = static_cast<float>(m_FarValue > 0.0 ? m_FarValue : std::sqrt(diagonal2));
+
+  std::vector<unsigned char> mask(n);
+  {
+    ImageRegionConstIterator<InputImageType> it(input, region);
+    for (std::size_t p = 0; !it.IsAtEnd(); ++it, ++p)
+    {
+      mask[p] = it.Get() != m_BackgroundValue;
+    }
+  }
+  std::vector<float> result(n);
+
+  if (!m_SliceWise)
+  {
+    std::array<std::size_t, ImageDimension> sz;
+    std::array<double, ImageDimension>      sp;
+    for (unsigned int d = 0; d < ImageDimension; ++d)
+    {
+      sz[d] = size[d];
+      sp[d] = spacing[d];
+    }
+    ProgressTransformer progress(0.0f, 1.0f, this);
+    SignedChamferTransform<ImageDimension>(mask.data(), sz, ChamferMetric<ImageDimension>(m_Mask, sp), farValue,
+                                           result.data());
+  }
+  else
+  {
+    // Every slice orthogonal to the slice axis, as a 2-D image (in-plane axes in increasing order).
+    unsigned int in[2];
+    for (unsigned int d = 0, k = 0; d < ImageDimension; ++d)
+    {
+      if (d != m_SliceAxis)
+      {
+        in[k++] = d;
+      }
+    }
+    std::array<std::size_t, ImageDimension> stride{};
+    std::size_t                             s = 1;
+    for (unsigned int d = 0; d < ImageDimension; ++d)
+    {
+      stride[d] = s;
+      s *= size[d];
+    }
+    const std::array<std::size_t, 2> sz2{ static_cast<std::size_t>(size[in[0]]), static_cast<std::size_t>(size[in[1]]) };
+    const ChamferMetric<2>           metric(m_Mask, { spacing[in[0]], spacing[in[1]] });
+    const float farValue2 = static_cast<float>(
+      m_FarValue > 0.0 ? m_FarValue
+                       : std::sqrt(std::pow(sz2[0] * spacing[in[0]], 2) + std::pow(sz2[1] * spacing[in[1]], 2)));
+    ProgressTransformer progress(0.0f, 1.0f, this);
+    this->GetMultiThreader()->ParallelizeArray(
+      0,
+      size[m_SliceAxis],
+      [&](SizeValueType slice) {
+        std::vector<unsigned char> m2(sz2[0] * sz2[1]);
+        std::vector<float>         d2(m2.size());
+        const std::size_t          base = slice * stride[m_SliceAxis];
+        for (std::size_t j = 0; j < sz2[1]; ++j)
+        {
+          for (std::size_t i = 0; i < sz2[0]; ++i)
+          {
+            m2[i + j * sz2[0]] = mask[base + i * stride[in[0]] + j * stride[in[1]]];
+          }
+        }
+        SignedChamferTransform<2>(m2.data(), sz2, metric, farValue2, d2.data());
+        for (std::size_t j = 0; j < sz2[1]; ++j)
+        {
+          for (std::size_t i = 0; i < sz2[0]; ++i)
+          {
+            result[base + i * stride[in[0]] + j * stride[in[1]]] = d2[i + j * sz2[0]];
+          }
+        }
+      },
+      progress.GetProcessObject());
+  }
+
+  ImageRegionIterator<OutputImageType> ot(output, region);
+  for (std::size_t p = 0; !ot.IsAtEnd(); ++ot, ++p)
+  {
+    ot.Set(static_cast<OutputPixelType>(result[p]));
+  }
+}
+
+template <typename TInputImage, typename TOutputImage>
+void
+SignedChamferDistanceImageFilter<TInputImage, TOutputImage>::PrintSelf(std::ostream & os, Indent indent) const
+{
+  Superclass::PrintSelf(os, indent);
+  os << indent << "BackgroundValue: " << static_cast<typename NumericTraits<InputPixelType>::PrintType>(m_BackgroundValue)
+     << std::endl;
+  os << indent << "Mask: " << m_Mask << std::endl;
+  os << indent << "SliceWise: " << m_SliceWise << std::endl;
+  os << indent << "SliceAxis: " << m_SliceAxis << std::endl;
+  os << indent << "FarValue: " << m_FarValue << std::endl;
+}
+
+} // namespace itk
+
+#endif
