@@ -481,28 +481,39 @@ DiscGuidedInterpolationImageFilter<TLabelImage>::GenerateData()
       progress.GetProcessObject());
   }
 
-  // Sample the interpolated labels onto the output grid. Voxels of labels that are not
+  // Sample the interpolated labels onto the output grid, in blocks of slices so that progress
+  // advances steadily and an abort is honoured promptly. Voxels of labels that are not
   // interpolated keep their value.
   const InterpolatedLabelFunction<LabelType> function(&sequence, &unionSections, labels, &labelSections);
-  ProgressTransformer                        progress(0.3f, 1.0f, this);
-  this->GetMultiThreader()->template ParallelizeImageRegion<ImageDimension>(
-    output->GetRequestedRegion(),
-    [&](const RegionType & region) {
-      SampleOnImageGrid(
-        output,
-        region,
-        [&](const section_math::Vec3 & x, const typename LabelImageType::IndexType & index) {
-          const LabelType original = input->GetPixel(index);
-          if (original != LabelType{} && !std::binary_search(labels.begin(), labels.end(), original))
-          {
-            return original;
-          }
-          double unionDistance;
-          return function.Evaluate(x, unionDistance);
-        },
-        this);
-    },
-    progress.GetProcessObject());
+  auto sample = [&](const RegionType & region) {
+    SampleOnImageGrid(
+      output,
+      region,
+      [&](const section_math::Vec3 & x, const typename LabelImageType::IndexType & index) {
+        const LabelType original = input->GetPixel(index);
+        if (original != LabelType{} && !std::binary_search(labels.begin(), labels.end(), original))
+        {
+          return original;
+        }
+        double unionDistance;
+        return function.Evaluate(x, unionDistance);
+      },
+      this);
+  };
+  const RegionType    requested = output->GetRequestedRegion();
+  const SizeValueType depth = requested.GetSize(ImageDimension - 1);
+  const SizeValueType blocks = std::min<SizeValueType>(depth, 20);
+  for (SizeValueType b = 0; b < blocks; ++b)
+  {
+    RegionType          block = requested;
+    const SizeValueType begin = b * depth / blocks;
+    const SizeValueType end = (b + 1) * depth / blocks;
+    block.SetIndex(ImageDimension - 1, requested.GetIndex(ImageDimension - 1) + static_cast<IndexValueType>(begin));
+    block.SetSize(ImageDimension - 1, end - begin);
+    this->GetMultiThreader()->template ParallelizeImageRegion<ImageDimension>(block, sample, nullptr);
+    this->UpdateProgress(0.3f + 0.7f * static_cast<float>(b + 1) / static_cast<float>(blocks));
+    abortCheck();
+  }
 }
 
 template <typename TLabelImage>

@@ -152,10 +152,24 @@ public:
     const double sa = bestA / ca; // x - sa d lies on plane A
     const double sb = bestB / cb; // x - sb d lies on plane B (sb <= 0)
     ray.Pair = bestPair;
-    ray.T = sa - sb > 0.0 ? sa / (sa - sb) : 0.0;
+    ray.T = Quantize(sa - sb > 0.0 ? sa / (sa - sb) : 0.0);
     pa.ToPixel(section_math::Sub(x, section_math::Scale(d, sa)), ray.A[0], ray.A[1]);
     pb.ToPixel(section_math::Sub(x, section_math::Scale(d, sb)), ray.B[0], ray.B[1]);
+    for (double * c : { &ray.A[0], &ray.A[1], &ray.B[0], &ray.B[1] })
+    {
+      *c = Quantize(*c);
+    }
     return true;
+  }
+
+  /** Rounds to a multiple of 2^-24, so that the rounding noise of the physical-space round
+   * trip (about 1e-13) cannot decide a tie: a voxel grid that is only rotated or shifted
+   * gives the same labels (our choice). */
+  static double
+  Quantize(double v)
+  {
+    constexpr double scale = 16777216.0; // 2^24
+    return std::nearbyint(v * scale) / scale;
   }
 
 private:

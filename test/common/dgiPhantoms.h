@@ -1,0 +1,241 @@
+// Synthetic phantoms with known truth, rasterised from analytic definitions at any size and
+// spacing, and the sparse sampler that keeps every k-th slice. Used by the tests, the
+// benchmarks and the phantom tool.
+#ifndef dgiPhantoms_h
+#define dgiPhantoms_h
+
+#include "itkImage.h"
+#include "itkImageRegionIteratorWithIndex.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <string>
+#include <vector>
+
+namespace dgi
+{
+namespace phantom
+{
+using LabelImage = itk::Image<unsigned char, 3>;
+using Vec3 = std::array<double, 3>;
+
+enum class Shape
+{
+  Sphere,
+  Ellipsoid,
+  TorusLying,    // axis along z: every axial slice an annulus
+  TorusStanding, // axis along x: axial slices go 1 -> 2 -> 1 regions
+  YBranch,       // trunk along z splitting into two branches
+  TwoBodies,     // two bodies overlapping in projection along z, a gap between them, one label
+  TwoBodiesTwoLabels, // two touching bodies, labels 1 and 2
+  ThinTiltedTube,     // tube of radius `TubeRadiusVoxels`, tilted `TiltDegrees` from z towards x
+  ThinShell,          // spherical shell `ShellVoxels` thick
+  ShiftedCylinder,    // circular axial sections whose centre moves linearly with z
+  TwoLeaningTubes     // two tubes side by side along x, `GapVoxels` apart, leaning along x
+};
+
+struct Parameters
+{
+  double TubeRadiusVoxels = 3.0;
+  double TiltDegrees = 70.0;
+  double ShellVoxels = 3.0;
+  double GapVoxels = 4.0;
+  double LeanVoxelsPerSlice = 5.0 / 8.0; // each tube moves 5 voxels every 8 slices
+  double LeaningTubeRadiusVoxels = 6.0;
+};
+
+inline const std::vector<std::pair<std::string, Shape>> &
+Names()
+{
+  static const std::vector<std::pair<std::string, Shape>> names = {
+    { "sphere", Shape::Sphere },
+    { "ellipsoid", Shape::Ellipsoid },
+    { "torus-lying", Shape::TorusLying },
+    { "torus-standing", Shape::TorusStanding },
+    { "y-branch", Shape::YBranch },
+    { "two-bodies", Shape::TwoBodies },
+    { "two-bodies-two-labels", Shape::TwoBodiesTwoLabels },
+    { "thin-tilted-tube", Shape::ThinTiltedTube },
+    { "thin-shell", Shape::ThinShell },
+    { "shifted-cylinder", Shape::ShiftedCylinder },
+    { "two-leaning-tubes", Shape::TwoLeaningTubes },
+  };
+  return names;
+}
+
+inline bool
+FromName(const std::string & name, Shape & shape)
+{
+  for (const auto & n : Names())
+  {
+    if (n.first == name)
+    {
+      shape = n.second;
+      return true;
+    }
+  }
+  return false;
+}
+
+inline double
+SegmentDistance(const Vec3 & p, const Vec3 & a, const Vec3 & b)
+{
+  Vec3   ab{ b[0] - a[0], b[1] - a[1], b[2] - a[2] };
+  Vec3   ap{ p[0] - a[0], p[1] - a[1], p[2] - a[2] };
+  double t = (ab[0] * ap[0] + ab[1] * ap[1] + ab[2] * ap[2]) / (ab[0] * ab[0] + ab[1] * ab[1] + ab[2] * ab[2]);
+  t = std::min(1.0, std::max(0.0, t));
+  const Vec3 q{ a[0] + t * ab[0] - p[0], a[1] + t * ab[1] - p[1], a[2] + t * ab[2] - p[2] };
+  return std::sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2]);
+}
+
+/** The label of a point. `u` is in units of half the grid's smallest physical extent about
+ * its centre (u in [-1, 1]^3 on a cube); `voxel` is the spacing in the same units. */
+inline unsigned char
+LabelAt(Shape shape, const Vec3 & u, double voxel, const Parameters & p)
+{
+  const double x = u[0], y = u[1], z = u[2];
+  switch (shape)
+  {
+    case Shape::Sphere:
+      return x * x + y * y + z * z <= 0.75 * 0.75;
+    case Shape::Ellipsoid:
+    {
+      const double c = std::cos(M_PI / 6), s = std::sin(M_PI / 6);
+      const double xr = c * x + s * y, yr = -s * x + c * y;
+      return std::pow(xr / 0.8, 2) + std::pow(yr / 0.45, 2) + std::pow(z / 0.65, 2) <= 1.0;
+    }
+    case Shape::TorusLying:
+      return std::pow(std::hypot(x, y) - 0.5, 2) + z * z <= 0.2 * 0.2;
+    case Shape::TorusStanding:
+      return std::pow(std::hypot(y, z) - 0.5, 2) + x * x <= 0.2 * 0.2;
+    case Shape::YBranch:
+      return SegmentDistance(u, { 0, 0, -0.8 }, { 0, 0, 0 }) <= 0.18 ||
+             SegmentDistance(u, { 0, 0, 0 }, { 0.5, 0, 0.8 }) <= 0.15 ||
+             SegmentDistance(u, { 0, 0, 0 }, { -0.5, 0, 0.8 }) <= 0.15;
+    case Shape::TwoBodies:
+      return (x * x + y * y + std::pow(z + 0.38, 2) <= 0.3 * 0.3) ||
+             (std::pow((x - 0.1) / 0.45, 2) + std::pow(y / 0.35, 2) + std::pow((z - 0.38) / 0.3, 2) <= 1.0);
+    case Shape::TwoBodiesTwoLabels:
+      if (std::pow((x - 0.1) / 0.45, 2) + std::pow(y / 0.35, 2) + std::pow((z - 0.3) / 0.35, 2) <= 1.0)
+      {
+        return 2;
+      }
+      return x * x + y * y + std::pow(z + 0.3, 2) <= 0.35 * 0.35 ? 1 : 0;
+    case Shape::ThinTiltedTube:
+    {
+      const double t = p.TiltDegrees * M_PI / 180.0;
+      const Vec3   axis{ std::sin(t), 0.0, std::cos(t) };
+      const Vec3   a{ -axis[0], -axis[1], -axis[2] };
+      if (std::max({ std::abs(x), std::abs(y), std::abs(z) }) > 0.85)
+      {
+        return 0;
+      }
+      return SegmentDistance(u, a, axis) <= p.TubeRadiusVoxels * voxel;
+    }
+    case Shape::ThinShell:
+    {
+      const double r = std::sqrt(x * x + y * y + z * z);
+      return r <= 0.7 && r >= 0.7 - p.ShellVoxels * voxel;
+    }
+    case Shape::ShiftedCylinder:
+      return std::abs(z) <= 0.7 && std::pow(x - 0.4 * z, 2) + y * y <= 0.3 * 0.3;
+    case Shape::TwoLeaningTubes:
+    {
+      if (std::abs(z) > 0.7)
+      {
+        return 0;
+      }
+      const double r = p.LeaningTubeRadiusVoxels * voxel;
+      const double shift = p.LeanVoxelsPerSlice * z; // voxels per voxel along z
+      const double half = r + 0.5 * p.GapVoxels * voxel;
+      return std::pow(x - shift + half, 2) + y * y <= r * r || std::pow(x - shift - half, 2) + y * y <= r * r;
+    }
+  }
+  return 0;
+}
+
+/** Rasterises a phantom on a grid of `size` voxels of `spacing` mm (voxel centres sampled). */
+inline LabelImage::Pointer
+Rasterise(Shape shape, const std::array<unsigned int, 3> & size, const std::array<double, 3> & spacing,
+          const Parameters & parameters = Parameters())
+{
+  auto                 image = LabelImage::New();
+  LabelImage::SizeType s;
+  LabelImage::SpacingType sp;
+  double               half = std::numeric_limits<double>::max();
+  for (unsigned int d = 0; d < 3; ++d)
+  {
+    s[d] = size[d];
+    sp[d] = spacing[d];
+    half = std::min(half, 0.5 * size[d] * spacing[d]);
+  }
+  image->SetRegions(s);
+  image->SetSpacing(sp);
+  image->Allocate(true);
+  const double voxel = *std::min_element(spacing.begin(), spacing.end()) / half;
+  itk::ImageRegionIteratorWithIndex<LabelImage> it(image, image->GetLargestPossibleRegion());
+  for (; !it.IsAtEnd(); ++it)
+  {
+    const auto i = it.GetIndex();
+    Vec3       u;
+    for (unsigned int d = 0; d < 3; ++d)
+    {
+      u[d] = ((i[d] + 0.5) * spacing[d] - 0.5 * size[d] * spacing[d]) / half;
+    }
+    it.Set(LabelAt(shape, u, voxel, parameters));
+  }
+  return image;
+}
+
+inline LabelImage::Pointer
+Rasterise(Shape shape, unsigned int n, double spacing = 1.0, const Parameters & parameters = Parameters())
+{
+  return Rasterise(shape, { n, n, n }, { spacing, spacing, spacing }, parameters);
+}
+
+/** Keeps every k-th slice along `axis`, starting at the first slice that holds a label (or
+ * at `first` when >= 0), and zeroes the others. Returns the kept slices that hold a label. */
+template <typename TImage>
+std::vector<itk::IndexValueType>
+KeepEveryKthSlice(TImage * image, unsigned int axis, unsigned int k, itk::IndexValueType first = -1)
+{
+  using PixelType = typename TImage::PixelType;
+  const auto region = image->GetLargestPossibleRegion();
+  const auto n = static_cast<itk::IndexValueType>(region.GetSize()[axis]);
+  std::vector<char> occupied(n, 0);
+  itk::ImageRegionIteratorWithIndex<TImage> it(image, region);
+  for (; !it.IsAtEnd(); ++it)
+  {
+    if (it.Get() != PixelType{})
+    {
+      occupied[it.GetIndex()[axis] - region.GetIndex()[axis]] = 1;
+    }
+  }
+  if (first < 0)
+  {
+    first = static_cast<itk::IndexValueType>(std::find(occupied.begin(), occupied.end(), 1) - occupied.begin());
+  }
+  std::vector<itk::IndexValueType> kept;
+  for (it.GoToBegin(); !it.IsAtEnd(); ++it)
+  {
+    const auto s = it.GetIndex()[axis] - region.GetIndex()[axis];
+    if (s < first || (s - first) % static_cast<itk::IndexValueType>(k) != 0)
+    {
+      it.Set(PixelType{});
+    }
+  }
+  for (itk::IndexValueType s = first; s < n; s += k)
+  {
+    if (occupied[s])
+    {
+      kept.push_back(s + region.GetIndex()[axis]);
+    }
+  }
+  return kept;
+}
+
+} // namespace phantom
+} // namespace dgi
+
+#endif
