@@ -360,7 +360,17 @@ DiscGuidedInterpolationImageFilter<TLabelImage>::GenerateData()
   m_UsedSliceAxis = static_cast<int>(axis);
   const std::vector<SliceListType> labelSlices = interpolation_detail::AnnotatedSlicesPerLabel(
     input, occupancy, labels, axis, m_AnnotatedSlices, m_LabelAnnotatedSlices);
-  SliceListType                    slices;
+  for (std::size_t l = 0; l < labels.size(); ++l)
+  {
+    const auto & o = occupancy.Occupied[occupancy.Find(labels[l])][axis];
+    const auto   begin = input->GetLargestPossibleRegion().GetIndex()[axis];
+    if (std::none_of(labelSlices[l].begin(), labelSlices[l].end(), [&](IndexValueType s) { return o[s - begin] != 0; }))
+    {
+      itkExceptionMacro("Label " << interpolation_detail::Print(labels[l])
+                                 << " is absent from every annotated slice along axis " << axis << ".");
+    }
+  }
+  SliceListType slices;
   for (const auto & list : labelSlices)
   {
     slices.insert(slices.end(), list.begin(), list.end());

@@ -1,0 +1,309 @@
+// DiscGuidedInterpolation: the command-line tool (it becomes the Slicer CLI module).
+//
+//   DiscGuidedInterpolation [--method shape|centroid|disc-1999|disc] [--axis auto|0|1|2]
+//                           [--labels L,..] [--slices I,..] [--threads N] INPUT OUTPUT
+//
+// Reads a sparsely annotated 3-D label map (NRRD, NIfTI, MetaImage), interpolates it and
+// writes the dense label map with the input's geometry and pixel type. Exit 0 on success; on
+// bad input one line on stderr and exit 1, and no output file.
+#include "dgiImageIO.h"
+#include "itkDiscGuidedInterpolationImageFilter.h"
+
+#include "itkImageRegionConstIterator.h"
+#include "itkImageRegionIterator.h"
+#include "itkMultiThreaderBase.h"
+
+#include <tclap/CmdLine.h>
+
+#include <cctype>
+#include <cmath>
+#include <iostream>
+#include <limits>
+
+#ifndef DGI_VERSION
+#  define DGI_VERSION "0.0.0"
+#endif
+
+namespace
+{
+struct Options
+{
+  std::string            input;
+  std::string            output;
+  std::string            method;
+  int                    axis = -1;
+  std::vector<long long> labels;
+  std::vector<long long> slices;
+  int                    threads = 0;
+};
+
+template <typename TPixel>
+std::vector<TPixel>
+LabelsOfType(const std::vector<long long> & values)
+{
+  std::vector<TPixel> labels;
+  for (const long long v : values)
+  {
+    if (v == 0)
+    {
+      throw dgi::InputError("--labels: label 0 is the background and cannot be interpolated");
+    }
+    if (v < static_cast<long long>(std::numeric_limits<TPixel>::lowest()) ||
+        static_cast<double>(v) > static_cast<double>(std::numeric_limits<TPixel>::max()))
+    {
+      throw dgi::InputError("--labels: label " + std::to_string(v) + " cannot occur in this image's pixel type");
+    }
+    labels.push_back(static_cast<TPixel>(v));
+  }
+  return labels;
+}
+
+/** Interpolates a label image of pixel type TPixel. */
+template <typename TPixel>
+typename itk::Image<TPixel, 3>::Pointer
+Interpolate(const typename itk::Image<TPixel, 3>::Pointer & image, const Options & options)
+{
+  using ImageType = itk::Image<TPixel, 3>;
+  using Filter = itk::DiscGuidedInterpolationImageFilter<ImageType>;
+  auto                         filter = Filter::New();
+  typename Filter::MethodEnum  method;
+  Filter::MethodFromString(options.method, method);
+  filter->SetMethod(method);
+  filter->SetSliceAxis(options.axis);
+  filter->SetLabels(LabelsOfType<TPixel>(options.labels));
+  filter->SetAnnotatedSlices(typename Filter::SliceListType(options.slices.begin(), options.slices.end()));
+  if (options.threads > 0)
+  {
+    filter->SetNumberOfWorkUnits(static_cast<itk::ThreadIdType>(options.threads));
+  }
+  filter->SetInput(image);
+  try
+  {
+    filter->Update();
+  }
+  catch (const itk::ExceptionObject & e)
+  {
+    throw dgi::InputError(dgi::OneLine(e.GetDescription()));
+  }
+  return filter->GetOutput();
+}
+
+template <typename TPixel>
+void
+RunInteger(const dgi::ImageHeader & header, const Options & options)
+{
+  using ImageType = itk::Image<TPixel, 3>;
+  auto image = dgi::ReadImage<ImageType>(header);
+  auto result = Interpolate<TPixel>(image, options);
+  dgi::WriteImage(result.GetPointer(), options.output);
+}
+
+/** Float label maps: accepted when every value is an integer; written back as float. */
+template <typename TFloat>
+void
+RunFloat(const dgi::ImageHeader & header, const Options & options)
+{
+  using FloatImage = itk::Image<TFloat, 3>;
+  using IntImage = itk::Image<int, 3>;
+  auto image = dgi::ReadImage<FloatImage>(header);
+  auto labels = IntImage::New();
+  labels->CopyInformation(image);
+  labels->SetRegions(image->GetLargestPossibleRegion());
+  labels->Allocate();
+  itk::ImageRegionConstIterator<FloatImage> in(image, image->GetLargestPossibleRegion());
+  itk::ImageRegionIterator<IntImage>        out(labels, labels->GetLargestPossibleRegion());
+  for (; !in.IsAtEnd(); ++in, ++out)
+  {
+    const TFloat v = in.Get();
+    if (!std::isfinite(v) || v != std::round(v) || std::abs(v) > static_cast<TFloat>(std::numeric_limits<int>::max()))
+    {
+      std::ostringstream m;
+      m << "input " << header.Path << " has " << dgi::ComponentName(header.ComponentType) << " pixels with value " << v
+        << " at " << in.GetIndex() << "; a label map needs integer values";
+      throw dgi::InputError(m.str());
+    }
+    out.Set(static_cast<int>(v));
+  }
+  auto result = Interpolate<int>(labels, options);
+  auto back = FloatImage::New();
+  back->CopyInformation(result);
+  back->SetRegions(result->GetLargestPossibleRegion());
+  back->Allocate();
+  itk::ImageRegionConstIterator<IntImage> r(result, result->GetLargestPossibleRegion());
+  itk::ImageRegionIterator<FloatImage>    b(back, back->GetLargestPossibleRegion());
+  for (; !r.IsAtEnd(); ++r, ++b)
+  {
+    b.Set(static_cast<TFloat>(r.Get()));
+  }
+  dgi::WriteImage(back.GetPointer(), options.output);
+}
+
+void
+Run(const Options & options)
+{
+  const dgi::ImageHeader header = dgi::ReadLabelMapHeader(options.input);
+  dgi::CheckOutputPath(options.output, { options.input });
+  using C = itk::IOComponentEnum;
+  switch (header.ComponentType)
+  {
+    case C::UCHAR:
+      return RunInteger<unsigned char>(header, options);
+    case C::CHAR:
+      return RunInteger<signed char>(header, options);
+    case C::USHORT:
+      return RunInteger<unsigned short>(header, options);
+    case C::SHORT:
+      return RunInteger<short>(header, options);
+    case C::UINT:
+      return RunInteger<unsigned int>(header, options);
+    case C::INT:
+      return RunInteger<int>(header, options);
+    case C::ULONG:
+    case C::ULONGLONG:
+      return RunInteger<unsigned long long>(header, options);
+    case C::LONG:
+    case C::LONGLONG:
+      return RunInteger<long long>(header, options);
+    case C::FLOAT:
+      return RunFloat<float>(header, options);
+    case C::DOUBLE:
+      return RunFloat<double>(header, options);
+    default:
+      throw dgi::InputError("input " + header.Path + " has unsupported pixel type " +
+                            dgi::ComponentName(header.ComponentType));
+  }
+}
+} // namespace
+
+int
+main(int argc, char * argv[])
+{
+  const std::string name = "DiscGuidedInterpolation";
+  try
+  {
+    TCLAP::CmdLine cmd("Dense label map from a sparsely annotated one by region-correspondence (maximal disc "
+                       "guided) shape-based interpolation.",
+                       ' ', DGI_VERSION, true);
+    cmd.setExceptionHandling(false);
+    TCLAP::ValueArg<std::string> method("", "method",
+                                        "Interpolation method: shape (plain shape-based), centroid (centroid-guided), "
+                                        "disc-1999 (local centroids of internal discs), disc (disc correspondence, "
+                                        "internal and external discs). Default: shape.",
+                                        false, "shape", "shape|centroid|disc-1999|disc", cmd);
+    TCLAP::ValueArg<std::string> axis("", "axis",
+                                      "Axis along which the annotated slices are stacked (index axis of the image), or "
+                                      "auto to detect it. Default: auto.",
+                                      false, "auto", "auto|0|1|2", cmd);
+    TCLAP::ValueArg<std::string> labels("", "labels", "Labels to interpolate (default: every non-zero label). Voxels "
+                                                      "of other labels are kept as they are.",
+                                        false, "", "L,..", cmd);
+    TCLAP::ValueArg<std::string> slices("", "slices",
+                                        "Annotated slice indices along the axis (default: the slices holding a label). "
+                                        "A listed empty slice caps the object.",
+                                        false, "", "I,..", cmd);
+    TCLAP::ValueArg<int> threads("", "threads", "Number of threads (default: all cores).", false, 0, "N", cmd);
+    TCLAP::UnlabeledValueArg<std::string> input("input", "Sparse label map (.nrrd, .nii, .nii.gz, .mha, .mhd).", true,
+                                                "", "INPUT", cmd);
+    TCLAP::UnlabeledValueArg<std::string> output("output", "Dense label map to write (same formats).", true, "",
+                                                 "OUTPUT", cmd);
+    // TCLAP would take an unknown option for a file name: name it instead.
+    for (int i = 1; i < argc; ++i)
+    {
+      const std::string arg = argv[i];
+      if (arg == "--")
+      {
+        break;
+      }
+      if (arg.size() > 1 && arg[0] == '-' && !(arg.size() > 1 && std::isdigit(static_cast<unsigned char>(arg[1]))))
+      {
+        const std::string key = arg.substr(0, arg.find('='));
+        bool              known = false;
+        for (const TCLAP::Arg * option : cmd.getArgList())
+        {
+          known = known || key == "--" + option->getName() || key == "-" + option->getFlag();
+        }
+        if (!known)
+        {
+          throw dgi::InputError("unknown option " + key + " (see --help)");
+        }
+      }
+    }
+    cmd.parse(argc, argv);
+
+    Options options;
+    options.input = input.getValue();
+    options.output = output.getValue();
+    options.method = method.getValue();
+    {
+      using Filter = itk::DiscGuidedInterpolationImageFilter<itk::Image<unsigned char, 3>>;
+      Filter::MethodEnum m;
+      if (!Filter::MethodFromString(options.method, m))
+      {
+        throw dgi::InputError("--method must be one of shape, centroid, disc-1999, disc; got '" + options.method + "'");
+      }
+    }
+    const std::string a = axis.getValue();
+    if (a == "auto")
+    {
+      options.axis = -1;
+    }
+    else if (a == "0" || a == "1" || a == "2")
+    {
+      options.axis = a[0] - '0';
+    }
+    else
+    {
+      throw dgi::InputError("--axis must be auto, 0, 1 or 2; got '" + a + "'");
+    }
+    if (labels.isSet())
+    {
+      options.labels = dgi::ParseIntegerList(labels.getValue(), "--labels");
+    }
+    if (slices.isSet())
+    {
+      options.slices = dgi::ParseIntegerList(slices.getValue(), "--slices");
+      if (options.axis < 0)
+      {
+        throw dgi::InputError("--slices needs --axis: slice indices are along one axis");
+      }
+    }
+    options.threads = threads.getValue();
+    if (threads.isSet() && (options.threads < 1 || options.threads > static_cast<int>(ITK_MAX_THREADS)))
+    {
+      throw dgi::InputError("--threads must be between 1 and " + std::to_string(ITK_MAX_THREADS) + "; got " +
+                            std::to_string(options.threads));
+    }
+    if (options.threads > 0)
+    {
+      itk::MultiThreaderBase::SetGlobalDefaultNumberOfThreads(static_cast<itk::ThreadIdType>(options.threads));
+    }
+    Run(options);
+    return 0;
+  }
+  catch (const TCLAP::ExitException & e)
+  {
+    return e.getExitStatus();
+  }
+  catch (const TCLAP::ArgException & e)
+  {
+    std::cerr << name << ": error: " << dgi::OneLine(e.error() + (e.argId().empty() ? "" : " (" + e.argId() + ")"))
+              << " (see --help)" << std::endl;
+  }
+  catch (const dgi::InputError & e)
+  {
+    std::cerr << name << ": error: " << e.what() << std::endl;
+  }
+  catch (const itk::ExceptionObject & e)
+  {
+    std::cerr << name << ": error: " << dgi::OneLine(e.GetDescription()) << std::endl;
+  }
+  catch (const std::bad_alloc &)
+  {
+    std::cerr << name << ": error: out of memory" << std::endl;
+  }
+  catch (const std::exception & e)
+  {
+    std::cerr << name << ": error: " << dgi::OneLine(e.what()) << std::endl;
+  }
+  return 1;
+}

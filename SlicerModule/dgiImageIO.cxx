@@ -1,0 +1,343 @@
+#include "dgiImageIO.h"
+
+#include "itkImageIOFactory.h"
+
+#include <algorithm>
+#include <atomic>
+#include <cctype>
+#include <cmath>
+#include <filesystem>
+#include <sstream>
+#include <system_error>
+
+#include <sys/stat.h>
+#include <unistd.h>
+
+namespace fs = std::filesystem;
+
+namespace dgi
+{
+
+namespace
+{
+std::string
+Lower(std::string s)
+{
+  std::transform(s.begin(), s.end(), s.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  return s;
+}
+
+bool
+EndsWith(const std::string & s, const std::string & suffix)
+{
+  return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
+}
+} // namespace
+
+std::string
+OneLine(const std::string & message)
+{
+  std::string s = message;
+  std::replace(s.begin(), s.end(), '\n', ' ');
+  std::replace(s.begin(), s.end(), '\r', ' ');
+  // ITK's exception descriptions start "ITK ERROR: ClassName(0x...): " (or "itk::ERROR: ").
+  for (const std::string prefix : { "ITK ERROR: ", "itk::ERROR: " })
+  {
+    if (s.rfind(prefix, 0) == 0)
+    {
+      const auto p = s.find("): ");
+      s = p != std::string::npos ? s.substr(p + 3) : s.substr(prefix.size());
+    }
+  }
+  // Collapse runs of spaces left by the line breaks.
+  s.erase(std::unique(s.begin(), s.end(), [](char a, char b) { return a == ' ' && b == ' '; }), s.end());
+  const auto first = s.find_first_not_of(' ');
+  const auto last = s.find_last_not_of(' ');
+  return first == std::string::npos ? std::string() : s.substr(first, last - first + 1);
+}
+
+CaptureConsole::CaptureConsole()
+  : m_Out(std::cout.rdbuf(m_Buffer.rdbuf()))
+  , m_Err(std::cerr.rdbuf(m_Buffer.rdbuf()))
+{}
+
+CaptureConsole::~CaptureConsole()
+{
+  std::cout.rdbuf(m_Out);
+  std::cerr.rdbuf(m_Err);
+}
+
+std::string
+CaptureConsole::FirstLine() const
+{
+  std::string line;
+  std::istringstream in(m_Buffer.str());
+  std::getline(in, line);
+  return line;
+}
+
+bool
+IsIntegerComponent(itk::IOComponentEnum type)
+{
+  using C = itk::IOComponentEnum;
+  switch (type)
+  {
+    case C::UCHAR:
+    case C::CHAR:
+    case C::USHORT:
+    case C::SHORT:
+    case C::UINT:
+    case C::INT:
+    case C::ULONG:
+    case C::LONG:
+    case C::ULONGLONG:
+    case C::LONGLONG:
+      return true;
+    default:
+      return false;
+  }
+}
+
+std::string
+ComponentName(itk::IOComponentEnum type)
+{
+  return itk::ImageIOBase::GetComponentTypeAsString(type);
+}
+
+ImageHeader
+ReadLabelMapHeader(const std::string & path, const std::string & role)
+{
+  std::error_code ec;
+  if (!fs::exists(path, ec))
+  {
+    throw InputError(role + " file does not exist: " + path);
+  }
+  if (fs::is_directory(path, ec))
+  {
+    throw InputError(role + " " + path + " is a folder, not an image file");
+  }
+  if (fs::file_size(path, ec) == 0 && !ec)
+  {
+    throw InputError(role + " file is empty: " + path);
+  }
+  ImageHeader    header;
+  CaptureConsole console;
+  header.Path = path;
+  header.IO = itk::ImageIOFactory::CreateImageIO(path.c_str(), itk::IOFileModeEnum::ReadMode);
+  if (!header.IO)
+  {
+    throw InputError("cannot read " + role + " " + path +
+                     ": not a readable image (NRRD, NIfTI or MetaImage expected, or the file is damaged)");
+  }
+  header.IO->SetFileName(path);
+  try
+  {
+    header.IO->ReadImageInformation();
+  }
+  catch (const itk::ExceptionObject & e)
+  {
+    const std::string detail = console.FirstLine();
+    throw InputError("cannot read the header of " + role + " " + path + ": " + OneLine(e.GetDescription()) +
+                     (detail.empty() ? "" : " (" + OneLine(detail) + ")"));
+  }
+  header.Dimension = header.IO->GetNumberOfDimensions();
+  // Trailing axes of size 1 (a 4-D NIfTI with one volume) are accepted as 3-D.
+  unsigned int dimension = header.Dimension;
+  while (dimension > 3 && header.IO->GetDimensions(dimension - 1) == 1)
+  {
+    --dimension;
+  }
+  if (dimension != 3)
+  {
+    std::ostringstream m;
+    m << role << " " << path << " is a " << header.Dimension << "-D image; a 3-D label map is needed";
+    throw InputError(m.str());
+  }
+  header.Dimension = 3;
+  header.Components = header.IO->GetNumberOfComponents();
+  if (header.Components != 1)
+  {
+    std::ostringstream m;
+    m << role << " " << path << " has " << header.Components << " components per voxel; a label map has one";
+    throw InputError(m.str());
+  }
+  header.ComponentType = header.IO->GetComponentType();
+  if (!IsIntegerComponent(header.ComponentType) && header.ComponentType != itk::IOComponentEnum::FLOAT &&
+      header.ComponentType != itk::IOComponentEnum::DOUBLE)
+  {
+    throw InputError(role + " " + path + " has pixel type " + ComponentName(header.ComponentType) +
+                     "; a label map needs integer (or integer-valued float) pixels");
+  }
+  double voxels = 1.0;
+  for (unsigned int d = 0; d < 3; ++d)
+  {
+    header.Size.push_back(header.IO->GetDimensions(d));
+    header.Spacing.push_back(header.IO->GetSpacing(d));
+    header.Origin.push_back(header.IO->GetOrigin(d));
+    header.Direction.push_back(header.IO->GetDirection(d));
+    voxels *= static_cast<double>(header.Size.back());
+    if (header.Size.back() == 0)
+    {
+      throw InputError(role + " " + path + " has no voxels (a size of 0 on axis " + std::to_string(d) + ")");
+    }
+    const double s = header.Spacing.back();
+    if (!std::isfinite(s) || !(s > 0.0))
+    {
+      std::ostringstream m;
+      m << role << " " << path << " has spacing " << s << " on axis " << d << "; spacing must be positive and finite";
+      throw InputError(m.str());
+    }
+    if (!std::isfinite(header.Origin.back()))
+    {
+      throw InputError(role + " " + path + " has a non-finite origin on axis " + std::to_string(d));
+    }
+  }
+  for (unsigned int a = 0; a < 3; ++a)
+  {
+    for (unsigned int b = 0; b < 3; ++b)
+    {
+      double dot = 0.0;
+      for (unsigned int k = 0; k < 3 && k < header.Direction[a].size(); ++k)
+      {
+        dot += header.Direction[a][k] * header.Direction[b][k];
+      }
+      if (!std::isfinite(dot) || std::abs(dot - (a == b ? 1.0 : 0.0)) > 1e-4)
+      {
+        throw InputError(role + " " + path +
+                         " has a degenerate or non-orthonormal direction matrix; its axes must be perpendicular unit vectors");
+      }
+    }
+  }
+  // An uncompressed NIfTI file shorter than its header promises (ITK would read it silently).
+  {
+    const std::string lower = Lower(path);
+    std::error_code   sizeError;
+    const auto        fileSize = fs::file_size(path, sizeError);
+    if (!sizeError && EndsWith(lower, ".nii") &&
+        static_cast<double>(fileSize) < 348.0 + static_cast<double>(header.IO->GetImageSizeInBytes()))
+    {
+      std::ostringstream m;
+      m << role << " " << path << " is truncated: " << fileSize << " bytes, but its header announces "
+        << header.IO->GetImageSizeInBytes() << " bytes of voxels";
+      throw InputError(m.str());
+    }
+  }
+  // A header announcing more voxels than any machine holds: refuse before allocating.
+  if (voxels > static_cast<double>(1ull << 34))
+  {
+    std::ostringstream m;
+    m << role << " " << path << " announces " << header.Size[0] << " x " << header.Size[1] << " x " << header.Size[2]
+      << " voxels, more than this tool handles (2^34)";
+    throw InputError(m.str());
+  }
+  return header;
+}
+
+void
+CheckOutputPath(const std::string & output, const std::vector<std::string> & inputs)
+{
+  const std::string lower = Lower(output);
+  static const char * extensions[] = { ".nrrd", ".nhdr", ".nii", ".nii.gz", ".mha", ".mhd" };
+  bool                known = false;
+  for (const char * e : extensions)
+  {
+    known = known || EndsWith(lower, e);
+  }
+  if (!known)
+  {
+    throw InputError("output " + output + " has an unsupported extension; use .nrrd, .nhdr, .nii, .nii.gz, .mha or .mhd");
+  }
+  fs::path        parent = fs::path(output).parent_path();
+  std::error_code ec;
+  if (parent.empty())
+  {
+    parent = ".";
+  }
+  if (!fs::is_directory(parent, ec))
+  {
+    throw InputError("output folder does not exist: " + parent.string());
+  }
+  if (access(parent.c_str(), W_OK) != 0)
+  {
+    throw InputError("output folder is not writable: " + parent.string());
+  }
+  if (fs::is_directory(output, ec))
+  {
+    throw InputError("output " + output + " is a folder");
+  }
+  for (const auto & input : inputs)
+  {
+    if (fs::exists(output, ec) && fs::exists(input, ec) && fs::equivalent(output, input, ec))
+    {
+      throw InputError("output " + output + " is the input file; choose another output name");
+    }
+  }
+}
+
+void
+WriteAtomically(const std::string & output, const std::function<void(const std::string &)> & write)
+{
+  static std::atomic<unsigned> counter{ 0 };
+  fs::path                     target(output);
+  fs::path                     parent = target.parent_path().empty() ? fs::path(".") : target.parent_path();
+  const fs::path tmp = parent / (".dgi-tmp-" + std::to_string(getpid()) + "-" + std::to_string(counter++));
+  std::error_code ec;
+  fs::remove_all(tmp, ec);
+  if (!fs::create_directory(tmp, ec))
+  {
+    throw InputError("cannot write " + output + ": cannot create a temporary folder in " + parent.string());
+  }
+  try
+  {
+    write((tmp / target.filename()).string());
+    // Move every file written (a .mhd header and its .raw, say) into place.
+    for (const auto & entry : fs::directory_iterator(tmp))
+    {
+      fs::rename(entry.path(), parent / entry.path().filename());
+    }
+    fs::remove(tmp, ec);
+  }
+  catch (const itk::ExceptionObject & e)
+  {
+    fs::remove_all(tmp, ec);
+    throw InputError("cannot write " + output + ": " + OneLine(e.GetDescription()));
+  }
+  catch (const std::exception & e)
+  {
+    fs::remove_all(tmp, ec);
+    throw InputError("cannot write " + output + ": " + OneLine(e.what()));
+  }
+}
+
+std::vector<long long>
+ParseIntegerList(const std::string & text, const std::string & option)
+{
+  std::vector<long long> values;
+  std::stringstream      in(text);
+  std::string            item;
+  while (std::getline(in, item, ','))
+  {
+    const auto first = item.find_first_not_of(" \t");
+    const auto last = item.find_last_not_of(" \t");
+    if (first == std::string::npos)
+    {
+      throw InputError(option + " needs a comma-separated list of integers; got '" + text + "'");
+    }
+    item = item.substr(first, last - first + 1);
+    char *          end = nullptr;
+    errno = 0;
+    const long long v = std::strtoll(item.c_str(), &end, 10);
+    if (end == item.c_str() || *end != '\0' || errno == ERANGE)
+    {
+      throw InputError(option + " needs a comma-separated list of integers; '" + item + "' is not one");
+    }
+    values.push_back(v);
+  }
+  if (values.empty() || (!text.empty() && text.back() == ','))
+  {
+    throw InputError(option + " needs a comma-separated list of integers; got '" + text + "'");
+  }
+  return values;
+}
+
+} // namespace dgi

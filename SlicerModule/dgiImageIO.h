@@ -1,0 +1,132 @@
+// File input and output for the command-line tools: header checks before any pixel is read,
+// label-map reading with pixel-type dispatch, and writing that leaves no partial file.
+#ifndef dgiImageIO_h
+#define dgiImageIO_h
+
+#include "itkImage.h"
+#include "itkImageFileReader.h"
+#include "itkImageFileWriter.h"
+#include "itkImageIOBase.h"
+
+#include <functional>
+#include <iostream>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace dgi
+{
+
+/** A problem with the user's input or options: the tools print its message on one line and
+ * exit with status 1. */
+class InputError : public std::runtime_error
+{
+public:
+  using std::runtime_error::runtime_error;
+};
+
+/** What a file's header says, read without loading the pixels. */
+struct ImageHeader
+{
+  std::string                      Path;
+  itk::ImageIOBase::Pointer        IO;
+  unsigned int                     Dimension = 0;
+  unsigned int                     Components = 0;
+  itk::IOComponentEnum             ComponentType = itk::IOComponentEnum::UNKNOWNCOMPONENTTYPE;
+  std::vector<std::size_t>         Size;
+  std::vector<double>              Spacing;
+  std::vector<double>              Origin;
+  std::vector<std::vector<double>> Direction; // Direction[axis] = direction cosines of that axis
+};
+
+/** Reads and checks the header of a 3-D scalar label map: the file exists and is readable
+ * by ITK, has 3 dimensions, one component, a non-empty grid, positive finite spacing, a finite
+ * origin and an orthonormal direction matrix. Throws InputError naming the problem. */
+ImageHeader
+ReadLabelMapHeader(const std::string & path, const std::string & role = "input");
+
+/** True for the component types read as integer labels. */
+bool
+IsIntegerComponent(itk::IOComponentEnum type);
+
+/** The name of a component type as users know it ("unsigned char", "float", ...). */
+std::string
+ComponentName(itk::IOComponentEnum type);
+
+/** Checks that `output` can be written: a supported extension, an existing folder, and not
+ * the same file as any of `inputs`. Throws InputError. */
+void
+CheckOutputPath(const std::string & output, const std::vector<std::string> & inputs);
+
+/** One line: an exception's description with its line breaks and ITK's location prefix removed. */
+std::string
+OneLine(const std::string & message);
+
+/** While alive, captures what libraries print on std::cout and std::cerr (MetaIO and ITK's
+ * output window print there), so that a tool's error stays on one line. */
+class CaptureConsole
+{
+public:
+  CaptureConsole();
+  ~CaptureConsole();
+  /** The first line captured, or empty. */
+  std::string
+  FirstLine() const;
+
+private:
+  std::stringstream m_Buffer;
+  std::streambuf *  m_Out;
+  std::streambuf *  m_Err;
+};
+
+/** Reads the image of a checked header. Throws InputError when the pixels cannot be read
+ * (a truncated file, say). */
+std::string
+OneLine(const std::string & message);
+
+template <typename TImage>
+typename TImage::Pointer
+ReadImage(const ImageHeader & header)
+{
+  auto reader = itk::ImageFileReader<TImage>::New();
+  reader->SetFileName(header.Path);
+  reader->SetImageIO(header.IO);
+  CaptureConsole console;
+  try
+  {
+    reader->Update();
+  }
+  catch (const itk::ExceptionObject & e)
+  {
+    throw InputError("cannot read the pixels of " + header.Path + ": " + OneLine(e.GetDescription()));
+  }
+  return reader->GetOutput();
+}
+
+/** Writes a file through a temporary folder beside it, then moves it into place, so that an
+ * error or an interruption leaves no partial output. */
+void
+WriteAtomically(const std::string & output, const std::function<void(const std::string &)> & write);
+
+template <typename TImage>
+void
+WriteImage(const TImage * image, const std::string & output)
+{
+  WriteAtomically(output, [image](const std::string & path) {
+    auto writer = itk::ImageFileWriter<TImage>::New();
+    writer->SetFileName(path);
+    writer->SetInput(image);
+    writer->UseCompressionOn();
+    writer->Update();
+  });
+}
+
+
+/** Parses "1,2,5" into integers; throws InputError naming the option on anything else. */
+std::vector<long long>
+ParseIntegerList(const std::string & text, const std::string & option);
+
+} // namespace dgi
+
+#endif
