@@ -2,3 +2,45 @@
 add_library(DGIPhantoms INTERFACE)
 target_include_directories(DGIPhantoms INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/common)
 target_link_libraries(DGIPhantoms INTERFACE ${ITK_LIBRARIES})
+
+# End-to-end tests of the command line.
+add_executable(CommandLineGTest CommandLineGTest.cxx)
+target_link_libraries(CommandLineGTest PRIVATE DGIPhantoms GTest::gtest GTest::gtest_main)
+target_compile_definitions(CommandLineGTest PRIVATE DGI_CLI="$<TARGET_FILE:DiscGuidedInterpolation>")
+add_dependencies(CommandLineGTest DiscGuidedInterpolation)
+set_target_properties(CommandLineGTest PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
+gtest_discover_tests(CommandLineGTest DISCOVERY_TIMEOUT 60)
+
+# The tools' file input and output. SlicerModule/ defines it; this is the fallback while it does not.
+if(NOT TARGET DGICommandLineIO)
+  add_library(DGICommandLineIO STATIC ${PROJECT_SOURCE_DIR}/SlicerModule/dgiImageIO.cxx)
+  target_include_directories(DGICommandLineIO PUBLIC ${PROJECT_SOURCE_DIR}/SlicerModule)
+  target_link_libraries(DGICommandLineIO PUBLIC ${ITK_LIBRARIES})
+endif()
+
+# Command-line tools: phantoms with a known truth, and evaluation of the methods against a truth.
+find_path(TCLAP_INCLUDE_DIR tclap/CmdLine.h)
+if(NOT TCLAP_INCLUDE_DIR)
+  message(FATAL_ERROR "TCLAP (tclap/CmdLine.h) not found; install libtclap-dev")
+endif()
+set(DGI_TOOLS
+  DiscGuidedInterpolationPhantom
+  DiscGuidedInterpolationEvaluate
+)
+foreach(name ${DGI_TOOLS})
+  add_executable(${name} tools/${name}.cxx)
+  target_include_directories(${name} PRIVATE ${TCLAP_INCLUDE_DIR})
+  target_link_libraries(${name} PRIVATE DiscGuidedInterpolationFilters DGIPhantoms DGICommandLineIO)
+endforeach()
+
+# The tools run end to end, on phantoms and on the real label maps in data/.
+add_executable(ToolsGTest ToolsGTest.cxx)
+target_link_libraries(ToolsGTest PRIVATE DGICommandLineIO GTest::gtest GTest::gtest_main)
+target_compile_definitions(ToolsGTest PRIVATE
+  DGI_PHANTOM_TOOL="$<TARGET_FILE:DiscGuidedInterpolationPhantom>"
+  DGI_EVALUATE_TOOL="$<TARGET_FILE:DiscGuidedInterpolationEvaluate>"
+  DGI_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
+)
+add_dependencies(ToolsGTest ${DGI_TOOLS})
+set_target_properties(ToolsGTest PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
+gtest_discover_tests(ToolsGTest DISCOVERY_TIMEOUT 60)

@@ -1,0 +1,173 @@
+// DiscGuidedInterpolationPhantom: rasterises one of the analytic phantoms (dgiPhantoms.h) into
+// a label map, and optionally a sparse copy of it that keeps every k-th slice, for trying the
+// interpolation methods on shapes with a known truth.
+//
+//   DiscGuidedInterpolationPhantom --shape sphere --size 64 --every 4 truth.nrrd sparse.nrrd
+#include "dgiImageIO.h"
+#include "dgiPhantoms.h"
+
+#include <tclap/CmdLine.h>
+
+#include <cmath>
+#include <iostream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+namespace
+{
+const char * const ToolName = "DiscGuidedInterpolationPhantom";
+
+/** TCLAP's error on one line, naming the option where TCLAP knows it. */
+std::string
+ArgumentErrorLine(const TCLAP::ArgException & e)
+{
+  const std::string id = dgi::OneLine(e.argId());
+  return dgi::OneLine(e.error()) + (id.empty() ? std::string() : " (" + id + ")");
+}
+
+std::string
+ShapeNames()
+{
+  std::string names;
+  for (const auto & n : dgi::phantom::Names())
+  {
+    names += (names.empty() ? "" : ", ") + n.first;
+  }
+  return names;
+}
+
+std::string
+SliceList(const std::vector<itk::IndexValueType> & slices)
+{
+  std::ostringstream out;
+  for (std::size_t i = 0; i < slices.size(); ++i)
+  {
+    out << (i ? "," : "") << slices[i];
+  }
+  return out.str();
+}
+
+int
+Run(int argc, char * argv[])
+{
+  TCLAP::CmdLine cmd("Rasterises an analytic phantom into a label map (TRUTH) and, with --every K, a sparse "
+                     "copy that keeps every K-th slice along --axis (SPARSE).",
+                     ' ',
+                     "0.1.0");
+  cmd.setExceptionHandling(false);
+  TCLAP::ValueArg<std::string> shapeArg("", "shape", "Phantom: " + ShapeNames() + ".", true, "", "NAME", cmd);
+  TCLAP::ValueArg<int>         sizeArg("", "size", "Voxels along each axis (default 96).", false, 96, "N", cmd);
+  TCLAP::ValueArg<double>      spacingArg("", "spacing", "Voxel spacing in mm (default 1).", false, 1.0, "MM", cmd);
+  TCLAP::ValueArg<int>         everyArg(
+    "", "every", "Also write SPARSE, keeping every K-th slice (K >= 2) from the first labelled one.", false, 0, "K", cmd);
+  TCLAP::ValueArg<int> axisArg("", "axis", "Axis of the kept slices: 0, 1 or 2 (default 2).", false, 2, "A", cmd);
+  TCLAP::UnlabeledValueArg<std::string> truthArg("truth", "Output: the phantom (.nrrd, .nii.gz, .mha, ...).", true, "",
+                                                 "TRUTH", cmd);
+  TCLAP::UnlabeledValueArg<std::string> sparseArg(
+    "sparse", "Output with --every: the sparse copy.", false, "", "SPARSE", cmd);
+  cmd.parse(argc, argv);
+
+  dgi::phantom::Shape shape;
+  if (!dgi::phantom::FromName(shapeArg.getValue(), shape))
+  {
+    throw dgi::InputError("unknown --shape '" + shapeArg.getValue() + "'; valid shapes: " + ShapeNames());
+  }
+  const int size = sizeArg.getValue();
+  if (size < 2 || size > 1024)
+  {
+    throw dgi::InputError("--size must be between 2 and 1024 voxels; got " + std::to_string(size));
+  }
+  const double spacing = spacingArg.getValue();
+  if (!std::isfinite(spacing) || !(spacing > 0.0))
+  {
+    throw dgi::InputError("--spacing must be a positive number of mm; got " + std::to_string(spacing));
+  }
+  const int axis = axisArg.getValue();
+  if (axis < 0 || axis > 2)
+  {
+    throw dgi::InputError("--axis must be 0, 1 or 2; got " + std::to_string(axis));
+  }
+  const bool sparse = everyArg.isSet();
+  if (sparse && everyArg.getValue() < 2)
+  {
+    throw dgi::InputError("--every must be at least 2 (1 would keep every slice); got " +
+                          std::to_string(everyArg.getValue()));
+  }
+  if (sparse && !sparseArg.isSet())
+  {
+    throw dgi::InputError("--every needs a second output file, SPARSE, for the sparse copy");
+  }
+  if (!sparse && sparseArg.isSet())
+  {
+    throw dgi::InputError("a second output file (" + sparseArg.getValue() + ") needs --every K");
+  }
+  const std::string truthPath = truthArg.getValue();
+  const std::string sparsePath = sparseArg.getValue();
+  dgi::CheckOutputPath(truthPath, {});
+  if (sparse)
+  {
+    dgi::CheckOutputPath(sparsePath, { truthPath });
+    if (sparsePath == truthPath)
+    {
+      throw dgi::InputError("TRUTH and SPARSE are the same file: " + truthPath);
+    }
+  }
+
+  const auto truth = dgi::phantom::Rasterise(shape, static_cast<unsigned int>(size), spacing);
+  dgi::WriteImage(truth.GetPointer(), truthPath);
+  std::ostringstream line;
+  line << "wrote " << shapeArg.getValue() << " (" << size << "^3 voxels of " << spacing << " mm) to " << truthPath;
+  if (sparse)
+  {
+    using LabelImage = dgi::phantom::LabelImage;
+    auto copy = LabelImage::New();
+    copy->SetRegions(truth->GetLargestPossibleRegion());
+    copy->CopyInformation(truth);
+    copy->Allocate();
+    std::copy(truth->GetBufferPointer(),
+              truth->GetBufferPointer() + truth->GetBufferedRegion().GetNumberOfPixels(),
+              copy->GetBufferPointer());
+    const auto kept = dgi::phantom::KeepEveryKthSlice(
+      copy.GetPointer(), static_cast<unsigned int>(axis), static_cast<unsigned int>(everyArg.getValue()));
+    dgi::WriteImage(copy.GetPointer(), sparsePath);
+    line << "; every " << everyArg.getValue() << " slices along axis " << axis << " to " << sparsePath << ", kept "
+         << kept.size() << " slices: " << SliceList(kept);
+  }
+  std::cout << line.str() << std::endl;
+  return 0;
+}
+} // namespace
+
+int
+main(int argc, char * argv[])
+{
+  try
+  {
+    return Run(argc, argv);
+  }
+  catch (const TCLAP::ArgException & e)
+  {
+    std::cerr << ToolName << ": " << ArgumentErrorLine(e) << std::endl;
+    return 1;
+  }
+  catch (const TCLAP::ExitException & e)
+  {
+    return e.getExitStatus();
+  }
+  catch (const dgi::InputError & e)
+  {
+    std::cerr << ToolName << ": " << dgi::OneLine(e.what()) << std::endl;
+    return 1;
+  }
+  catch (const itk::ExceptionObject & e)
+  {
+    std::cerr << ToolName << ": " << dgi::OneLine(e.GetDescription()) << std::endl;
+    return 1;
+  }
+  catch (const std::exception & e)
+  {
+    std::cerr << ToolName << ": " << dgi::OneLine(e.what()) << std::endl;
+    return 1;
+  }
+}
