@@ -1,0 +1,44 @@
+#!/usr/bin/env bash
+# One command for a fresh Debian 12 machine: installs what is missing (apt), builds into
+# build/ (Release) and then
+#   ./run.sh demo   interpolates a built-in phantom: writes demo/sparse.nrrd -> demo/dense.nrrd
+#   ./run.sh test   runs the whole test suite (CTest)
+#   ./run.sh build  only builds
+set -euo pipefail
+cd "$(dirname "$0")"
+mode="${1:-demo}"
+
+packages=(cmake make g++ libinsighttoolkit5-dev libtclap-dev libgtest-dev)
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if [ "${#missing[@]}" -gt 0 ]; then
+  sudo=""
+  [ "$(id -u)" -eq 0 ] || sudo="sudo"
+  echo "Installing: ${missing[*]}"
+  $sudo apt-get update -q
+  DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -q --no-install-recommends "${missing[@]}"
+fi
+
+jobs="$(nproc 2>/dev/null || echo 2)"
+cmake -S . -B build -DCMAKE_BUILD_TYPE=Release
+cmake --build build -j"$jobs"
+
+case "$mode" in
+  build) ;;
+  demo)
+    mkdir -p demo
+    build/bin/DiscGuidedInterpolationPhantom --shape y-branch --size 96 --every 8 demo/truth.nrrd demo/sparse.nrrd
+    build/bin/DiscGuidedInterpolation demo/sparse.nrrd demo/dense.nrrd
+    echo "Wrote demo/dense.nrrd (dense label map) from demo/sparse.nrrd (every 8th slice of demo/truth.nrrd)."
+    build/bin/DiscGuidedInterpolationEvaluate --truth demo/truth.nrrd --every 8
+    ;;
+  test)
+    ctest --test-dir build --output-on-failure -j"$jobs"
+    ;;
+  *)
+    echo "usage: $0 [demo|test|build]" >&2
+    exit 2
+    ;;
+esac
