@@ -28,6 +28,7 @@ find_package(ITK 5.2 REQUIRED COMPONENTS
   ITKIONRRD
   ITKIONIFTI
   ITKIOMeta
+  ITKIOPNG
   ITKDistanceMap
   ITKConnectedComponents
   ITKImageGrid

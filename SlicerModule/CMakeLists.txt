@@ -1,7 +1,7 @@
 # File handling shared by the command-line tools.
-add_library(DGICommandLineIO STATIC dgiImageIO.cxx)
+add_library(DGICommandLineIO STATIC dgiImageIO.cxx dgiDebugPictures.cxx)
 target_include_directories(DGICommandLineIO PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(DGICommandLineIO PUBLIC ${ITK_LIBRARIES})
+target_link_libraries(DGICommandLineIO PUBLIC DiscGuidedInterpolationFilters ${ITK_LIBRARIES})
 
 # The command-line tool; it doubles as the Slicer CLI module.
 find_path(TCLAP_INCLUDE_DIR tclap/CmdLine.h REQUIRED)

@@ -6,6 +6,7 @@
 // Reads a sparsely annotated 3-D label map (NRRD, NIfTI, MetaImage), interpolates it and
 // writes the dense label map with the input's geometry and pixel type. Exit 0 on success; on
 // bad input one line on stderr and exit 1, and no output file.
+#include "dgiDebugPictures.h"
 #include "dgiImageIO.h"
 #include "itkDiscGuidedInterpolationImageFilter.h"
 
@@ -35,6 +36,7 @@ struct Options
   std::vector<long long> labels;
   std::vector<long long> slices;
   int                    threads = 0;
+  std::string            debugDir;
 };
 
 template <typename TPixel>
@@ -76,6 +78,7 @@ Interpolate(const typename itk::Image<TPixel, 3>::Pointer & image, const Options
   {
     filter->SetNumberOfWorkUnits(static_cast<itk::ThreadIdType>(options.threads));
   }
+  filter->SetKeepIntermediates(!options.debugDir.empty());
   filter->SetInput(image);
   try
   {
@@ -84,6 +87,27 @@ Interpolate(const typename itk::Image<TPixel, 3>::Pointer & image, const Options
   catch (const itk::ExceptionObject & e)
   {
     throw dgi::InputError(dgi::OneLine(e.GetDescription()));
+  }
+  if (!options.debugDir.empty())
+  {
+    const auto files = dgi::WriteCorrespondencePictures(options.debugDir, filter->GetSections(),
+                                                        filter->GetPairCorrespondences());
+    std::cout << "Wrote " << files.size() << " correspondence pictures to " << options.debugDir
+              << (files.empty() ? " (none: the method has no disc correspondence)" : "") << std::endl;
+    const auto & counts = filter->GetDiscCounts();
+    if (!counts.empty())
+    {
+      std::size_t internal = 0, external = 0, most = 0;
+      for (const auto & c : counts)
+      {
+        internal += c[0];
+        external += c[1];
+        most = std::max(most, c[0] + c[1]);
+      }
+      std::cout << "Maximal discs per section: " << static_cast<double>(internal) / counts.size() << " internal, "
+                << static_cast<double>(external) / counts.size() << " external on average, at most " << most
+                << " (" << counts.size() << " sections)" << std::endl;
+    }
   }
   return filter->GetOutput();
 }
@@ -188,8 +212,9 @@ main(int argc, char * argv[])
     TCLAP::ValueArg<std::string> method("", "method",
                                         "Interpolation method: shape (plain shape-based), centroid (centroid-guided), "
                                         "disc-1999 (local centroids of internal discs), disc (disc correspondence, "
-                                        "internal and external discs). Default: shape.",
-                                        false, "shape", "shape|centroid|disc-1999|disc", cmd);
+                                        "internal and external discs), disc-aligned (disc correspondence after a "
+                                        "region-level alignment). Default: disc-aligned.",
+                                        false, "disc-aligned", "shape|centroid|disc-1999|disc|disc-aligned", cmd);
     TCLAP::ValueArg<std::string> axis("", "axis",
                                       "Axis along which the annotated slices are stacked (index axis of the image), or "
                                       "auto to detect it. Default: auto.",
@@ -201,6 +226,10 @@ main(int argc, char * argv[])
                                         "Annotated slice indices along the axis (default: the slices holding a label). "
                                         "A listed empty slice caps the object.",
                                         false, "", "I,..", cmd);
+    TCLAP::ValueArg<std::string> debugDir("", "debug-dir",
+                                          "Write PNG pictures of section pairs, their maximal discs, disc "
+                                          "correspondences and point-correspondence field into this folder.",
+                                          false, "", "DIR", cmd);
     TCLAP::ValueArg<int> threads("", "threads", "Number of threads (default: all cores).", false, 0, "N", cmd);
     TCLAP::UnlabeledValueArg<std::string> input("input", "Sparse label map (.nrrd, .nii, .nii.gz, .mha, .mhd).", true,
                                                 "", "INPUT", cmd);
@@ -239,7 +268,8 @@ main(int argc, char * argv[])
       Filter::MethodEnum m;
       if (!Filter::MethodFromString(options.method, m))
       {
-        throw dgi::InputError("--method must be one of shape, centroid, disc-1999, disc; got '" + options.method + "'");
+        throw dgi::InputError("--method must be one of shape, centroid, disc-1999, disc, disc-aligned; got '" +
+                              options.method + "'");
       }
     }
     const std::string a = axis.getValue();
@@ -267,6 +297,7 @@ main(int argc, char * argv[])
         throw dgi::InputError("--slices needs --axis: slice indices are along one axis");
       }
     }
+    options.debugDir = debugDir.getValue();
     options.threads = threads.getValue();
     if (threads.isSet() && (options.threads < 1 || options.threads > static_cast<int>(ITK_MAX_THREADS)))
     {

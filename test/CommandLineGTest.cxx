@@ -278,7 +278,6 @@ TEST_F(CommandLine, BadInputGivesOneLineAndNoOutput)
   ExpectFailure("sparse.nrrd out.png", "extension");
   // Options.
   ExpectFailure("--method fancy sparse.nrrd out.nrrd", "--method");
-  ExpectFailure("--method disc sparse.nrrd out.nrrd", "not implemented yet");
   ExpectFailure("--axis 3 sparse.nrrd out.nrrd", "--axis");
   ExpectFailure("--labels 1,x sparse.nrrd out.nrrd", "--labels");
   ExpectFailure("--labels 7 sparse.nrrd out.nrrd", "Label 7 does not occur");

@@ -7,6 +7,8 @@
 
 #include "itkImageToImageFilter.h"
 #include "itkInterpolatedDistanceFunction.h"
+#include "itkMaximalDiscs.h"
+#include "itkRegionAlignment.h"
 
 #include <map>
 #include <ostream>
@@ -26,13 +28,15 @@ public:
    * Udupa; Herman et al.). CentroidGuided: contours aligned by centroid and bounding box.
    * DiscGuided1999: local centroids of internal maximal discs (paper figure 4a).
    * DiscGuided: disc correspondence with internal and external maximal discs (the paper's
-   * new method). */
+   * new method). DiscGuidedAligned: DiscGuided whose disc correspondences are measured after a
+   * region-level alignment of the two sections (our extension, itkRegionAlignment.h). */
   enum class Method : uint8_t
   {
     ShapeBased = 0,
     CentroidGuided = 1,
     DiscGuided1999 = 2,
-    DiscGuided = 3
+    DiscGuided = 3,
+    DiscGuidedAligned = 4
   };
 };
 
@@ -49,6 +53,8 @@ operator<<(std::ostream & out, const DiscGuidedInterpolationImageFilterEnums::Me
       return out << "DiscGuided1999";
     case DiscGuidedInterpolationImageFilterEnums::Method::DiscGuided:
       return out << "DiscGuided";
+    case DiscGuidedInterpolationImageFilterEnums::Method::DiscGuidedAligned:
+      return out << "DiscGuidedAligned";
   }
   return out << "Unknown";
 }
@@ -106,7 +112,7 @@ public:
   itkNewMacro(Self);
   itkTypeMacro(DiscGuidedInterpolationImageFilter, ImageToImageFilter);
 
-  /** Interpolation method. Default ShapeBased (the only one implemented so far). */
+  /** Interpolation method. Default DiscGuidedAligned. */
   itkSetEnumMacro(Method, MethodEnum);
   itkGetEnumMacro(Method, MethodEnum);
 
@@ -168,6 +174,65 @@ public:
   itkSetMacro(SectionMargin, unsigned int);
   itkGetConstMacro(SectionMargin, unsigned int);
 
+  /** Selection rule of the maximal discs (minimum radius, coverage factor, external discs on
+   * or off). DiscGuided1999 uses internal discs only, whatever this says. */
+  void
+  SetDiscParameters(const MaximalDiscParameters & parameters)
+  {
+    m_DiscParameters = parameters;
+    this->Modified();
+  }
+  const MaximalDiscParameters &
+  GetDiscParameters() const
+  {
+    return m_DiscParameters;
+  }
+
+  /** Region matching of DiscGuidedAligned. */
+  void
+  SetAlignmentParameters(const RegionAlignmentParameters & parameters)
+  {
+    m_AlignmentParameters = parameters;
+    this->Modified();
+  }
+  const RegionAlignmentParameters &
+  GetAlignmentParameters() const
+  {
+    return m_AlignmentParameters;
+  }
+
+  /** Margin in pixels of the band on which point correspondences are computed, beyond the
+   * reach of the largest correspondence. Default 2. */
+  itkSetMacro(BandMarginPixels, double);
+  itkGetConstMacro(BandMarginPixels, double);
+
+  /** Keep the sections, discs and correspondence fields of the last update (for pictures and
+   * inspection) instead of freeing them. Default off. */
+  itkSetMacro(KeepIntermediates, bool);
+  itkGetConstMacro(KeepIntermediates, bool);
+  itkBooleanMacro(KeepIntermediates);
+
+  /** Intermediates of the last update (filled with KeepIntermediates on): the union's sections
+   * in sweep order and, for the disc-guided methods, one correspondence per pair of neighbours. */
+  const std::vector<CrossSection> &
+  GetSections() const
+  {
+    return m_KeptSections;
+  }
+  const std::vector<PairCorrespondence> &
+  GetPairCorrespondences() const
+  {
+    return m_KeptCorrespondences;
+  }
+
+  /** After an update: number of internal and external discs of each union section (disc-guided
+   * methods), in sweep order. */
+  const std::vector<std::array<std::size_t, 2>> &
+  GetDiscCounts() const
+  {
+    return m_DiscCounts;
+  }
+
   /** After an update: the union's annotated slices along the used axis, and the interpolated labels. */
   const SliceListType &
   GetUsedSlices() const
@@ -180,7 +245,8 @@ public:
     return m_UsedLabels;
   }
 
-  /** Parses "shape", "centroid", "disc-1999", "disc" (the command-line names); false if unknown. */
+  /** Parses "shape", "centroid", "disc-1999", "disc", "disc-aligned" (the command-line names);
+   * false if unknown. */
   static bool
   MethodFromString(const std::string & name, MethodEnum & method);
   static std::string
@@ -206,7 +272,14 @@ protected:
   PrintSelf(std::ostream & os, Indent indent) const override;
 
 private:
-  MethodEnum                            m_Method{ MethodEnum::ShapeBased };
+  MethodEnum                            m_Method{ MethodEnum::DiscGuidedAligned };
+  MaximalDiscParameters                 m_DiscParameters;
+  RegionAlignmentParameters             m_AlignmentParameters;
+  double                                m_BandMarginPixels{ 2.0 };
+  bool                                  m_KeepIntermediates{ false };
+  std::vector<CrossSection>             m_KeptSections;
+  std::vector<PairCorrespondence>       m_KeptCorrespondences;
+  std::vector<std::array<std::size_t, 2>> m_DiscCounts;
   int                                   m_SliceAxis{ -1 };
   int                                   m_UsedSliceAxis{ -1 };
   LabelListType                         m_Labels;

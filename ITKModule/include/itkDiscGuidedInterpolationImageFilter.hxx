@@ -121,6 +121,10 @@ DiscGuidedInterpolationImageFilter<TLabelImage>::MethodFromString(const std::str
   {
     method = MethodEnum::DiscGuided;
   }
+  else if (name == "disc-aligned")
+  {
+    method = MethodEnum::DiscGuidedAligned;
+  }
   else
   {
     return false;
@@ -142,6 +146,8 @@ DiscGuidedInterpolationImageFilter<TLabelImage>::MethodToString(MethodEnum metho
       return "disc-1999";
     case MethodEnum::DiscGuided:
       return "disc";
+    case MethodEnum::DiscGuidedAligned:
+      return "disc-aligned";
   }
   return "unknown";
 }
@@ -151,10 +157,14 @@ void
 DiscGuidedInterpolationImageFilter<TLabelImage>::VerifyPreconditions() ITKv5_CONST
 {
   Superclass::VerifyPreconditions();
-  if (m_Method != MethodEnum::ShapeBased)
+  if (!(m_DiscParameters.MinimumRadiusPixels >= 0.0) || !(m_DiscParameters.CoverageFactor > 0.0) ||
+      !std::isfinite(m_DiscParameters.MinimumRadiusPixels) || !std::isfinite(m_DiscParameters.CoverageFactor))
   {
-    itkExceptionMacro("Interpolation method " << MethodToString(m_Method)
-                                              << " is not implemented yet; use shape (ShapeBased).");
+    itkExceptionMacro("Disc parameters must be finite, the minimum radius >= 0 and the coverage factor > 0.");
+  }
+  if (!(m_BandMarginPixels >= 0.0) || !std::isfinite(m_BandMarginPixels))
+  {
+    itkExceptionMacro("Band margin must be finite and >= 0; got " << m_BandMarginPixels << ".");
   }
   if (m_SliceAxis < -1 || m_SliceAxis > 2)
   {
@@ -491,10 +501,90 @@ DiscGuidedInterpolationImageFilter<TLabelImage>::GenerateData()
       progress.GetProcessObject());
   }
 
+  // Guidance between each pair of neighbouring sections: maximal discs of every section, then
+  // the disc and point correspondences of each pair (or the centroid-guided contour pairs).
+  std::vector<PairCorrespondence> correspondences;
+  std::vector<CentroidGuidedPair> centroidPairs;
+  InterpolationGuidance           guidance;
+  m_DiscCounts.clear();
+  if (m_Method == MethodEnum::CentroidGuided)
+  {
+    centroidPairs.resize(nSections - 1);
+    this->GetMultiThreader()->ParallelizeArray(
+      0,
+      nSections - 1,
+      [&](SizeValueType k) {
+        abortCheck();
+        centroidPairs[k] = CentroidGuidedPair(unionSections[k], unionSections[k + 1], m_ChamferMask);
+      },
+      nullptr);
+    guidance.Centroid = &centroidPairs;
+  }
+  else if (m_Method != MethodEnum::ShapeBased)
+  {
+    MaximalDiscParameters discParameters = m_DiscParameters;
+    if (m_Method == MethodEnum::DiscGuided1999)
+    {
+      discParameters.External = false; // the earlier method has internal discs only
+    }
+    std::vector<std::vector<CorrespondingDisc>> discs(nSections);
+    std::vector<SectionRegions>                 regions(m_Method == MethodEnum::DiscGuidedAligned ? nSections : 0);
+    this->GetMultiThreader()->ParallelizeArray(
+      0,
+      nSections,
+      [&](SizeValueType k) {
+        abortCheck();
+        for (const auto & d : ExtractMaximalDiscs(unionSections[k], discParameters))
+        {
+          CorrespondingDisc c;
+          c.Disc = d;
+          discs[k].push_back(c);
+        }
+        if (!regions.empty())
+        {
+          regions[k] = FindSectionRegions(unionSections[k]);
+        }
+      },
+      nullptr);
+    for (const auto & list : discs)
+    {
+      std::array<std::size_t, 2> count{ { 0, 0 } };
+      for (const auto & d : list)
+      {
+        ++count[d.Disc.Internal ? 0 : 1];
+      }
+      m_DiscCounts.push_back(count);
+    }
+    const auto kind = m_Method == MethodEnum::DiscGuided1999 ? CorrespondenceFieldKind::LocalCentroids
+                                                             : CorrespondenceFieldKind::PointCorrespondence;
+    correspondences.resize(nSections - 1);
+    this->GetMultiThreader()->ParallelizeArray(
+      0,
+      nSections - 1,
+      [&](SizeValueType k) {
+        abortCheck();
+        std::vector<CorrespondingDisc> discsA = discs[k];
+        std::vector<CorrespondingDisc> discsB = discs[k + 1];
+        if (!regions.empty())
+        {
+          const auto matches =
+            MatchRegions(unionSections[k], regions[k], unionSections[k + 1], regions[k + 1], m_AlignmentParameters);
+          SetAlignmentPriors(discsA, regions[k], matches, poses[k].Spacing, true);
+          SetAlignmentPriors(discsB, regions[k + 1], matches, poses[k + 1].Spacing, false);
+        }
+        correspondences[k] = BuildPairCorrespondence(unionSections[k], unionSections[k + 1], std::move(discsA),
+                                                     std::move(discsB), kind, m_BandMarginPixels);
+      },
+      nullptr);
+    guidance.Correspondence = &correspondences;
+  }
+  this->UpdateProgress(0.4f);
+  abortCheck();
+
   // Sample the interpolated labels onto the output grid, in blocks of slices so that progress
   // advances steadily and an abort is honoured promptly. Voxels of labels that are not
   // interpolated keep their value.
-  const InterpolatedLabelFunction<LabelType> function(&sequence, &unionSections, labels, &labelSections);
+  const InterpolatedLabelFunction<LabelType> function(&sequence, &unionSections, labels, &labelSections, guidance);
   auto sample = [&](const RegionType & region) {
     SampleOnImageGrid(
       output,
@@ -521,8 +611,15 @@ DiscGuidedInterpolationImageFilter<TLabelImage>::GenerateData()
     block.SetIndex(ImageDimension - 1, requested.GetIndex(ImageDimension - 1) + static_cast<IndexValueType>(begin));
     block.SetSize(ImageDimension - 1, end - begin);
     this->GetMultiThreader()->template ParallelizeImageRegion<ImageDimension>(block, sample, nullptr);
-    this->UpdateProgress(0.3f + 0.7f * static_cast<float>(b + 1) / static_cast<float>(blocks));
+    this->UpdateProgress(0.4f + 0.6f * static_cast<float>(b + 1) / static_cast<float>(blocks));
     abortCheck();
+  }
+  m_KeptSections.clear();
+  m_KeptCorrespondences.clear();
+  if (m_KeepIntermediates)
+  {
+    m_KeptSections = std::move(unionSections);
+    m_KeptCorrespondences = std::move(correspondences);
   }
 }
 
@@ -544,6 +641,13 @@ DiscGuidedInterpolationImageFilter<TLabelImage>::PrintSelf(std::ostream & os, In
   os << indent << "LabelAnnotatedSlices: " << m_LabelAnnotatedSlices.size() << " labels" << std::endl;
   os << indent << "ChamferMask: " << m_ChamferMask << std::endl;
   os << indent << "SectionMargin: " << m_SectionMargin << std::endl;
+  os << indent << "DiscParameters: minimum radius " << m_DiscParameters.MinimumRadiusPixels << " px, coverage "
+     << m_DiscParameters.CoverageFactor << ", external " << m_DiscParameters.External << std::endl;
+  os << indent << "AlignmentParameters: area ratio " << m_AlignmentParameters.MaximumAreaRatio << ", overlap "
+     << m_AlignmentParameters.MinimumAlignedOverlap << ", ambiguity " << m_AlignmentParameters.AmbiguityRatio
+     << std::endl;
+  os << indent << "BandMarginPixels: " << m_BandMarginPixels << std::endl;
+  os << indent << "KeepIntermediates: " << m_KeepIntermediates << std::endl;
 }
 
 } // namespace itk

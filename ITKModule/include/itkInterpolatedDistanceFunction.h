@@ -5,7 +5,9 @@
 #ifndef itkInterpolatedDistanceFunction_h
 #define itkInterpolatedDistanceFunction_h
 
+#include "itkCentroidGuidedInterpolation.h"
 #include "itkCrossSection.h"
+#include "itkDiscCorrespondence.h"
 
 #include <algorithm>
 #include <cmath>
@@ -192,6 +194,36 @@ InterpolateAlongRay(const SectionSequence::Ray & ray, const CrossSection & a, co
   return (1.0 - ray.T) * a.Sample(ray.A[0], ray.A[1]) + ray.T * b.Sample(ray.B[0], ray.B[1]);
 }
 
+/** Moves a ray's two sample points along the correspondence of its pair of sections (notes,
+ * "Moving along the correspondence"): the two planes' point correspondences at the ray's points
+ * are averaged (B's points back to A: its sign flips), c = (c_A - c_B) / 2, and plane A is
+ * sampled at a - t c, plane B at b + (1 - t) c, so the shape slides along c as t goes from 0
+ * to 1. With c = 0 the ray is unchanged, bit for bit: plain shape-based interpolation. */
+inline void
+ApplyCorrespondence(SectionSequence::Ray & ray, const PairCorrespondence & correspondence, const SectionPose & poseA,
+                    const SectionPose & poseB)
+{
+  const section_math::Vec3 ca = correspondence.OnA.Sample(ray.A[0], ray.A[1]);
+  const section_math::Vec3 cb = correspondence.OnB.Sample(ray.B[0], ray.B[1]);
+  const section_math::Vec3 c = section_math::Scale(section_math::Sub(ca, cb), 0.5);
+  double                   ai, aj, bi, bj;
+  SectionPairGeometry::ToPixelVector(poseA, c, ai, aj);
+  SectionPairGeometry::ToPixelVector(poseB, c, bi, bj);
+  ray.A[0] -= ray.T * ai;
+  ray.A[1] -= ray.T * aj;
+  ray.B[0] += (1.0 - ray.T) * bi;
+  ray.B[1] += (1.0 - ray.T) * bj;
+}
+
+/** What guides the interpolation between each pair of neighbouring sections: nothing
+ * (shape-based), a correspondence field (the disc-guided methods), or the centroid-guided
+ * contour pairs. One entry per pair of the sequence. */
+struct InterpolationGuidance
+{
+  const std::vector<PairCorrespondence> * Correspondence{ nullptr };
+  const std::vector<CentroidGuidedPair> * Centroid{ nullptr };
+};
+
 /** \class InterpolatedLabelFunction
  * \brief The interpolated label at any 3-D point of a multi-label set of sections.
  *
@@ -200,7 +232,9 @@ InterpolateAlongRay(const SectionSequence::Ray & ray, const CrossSection & a, co
  * union distance > 0) a point takes the label with the largest interpolated distance (the
  * first on ties); elsewhere background. Labels that touch or tile a region therefore leave no
  * gaps and no overlaps (the notes' lesson 2: interpolate the union, then assign labels inside
- * it), and a label missing from one section fades out towards the middle of the gap.
+ * it), and a label missing from one section fades out towards the middle of the gap. The labels
+ * follow the union's correspondence (the same moved ray); with the centroid-guided method,
+ * whose pairs move contours separately, they are assigned along the plain ray.
  * \ingroup DiscGuidedInterpolation
  */
 template <typename TLabel>
@@ -209,15 +243,38 @@ class InterpolatedLabelFunction
 public:
   using Vec3 = section_math::Vec3;
 
-  InterpolatedLabelFunction(const SectionSequence *                      sequence,
-                            const std::vector<CrossSection> *            unionSections,
-                            const std::vector<TLabel> &                  labels,
-                            const std::vector<std::vector<CrossSection>> * labelSections)
+  InterpolatedLabelFunction(const SectionSequence *                        sequence,
+                            const std::vector<CrossSection> *              unionSections,
+                            const std::vector<TLabel> &                    labels,
+                            const std::vector<std::vector<CrossSection>> * labelSections,
+                            InterpolationGuidance                          guidance = InterpolationGuidance())
     : m_Sequence(sequence)
     , m_Union(unionSections)
     , m_Labels(labels)
     , m_LabelSections(labelSections)
+    , m_Guidance(guidance)
   {}
+
+  /** The interpolated signed distance of the union at x (-infinity outside the span of the
+   * sections), and the ray it was sampled along. */
+  double
+  UnionDistance(const Vec3 & x, SectionSequence::Ray & ray) const
+  {
+    if (!m_Sequence->ComputeRay(x, ray))
+    {
+      return -std::numeric_limits<double>::infinity();
+    }
+    const auto & poses = m_Sequence->GetPoses();
+    if (m_Guidance.Centroid)
+    {
+      return (*m_Guidance.Centroid)[ray.Pair].Evaluate(poses[ray.Pair], poses[ray.Pair + 1], ray.A, ray.B, ray.T);
+    }
+    if (m_Guidance.Correspondence)
+    {
+      ApplyCorrespondence(ray, (*m_Guidance.Correspondence)[ray.Pair], poses[ray.Pair], poses[ray.Pair + 1]);
+    }
+    return InterpolateAlongRay(ray, (*m_Union)[ray.Pair], (*m_Union)[ray.Pair + 1]);
+  }
 
   /** The interpolated label at x (0 outside); `unionDistance` receives the union's distance
    * (-infinity outside the span of the sections). */
@@ -225,12 +282,7 @@ public:
   Evaluate(const Vec3 & x, double & unionDistance) const
   {
     SectionSequence::Ray ray;
-    if (!m_Sequence->ComputeRay(x, ray))
-    {
-      unionDistance = -std::numeric_limits<double>::infinity();
-      return TLabel{};
-    }
-    unionDistance = InterpolateAlongRay(ray, (*m_Union)[ray.Pair], (*m_Union)[ray.Pair + 1]);
+    unionDistance = this->UnionDistance(x, ray);
     if (!(unionDistance > 0.0))
     {
       return TLabel{};
@@ -238,6 +290,10 @@ public:
     if (m_Labels.size() == 1)
     {
       return m_Labels[0];
+    }
+    if (m_Guidance.Centroid)
+    {
+      m_Sequence->ComputeRay(x, ray); // labels along the plain ray
     }
     TLabel best = m_Labels[0];
     double bestValue = -std::numeric_limits<double>::infinity();
@@ -259,6 +315,7 @@ private:
   const std::vector<CrossSection> *              m_Union;
   std::vector<TLabel>                            m_Labels;
   const std::vector<std::vector<CrossSection>> * m_LabelSections;
+  InterpolationGuidance                          m_Guidance;
 };
 
 } // namespace itk

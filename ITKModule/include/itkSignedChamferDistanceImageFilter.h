@@ -110,8 +110,16 @@ public:
   Length(const std::array<double, VDimension> & pixels) const;
 
 private:
+  double
+  GeneralLength(const std::array<double, VDimension> & pixels) const;
+
   std::vector<Step> m_Steps;
   double            m_MinimumWeight{ 1.0 };
+  // 2-D 3-4 fast path: weights of the x step, the y step and the diagonal step.
+  bool   m_Fast34{ false };
+  double m_WeightX{ 1.0 };
+  double m_WeightY{ 1.0 };
+  double m_WeightDiagonal{ 1.0 };
   MaskEnum          m_Mask{ MaskEnum::Chamfer34 };
   std::array<double, VDimension> m_Spacing{};
 };

@@ -112,11 +112,38 @@ ChamferMetric<VDimension>::ChamferMetric(MaskEnum mask, const std::array<double,
     m_Steps.push_back(Step{ offset, w });
     m_MinimumWeight = std::min(m_MinimumWeight, w);
   }
+  if (VDimension == 2 && mask == MaskEnum::Chamfer34)
+  {
+    m_Fast34 = true;
+    std::array<double, VDimension> v{};
+    v[0] = 1.0;
+    m_WeightX = this->GeneralLength(v);
+    v[0] = 0.0;
+    v[1] = 1.0;
+    m_WeightY = this->GeneralLength(v);
+    v[0] = 1.0;
+    m_WeightDiagonal = this->GeneralLength(v);
+  }
 }
 
 template <unsigned int VDimension>
 double
 ChamferMetric<VDimension>::Length(const std::array<double, VDimension> & pixels) const
+{
+  if (m_Fast34)
+  {
+    // The same decomposition as GeneralLength: straight steps along the longer axis, then
+    // diagonal steps.
+    const double ax = std::abs(pixels[0]);
+    const double ay = std::abs(pixels[VDimension - 1]);
+    return ax >= ay ? (ax - ay) * m_WeightX + ay * m_WeightDiagonal : (ay - ax) * m_WeightY + ax * m_WeightDiagonal;
+  }
+  return this->GeneralLength(pixels);
+}
+
+template <unsigned int VDimension>
+double
+ChamferMetric<VDimension>::GeneralLength(const std::array<double, VDimension> & pixels) const
 {
   // Decompose the vector into the two (2-D) or three (3-D) mask steps of its cone.
   std::array<unsigned int, VDimension> order;

@@ -31,7 +31,12 @@ Copy(const LabelImage * image)
 LabelImage::Pointer
 Interpolate(const LabelImage * sparse, int axis = -1, unsigned int threads = 0, Filter * filter = nullptr)
 {
-  Filter::Pointer f = filter ? filter : Filter::New().GetPointer();
+  Filter::Pointer f = filter;
+  if (!f)
+  {
+    f = Filter::New();
+    f->SetMethod(Filter::MethodEnum::ShapeBased);
+  }
   f->SetInput(sparse);
   f->SetSliceAxis(axis);
   if (threads)
@@ -219,6 +224,7 @@ TEST(DiscGuidedInterpolationShapeBased, DetectsTheSliceAxis)
   {
     const auto s = MakeSparse(Shape::Ellipsoid, 48, 4, axis);
     auto       filter = Filter::New();
+    filter->SetMethod(Filter::MethodEnum::ShapeBased);
     auto       result = Interpolate(s.sparse, -1, 0, filter);
     EXPECT_EQ(filter->GetUsedSliceAxis(), static_cast<int>(axis));
     EXPECT_EQ(filter->GetUsedSlices(), s.kept);
@@ -293,11 +299,13 @@ TEST(DiscGuidedInterpolationShapeBased, ExplicitSlicesCapAndAdjacentSlices)
   }
   // Detected slices 2 and 3 (adjacent): they are reproduced and nothing else is set.
   auto filter = Filter::New();
+  filter->SetMethod(Filter::MethodEnum::ShapeBased);
   auto result = Interpolate(image, 2, 0, filter);
   EXPECT_EQ(filter->GetUsedSlices(), (std::vector<itk::IndexValueType>{ 2, 3 }));
   ExpectAnnotatedSlicesReproduced(image, result, 2, { 0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11 });
   // An empty slice 11 listed as annotated caps the object: it shrinks towards slice 11.
   auto capped = Filter::New();
+  capped->SetMethod(Filter::MethodEnum::ShapeBased);
   capped->SetAnnotatedSlices({ 3, 11 });
   auto r2 = Interpolate(image, 2, 0, capped);
   EXPECT_EQ(r2->GetPixel({ { 7, 7, 3 } }), 3);
@@ -313,6 +321,7 @@ TEST(DiscGuidedInterpolationShapeBased, UnselectedLabelsAreLeftUntouched)
   auto       input = Copy(s.sparse);
   input->SetPixel({ { 1, 1, 1 } }, 9); // a stray voxel of another label, off the annotated slices
   auto filter = Filter::New();
+  filter->SetMethod(Filter::MethodEnum::ShapeBased);
   filter->SetLabels({ 2 });
   auto result = Interpolate(input, 2, 0, filter);
   itk::ImageRegionConstIterator<LabelImage> in(input, input->GetLargestPossibleRegion());
@@ -428,9 +437,6 @@ TEST(DiscGuidedInterpolationShapeBased, ClearErrors)
   auto f = Filter::New();
   f->SetLabels({ 4 });
   expectMessage(image, "Label 4 does not occur", f);
-  auto g = Filter::New();
-  g->SetMethod(Filter::MethodEnum::DiscGuided);
-  expectMessage(image, "not implemented yet", g);
   auto h = Filter::New();
   h->SetAnnotatedSlices({ 3, 9 });
   h->SetSliceAxis(2);

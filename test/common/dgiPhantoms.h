@@ -124,13 +124,10 @@ LabelAt(Shape shape, const Vec3 & u, double voxel, const Parameters & p)
       return x * x + y * y + std::pow(z + 0.3, 2) <= 0.35 * 0.35 ? 1 : 0;
     case Shape::ThinTiltedTube:
     {
+      // A capsule (rounded ends) whose axis runs through the centre, ending inside the grid.
       const double t = p.TiltDegrees * M_PI / 180.0;
-      const Vec3   axis{ std::sin(t), 0.0, std::cos(t) };
+      const Vec3   axis{ 0.8 * std::sin(t), 0.0, 0.8 * std::cos(t) };
       const Vec3   a{ -axis[0], -axis[1], -axis[2] };
-      if (std::max({ std::abs(x), std::abs(y), std::abs(z) }) > 0.85)
-      {
-        return 0;
-      }
       return SegmentDistance(u, a, axis) <= p.TubeRadiusVoxels * voxel;
     }
     case Shape::ThinShell:

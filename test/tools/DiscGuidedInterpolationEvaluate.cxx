@@ -57,7 +57,7 @@ public:
 const std::vector<std::string> &
 MethodNames()
 {
-  static const std::vector<std::string> names = { "shape", "centroid", "disc-1999", "disc" };
+  static const std::vector<std::string> names = { "shape", "centroid", "disc-1999", "disc", "disc-aligned" };
   return names;
 }
 

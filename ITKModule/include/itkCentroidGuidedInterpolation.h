@@ -1,0 +1,225 @@
+/*=========================================================================
+ *  DiscGuidedInterpolation: region-correspondence shape-based interpolation.
+ *  Licensed under the Apache License, Version 2.0.
+ *=========================================================================*/
+#ifndef itkCentroidGuidedInterpolation_h
+#define itkCentroidGuidedInterpolation_h
+
+#include "itkRegionAlignment.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <vector>
+
+namespace itk
+{
+
+/** \class CentroidGuidedPair
+ * \brief The centroid-guided baseline (paper section 4, after Herman et al. and Moseley et
+ * al.) for one pair of neighbouring sections.
+ *
+ * Contours (8-connected regions) of the two sections are put in correspondence by overlap
+ * (every overlapping pair corresponds, so a branching contour pairs with each branch); a
+ * contour that overlaps none pairs with the nearest such contour of the other section when
+ * that choice is reciprocal. The paper set correspondences by hand; ours is automatic (our
+ * choice, documented). Each pair is interpolated on its own: the two contours' centroids are
+ * aligned and their bounding boxes scaled to a common size (independently along each in-plane
+ * axis), the contours' own signed distances are interpolated in that moving frame, and the
+ * results of all pairs are OR-ed (the maximum of their distances). A contour without a partner
+ * is interpolated against an empty section. */
+class CentroidGuidedPair
+{
+public:
+  using Vec3 = section_math::Vec3;
+
+  CentroidGuidedPair() = default;
+
+  CentroidGuidedPair(const CrossSection & sectionA, const CrossSection & sectionB,
+                     SignedChamferDistanceImageFilterEnums::Mask mask, unsigned int marginPixels = 2)
+    : m_FarValue(sectionA.GetFarValue())
+  {
+    const auto & poseA = sectionA.GetPose();
+    const auto & poseB = sectionB.GetPose();
+    const SectionPairGeometry geometry(poseA, poseB);
+    const SectionRegions      ra = FindSectionRegions(sectionA);
+    const SectionRegions      rb = FindSectionRegions(sectionB);
+    auto contour = [&](const CrossSection & section, const SectionRegions & regions, std::size_t r) {
+      Contour c;
+      const auto & region = regions.Regions[r];
+      const auto & pose = section.GetPose();
+      std::vector<unsigned char> mask2(pose.Size[0] * pose.Size[1], 0);
+      for (const auto & p : region.Pixels)
+      {
+        mask2[p[0] + p[1] * pose.Size[0]] = 1;
+      }
+      std::array<std::size_t, 2> lo, hi;
+      for (unsigned int d = 0; d < 2; ++d)
+      {
+        lo[d] = static_cast<std::size_t>(region.Lo[d]) > marginPixels ? static_cast<std::size_t>(region.Lo[d]) - marginPixels : 0;
+        hi[d] = std::min<std::size_t>(pose.Size[d], static_cast<std::size_t>(region.Hi[d]) + 1 + marginPixels);
+      }
+      c.Field = CrossSection(pose, mask2, lo, { hi[0] - lo[0], hi[1] - lo[1] }, mask, section.GetFarValue());
+      c.Centroid = pose.ToPhysical(region.Centroid[0], region.Centroid[1]);
+      for (unsigned int d = 0; d < 2; ++d)
+      {
+        c.Extent[d] = (region.Hi[d] - region.Lo[d] + 1.0) * pose.Spacing[d];
+      }
+      return c;
+    };
+    std::vector<Contour> ca, cb;
+    for (std::size_t r = 0; r < ra.Regions.size(); ++r)
+    {
+      ca.push_back(contour(sectionA, ra, r));
+    }
+    for (std::size_t r = 0; r < rb.Regions.size(); ++r)
+    {
+      cb.push_back(contour(sectionB, rb, r));
+    }
+    // Overlap of A's regions with B's projected onto A.
+    std::vector<std::vector<char>> overlap(ca.size(), std::vector<char>(cb.size(), 0));
+    for (std::size_t b = 0; b < cb.size(); ++b)
+    {
+      for (const auto & p : rb.Regions[b].Pixels)
+      {
+        double ai, aj;
+        geometry.BToA(static_cast<double>(p[0]), static_cast<double>(p[1]), ai, aj);
+        const int a = ra.LabelAt(ai, aj);
+        if (a >= 0)
+        {
+          overlap[a][b] = 1;
+        }
+      }
+    }
+    std::vector<char> pairedA(ca.size(), 0), pairedB(cb.size(), 0);
+    for (std::size_t a = 0; a < ca.size(); ++a)
+    {
+      for (std::size_t b = 0; b < cb.size(); ++b)
+      {
+        if (overlap[a][b])
+        {
+          m_Pairs.push_back({ ca[a], cb[b] });
+          pairedA[a] = pairedB[b] = 1;
+        }
+      }
+    }
+    auto nearest = [](const Contour & c, const std::vector<Contour> & others, const std::vector<char> & paired) {
+      int    best = -1;
+      double bestD = std::numeric_limits<double>::max();
+      for (std::size_t o = 0; o < others.size(); ++o)
+      {
+        const Vec3   d = section_math::Sub(others[o].Centroid, c.Centroid);
+        const double dd = section_math::Dot(d, d);
+        if (!paired[o] && dd < bestD)
+        {
+          bestD = dd;
+          best = static_cast<int>(o);
+        }
+      }
+      return best;
+    };
+    for (std::size_t a = 0; a < ca.size(); ++a)
+    {
+      if (pairedA[a])
+      {
+        continue;
+      }
+      const int b = nearest(ca[a], cb, pairedB);
+      if (b >= 0 && nearest(cb[b], ca, pairedA) == static_cast<int>(a))
+      {
+        m_Pairs.push_back({ ca[a], cb[b] });
+        pairedA[a] = pairedB[b] = 1;
+      }
+    }
+    for (std::size_t a = 0; a < ca.size(); ++a)
+    {
+      if (!pairedA[a])
+      {
+        m_AloneA.push_back(ca[a]);
+      }
+    }
+    for (std::size_t b = 0; b < cb.size(); ++b)
+    {
+      if (!pairedB[b])
+      {
+        m_AloneB.push_back(cb[b]);
+      }
+    }
+  }
+
+  std::size_t
+  GetNumberOfPairs() const
+  {
+    return m_Pairs.size();
+  }
+
+  /** The interpolated distance at the point of a ray (A and B its points on the two planes,
+   * T its fraction from A to B). */
+  double
+  Evaluate(const SectionPose & poseA, const SectionPose & poseB, const double A[2], const double B[2], double t) const
+  {
+    double best = -static_cast<double>(m_FarValue);
+    for (const auto & p : m_Pairs)
+    {
+      // The moving frame: centroid and extent go linearly from A's contour to B's.
+      const Vec3 qa = poseA.ToPhysical(A[0], A[1]);
+      const Vec3 qb = poseB.ToPhysical(B[0], B[1]);
+      const Vec3 centre = section_math::Add(section_math::Scale(p.A.Centroid, 1.0 - t), section_math::Scale(p.B.Centroid, t));
+      double     uA[2], uB[2];
+      // Offsets of the point from the moving centroid, in each plane's own axes.
+      const Vec3 ra = section_math::Sub(qa, ProjectOnto(poseA, centre));
+      const Vec3 rb = section_math::Sub(qb, ProjectOnto(poseB, centre));
+      for (unsigned int d = 0; d < 2; ++d)
+      {
+        const double extent = (1.0 - t) * p.A.Extent[d] + t * p.B.Extent[d];
+        uA[d] = section_math::Dot(poseA.Axis[d], ra) / extent;
+        uB[d] = section_math::Dot(poseB.Axis[d], rb) / extent;
+      }
+      double ai, aj, bi, bj;
+      poseA.ToPixel(section_math::Add(p.A.Centroid, section_math::Add(section_math::Scale(poseA.Axis[0], uA[0] * p.A.Extent[0]),
+                                                                        section_math::Scale(poseA.Axis[1], uA[1] * p.A.Extent[1]))),
+                    ai, aj);
+      poseB.ToPixel(section_math::Add(p.B.Centroid, section_math::Add(section_math::Scale(poseB.Axis[0], uB[0] * p.B.Extent[0]),
+                                                                        section_math::Scale(poseB.Axis[1], uB[1] * p.B.Extent[1]))),
+                    bi, bj);
+      best = std::max(best, (1.0 - t) * p.A.Field.Sample(ai, aj) + t * p.B.Field.Sample(bi, bj));
+    }
+    for (const auto & c : m_AloneA)
+    {
+      best = std::max(best, (1.0 - t) * c.Field.Sample(A[0], A[1]) - t * m_FarValue);
+    }
+    for (const auto & c : m_AloneB)
+    {
+      best = std::max(best, -(1.0 - t) * m_FarValue + t * c.Field.Sample(B[0], B[1]));
+    }
+    return best;
+  }
+
+private:
+  struct Contour
+  {
+    CrossSection Field;    // the contour's own signed distance
+    Vec3         Centroid; // physical
+    double       Extent[2]{ 0.0, 0.0 }; // bounding box, mm along the plane's axes
+  };
+  struct Pair
+  {
+    Contour A;
+    Contour B;
+  };
+
+  static Vec3
+  ProjectOnto(const SectionPose & pose, const Vec3 & x)
+  {
+    return section_math::Sub(x, section_math::Scale(pose.Normal, pose.Height(x)));
+  }
+
+  std::vector<Pair>    m_Pairs;
+  std::vector<Contour> m_AloneA;
+  std::vector<Contour> m_AloneB;
+  float                m_FarValue{ 0.0f };
+};
+
+} // namespace itk
+
+#endif

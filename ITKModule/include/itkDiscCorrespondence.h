@@ -1,0 +1,556 @@
+/*=========================================================================
+ *  DiscGuidedInterpolation: region-correspondence shape-based interpolation.
+ *  Licensed under the Apache License, Version 2.0.
+ *=========================================================================*/
+#ifndef itkDiscCorrespondence_h
+#define itkDiscCorrespondence_h
+
+#include "itkMaximalDiscs.h"
+
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
+namespace itk
+{
+
+/** \class SectionPairGeometry
+ * \brief How two neighbouring sections see each other: points of one plane are projected onto
+ * the other along the average of the two normals (paper 3.2.4). */
+class SectionPairGeometry
+{
+public:
+  using Vec3 = section_math::Vec3;
+
+  SectionPairGeometry(const SectionPose & a, const SectionPose & b)
+    : m_A(a)
+    , m_B(b)
+    , m_Direction(section_math::Add(a.Normal, b.Normal))
+  {}
+
+  const SectionPose &
+  GetA() const
+  {
+    return m_A;
+  }
+  const SectionPose &
+  GetB() const
+  {
+    return m_B;
+  }
+
+  /** Pixel coordinates on `to` of the projection of pixel (i, j) of `from`. */
+  static void
+  Project(const SectionPose & from, const SectionPose & to, const Vec3 & direction, double i, double j, double & ti,
+          double & tj)
+  {
+    const Vec3   x = from.ToPhysical(i, j);
+    const double c = section_math::Dot(to.Normal, direction);
+    const double s = std::abs(c) > 1e-12 ? to.Height(x) / c : 0.0;
+    to.ToPixel(section_math::Sub(x, section_math::Scale(direction, s)), ti, tj);
+  }
+  void
+  AToB(double i, double j, double & bi, double & bj) const
+  {
+    Project(m_A, m_B, m_Direction, i, j, bi, bj);
+  }
+  void
+  BToA(double i, double j, double & ai, double & aj) const
+  {
+    Project(m_B, m_A, m_Direction, i, j, ai, aj);
+  }
+
+  /** A pixel-coordinate vector in the plane of `pose` as a physical vector. */
+  static Vec3
+  ToPhysicalVector(const SectionPose & pose, double di, double dj)
+  {
+    return section_math::Add(section_math::Scale(pose.Axis[0], di * pose.Spacing[0]),
+                             section_math::Scale(pose.Axis[1], dj * pose.Spacing[1]));
+  }
+  /** The in-plane part of a physical vector in pixel coordinates of `pose`. */
+  static void
+  ToPixelVector(const SectionPose & pose, const Vec3 & v, double & di, double & dj)
+  {
+    di = section_math::Dot(pose.Axis[0], v) / pose.Spacing[0];
+    dj = section_math::Dot(pose.Axis[1], v) / pose.Spacing[1];
+  }
+
+private:
+  SectionPose m_A;
+  SectionPose m_B;
+  Vec3        m_Direction;
+};
+
+/** A disc and its correspondence with the neighbouring section (paper equation 1): a physical
+ * in-plane vector, and the sum of the weights behind it (0: no correspondence; the disc is
+ * then ignored, as the paper says). `Prior` is the region-alignment translation at the disc
+ * (zero for the paper's methods). */
+struct CorrespondingDisc
+{
+  MaximalDisc        Disc;
+  section_math::Vec3 Vector{ { 0.0, 0.0, 0.0 } };
+  section_math::Vec3 Prior{ { 0.0, 0.0, 0.0 } };
+  double             WeightSum{ 0.0 };
+  bool               Corresponds{ false }; // has a correspondence (or, with alignment, a prior)
+};
+
+/** Value of a section's field for a disc's kind: the signed distance for internal discs, its
+ * negation for external ones (notes: use the negated field consistently). */
+inline double
+FieldForKind(const CrossSection & section, bool internal, double i, double j)
+{
+  const double v = section.Sample(i, j);
+  return internal ? v : -v;
+}
+
+/** Disc correspondences between sections A and B (paper equations 1-3), for the discs of A
+ * (vectors towards B) and of B (vectors towards A). Internal discs correspond with internal
+ * discs only and external with external. All lengths are measured in plane A, B's discs
+ * projected onto it along the average normal.
+ *
+ * With alignment priors (our extension, `priorA` per disc of A towards B, `priorB` per disc of B
+ * towards A; empty for the paper's method) the coverage errors of a pair are measured after
+ * moving B by the pair's mean prior s: l = (b - s) - a, d_b = D_A(b - s), d_a = D_B(a + s); the
+ * vector of equation 1 stays the true l_ab = b - a. Far but aligned regions then correspond,
+ * and a disc whose errors still cut every pair off keeps its prior as its correspondence. */
+inline void
+ComputeDiscCorrespondences(const SectionPairGeometry &        geometry,
+                           const CrossSection &               sectionA,
+                           const CrossSection &               sectionB,
+                           std::vector<CorrespondingDisc> &   discsA,
+                           std::vector<CorrespondingDisc> &   discsB)
+{
+  const SectionPose &    poseA = geometry.GetA();
+  const SectionPose &    poseB = geometry.GetB();
+  const ChamferMetric<2> metric(SignedChamferDistanceImageFilterEnums::Mask::Chamfer34, poseA.Spacing);
+  const double           pixel = std::min(poseA.Spacing[0], poseA.Spacing[1]);
+  const double           mu = pixel * pixel; // square of the chamfer length of one pixel
+
+  // Centres of B's discs in A's pixel coordinates, and of A's discs in B's.
+  std::vector<std::array<double, 2>> bOnA(discsB.size());
+  for (std::size_t k = 0; k < discsB.size(); ++k)
+  {
+    geometry.BToA(discsB[k].Disc.Centre[0], discsB[k].Disc.Centre[1], bOnA[k][0], bOnA[k][1]);
+  }
+  std::vector<std::array<double, 2>> aOnB(discsA.size());
+  for (std::size_t k = 0; k < discsA.size(); ++k)
+  {
+    geometry.AToB(discsA[k].Disc.Centre[0], discsA[k].Disc.Centre[1], aOnB[k][0], aOnB[k][1]);
+  }
+  std::vector<section_math::Vec3> sumA(discsA.size(), { 0.0, 0.0, 0.0 });
+  std::vector<section_math::Vec3> sumB(discsB.size(), { 0.0, 0.0, 0.0 });
+  std::vector<double>             weightA(discsA.size(), 0.0);
+  std::vector<double>             weightB(discsB.size(), 0.0);
+  for (std::size_t ka = 0; ka < discsA.size(); ++ka)
+  {
+    const MaximalDisc & a = discsA[ka].Disc;
+    for (std::size_t kb = 0; kb < discsB.size(); ++kb)
+    {
+      const MaximalDisc & b = discsB[kb].Disc;
+      if (a.Internal != b.Internal)
+      {
+        continue;
+      }
+      // Mean alignment prior of the pair, A -> B, in A's and B's pixel units.
+      const section_math::Vec3 s =
+        section_math::Scale(section_math::Sub(discsA[ka].Prior, discsB[kb].Prior), 0.5);
+      double sAi, sAj, sBi, sBj;
+      SectionPairGeometry::ToPixelVector(poseA, s, sAi, sAj);
+      SectionPairGeometry::ToPixelVector(poseB, s, sBi, sBj);
+      const double li = bOnA[kb][0] - sAi - a.Centre[0];
+      const double lj = bOnA[kb][1] - sAj - a.Centre[1];
+      const double length = metric.Length({ li, lj });
+      const double db = FieldForKind(sectionA, a.Internal, bOnA[kb][0] - sAi, bOnA[kb][1] - sAj);
+      const double ea = length - std::abs(a.Radius - db);
+      if (!(ea < a.Radius))
+      {
+        continue;
+      }
+      const double da = FieldForKind(sectionB, b.Internal, aOnB[ka][0] + sBi, aOnB[ka][1] + sBj);
+      const double eb = length - std::abs(b.Radius - da);
+      if (!(eb < b.Radius))
+      {
+        continue;
+      }
+      const double w = 1.0 / (ea * ea + mu) + 1.0 / (eb * eb + mu);
+      // The true vectors between the discs: in A's plane from a to b, in B's from b to a.
+      const section_math::Vec3 lab =
+        SectionPairGeometry::ToPhysicalVector(poseA, bOnA[kb][0] - a.Centre[0], bOnA[kb][1] - a.Centre[1]);
+      const section_math::Vec3 lba =
+        SectionPairGeometry::ToPhysicalVector(poseB, aOnB[ka][0] - b.Centre[0], aOnB[ka][1] - b.Centre[1]);
+      sumA[ka] = section_math::Add(sumA[ka], section_math::Scale(lab, w));
+      sumB[kb] = section_math::Add(sumB[kb], section_math::Scale(lba, w));
+      weightA[ka] += w;
+      weightB[kb] += w;
+    }
+  }
+  auto finish = [](std::vector<CorrespondingDisc> & discs, const std::vector<section_math::Vec3> & sums,
+                   const std::vector<double> & weights) {
+    for (std::size_t k = 0; k < discs.size(); ++k)
+    {
+      discs[k].WeightSum = weights[k];
+      if (weights[k] > 0.0)
+      {
+        discs[k].Vector = section_math::Scale(sums[k], 1.0 / weights[k]);
+        discs[k].Corresponds = true;
+      }
+      else
+      {
+        // A disc with a prior still carries it; a disc with neither is ignored.
+        discs[k].Vector = discs[k].Prior;
+        discs[k].Corresponds = section_math::Dot(discs[k].Prior, discs[k].Prior) > 0.0;
+      }
+    }
+  };
+  finish(discsA, sumA, weightA);
+  finish(discsB, sumB, weightB);
+}
+
+/** \class CorrespondenceField
+ * \brief A 2-D field of physical in-plane vectors on (a box of) a section grid: the point
+ * correspondence towards the neighbouring section. Zero outside the band where it was
+ * computed. */
+class CorrespondenceField
+{
+public:
+  using Vec3 = section_math::Vec3;
+
+  CorrespondenceField() = default;
+  CorrespondenceField(const std::array<std::size_t, 2> & index, const std::array<std::size_t, 2> & size)
+    : m_Index(index)
+    , m_Size(size)
+    , m_Data(3 * size[0] * size[1], 0.0f)
+  {}
+
+  bool
+  IsEmpty() const
+  {
+    return m_Data.empty();
+  }
+  const std::array<std::size_t, 2> &
+  GetIndex() const
+  {
+    return m_Index;
+  }
+  const std::array<std::size_t, 2> &
+  GetSize() const
+  {
+    return m_Size;
+  }
+
+  void
+  Set(std::size_t i, std::size_t j, const Vec3 & v)
+  {
+    float * p = &m_Data[3 * ((i - m_Index[0]) + (j - m_Index[1]) * m_Size[0])];
+    p[0] = static_cast<float>(v[0]);
+    p[1] = static_cast<float>(v[1]);
+    p[2] = static_cast<float>(v[2]);
+  }
+  Vec3
+  Get(std::size_t i, std::size_t j) const
+  {
+    const float * p = &m_Data[3 * ((i - m_Index[0]) + (j - m_Index[1]) * m_Size[0])];
+    return { p[0], p[1], p[2] };
+  }
+
+  /** Bilinear at continuous pixel coordinates of the section grid; zero outside the box. */
+  Vec3
+  Sample(double i, double j) const
+  {
+    Vec3 v{ 0.0, 0.0, 0.0 };
+    if (m_Data.empty())
+    {
+      return v;
+    }
+    const double x = i - static_cast<double>(m_Index[0]);
+    const double y = j - static_cast<double>(m_Index[1]);
+    if (x < 0.0 || y < 0.0 || x > static_cast<double>(m_Size[0] - 1) || y > static_cast<double>(m_Size[1] - 1))
+    {
+      return v;
+    }
+    std::size_t i0 = static_cast<std::size_t>(x);
+    std::size_t j0 = static_cast<std::size_t>(y);
+    i0 = std::min(i0, m_Size[0] > 1 ? m_Size[0] - 2 : 0);
+    j0 = std::min(j0, m_Size[1] > 1 ? m_Size[1] - 2 : 0);
+    const double      fx = x - static_cast<double>(i0);
+    const double      fy = y - static_cast<double>(j0);
+    const std::size_t i1 = m_Size[0] > 1 ? i0 + 1 : i0;
+    const std::size_t j1 = m_Size[1] > 1 ? j0 + 1 : j0;
+    const std::size_t w = m_Size[0];
+    for (unsigned int c = 0; c < 3; ++c)
+    {
+      v[c] = (1.0 - fy) * ((1.0 - fx) * m_Data[3 * (i0 + j0 * w) + c] + fx * m_Data[3 * (i1 + j0 * w) + c]) +
+             fy * ((1.0 - fx) * m_Data[3 * (i0 + j1 * w) + c] + fx * m_Data[3 * (i1 + j1 * w) + c]);
+    }
+    return v;
+  }
+
+private:
+  std::array<std::size_t, 2> m_Index{ { 0, 0 } };
+  std::array<std::size_t, 2> m_Size{ { 0, 0 } };
+  std::vector<float>         m_Data;
+};
+
+/** Point correspondence at pixel p of a section (paper equations 4-7) from the section's discs
+ * with correspondence.
+ *
+ * Equations 6-7: each disc a weighs w_a = 1 / (e_a^2 + mu), e_a = chamfer(l_ap) - |r_a - d_p|, d_p
+ * the section's distance at p (negated for external discs). Equation 4, as we read it (see the
+ * notes; the seed is a transcription): with no external disc in correspondence, the normalised
+ * mean C_int of the internal discs' vectors. Otherwise a blend of C_int and the external mean
+ * C_ext: inside (d_p > 0) with weights (l_int + 2 d_p) / (2 (l_int + d_p)) and l_int / (2 (l_int +
+ * d_p)); outside with l_ext / (2 (l_ext - d_p)) for C_int and (l_ext - 2 d_p) / (2 (l_ext - d_p))
+ * for C_ext (the transcription swaps these two coefficients; the prose says the external weight
+ * rises towards an external disc). l_int, l_ext: the weighted mean chamfer lengths from p to
+ * the discs' centres (equation 5). On the contour both weigh 1/2. Where only external discs
+ * correspond, C_int is taken as zero (our choice). */
+inline section_math::Vec3
+PointCorrespondence(const std::vector<CorrespondingDisc> & discs, const ChamferMetric<2> & metric, double mu, double i,
+                    double j, double dp)
+{
+  double             wInt = 0.0, wExt = 0.0, lInt = 0.0, lExt = 0.0;
+  section_math::Vec3 cInt{ 0.0, 0.0, 0.0 }, cExt{ 0.0, 0.0, 0.0 };
+  for (const auto & d : discs)
+  {
+    if (!d.Corresponds)
+    {
+      continue; // no correspondence: ignored (paper 3.2.4)
+    }
+    const double l = metric.Length({ i - d.Disc.Centre[0], j - d.Disc.Centre[1] });
+    const double field = d.Disc.Internal ? dp : -dp;
+    const double e = l - std::abs(d.Disc.Radius - field);
+    const double w = 1.0 / (e * e + mu);
+    if (d.Disc.Internal)
+    {
+      wInt += w;
+      lInt += w * l;
+      cInt = section_math::Add(cInt, section_math::Scale(d.Vector, w));
+    }
+    else
+    {
+      wExt += w;
+      lExt += w * l;
+      cExt = section_math::Add(cExt, section_math::Scale(d.Vector, w));
+    }
+  }
+  if (wExt == 0.0)
+  {
+    return wInt > 0.0 ? section_math::Scale(cInt, 1.0 / wInt) : section_math::Vec3{ 0.0, 0.0, 0.0 };
+  }
+  cExt = section_math::Scale(cExt, 1.0 / wExt);
+  lExt /= wExt;
+  if (wInt > 0.0)
+  {
+    cInt = section_math::Scale(cInt, 1.0 / wInt);
+    lInt /= wInt;
+  }
+  double alphaInt;
+  if (dp > 0.0)
+  {
+    alphaInt = (lInt + 2.0 * dp) / (2.0 * (lInt + dp));
+  }
+  else
+  {
+    alphaInt = (lExt - dp) > 0.0 ? lExt / (2.0 * (lExt - dp)) : 0.5;
+  }
+  return section_math::Add(section_math::Scale(cInt, alphaInt), section_math::Scale(cExt, 1.0 - alphaInt));
+}
+
+/** Local centroid of a section's internal discs at pixel p (our reading of the earlier
+ * disc-guided method, paper figure 4a): the mean of the disc centres (physical) with the
+ * weights of equations 6-7. False where the section has no internal disc. */
+inline bool
+LocalCentroid(const std::vector<CorrespondingDisc> & discs, const SectionPose & pose, const ChamferMetric<2> & metric,
+              double mu, double i, double j, double dp, section_math::Vec3 & centroid)
+{
+  double sum = 0.0;
+  double ci = 0.0, cj = 0.0;
+  for (const auto & d : discs)
+  {
+    if (!d.Disc.Internal)
+    {
+      continue;
+    }
+    const double l = metric.Length({ i - d.Disc.Centre[0], j - d.Disc.Centre[1] });
+    const double e = l - std::abs(d.Disc.Radius - dp);
+    const double w = 1.0 / (e * e + mu);
+    sum += w;
+    ci += w * d.Disc.Centre[0];
+    cj += w * d.Disc.Centre[1];
+  }
+  if (!(sum > 0.0))
+  {
+    return false;
+  }
+  centroid = pose.ToPhysical(ci / sum, cj / sum);
+  return true;
+}
+
+/** The point-correspondence fields of a pair of neighbouring sections: on A towards B and on
+ * B towards A, computed once per pair on the band where the interpolated result can be inside,
+ * and the discs behind them. */
+struct PairCorrespondence
+{
+  CorrespondenceField            OnA;
+  CorrespondenceField            OnB;
+  std::vector<CorrespondingDisc> DiscsA;
+  std::vector<CorrespondingDisc> DiscsB;
+};
+
+/** How the field of a pair is made from its discs. */
+enum class CorrespondenceFieldKind : uint8_t
+{
+  /** Paper 3.2.5: point correspondence (equations 4-7) from the disc correspondences. */
+  PointCorrespondence = 0,
+  /** Earlier method (paper figure 4a): the vector between the two sections' local centroids. */
+  LocalCentroids = 1
+};
+
+namespace correspondence_detail
+{
+/** Fills `field` on the band of `self` (towards `other`): pixels where the section's or the
+ * projected neighbour's distance exceeds -reach. Beyond it the interpolated distance is negative
+ * whatever the correspondence (a point's samples move by at most the largest vector). */
+template <typename TValue>
+CorrespondenceField
+FillBand(const SectionPose & self, const SectionPose & other, const section_math::Vec3 & direction,
+         const CrossSection & selfSection, const CrossSection & otherSection, double reach, TValue value)
+{
+  const auto &                        size = self.Size;
+  std::vector<unsigned char>          band(size[0] * size[1], 0);
+  std::array<std::size_t, 2>          lo{ size[0], size[1] }, hi{ 0, 0 };
+  for (std::size_t j = 0; j < size[1]; ++j)
+  {
+    for (std::size_t i = 0; i < size[0]; ++i)
+    {
+      double oi, oj;
+      SectionPairGeometry::Project(self, other, direction, static_cast<double>(i), static_cast<double>(j), oi, oj);
+      if (selfSection.Sample(static_cast<double>(i), static_cast<double>(j)) > -reach ||
+          otherSection.Sample(oi, oj) > -reach)
+      {
+        band[i + j * size[0]] = 1;
+        lo = { std::min(lo[0], i), std::min(lo[1], j) };
+        hi = { std::max(hi[0], i + 1), std::max(hi[1], j + 1) };
+      }
+    }
+  }
+  if (hi[0] <= lo[0])
+  {
+    return CorrespondenceField();
+  }
+  CorrespondenceField field(lo, { hi[0] - lo[0], hi[1] - lo[1] });
+  for (std::size_t j = lo[1]; j < hi[1]; ++j)
+  {
+    for (std::size_t i = lo[0]; i < hi[0]; ++i)
+    {
+      if (band[i + j * size[0]])
+      {
+        field.Set(i, j, value(i, j));
+      }
+    }
+  }
+  return field;
+}
+} // namespace correspondence_detail
+
+/** Builds the fields of a pair from the discs (with their priors, if any, already set):
+ * disc correspondences (equations 1-3) first, then the point correspondence on each
+ * section's band (equations 4-7), or the local-centroid vectors of the earlier method. */
+inline PairCorrespondence
+BuildPairCorrespondence(const CrossSection & sectionA, const CrossSection & sectionB,
+                        std::vector<CorrespondingDisc> discsA, std::vector<CorrespondingDisc> discsB,
+                        CorrespondenceFieldKind kind, double bandMarginPixels = 2.0)
+{
+  PairCorrespondence        result;
+  const SectionPose &       poseA = sectionA.GetPose();
+  const SectionPose &       poseB = sectionB.GetPose();
+  const SectionPairGeometry geometry(poseA, poseB);
+  const section_math::Vec3  direction = section_math::Add(poseA.Normal, poseB.Normal);
+  const ChamferMetric<2>    metricA(SignedChamferDistanceImageFilterEnums::Mask::Chamfer34, poseA.Spacing);
+  const ChamferMetric<2>    metricB(SignedChamferDistanceImageFilterEnums::Mask::Chamfer34, poseB.Spacing);
+  const double              muA = std::pow(std::min(poseA.Spacing[0], poseA.Spacing[1]), 2);
+  const double              muB = std::pow(std::min(poseB.Spacing[0], poseB.Spacing[1]), 2);
+  const double              margin = bandMarginPixels * std::max({ poseA.Spacing[0], poseA.Spacing[1],
+                                                                    poseB.Spacing[0], poseB.Spacing[1] });
+
+  if (kind == CorrespondenceFieldKind::PointCorrespondence)
+  {
+    ComputeDiscCorrespondences(geometry, sectionA, sectionB, discsA, discsB);
+    double reach = 0.0;
+    for (const auto * list : { &discsA, &discsB })
+    {
+      for (const auto & d : *list)
+      {
+        if (d.Corresponds)
+        {
+          reach = std::max(reach, std::sqrt(section_math::Dot(d.Vector, d.Vector)));
+        }
+      }
+    }
+    if (reach > 0.0)
+    {
+      result.OnA = correspondence_detail::FillBand(
+        poseA, poseB, direction, sectionA, sectionB, reach + margin, [&](std::size_t i, std::size_t j) {
+          return PointCorrespondence(discsA, metricA, muA, static_cast<double>(i), static_cast<double>(j),
+                                     sectionA.Sample(static_cast<double>(i), static_cast<double>(j)));
+        });
+      result.OnB = correspondence_detail::FillBand(
+        poseB, poseA, direction, sectionB, sectionA, reach + margin, [&](std::size_t i, std::size_t j) {
+          return PointCorrespondence(discsB, metricB, muB, static_cast<double>(i), static_cast<double>(j),
+                                     sectionB.Sample(static_cast<double>(i), static_cast<double>(j)));
+        });
+    }
+  }
+  else
+  {
+    // c(p) = LC_B(p_B) - LC_A(p), in-plane part, on A; the opposite on B.
+    auto vector = [&](const SectionPose & self, const SectionPose & other, const CrossSection & selfSection,
+                      const CrossSection & otherSection, const std::vector<CorrespondingDisc> & selfDiscs,
+                      const std::vector<CorrespondingDisc> & otherDiscs, const ChamferMetric<2> & selfMetric,
+                      const ChamferMetric<2> & otherMetric, double selfMu, double otherMu, double i, double j) {
+      double oi, oj;
+      SectionPairGeometry::Project(self, other, direction, i, j, oi, oj);
+      section_math::Vec3 own, theirs;
+      if (!LocalCentroid(selfDiscs, self, selfMetric, selfMu, i, j, selfSection.Sample(i, j), own) ||
+          !LocalCentroid(otherDiscs, other, otherMetric, otherMu, oi, oj, otherSection.Sample(oi, oj), theirs))
+      {
+        return section_math::Vec3{ 0.0, 0.0, 0.0 };
+      }
+      const section_math::Vec3 d = section_math::Sub(theirs, own);
+      return section_math::Sub(d, section_math::Scale(self.Normal, section_math::Dot(d, self.Normal)));
+    };
+    double reach = 0.0;
+    for (const auto & d : discsA)
+    {
+      const auto v = vector(poseA, poseB, sectionA, sectionB, discsA, discsB, metricA, metricB, muA, muB,
+                            d.Disc.Centre[0], d.Disc.Centre[1]);
+      reach = std::max(reach, std::sqrt(section_math::Dot(v, v)) + d.Disc.Radius);
+    }
+    for (const auto & d : discsB)
+    {
+      const auto v = vector(poseB, poseA, sectionB, sectionA, discsB, discsA, metricB, metricA, muB, muA,
+                            d.Disc.Centre[0], d.Disc.Centre[1]);
+      reach = std::max(reach, std::sqrt(section_math::Dot(v, v)) + d.Disc.Radius);
+    }
+    if (reach > 0.0)
+    {
+      result.OnA = correspondence_detail::FillBand(
+        poseA, poseB, direction, sectionA, sectionB, reach + margin, [&](std::size_t i, std::size_t j) {
+          return vector(poseA, poseB, sectionA, sectionB, discsA, discsB, metricA, metricB, muA, muB,
+                        static_cast<double>(i), static_cast<double>(j));
+        });
+      result.OnB = correspondence_detail::FillBand(
+        poseB, poseA, direction, sectionB, sectionA, reach + margin, [&](std::size_t i, std::size_t j) {
+          return vector(poseB, poseA, sectionB, sectionA, discsB, discsA, metricB, metricA, muB, muA,
+                        static_cast<double>(i), static_cast<double>(j));
+        });
+    }
+  }
+  result.DiscsA = std::move(discsA);
+  result.DiscsB = std::move(discsB);
+  return result;
+}
+
+} // namespace itk
+
+#endif

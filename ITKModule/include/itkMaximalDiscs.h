@@ -1,0 +1,184 @@
+/*=========================================================================
+ *  DiscGuidedInterpolation: region-correspondence shape-based interpolation.
+ *  Licensed under the Apache License, Version 2.0.
+ *=========================================================================*/
+#ifndef itkMaximalDiscs_h
+#define itkMaximalDiscs_h
+
+#include "itkCrossSection.h"
+
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
+namespace itk
+{
+
+/** A maximal disc of a cross-section (paper 3.2.3): its centre in pixel coordinates of the
+ * section grid, its radius in mm (the signed distance at the centre for an internal disc, its
+ * negation for an external one). */
+struct MaximalDisc
+{
+  double Centre[2]{ 0.0, 0.0 };
+  double Radius{ 0.0 };
+  bool   Internal{ true };
+};
+
+/** Parameters of the disc selection rule (our choice; the paper uses "a sub-set of the peaks
+ * and ridges" of the distance transform and defers the rule to an unavailable paper). */
+struct MaximalDiscParameters
+{
+  /** Candidates with a radius below this many pixels (of the finer spacing) are dropped: the
+   * half-pixel discs of a pixelated boundary dilute the correspondence (notes, lesson 7). */
+  double MinimumRadiusPixels{ 1.0 };
+  /** A candidate is kept only if its centre lies outside CoverageFactor x radius of every disc
+   * kept so far (candidates taken in decreasing radius). */
+  double CoverageFactor{ 1.0 };
+  /** Extract external discs (troughs and valleys of the distance: gaps, holes, concavities). */
+  bool External{ true };
+  /** Ridge test: a candidate must stay below every neighbour's disc by this fraction of the
+   * step between them, DT(q) < DT(p) + (1 - RidgeTolerance) w(p, q). 0 is the plain maximal-disc
+   * test; the default 0.5 drops the spurious ridges that the chamfer metric draws between the
+   * seeds of a pixelated boundary (radial lines of ever larger external discs). */
+  double RidgeTolerance{ 0.5 };
+  /** External discs larger than this multiple of the section's largest internal disc are
+   * dropped: a wide gap between far-apart objects says nothing about how they correspond, and
+   * its huge discs, which move a lot between sections, would drag the contours' correspondence
+   * (equation 4 gives external discs half the weight on the contour). Gaps, holes and
+   * concavities of the objects' own scale are kept. 0 keeps all. */
+  double MaximumExternalRadiusRatio{ 2.0 };
+};
+
+/** Maximal discs of a section's signed distance field.
+ *
+ * Candidates: centres of maximal discs of the chamfer transform, pixels p with no neighbour q
+ * such that DT(q) >= DT(p) + w(p, q) (the disc at q would contain the disc at p), with the ridge
+ * tolerance of MaximalDiscParameters. Internal discs come from the positive part, external
+ * discs from the negated negative part. External discs are gathered within the bounding box of
+ * the section's object (our reading of "limited by the size of the distance transformed
+ * area": gaps, holes and concavities lie inside it). Pixels outside the section's box take the
+ * far-point rule, under which no border pixel is ever a candidate: the corners do not become
+ * huge external discs (notes, lesson 6).
+ * Selection: candidates in decreasing radius, each kept when its centre is not covered by a
+ * disc already kept (MaximalDiscParameters). Internal and external discs are selected
+ * separately. An empty section has no discs. */
+inline std::vector<MaximalDisc>
+ExtractMaximalDiscs(const CrossSection & section, const MaximalDiscParameters & parameters = MaximalDiscParameters())
+{
+  std::vector<MaximalDisc> discs;
+  if (section.IsEmpty())
+  {
+    return discs;
+  }
+  const auto &           size = section.GetBoxSize();
+  const auto &           index = section.GetBoxIndex();
+  const auto &           spacing = section.GetPose().Spacing;
+  const ChamferMetric<2> metric(SignedChamferDistanceImageFilterEnums::Mask::Chamfer34, spacing);
+  const double           minimumRadius = parameters.MinimumRadiusPixels * std::min(spacing[0], spacing[1]);
+
+  // The object's bounding box (box coordinates), where external discs are gathered.
+  std::size_t lo[2] = { size[0], size[1] }, hi[2] = { 0, 0 };
+  for (std::size_t j = 0; j < size[1]; ++j)
+  {
+    for (std::size_t i = 0; i < size[0]; ++i)
+    {
+      if (section.GetBoxValue(i, j) > 0.0f)
+      {
+        lo[0] = std::min(lo[0], i);
+        lo[1] = std::min(lo[1], j);
+        hi[0] = std::max(hi[0], i + 1);
+        hi[1] = std::max(hi[1], j + 1);
+      }
+    }
+  }
+  const double keep = 1.0 - parameters.RidgeTolerance;
+  std::vector<MaximalDisc> candidates[2];
+  for (std::size_t j = 0; j < size[1]; ++j)
+  {
+    for (std::size_t i = 0; i < size[0]; ++i)
+    {
+      const double v = section.GetBoxValue(i, j);
+      const bool   internal = v > 0.0;
+      if (!internal && (!parameters.External || i < lo[0] || j < lo[1] || i >= hi[0] || j >= hi[1]))
+      {
+        continue;
+      }
+      const double r = internal ? v : -v; // radius in the field of this disc's kind
+      bool maximal = true;
+      for (const auto & step : metric.GetSteps())
+      {
+        const long ni = static_cast<long>(i) + step.offset[0];
+        const long nj = static_cast<long>(j) + step.offset[1];
+        double     q;
+        if (ni < 0 || nj < 0 || ni >= static_cast<long>(size[0]) || nj >= static_cast<long>(size[1]))
+        {
+          // Far-point rule: the neighbour beyond the box is one step farther from the boundary
+          // on the outside, one step nearer on the inside.
+          q = r + (internal ? -step.weight : step.weight);
+        }
+        else
+        {
+          const double nv = section.GetBoxValue(static_cast<std::size_t>(ni), static_cast<std::size_t>(nj));
+          q = internal ? nv : -nv;
+        }
+        if (q >= r + keep * step.weight - 1e-6 * step.weight)
+        {
+          maximal = false;
+          break;
+        }
+      }
+      if (maximal)
+      {
+        MaximalDisc d;
+        d.Centre[0] = static_cast<double>(i + index[0]);
+        d.Centre[1] = static_cast<double>(j + index[1]);
+        d.Radius = r;
+        d.Internal = internal;
+        candidates[internal ? 0 : 1].push_back(d);
+      }
+    }
+  }
+  if (parameters.MaximumExternalRadiusRatio > 0.0)
+  {
+    double largest = 0.0;
+    for (const auto & c : candidates[0])
+    {
+      largest = std::max(largest, c.Radius);
+    }
+    const double limit = parameters.MaximumExternalRadiusRatio * largest;
+    auto &       external = candidates[1];
+    external.erase(std::remove_if(external.begin(), external.end(),
+                                  [limit](const MaximalDisc & d) { return d.Radius > limit; }),
+                   external.end());
+  }
+  for (auto & list : candidates)
+  {
+    std::stable_sort(list.begin(), list.end(),
+                     [](const MaximalDisc & a, const MaximalDisc & b) { return a.Radius > b.Radius; });
+    const std::size_t first = discs.size();
+    // Discs below the minimum radius are kept only where no kept disc is near (within its
+    // coverage plus twice the minimum radius): a region too small for any larger disc, such as
+    // a tube's thin end, still gets one disc and so can correspond (our choice).
+    for (const auto & c : list)
+    {
+      const bool small = c.Radius < minimumRadius;
+      bool       covered = false;
+      for (std::size_t k = first; k < discs.size() && !covered; ++k)
+      {
+        const double dx = (c.Centre[0] - discs[k].Centre[0]) * spacing[0];
+        const double dy = (c.Centre[1] - discs[k].Centre[1]) * spacing[1];
+        const double reach = parameters.CoverageFactor * discs[k].Radius + (small ? 2.0 * minimumRadius : 0.0);
+        covered = std::sqrt(dx * dx + dy * dy) < reach;
+      }
+      if (!covered)
+      {
+        discs.push_back(c);
+      }
+    }
+  }
+  return discs;
+}
+
+} // namespace itk
+
+#endif

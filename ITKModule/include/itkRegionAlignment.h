@@ -1,0 +1,359 @@
+/*=========================================================================
+ *  DiscGuidedInterpolation: region-correspondence shape-based interpolation.
+ *  Licensed under the Apache License, Version 2.0.
+ *=========================================================================*/
+#ifndef itkRegionAlignment_h
+#define itkRegionAlignment_h
+
+#include "itkDiscCorrespondence.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <vector>
+
+namespace itk
+{
+
+/** A connected region (8-connected pixels inside the object) of a section. */
+struct SectionRegion
+{
+  std::vector<std::array<std::size_t, 2>> Pixels; // section-grid pixel coordinates
+  double                                  Centroid[2]{ 0.0, 0.0 };
+  double                                  Lo[2]{ 0.0, 0.0 }; // bounding box, pixel coordinates
+  double                                  Hi[2]{ 0.0, 0.0 };
+};
+
+/** The connected regions of a section (inside: signed distance > 0) and the region label of
+ * every pixel of its box (-1 outside). */
+struct SectionRegions
+{
+  std::vector<SectionRegion> Regions;
+  std::vector<int>           Label; // over the section's box
+  std::array<std::size_t, 2> BoxIndex{ { 0, 0 } };
+  std::array<std::size_t, 2> BoxSize{ { 0, 0 } };
+
+  int
+  LabelAt(double i, double j) const
+  {
+    const long x = std::lround(i) - static_cast<long>(BoxIndex[0]);
+    const long y = std::lround(j) - static_cast<long>(BoxIndex[1]);
+    if (x < 0 || y < 0 || x >= static_cast<long>(BoxSize[0]) || y >= static_cast<long>(BoxSize[1]))
+    {
+      return -1;
+    }
+    return Label[static_cast<std::size_t>(x) + static_cast<std::size_t>(y) * BoxSize[0]];
+  }
+
+  /** The region nearest to a point (by the distance to its pixels), -1 if there is none. */
+  int
+  Nearest(double i, double j, const std::array<double, 2> & spacing) const
+  {
+    const int inside = LabelAt(i, j);
+    if (inside >= 0)
+    {
+      return inside;
+    }
+    int    best = -1;
+    double bestD = std::numeric_limits<double>::max();
+    for (std::size_t r = 0; r < Regions.size(); ++r)
+    {
+      for (const auto & p : Regions[r].Pixels)
+      {
+        const double dx = (static_cast<double>(p[0]) - i) * spacing[0];
+        const double dy = (static_cast<double>(p[1]) - j) * spacing[1];
+        const double d = dx * dx + dy * dy;
+        if (d < bestD)
+        {
+          bestD = d;
+          best = static_cast<int>(r);
+        }
+      }
+    }
+    return best;
+  }
+};
+
+inline SectionRegions
+FindSectionRegions(const CrossSection & section)
+{
+  SectionRegions result;
+  result.BoxIndex = section.GetBoxIndex();
+  result.BoxSize = section.GetBoxSize();
+  const auto & size = result.BoxSize;
+  result.Label.assign(size[0] * size[1], -1);
+  if (section.IsEmpty())
+  {
+    return result;
+  }
+  std::vector<std::size_t> stack;
+  for (std::size_t start = 0; start < result.Label.size(); ++start)
+  {
+    if (result.Label[start] >= 0 || !(section.GetBoxValue(start % size[0], start / size[0]) > 0.0f))
+    {
+      continue;
+    }
+    const int     label = static_cast<int>(result.Regions.size());
+    SectionRegion region;
+    region.Lo[0] = region.Lo[1] = std::numeric_limits<double>::max();
+    region.Hi[0] = region.Hi[1] = std::numeric_limits<double>::lowest();
+    stack.assign(1, start);
+    result.Label[start] = label;
+    while (!stack.empty())
+    {
+      const std::size_t p = stack.back();
+      stack.pop_back();
+      const std::size_t i = p % size[0], j = p / size[0];
+      const std::size_t gi = i + result.BoxIndex[0], gj = j + result.BoxIndex[1];
+      region.Pixels.push_back({ gi, gj });
+      region.Centroid[0] += static_cast<double>(gi);
+      region.Centroid[1] += static_cast<double>(gj);
+      region.Lo[0] = std::min(region.Lo[0], static_cast<double>(gi));
+      region.Lo[1] = std::min(region.Lo[1], static_cast<double>(gj));
+      region.Hi[0] = std::max(region.Hi[0], static_cast<double>(gi));
+      region.Hi[1] = std::max(region.Hi[1], static_cast<double>(gj));
+      for (int dj = -1; dj <= 1; ++dj)
+      {
+        for (int di = -1; di <= 1; ++di)
+        {
+          const long ni = static_cast<long>(i) + di, nj = static_cast<long>(j) + dj;
+          if (ni < 0 || nj < 0 || ni >= static_cast<long>(size[0]) || nj >= static_cast<long>(size[1]))
+          {
+            continue;
+          }
+          const std::size_t q = static_cast<std::size_t>(ni) + static_cast<std::size_t>(nj) * size[0];
+          if (result.Label[q] < 0 && section.GetBoxValue(static_cast<std::size_t>(ni), static_cast<std::size_t>(nj)) > 0.0f)
+          {
+            result.Label[q] = label;
+            stack.push_back(q);
+          }
+        }
+      }
+    }
+    region.Centroid[0] /= static_cast<double>(region.Pixels.size());
+    region.Centroid[1] /= static_cast<double>(region.Pixels.size());
+    result.Regions.push_back(std::move(region));
+  }
+  return result;
+}
+
+/** Parameters of the region matching of the alignment extension (our choice). */
+struct RegionAlignmentParameters
+{
+  /** Two regions can match only if their areas differ by less than this factor... */
+  double MaximumAreaRatio{ 20.0 };
+  /** ...and, once their centroids coincide, at least this fraction of the smaller one lies in
+   * the larger (a tube's thin end still matches the tube). */
+  double MinimumAlignedOverlap{ 0.5 };
+  /** A match must be unambiguous: the second-nearest region of the other section must lie at
+   * least this many times farther (plus one pixel) than the nearest. Branchings, where one
+   * region faces two alike at the same distance, keep no prior and rely on the discs. */
+  double AmbiguityRatio{ 1.5 };
+  /** Regions that already overlap by this fraction of the larger one, as they lie, need no
+   * prior: the disc correspondences handle them, and a prior would only add risk where shapes
+   * change (branching vessels). The prior is for sections that overlap little or not at all. */
+  double MaximumOverlapForPrior{ 0.5 };
+  /** The translation is refined to align the two regions' distance maps best (least mean
+   * absolute difference over both regions' pixels, from the centroids' translation by a local
+   * search down to a quarter pixel), and kept only if it brings that difference below this
+   * fraction of the difference without translation. */
+  double MinimumImprovement{ 0.5 };
+};
+
+/** A matched pair of regions and the translation (physical, A towards B) that aligns them. */
+struct RegionMatch
+{
+  int                RegionA{ -1 };
+  int                RegionB{ -1 };
+  section_math::Vec3 Translation{ { 0.0, 0.0, 0.0 } };
+};
+
+/** Region-level alignment of two neighbouring sections (our extension beyond the paper): each
+ * region of A is matched with the region of B that has a compatible area and shape (the smaller
+ * mostly inside the larger once their centroids are aligned), is the nearest such region, is unambiguously nearer than any other
+ * region of B, and reciprocally, and does not already overlap it much. The translation that
+ * best aligns the pair's distance maps (from the centroids' translation) is the prior that the
+ * disc correspondences then refine locally; it is dropped unless it aligns them clearly better
+ * than no translation. */
+inline std::vector<RegionMatch>
+MatchRegions(const CrossSection & sectionA, const SectionRegions & regionsA, const CrossSection & sectionB,
+             const SectionRegions & regionsB, const RegionAlignmentParameters & parameters = RegionAlignmentParameters())
+{
+  std::vector<RegionMatch> matches;
+  const auto &             poseA = sectionA.GetPose();
+  const auto &             poseB = sectionB.GetPose();
+  const SectionPairGeometry geometry(poseA, poseB);
+  const std::size_t        na = regionsA.Regions.size(), nb = regionsB.Regions.size();
+  if (na == 0 || nb == 0)
+  {
+    return matches;
+  }
+  // B's regions in A's pixel coordinates: centroids, and each pixel.
+  std::vector<std::array<double, 2>>              centroidB(nb);
+  std::vector<std::vector<std::array<long, 2>>> pixelsB(nb);
+  for (std::size_t b = 0; b < nb; ++b)
+  {
+    const auto & r = regionsB.Regions[b];
+    geometry.BToA(r.Centroid[0], r.Centroid[1], centroidB[b][0], centroidB[b][1]);
+    for (const auto & p : r.Pixels)
+    {
+      double ai, aj;
+      geometry.BToA(static_cast<double>(p[0]), static_cast<double>(p[1]), ai, aj);
+      pixelsB[b].push_back({ std::lround(ai - centroidB[b][0]), std::lround(aj - centroidB[b][1]) });
+    }
+    std::sort(pixelsB[b].begin(), pixelsB[b].end());
+    pixelsB[b].erase(std::unique(pixelsB[b].begin(), pixelsB[b].end()), pixelsB[b].end());
+  }
+  auto distance = [&](std::size_t a, std::size_t b) {
+    const double dx = (centroidB[b][0] - regionsA.Regions[a].Centroid[0]) * poseA.Spacing[0];
+    const double dy = (centroidB[b][1] - regionsA.Regions[a].Centroid[1]) * poseA.Spacing[1];
+    return std::sqrt(dx * dx + dy * dy);
+  };
+  // Overlap of a region of A with a region of B as they lie (B projected onto A).
+  auto overlapAsTheyLie = [&](std::size_t a, std::size_t b) {
+    const auto & ra = regionsA.Regions[a];
+    std::size_t  overlap = 0;
+    const long   ox = std::lround(centroidB[b][0]), oy = std::lround(centroidB[b][1]);
+    const double fx = centroidB[b][0] - static_cast<double>(ox), fy = centroidB[b][1] - static_cast<double>(oy);
+    for (const auto & p : ra.Pixels)
+    {
+      const std::array<long, 2> key{ std::lround(static_cast<double>(p[0]) - static_cast<double>(ox) - fx),
+                                     std::lround(static_cast<double>(p[1]) - static_cast<double>(oy) - fy) };
+      overlap += std::binary_search(pixelsB[b].begin(), pixelsB[b].end(), key);
+    }
+    return static_cast<double>(overlap) /
+           static_cast<double>(std::max(ra.Pixels.size(), pixelsB[b].size()));
+  };
+  auto alike = [&](std::size_t a, std::size_t b) {
+    const auto & ra = regionsA.Regions[a];
+    const double areaA = static_cast<double>(ra.Pixels.size());
+    const double areaB = static_cast<double>(pixelsB[b].size());
+    if (areaA > parameters.MaximumAreaRatio * areaB || areaB > parameters.MaximumAreaRatio * areaA)
+    {
+      return false;
+    }
+    std::size_t overlap = 0;
+    for (const auto & p : ra.Pixels)
+    {
+      const std::array<long, 2> key{ std::lround(static_cast<double>(p[0]) - ra.Centroid[0]),
+                                     std::lround(static_cast<double>(p[1]) - ra.Centroid[1]) };
+      overlap += std::binary_search(pixelsB[b].begin(), pixelsB[b].end(), key);
+    }
+    return static_cast<double>(overlap) >= parameters.MinimumAlignedOverlap * std::min(areaA, areaB);
+  };
+  const double pixel = std::max(poseA.Spacing[0], poseA.Spacing[1]);
+  // The unambiguous nearest partner of each region, from either side.
+  auto partner = [&](std::size_t self, bool fromA) {
+    const std::size_t n = fromA ? nb : na;
+    int               best = -1;
+    double            d1 = std::numeric_limits<double>::max(), d2 = std::numeric_limits<double>::max();
+    for (std::size_t o = 0; o < n; ++o)
+    {
+      const double d = fromA ? distance(self, o) : distance(o, self);
+      if (d < d1)
+      {
+        d2 = d1;
+        d1 = d;
+        best = static_cast<int>(o);
+      }
+      else if (d < d2)
+      {
+        d2 = d;
+      }
+    }
+    if (best < 0 || d2 < parameters.AmbiguityRatio * d1 + pixel)
+    {
+      return -1;
+    }
+    const bool ok = fromA ? alike(self, static_cast<std::size_t>(best)) : alike(static_cast<std::size_t>(best), self);
+    return ok ? best : -1;
+  };
+  for (std::size_t a = 0; a < na; ++a)
+  {
+    const int b = partner(a, true);
+    if (b < 0 || partner(static_cast<std::size_t>(b), false) != static_cast<int>(a) ||
+        overlapAsTheyLie(a, static_cast<std::size_t>(b)) >= parameters.MaximumOverlapForPrior)
+    {
+      continue;
+    }
+    // Disagreement of the two distance maps over both regions with B moved by (ti, tj) pixels
+    // of A: |D_A(p) - D_B(p + t)| on A's pixels, |D_B(q) - D_A(q - t)| on B's.
+    const auto & ra = regionsA.Regions[a];
+    const auto & rb = regionsB.Regions[static_cast<std::size_t>(b)];
+    auto cost = [&](double ti, double tj) {
+      double sum = 0.0;
+      for (const auto & p : ra.Pixels)
+      {
+        double bi, bj;
+        geometry.AToB(static_cast<double>(p[0]) + ti, static_cast<double>(p[1]) + tj, bi, bj);
+        sum += std::abs(sectionA.Sample(static_cast<double>(p[0]), static_cast<double>(p[1])) - sectionB.Sample(bi, bj)) /
+               static_cast<double>(ra.Pixels.size());
+      }
+      for (const auto & q : rb.Pixels)
+      {
+        double ai, aj;
+        geometry.BToA(static_cast<double>(q[0]), static_cast<double>(q[1]), ai, aj);
+        sum += std::abs(sectionB.Sample(static_cast<double>(q[0]), static_cast<double>(q[1])) - sectionA.Sample(ai - ti, aj - tj)) /
+               static_cast<double>(rb.Pixels.size());
+      }
+      return sum;
+    };
+    double ti = centroidB[b][0] - ra.Centroid[0];
+    double tj = centroidB[b][1] - ra.Centroid[1];
+    double best = cost(ti, tj);
+    for (double step = 1.0; step >= 0.25; step *= 0.5)
+    {
+      for (bool moved = true; moved;)
+      {
+        moved = false;
+        for (const auto & d : { std::array<double, 2>{ 1, 0 }, std::array<double, 2>{ -1, 0 },
+                                std::array<double, 2>{ 0, 1 }, std::array<double, 2>{ 0, -1 } })
+        {
+          const double c = cost(ti + step * d[0], tj + step * d[1]);
+          if (c < best - 1e-9)
+          {
+            best = c;
+            ti += step * d[0];
+            tj += step * d[1];
+            moved = true;
+          }
+        }
+      }
+    }
+    if (!(best < parameters.MinimumImprovement * cost(0.0, 0.0)))
+    {
+      continue;
+    }
+    RegionMatch m;
+    m.RegionA = static_cast<int>(a);
+    m.RegionB = b;
+    m.Translation = SectionPairGeometry::ToPhysicalVector(poseA, ti, tj);
+    matches.push_back(m);
+  }
+  return matches;
+}
+
+/** Sets the prior of every disc: the translation of the matched region it lies in (internal
+ * discs) or nearest to (external discs), towards the other section; zero where that region
+ * has no match. `towardsB` is false for B's discs (the prior then points towards A). */
+inline void
+SetAlignmentPriors(std::vector<CorrespondingDisc> & discs, const SectionRegions & regions,
+                   const std::vector<RegionMatch> & matches, const std::array<double, 2> & spacing, bool towardsB)
+{
+  for (auto & d : discs)
+  {
+    d.Prior = { 0.0, 0.0, 0.0 };
+    const int region = regions.Nearest(d.Disc.Centre[0], d.Disc.Centre[1], spacing);
+    for (const auto & m : matches)
+    {
+      if ((towardsB ? m.RegionA : m.RegionB) == region && region >= 0)
+      {
+        d.Prior = towardsB ? m.Translation : section_math::Scale(m.Translation, -1.0);
+      }
+    }
+  }
+}
+
+} // namespace itk
+
+#endif
