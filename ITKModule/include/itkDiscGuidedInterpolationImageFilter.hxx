@@ -586,17 +586,24 @@ DiscGuidedInterpolationImageFilter<TLabelImage>::GenerateData()
   // interpolated keep their value.
   const InterpolatedLabelFunction<LabelType> function(&sequence, &unionSections, labels, &labelSections, guidance);
   auto sample = [&](const RegionType & region) {
-    SampleOnImageGrid(
+    SampleRowsOnImageGrid(
       output,
       region,
-      [&](const section_math::Vec3 & x, const typename LabelImageType::IndexType & index) {
-        const LabelType original = input->GetPixel(index);
-        if (original != LabelType{} && !std::binary_search(labels.begin(), labels.end(), original))
-        {
-          return original;
-        }
-        double unionDistance;
-        return function.Evaluate(x, unionDistance);
+      [&](const section_math::Vec3 &                 x0,
+          const section_math::Vec3 &                 dx,
+          const typename LabelImageType::IndexType & index,
+          SizeValueType                              n,
+          LabelType *                                out) {
+        const LabelType * original = input->GetBufferPointer() + input->ComputeOffset(index);
+        function.EvaluateRow(x0, dx, n, out, [&](std::size_t s) {
+          const LabelType v = original[s];
+          if (v != LabelType{} && !std::binary_search(labels.begin(), labels.end(), v))
+          {
+            out[s] = v;
+            return true;
+          }
+          return false;
+        });
       },
       this);
   };

@@ -154,14 +154,71 @@ public:
     const double sa = bestA / ca; // x - sa d lies on plane A
     const double sb = bestB / cb; // x - sb d lies on plane B (sb <= 0)
     ray.Pair = bestPair;
-    ray.T = Quantize(sa - sb > 0.0 ? sa / (sa - sb) : 0.0);
+    ray.T = sa - sb > 0.0 ? sa / (sa - sb) : 0.0;
     pa.ToPixel(section_math::Sub(x, section_math::Scale(d, sa)), ray.A[0], ray.A[1]);
     pb.ToPixel(section_math::Sub(x, section_math::Scale(d, sb)), ray.B[0], ray.B[1]);
+    QuantizeRay(ray);
+    return true;
+  }
+
+  /** For a row of points x0 + s dx (s = 0, 1, ...) that runs parallel to every plane of a
+   * parallel sequence, the rays share their pair and fraction, and their points move by fixed
+   * pixel steps on each plane: fills `row` with the ray of x0 (unquantized) and the steps; false
+   * where the row crosses planes (or the sequence is not parallel). RayAt then gives the ray of
+   * any point of the row with the same quantization as ComputeRay. */
+  bool
+  ComputeRowRays(const Vec3 & x0, const Vec3 & dx, Ray & row, double stepA[2], double stepB[2]) const
+  {
+    if (!m_Parallel || m_Poses.empty())
+    {
+      return false;
+    }
+    const double along = section_math::Dot(m_Poses[0].Normal, dx);
+    if (std::abs(along) > 1e-12 * std::sqrt(section_math::Dot(dx, dx)))
+    {
+      return false;
+    }
+    if (!this->ComputeRay(x0, row))
+    {
+      return false;
+    }
+    // Recompute the unquantized start (ComputeRay quantized it).
+    const SectionPose & pa = m_Poses[row.Pair];
+    const SectionPose & pb = m_Poses[row.Pair + 1];
+    const Vec3          d = section_math::Add(pa.Normal, pb.Normal);
+    const double        sa = Snap(pa.Height(x0)) / section_math::Dot(pa.Normal, d);
+    const double        sb = Snap(pb.Height(x0)) / section_math::Dot(pb.Normal, d);
+    row.T = sa - sb > 0.0 ? sa / (sa - sb) : 0.0;
+    pa.ToPixel(section_math::Sub(x0, section_math::Scale(d, sa)), row.A[0], row.A[1]);
+    pb.ToPixel(section_math::Sub(x0, section_math::Scale(d, sb)), row.B[0], row.B[1]);
+    stepA[0] = section_math::Dot(pa.Axis[0], dx) / pa.Spacing[0];
+    stepA[1] = section_math::Dot(pa.Axis[1], dx) / pa.Spacing[1];
+    stepB[0] = section_math::Dot(pb.Axis[0], dx) / pb.Spacing[0];
+    stepB[1] = section_math::Dot(pb.Axis[1], dx) / pb.Spacing[1];
+    return true;
+  }
+
+  /** The ray of point s of a row prepared by ComputeRowRays. */
+  static Ray
+  RayAt(const Ray & row, const double stepA[2], const double stepB[2], double s)
+  {
+    Ray ray = row;
+    ray.A[0] += s * stepA[0];
+    ray.A[1] += s * stepA[1];
+    ray.B[0] += s * stepB[0];
+    ray.B[1] += s * stepB[1];
+    QuantizeRay(ray);
+    return ray;
+  }
+
+  static void
+  QuantizeRay(Ray & ray)
+  {
+    ray.T = Quantize(ray.T);
     for (double * c : { &ray.A[0], &ray.A[1], &ray.B[0], &ray.B[1] })
     {
       *c = Quantize(*c);
     }
-    return true;
   }
 
   /** Rounds to a multiple of 2^-24, so that the rounding noise of the physical-space round
@@ -264,6 +321,79 @@ public:
     {
       return -std::numeric_limits<double>::infinity();
     }
+    return this->UnionDistanceOnRay(ray);
+  }
+
+  /** The interpolated label at x (0 outside); `unionDistance` receives the union's distance
+   * (-infinity outside the span of the sections). */
+  TLabel
+  Evaluate(const Vec3 & x, double & unionDistance) const
+  {
+    SectionSequence::Ray ray;
+    if (!m_Sequence->ComputeRay(x, ray))
+    {
+      unionDistance = -std::numeric_limits<double>::infinity();
+      return TLabel{};
+    }
+    return this->EvaluateOnRay(ray, unionDistance);
+  }
+
+  /** The label at x and the union distance, from a ray already computed for x. */
+  TLabel
+  EvaluateOnRay(SectionSequence::Ray & ray, double & unionDistance) const
+  {
+    const SectionSequence::Ray plain = ray;
+    unionDistance = this->UnionDistanceOnRay(ray);
+    if (!(unionDistance > 0.0))
+    {
+      return TLabel{};
+    }
+    if (m_Labels.size() == 1)
+    {
+      return m_Labels[0];
+    }
+    return this->BestLabel(m_Guidance.Centroid ? plain : ray);
+  }
+
+  /** The labels of a row of points x0 + s dx, s = 0 .. n-1, written to `out` where `keep` is
+   * false; rows parallel to the planes of a parallel sequence share the ray's pair and move its
+   * points by fixed steps (the same rays, quantized alike, as point by point). */
+  template <typename TKeep>
+  void
+  EvaluateRow(const Vec3 & x0, const Vec3 & dx, std::size_t n, TLabel * out, TKeep keep) const
+  {
+    SectionSequence::Ray row;
+    double               stepA[2], stepB[2];
+    if (m_Sequence->ComputeRowRays(x0, dx, row, stepA, stepB))
+    {
+      for (std::size_t s = 0; s < n; ++s)
+      {
+        if (keep(s))
+        {
+          continue;
+        }
+        SectionSequence::Ray ray = SectionSequence::RayAt(row, stepA, stepB, static_cast<double>(s));
+        double               unionDistance;
+        out[s] = this->EvaluateOnRay(ray, unionDistance);
+      }
+      return;
+    }
+    for (std::size_t s = 0; s < n; ++s)
+    {
+      if (keep(s))
+      {
+        continue;
+      }
+      const Vec3 x = section_math::Add(x0, section_math::Scale(dx, static_cast<double>(s)));
+      double     unionDistance;
+      out[s] = this->Evaluate(x, unionDistance);
+    }
+  }
+
+private:
+  double
+  UnionDistanceOnRay(SectionSequence::Ray & ray) const
+  {
     const auto & poses = m_Sequence->GetPoses();
     if (m_Guidance.Centroid)
     {
@@ -276,25 +406,9 @@ public:
     return InterpolateAlongRay(ray, (*m_Union)[ray.Pair], (*m_Union)[ray.Pair + 1]);
   }
 
-  /** The interpolated label at x (0 outside); `unionDistance` receives the union's distance
-   * (-infinity outside the span of the sections). */
   TLabel
-  Evaluate(const Vec3 & x, double & unionDistance) const
+  BestLabel(const SectionSequence::Ray & ray) const
   {
-    SectionSequence::Ray ray;
-    unionDistance = this->UnionDistance(x, ray);
-    if (!(unionDistance > 0.0))
-    {
-      return TLabel{};
-    }
-    if (m_Labels.size() == 1)
-    {
-      return m_Labels[0];
-    }
-    if (m_Guidance.Centroid)
-    {
-      m_Sequence->ComputeRay(x, ray); // labels along the plain ray
-    }
     TLabel best = m_Labels[0];
     double bestValue = -std::numeric_limits<double>::infinity();
     for (std::size_t l = 0; l < m_Labels.size(); ++l)
@@ -310,7 +424,6 @@ public:
     return best;
   }
 
-private:
   const SectionSequence *                        m_Sequence;
   const std::vector<CrossSection> *              m_Union;
   std::vector<TLabel>                            m_Labels;
