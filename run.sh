@@ -8,7 +8,7 @@ set -euo pipefail
 cd "$(dirname "$0")"
 mode="${1:-demo}"
 
-packages=(cmake make g++ libinsighttoolkit5-dev libtclap-dev libgtest-dev)
+packages=(cmake make g++ libinsighttoolkit5-dev libvtk9-dev libtclap-dev nlohmann-json3-dev libgtest-dev)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
@@ -30,8 +30,9 @@ case "$mode" in
   demo)
     mkdir -p demo
     build/bin/DiscGuidedInterpolationPhantom --shape y-branch --size 96 --every 8 demo/truth.nrrd demo/sparse.nrrd
-    build/bin/DiscGuidedInterpolation demo/sparse.nrrd demo/dense.nrrd
-    echo "Wrote demo/dense.nrrd (dense label map) from demo/sparse.nrrd (every 8th slice of demo/truth.nrrd)."
+    build/bin/DiscGuidedInterpolation demo/sparse.nrrd demo/dense.nrrd --surface demo/surface.vtk --report demo/report.json
+    echo "Wrote demo/dense.nrrd (dense label map), demo/surface.vtk (closed surface) and demo/report.json (volumes)"
+    echo "from demo/sparse.nrrd (every 8th slice of demo/truth.nrrd)."
     build/bin/DiscGuidedInterpolationEvaluate --truth demo/truth.nrrd --every 8
     ;;
   test)

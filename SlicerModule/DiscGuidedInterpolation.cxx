@@ -8,15 +8,22 @@
 // bad input one line on stderr and exit 1, and no output file.
 #include "dgiDebugPictures.h"
 #include "dgiImageIO.h"
+#include "dgiSurfaceIO.h"
 #include "itkDiscGuidedInterpolationImageFilter.h"
 
 #include "itkImageRegionConstIterator.h"
 #include "itkImageRegionIterator.h"
 #include "itkMultiThreaderBase.h"
 
+#include <nlohmann/json.hpp>
 #include <tclap/CmdLine.h>
 
+#include <chrono>
+#include <fstream>
+#include <map>
+
 #include <cctype>
+#include <filesystem>
 #include <cmath>
 #include <iostream>
 #include <limits>
@@ -37,7 +44,98 @@ struct Options
   std::vector<long long> slices;
   int                    threads = 0;
   std::string            debugDir;
+  std::string            surface;
+  double                 surfaceSpacing = 0.0;
+  bool                   plainSurface = false;
+  std::string            report;
 };
+
+/** Writes the surfaces and the JSON report of a finished filter. */
+template <typename TFilter>
+void
+WriteSurfacesAndReport(const TFilter * filter, const Options & options, double seconds)
+{
+  using LabelType = typename TFilter::LabelType;
+  const auto * output = filter->GetOutput();
+  const auto & labels = filter->GetUsedLabels();
+  const auto & spacing = output->GetSpacing();
+  const double voxel = spacing[0] * spacing[1] * spacing[2];
+  std::map<LabelType, std::size_t> counts;
+  {
+    const LabelType * p = output->GetBufferPointer();
+    const std::size_t n = output->GetBufferedRegion().GetNumberOfPixels();
+    for (std::size_t i = 0; i < n; ++i)
+    {
+      if (p[i] != LabelType{})
+      {
+        ++counts[p[i]];
+      }
+    }
+  }
+  std::vector<std::string> surfaceFiles;
+  if (!options.surface.empty())
+  {
+    const auto & surfaces = filter->GetSurfaces();
+    for (std::size_t l = 0; l < surfaces.size(); ++l)
+    {
+      const std::string path = labels.size() == 1 ? options.surface
+                                                  : dgi::LabelSurfacePath(options.surface, static_cast<long long>(labels[l]));
+      dgi::WriteSurface(surfaces[l], path);
+      surfaceFiles.push_back(path);
+    }
+  }
+  if (options.report.empty())
+  {
+    return;
+  }
+  nlohmann::json report;
+  report["tool"] = "DiscGuidedInterpolation";
+  report["version"] = DGI_VERSION;
+  report["input"] = options.input;
+  report["output"] = options.output;
+  report["method"] = TFilter::MethodToString(filter->GetMethod());
+  report["slice_axis"] = filter->GetUsedSliceAxis();
+  report["annotated_slices"] = filter->GetUsedSlices();
+  const auto & dp = filter->GetDiscParameters();
+  report["parameters"] = { { "minimum_disc_radius_pixels", dp.MinimumRadiusPixels },
+                           { "disc_coverage_factor", dp.CoverageFactor },
+                           { "external_discs", dp.External },
+                           { "ridge_tolerance", dp.RidgeTolerance },
+                           { "maximum_external_radius_ratio", dp.MaximumExternalRadiusRatio },
+                           { "band_margin_pixels", filter->GetBandMarginPixels() },
+                           { "surface_spacing_mm", options.surfaceSpacing },
+                           { "surface_regularised", !options.plainSurface } };
+  report["seconds"] = { { "total", seconds }, { "surfaces", filter->GetSurfaceSeconds() } };
+  nlohmann::json perLabel = nlohmann::json::array();
+  for (std::size_t l = 0; l < labels.size(); ++l)
+  {
+    nlohmann::json entry;
+    entry["label"] = static_cast<long long>(labels[l]);
+    entry["voxels"] = counts[labels[l]];
+    entry["voxel_volume_mm3"] = static_cast<double>(counts[labels[l]]) * voxel;
+    if (l < filter->GetSurfaces().size())
+    {
+      const auto & mesh = filter->GetSurfaces()[l];
+      entry["mesh_volume_mm3"] = mesh.Volume();
+      entry["triangles"] = mesh.Triangles.size();
+      entry["vertices"] = mesh.Points.size();
+      if (l < surfaceFiles.size())
+      {
+        entry["surface"] = surfaceFiles[l];
+      }
+    }
+    perLabel.push_back(entry);
+  }
+  report["labels"] = perLabel;
+  dgi::WriteAtomically(options.report, [&report](const std::string & path) {
+    std::ofstream out(path);
+    out << report.dump(2) << std::endl;
+    if (!out)
+    {
+      throw dgi::InputError("cannot write the report");
+    }
+  });
+}
 
 template <typename TPixel>
 std::vector<TPixel>
@@ -79,7 +177,13 @@ Interpolate(const typename itk::Image<TPixel, 3>::Pointer & image, const Options
     filter->SetNumberOfWorkUnits(static_cast<itk::ThreadIdType>(options.threads));
   }
   filter->SetKeepIntermediates(!options.debugDir.empty());
+  filter->SetComputeSurfaces(!options.surface.empty() || !options.report.empty());
+  filter->SetSurfaceSpacing(options.surfaceSpacing);
+  itk::MarchingTetrahedraParameters surfaceParameters;
+  surfaceParameters.Regularise = !options.plainSurface;
+  filter->SetSurfaceParameters(surfaceParameters);
   filter->SetInput(image);
+  const auto start = std::chrono::steady_clock::now();
   try
   {
     filter->Update();
@@ -109,6 +213,8 @@ Interpolate(const typename itk::Image<TPixel, 3>::Pointer & image, const Options
                 << " (" << counts.size() << " sections)" << std::endl;
     }
   }
+  WriteSurfacesAndReport(filter.GetPointer(), options,
+                         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
   return filter->GetOutput();
 }
 
@@ -167,6 +273,17 @@ Run(const Options & options)
 {
   const dgi::ImageHeader header = dgi::ReadLabelMapHeader(options.input);
   dgi::CheckOutputPath(options.output, { options.input });
+  for (const std::string & extra : { options.surface, options.report })
+  {
+    if (!extra.empty())
+    {
+      const auto parent = std::filesystem::path(extra).parent_path();
+      if (!parent.empty() && !std::filesystem::is_directory(parent))
+      {
+        throw dgi::InputError("output folder does not exist: " + parent.string());
+      }
+    }
+  }
   using C = itk::IOComponentEnum;
   switch (header.ComponentType)
   {
@@ -230,6 +347,20 @@ main(int argc, char * argv[])
                                           "Write PNG pictures of section pairs, their maximal discs, disc "
                                           "correspondences and point-correspondence field into this folder.",
                                           false, "", "DIR", cmd);
+    TCLAP::ValueArg<std::string> surface(
+      "", "surface",
+      "Write the closed surface (regularised marching tetrahedra on a BCC lattice) to this model file: .vtk, "
+      ".vtp, .stl, .obj or .ply, LPS coordinates. With several labels, one file per label: name-label<L>.ext.",
+      false, "", "FILE", cmd);
+    TCLAP::ValueArg<double> surfaceSpacing("", "surface-spacing",
+                                           "Cell size of the surface lattice in mm (default: the finest input spacing).",
+                                           false, 0.0, "MM", cmd);
+    TCLAP::SwitchArg plainSurface("", "plain-surface",
+                                  "Plain marching tetrahedra, without regularisation (for comparison).", cmd, false);
+    TCLAP::ValueArg<std::string> report("", "report",
+                                        "Write a JSON report: per label voxel volume, mesh volume, triangles; "
+                                        "method, parameters and timings.",
+                                        false, "", "FILE.json", cmd);
     TCLAP::ValueArg<int> threads("", "threads", "Number of threads (default: all cores).", false, 0, "N", cmd);
     TCLAP::UnlabeledValueArg<std::string> input("input", "Sparse label map (.nrrd, .nii, .nii.gz, .mha, .mhd).", true,
                                                 "", "INPUT", cmd);
@@ -298,6 +429,19 @@ main(int argc, char * argv[])
       }
     }
     options.debugDir = debugDir.getValue();
+    options.surface = surface.getValue();
+    options.surfaceSpacing = surfaceSpacing.getValue();
+    options.plainSurface = plainSurface.getValue();
+    options.report = report.getValue();
+    if (surfaceSpacing.isSet() && !(options.surfaceSpacing > 0.0 && std::isfinite(options.surfaceSpacing)))
+    {
+      throw dgi::InputError("--surface-spacing must be a positive number of mm; got " +
+                            std::to_string(options.surfaceSpacing));
+    }
+    if (!options.surface.empty() && !dgi::IsModelFile(options.surface))
+    {
+      throw dgi::InputError("--surface " + options.surface + " has an unsupported extension; use .vtk, .vtp, .stl, .obj or .ply");
+    }
     options.threads = threads.getValue();
     if (threads.isSet() && (options.threads < 1 || options.threads > static_cast<int>(ITK_MAX_THREADS)))
     {

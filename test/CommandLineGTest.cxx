@@ -9,6 +9,7 @@
 #include "itkImageRegionIterator.h"
 
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include <cstdio>
 #include <filesystem>
@@ -321,4 +322,41 @@ TEST_F(CommandLine, HeaderWithInvalidSpacingIsRefusedBeforeReading)
     out.close();
     ExpectFailure("degenerate.mha out.nrrd", "direction");
   }
+}
+
+TEST_F(CommandLine, SurfacesInEveryFormatAndAReport)
+{
+  auto sparse = SparseSphere();
+  Write(sparse.GetPointer(), "sparse.nrrd");
+  for (const std::string ext : { ".vtk", ".vtp", ".stl", ".obj", ".ply" })
+  {
+    const auto r = Run("sparse.nrrd dense.nrrd --surface surface" + ext + " --report report.json");
+    ASSERT_EQ(r.status, 0) << r.err;
+    ASSERT_TRUE(fs::exists(dir / ("surface" + ext))) << ext;
+    EXPECT_GT(fs::file_size(dir / ("surface" + ext)), 1000u) << ext;
+  }
+  // Slicer reads the coordinate system from the legacy header.
+  std::ifstream vtk(dir / "surface.vtk", std::ios::binary);
+  std::string   line;
+  std::getline(vtk, line);
+  std::getline(vtk, line);
+  EXPECT_NE(line.find("SPACE=LPS"), std::string::npos) << line;
+  std::ifstream in(dir / "report.json");
+  const auto    report = nlohmann::json::parse(in);
+  ASSERT_EQ(report["labels"].size(), 1u);
+  const double mesh = report["labels"][0]["mesh_volume_mm3"];
+  const double voxels = report["labels"][0]["voxel_volume_mm3"];
+  EXPECT_NEAR(mesh, voxels, 0.03 * voxels);
+  EXPECT_GT(report["labels"][0]["triangles"].get<int>(), 100);
+  EXPECT_EQ(report["method"], "disc-aligned");
+  // Several labels: one file per label, name-label<L>.ext.
+  auto two = dgi::phantom::Rasterise(dgi::phantom::Shape::TwoBodiesTwoLabels, 48);
+  dgi::phantom::KeepEveryKthSlice(two.GetPointer(), 2, 4);
+  Write(two.GetPointer(), "two.nrrd");
+  ASSERT_EQ(Run("two.nrrd two-dense.nrrd --surface parts.stl").status, 0);
+  EXPECT_TRUE(fs::exists(dir / "parts-label1.stl"));
+  EXPECT_TRUE(fs::exists(dir / "parts-label2.stl"));
+  ExpectFailure("sparse.nrrd x.nrrd --surface s.xyz", "--surface");
+  ExpectFailure("sparse.nrrd x.nrrd --surface nowhere/s.vtk", "folder does not exist");
+  ExpectFailure("sparse.nrrd x.nrrd --surface-spacing 0", "--surface-spacing");
 }

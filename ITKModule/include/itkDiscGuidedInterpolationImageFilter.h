@@ -7,6 +7,7 @@
 
 #include "itkImageToImageFilter.h"
 #include "itkInterpolatedDistanceFunction.h"
+#include "itkMarchingTetrahedra.h"
 #include "itkMaximalDiscs.h"
 #include "itkRegionAlignment.h"
 
@@ -225,6 +226,40 @@ public:
     return m_KeptCorrespondences;
   }
 
+  /** Also extract the surface of every interpolated label (regularised marching tetrahedra on
+   * a body-centred cubic lattice sampling the interpolated signed distance itself). Default off. */
+  itkSetMacro(ComputeSurfaces, bool);
+  itkGetConstMacro(ComputeSurfaces, bool);
+  itkBooleanMacro(ComputeSurfaces);
+
+  /** Cell size of the BCC lattice in mm; <= 0 (default) takes the finest input spacing. */
+  itkSetMacro(SurfaceSpacing, double);
+  itkGetConstMacro(SurfaceSpacing, double);
+
+  /** Surface extraction parameters (regularisation on or off, merge guard). */
+  void
+  SetSurfaceParameters(const MarchingTetrahedraParameters & parameters)
+  {
+    m_SurfaceParameters = parameters;
+    this->Modified();
+  }
+  const MarchingTetrahedraParameters &
+  GetSurfaceParameters() const
+  {
+    return m_SurfaceParameters;
+  }
+
+  /** After an update with ComputeSurfaces: one closed surface per interpolated label (in the
+   * order of GetUsedLabels), physical LPS coordinates, outward normals. The surfaces close half
+   * a slice beyond the outermost annotated slices, where the voxels of those slices end. */
+  const std::vector<TriangleMesh> &
+  GetSurfaces() const
+  {
+    return m_Surfaces;
+  }
+  /** Seconds spent sampling the lattice and extracting the surfaces in the last update. */
+  itkGetConstMacro(SurfaceSeconds, double);
+
   /** After an update: number of internal and external discs of each union section (disc-guided
    * methods), in sweep order. */
   const std::vector<std::array<std::size_t, 2>> &
@@ -280,6 +315,11 @@ private:
   std::vector<CrossSection>             m_KeptSections;
   std::vector<PairCorrespondence>       m_KeptCorrespondences;
   std::vector<std::array<std::size_t, 2>> m_DiscCounts;
+  bool                                  m_ComputeSurfaces{ false };
+  double                                m_SurfaceSpacing{ 0.0 };
+  MarchingTetrahedraParameters          m_SurfaceParameters;
+  std::vector<TriangleMesh>             m_Surfaces;
+  double                                m_SurfaceSeconds{ 0.0 };
   int                                   m_SliceAxis{ -1 };
   int                                   m_UsedSliceAxis{ -1 };
   LabelListType                         m_Labels;

@@ -12,6 +12,7 @@
 #include "itkProgressTransformer.h"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <set>
 #include <sstream>
@@ -620,6 +621,141 @@ DiscGuidedInterpolationImageFilter<TLabelImage>::GenerateData()
     this->GetMultiThreader()->template ParallelizeImageRegion<ImageDimension>(block, sample, nullptr);
     this->UpdateProgress(0.4f + 0.6f * static_cast<float>(b + 1) / static_cast<float>(blocks));
     abortCheck();
+  }
+  // Surfaces: the interpolated signed distance sampled on a BCC lattice aligned with the image
+  // axes, over the span of the sections (half a slice beyond the end slices, where their voxels
+  // end) and the objects' in-plane extent grown by the largest correspondence.
+  m_Surfaces.clear();
+  m_SurfaceSeconds = 0.0;
+  if (m_ComputeSurfaces)
+  {
+    const auto   start = std::chrono::steady_clock::now();
+    const auto & spacing = input->GetSpacing();
+    const auto & size = input->GetLargestPossibleRegion().GetSize();
+    const auto & begin = input->GetLargestPossibleRegion().GetIndex();
+    const double h = m_SurfaceSpacing > 0.0 ? m_SurfaceSpacing : std::min({ spacing[0], spacing[1], spacing[2] });
+    const double cap = 0.5 * spacing[axis];
+    double       reach = 0.0;
+    for (const auto & pair : correspondences)
+    {
+      for (const auto * list : { &pair.DiscsA, &pair.DiscsB })
+      {
+        for (const auto & d : *list)
+        {
+          reach = std::max(reach, std::sqrt(section_math::Dot(d.Vector, d.Vector)));
+        }
+      }
+    }
+    // Extent in mm along the image axes (u = (index - begin) * spacing).
+    std::array<double, 3> lo, hi;
+    for (unsigned int d = 0; d < 3; ++d)
+    {
+      lo[d] = std::numeric_limits<double>::max();
+      hi[d] = std::numeric_limits<double>::lowest();
+    }
+    unsigned int inPlane[2];
+    for (unsigned int d = 0, k = 0; d < 3; ++d)
+    {
+      if (d != axis)
+      {
+        inPlane[k++] = d;
+      }
+    }
+    for (const auto & section : unionSections)
+    {
+      for (std::size_t j = 0; j < section.GetBoxSize()[1]; ++j)
+      {
+        for (std::size_t i = 0; i < section.GetBoxSize()[0]; ++i)
+        {
+          if (section.GetBoxValue(i, j) > 0.0f)
+          {
+            const double ui = static_cast<double>(i + section.GetBoxIndex()[0]) * spacing[inPlane[0]];
+            const double uj = static_cast<double>(j + section.GetBoxIndex()[1]) * spacing[inPlane[1]];
+            lo[inPlane[0]] = std::min(lo[inPlane[0]], ui);
+            hi[inPlane[0]] = std::max(hi[inPlane[0]], ui);
+            lo[inPlane[1]] = std::min(lo[inPlane[1]], uj);
+            hi[inPlane[1]] = std::max(hi[inPlane[1]], uj);
+          }
+        }
+      }
+    }
+    lo[axis] = static_cast<double>(slices.front() - begin[axis]) * spacing[axis] - cap;
+    hi[axis] = static_cast<double>(slices.back() - begin[axis]) * spacing[axis] + cap;
+    BCCLattice lattice;
+    lattice.Spacing = h;
+    const auto & direction = input->GetDirection();
+    for (unsigned int d = 0; d < 3; ++d)
+    {
+      const double margin = (d == axis ? 0.0 : reach + 0.5 * spacing[d]) + 3.0 * h;
+      lo[d] = std::max(lo[d] - margin, -0.5 * spacing[d] - 3.0 * h);
+      hi[d] = std::min(hi[d] + margin, (static_cast<double>(size[d]) - 0.5) * spacing[d] + 3.0 * h);
+      lattice.Size[d] = static_cast<std::size_t>(std::ceil((hi[d] - lo[d]) / h)) + 1;
+      for (unsigned int r = 0; r < 3; ++r)
+      {
+        lattice.Axes[d][r] = direction[r][d];
+      }
+    }
+    typename LabelImageType::IndexType first = begin;
+    typename LabelImageType::PointType origin;
+    input->TransformIndexToPhysicalPoint(first, origin);
+    for (unsigned int r = 0; r < 3; ++r)
+    {
+      lattice.Origin[r] = origin[r] + lo[0] * lattice.Axes[0][r] + lo[1] * lattice.Axes[1][r] + lo[2] * lattice.Axes[2][r];
+    }
+    const std::size_t corners = lattice.NumberOfCorners();
+    const std::size_t total = corners + lattice.NumberOfCentres();
+    std::vector<float> values(total);
+    const auto & n = lattice.Size;
+    for (std::size_t l = 0; l < labels.size(); ++l)
+    {
+      // Corners and centres, one lattice slice per job; the lattice's outer layer is forced
+      // outside so that every surface closes (objects touching the image border included).
+      this->GetMultiThreader()->ParallelizeArray(
+        0,
+        2 * n[2],
+        [&](SizeValueType job) {
+          abortCheck();
+          const bool        centre = job >= n[2];
+          const std::size_t k = centre ? job - n[2] : job;
+          if (centre && k + 1 >= n[2])
+          {
+            return;
+          }
+          const std::size_t ni = centre ? n[0] - 1 : n[0], nj = centre ? n[1] - 1 : n[1];
+          const double      off = centre ? 0.5 : 0.0;
+          const auto        dx = section_math::Scale(lattice.Axes[0], lattice.Spacing);
+          std::vector<float> row(ni);
+          for (std::size_t j = 0; j < nj; ++j)
+          {
+            function.SurfaceDistanceRow(lattice.Position(off, j + off, k + off), dx, ni, l, cap, row.data());
+            for (std::size_t i = 0; i < ni; ++i)
+            {
+              float v = row[i];
+              // The image's border closes objects that touch it half a voxel beyond the last
+              // voxels, where their voxels end (the far-point rule would extend them): the
+              // field is capped by the signed distance to the image's box.
+              const double u[3] = { lo[0] + (i + off) * h, lo[1] + (j + off) * h, lo[2] + (k + off) * h };
+              double       box = std::numeric_limits<double>::max();
+              for (unsigned int d = 0; d < 3; ++d)
+              {
+                box = std::min({ box, u[d] + 0.5 * spacing[d], (static_cast<double>(size[d]) - 0.5) * spacing[d] - u[d] });
+              }
+              v = std::min(v, static_cast<float>(box));
+              // Two layers of corners and of centres: the tetrahedra end at the outer cells'
+              // centres, whose faces reach the second layer of corners.
+              const bool border = i < 2 || j < 2 || k < 2 || i + 2 >= ni || j + 2 >= nj || k + 2 >= (centre ? n[2] - 1 : n[2]);
+              if (border || !std::isfinite(v))
+              {
+                v = std::min(std::isfinite(v) ? v : -static_cast<float>(h), -static_cast<float>(h));
+              }
+              values[centre ? lattice.CentreId(i, j, k) : lattice.CornerId(i, j, k)] = v;
+            }
+          }
+        },
+        nullptr);
+      m_Surfaces.push_back(MarchingTetrahedra(lattice, values, m_SurfaceParameters));
+    }
+    m_SurfaceSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   }
   m_KeptSections.clear();
   m_KeptCorrespondences.clear();

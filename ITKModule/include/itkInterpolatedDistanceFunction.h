@@ -338,6 +338,86 @@ public:
     return this->EvaluateOnRay(ray, unionDistance);
   }
 
+  /** Signed distance whose zero level is the surface of label `labelIndex` (an index into the
+   * labels; any index for a single label): inside the union and nearer to this label than to
+   * any other, min(D_union, D_label - max of the other labels' D). Beyond the outermost
+   * sections the end section is extruded by `cap` mm and closed there:
+   * min(D_end(projection), cap - distance beyond the end plane). */
+  double
+  SurfaceDistance(const Vec3 & x, std::size_t labelIndex, double cap) const
+  {
+    SectionSequence::Ray ray;
+    if (m_Sequence->ComputeRay(x, ray))
+    {
+      const SectionSequence::Ray plain = ray;
+      const double               u = this->UnionDistanceOnRay(ray);
+      return m_Labels.size() == 1 ? u : std::min(u, this->LabelMargin(m_Guidance.Centroid ? plain : ray, labelIndex));
+    }
+    const auto & poses = m_Sequence->GetPoses();
+    if (poses.empty())
+    {
+      return -std::numeric_limits<double>::infinity();
+    }
+    const double before = -poses.front().Height(x);
+    const double after = poses.back().Height(x);
+    const std::size_t end = (before > 0.0 && (after <= 0.0 || before <= after)) ? 0 : poses.size() - 1;
+    const double      beyond = std::max(0.0, end == 0 ? before : after);
+    SectionSequence::Ray flat;
+    flat.Pair = static_cast<unsigned int>(end == 0 ? 0 : end - 1);
+    flat.T = end == 0 ? 0.0 : 1.0;
+    poses[end].ToPixel(x, end == 0 ? flat.A[0] : flat.B[0], end == 0 ? flat.A[1] : flat.B[1]);
+    if (end == 0)
+    {
+      flat.B[0] = flat.A[0];
+      flat.B[1] = flat.A[1];
+    }
+    else
+    {
+      flat.A[0] = flat.B[0];
+      flat.A[1] = flat.B[1];
+    }
+    SectionSequence::QuantizeRay(flat);
+    double d = InterpolateAlongRay(flat, (*m_Union)[flat.Pair], (*m_Union)[flat.Pair + 1]);
+    if (m_Labels.size() > 1)
+    {
+      d = std::min(d, this->LabelMargin(flat, labelIndex));
+    }
+    return std::min(d, cap - beyond);
+  }
+
+  /** SurfaceDistance along a row of points x0 + s dx, s = 0 .. n-1; rows parallel to the
+   * planes of a parallel sequence reuse one pair of sections (as EvaluateRow). */
+  void
+  SurfaceDistanceRow(const Vec3 & x0, const Vec3 & dx, std::size_t n, std::size_t labelIndex, double cap,
+                     float * out) const
+  {
+    SectionSequence::Ray row;
+    double               stepA[2], stepB[2];
+    if (m_Sequence->ComputeRowRays(x0, dx, row, stepA, stepB))
+    {
+      for (std::size_t s = 0; s < n; ++s)
+      {
+        SectionSequence::Ray       ray = SectionSequence::RayAt(row, stepA, stepB, static_cast<double>(s));
+        const SectionSequence::Ray plain = ray;
+        const double               u = this->UnionDistanceOnRay(ray);
+        out[s] = static_cast<float>(
+          m_Labels.size() == 1 ? u : std::min(u, this->LabelMargin(m_Guidance.Centroid ? plain : ray, labelIndex)));
+      }
+      return;
+    }
+    for (std::size_t s = 0; s < n; ++s)
+    {
+      out[s] = static_cast<float>(
+        this->SurfaceDistance(section_math::Add(x0, section_math::Scale(dx, static_cast<double>(s))), labelIndex, cap));
+    }
+  }
+
+  std::size_t
+  GetNumberOfLabels() const
+  {
+    return m_Labels.size();
+  }
+
   /** The label at x and the union distance, from a ray already computed for x. */
   TLabel
   EvaluateOnRay(SectionSequence::Ray & ray, double & unionDistance) const
@@ -404,6 +484,27 @@ private:
       ApplyCorrespondence(ray, (*m_Guidance.Correspondence)[ray.Pair], poses[ray.Pair], poses[ray.Pair + 1]);
     }
     return InterpolateAlongRay(ray, (*m_Union)[ray.Pair], (*m_Union)[ray.Pair + 1]);
+  }
+
+  /** D_label - max over the other labels of D along a ray. */
+  double
+  LabelMargin(const SectionSequence::Ray & ray, std::size_t labelIndex) const
+  {
+    double own = 0.0, other = -std::numeric_limits<double>::infinity();
+    for (std::size_t l = 0; l < m_Labels.size(); ++l)
+    {
+      const auto & s = (*m_LabelSections)[l];
+      const double v = InterpolateAlongRay(ray, s[ray.Pair], s[ray.Pair + 1]);
+      if (l == labelIndex)
+      {
+        own = v;
+      }
+      else
+      {
+        other = std::max(other, v);
+      }
+    }
+    return own - other;
   }
 
   TLabel

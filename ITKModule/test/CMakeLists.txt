@@ -3,6 +3,7 @@ set(DGI_UNIT_TESTS
   itkSignedChamferDistanceImageFilterGTest
   itkDiscGuidedInterpolationImageFilterGTest
   itkDiscCorrespondenceGTest
+  itkMarchingTetrahedraGTest
 )
 foreach(name ${DGI_UNIT_TESTS})
   add_executable(${name} ${name}.cxx)

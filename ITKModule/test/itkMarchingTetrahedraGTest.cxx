@@ -1,0 +1,162 @@
+// Tests of the surfaces: regularised marching tetrahedra on a BCC lattice sampling the
+// interpolated signed distance; topology, orientation, volume, triangle counts.
+#include "itkDiscGuidedInterpolationImageFilter.h"
+
+#include "dgiPhantoms.h"
+
+#include "itkImageDuplicator.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+namespace
+{
+using LabelImage = dgi::phantom::LabelImage;
+using Filter = itk::DiscGuidedInterpolationImageFilter<LabelImage>;
+using dgi::phantom::Shape;
+
+struct Result
+{
+  std::vector<itk::TriangleMesh> surfaces;
+  std::vector<std::size_t>       voxels; // per used label
+  double                         voxelVolume = 0.0;
+};
+
+Result
+Extract(const LabelImage * truth, unsigned int k, bool regularise = true, double spacing = 0.0)
+{
+  auto dup = itk::ImageDuplicator<LabelImage>::New();
+  dup->SetInputImage(truth);
+  dup->Update();
+  LabelImage::Pointer sparse = dup->GetOutput();
+  if (k > 1)
+  {
+    dgi::phantom::KeepEveryKthSlice(sparse.GetPointer(), 2, k);
+  }
+  auto filter = Filter::New();
+  filter->SetInput(sparse);
+  filter->SetSliceAxis(2);
+  filter->ComputeSurfacesOn();
+  filter->SetSurfaceSpacing(spacing);
+  itk::MarchingTetrahedraParameters p;
+  p.Regularise = regularise;
+  filter->SetSurfaceParameters(p);
+  filter->Update();
+  Result r;
+  r.surfaces = filter->GetSurfaces();
+  const auto & labels = filter->GetUsedLabels();
+  const auto * out = filter->GetOutput();
+  const auto & sp = out->GetSpacing();
+  r.voxelVolume = sp[0] * sp[1] * sp[2];
+  for (const auto l : labels)
+  {
+    std::size_t n = 0;
+    const auto * p = out->GetBufferPointer();
+    for (std::size_t i = 0; i < out->GetBufferedRegion().GetNumberOfPixels(); ++i)
+    {
+      n += p[i] == l;
+    }
+    r.voxels.push_back(n);
+  }
+  return r;
+}
+
+void
+ExpectClosedManifold(const itk::TriangleMesh & mesh, long euler)
+{
+  const auto t = mesh.ComputeTopology(1e-10);
+  EXPECT_GT(mesh.Triangles.size(), 100u);
+  EXPECT_EQ(t.BadEdges, 0u) << "boundary or non-manifold edges";
+  EXPECT_EQ(t.MisorientedEdges, 0u);
+  EXPECT_EQ(t.DegenerateTriangles, 0u);
+  EXPECT_EQ(t.EulerCharacteristic, euler);
+  EXPECT_GT(mesh.Volume(), 0.0); // outward normals
+}
+} // namespace
+
+TEST(Surfaces, SphereIsClosedWithVolumeWithinOnePercent)
+{
+  // Every slice annotated: the surface follows the sphere itself. r = 0.75 x 32 = 24 mm.
+  const auto truth = dgi::phantom::Rasterise(Shape::Sphere, 64);
+  const auto r = Extract(truth, 1);
+  ASSERT_EQ(r.surfaces.size(), 1u);
+  ExpectClosedManifold(r.surfaces[0], 2);
+  const double exact = 4.0 / 3.0 * M_PI * std::pow(24.0, 3);
+  EXPECT_NEAR(r.surfaces[0].Volume(), exact, 0.01 * exact);
+}
+
+TEST(Surfaces, TorusHasEulerCharacteristicZero)
+{
+  const auto truth = dgi::phantom::Rasterise(Shape::TorusLying, 96);
+  const auto r = Extract(truth, 4);
+  ExpectClosedManifold(r.surfaces[0], 0);
+}
+
+TEST(Surfaces, MeshAndVoxelVolumesAgreeOnSmoothPhantoms)
+{
+  for (Shape shape : { Shape::Sphere, Shape::Ellipsoid, Shape::TorusStanding })
+  {
+    const auto   truth = dgi::phantom::Rasterise(shape, 96);
+    const auto   r = Extract(truth, 6);
+    const double voxel = static_cast<double>(r.voxels[0]) * r.voxelVolume;
+    EXPECT_NEAR(r.surfaces[0].Volume(), voxel, 0.02 * voxel) << static_cast<int>(shape);
+    ExpectClosedManifold(r.surfaces[0], shape == Shape::TorusStanding ? 0 : 2);
+  }
+}
+
+TEST(Surfaces, RegularisationHalvesTrianglesAndImprovesAngles)
+{
+  const auto truth = dgi::phantom::Rasterise(Shape::YBranch, 96);
+  const auto regular = Extract(truth, 6, true);
+  const auto plain = Extract(truth, 6, false);
+  const auto & a = regular.surfaces[0];
+  const auto & b = plain.surfaces[0];
+  ExpectClosedManifold(a, 2);
+  EXPECT_EQ(b.ComputeTopology(0.0).BadEdges, 0u); // plain marching tetrahedra is closed too
+  EXPECT_LE(static_cast<double>(a.Triangles.size()), 0.5 * static_cast<double>(b.Triangles.size()));
+  auto median = [](std::vector<double> v) {
+    std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
+    return v[v.size() / 2];
+  };
+  auto fraction = [](const std::vector<double> & v, double below) {
+    return static_cast<double>(std::count_if(v.begin(), v.end(), [below](double x) { return x < below; })) / v.size();
+  };
+  EXPECT_GT(median(a.MinimumAngles()), median(b.MinimumAngles()));
+  EXPECT_LT(fraction(a.MinimumAngles(), 10.0), fraction(b.MinimumAngles(), 10.0));
+  EXPECT_NEAR(a.Volume(), b.Volume(), 0.01 * b.Volume());
+}
+
+TEST(Surfaces, OneClosedSurfacePerLabelAndCoarseLattice)
+{
+  const auto truth = dgi::phantom::Rasterise(Shape::TwoBodiesTwoLabels, 64);
+  const auto r = Extract(truth, 4, true, 2.0);
+  ASSERT_EQ(r.surfaces.size(), 2u);
+  for (std::size_t l = 0; l < 2; ++l)
+  {
+    ExpectClosedManifold(r.surfaces[l], 2);
+    const double voxel = static_cast<double>(r.voxels[l]) * r.voxelVolume;
+    EXPECT_NEAR(r.surfaces[l].Volume(), voxel, 0.06 * voxel) << l; // 2 mm lattice on 1 mm voxels
+  }
+}
+
+TEST(Surfaces, ObjectTouchingTheImageBorderStillCloses)
+{
+  auto image = LabelImage::New();
+  image->SetRegions(LabelImage::SizeType{ { 20, 20, 9 } });
+  image->Allocate(true);
+  for (itk::IndexValueType z : { 0, 8 })
+  {
+    for (itk::IndexValueType j = 0; j < 20; ++j)
+    {
+      for (itk::IndexValueType i = 0; i < 12; ++i)
+      {
+        image->SetPixel({ { i, j, z } }, 1);
+      }
+    }
+  }
+  const auto r = Extract(image, 1);
+  ExpectClosedManifold(r.surfaces[0], 2);
+  const double voxel = static_cast<double>(r.voxels[0]) * r.voxelVolume;
+  EXPECT_NEAR(r.surfaces[0].Volume(), voxel, 0.05 * voxel);
+}
