@@ -106,6 +106,12 @@ WriteSurfacesAndReport(const TFilter * filter, const Options & options, double s
                            { "surface_spacing_mm", options.surfaceSpacing },
                            { "surface_regularised", !options.plainSurface } };
   report["seconds"] = { { "total", seconds }, { "surfaces", filter->GetSurfaceSeconds() } };
+  nlohmann::json discs = nlohmann::json::array();
+  for (const auto & c : filter->GetDiscCounts())
+  {
+    discs.push_back({ { "internal", c[0] }, { "external", c[1] } });
+  }
+  report["maximal_discs_per_section"] = discs;
   nlohmann::json perLabel = nlohmann::json::array();
   for (std::size_t l = 0; l < labels.size(); ++l)
   {

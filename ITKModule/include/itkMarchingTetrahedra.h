@@ -6,6 +6,8 @@
 #define itkMarchingTetrahedra_h
 
 #include "itkCrossSection.h"
+#include "itkMesh.h"
+#include "itkTriangleCell.h"
 
 #include <algorithm>
 #include <array>
@@ -628,6 +630,38 @@ MarchingTetrahedra(const BCCLattice & lattice, const std::vector<float> & values
     marching_detail::Regulariser(mesh, owner, parameters.MaximumNormalChangeDegrees,
                                  1e-6 * lattice.Spacing * lattice.Spacing)
       .Run();
+  }
+  return mesh;
+}
+
+/** The mesh as an itk::Mesh of triangle cells (for ITK pipelines, itk::MeshFileWriter and
+ * the like): points in physical LPS coordinates, cells in the mesh's outward orientation. */
+template <typename TMesh = Mesh<double, 3>>
+typename TMesh::Pointer
+MakeITKMesh(const TriangleMesh & surface)
+{
+  using CellType = typename TMesh::CellType;
+  using TriangleType = TriangleCell<CellType>;
+  auto mesh = TMesh::New();
+  mesh->GetPoints()->Reserve(surface.Points.size());
+  for (std::size_t i = 0; i < surface.Points.size(); ++i)
+  {
+    typename TMesh::PointType p;
+    for (unsigned int d = 0; d < 3; ++d)
+    {
+      p[d] = surface.Points[i][d];
+    }
+    mesh->SetPoint(static_cast<typename TMesh::PointIdentifier>(i), p);
+  }
+  for (std::size_t t = 0; t < surface.Triangles.size(); ++t)
+  {
+    typename CellType::CellAutoPointer cell;
+    cell.TakeOwnership(new TriangleType);
+    for (unsigned int k = 0; k < 3; ++k)
+    {
+      cell->SetPointId(k, surface.Triangles[t][k]);
+    }
+    mesh->SetCell(static_cast<typename TMesh::CellIdentifier>(t), cell);
   }
   return mesh;
 }

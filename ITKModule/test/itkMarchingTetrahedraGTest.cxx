@@ -86,6 +86,18 @@ TEST(Surfaces, SphereIsClosedWithVolumeWithinOnePercent)
   EXPECT_NEAR(r.surfaces[0].Volume(), exact, 0.01 * exact);
 }
 
+TEST(Surfaces, AsAnITKMesh)
+{
+  const auto truth = dgi::phantom::Rasterise(Shape::Sphere, 32);
+  const auto r = Extract(truth, 1);
+  const auto mesh = itk::MakeITKMesh(r.surfaces[0]);
+  EXPECT_EQ(mesh->GetNumberOfPoints(), r.surfaces[0].Points.size());
+  EXPECT_EQ(mesh->GetNumberOfCells(), r.surfaces[0].Triangles.size());
+  itk::Mesh<double, 3>::CellAutoPointer cell;
+  ASSERT_TRUE(mesh->GetCell(0, cell));
+  EXPECT_EQ(cell->GetNumberOfPoints(), 3u);
+}
+
 TEST(Surfaces, TorusHasEulerCharacteristicZero)
 {
   const auto truth = dgi::phantom::Rasterise(Shape::TorusLying, 96);
