@@ -125,6 +125,10 @@ WriteSurfacesAndReport(const TFilter * filter, const Options & options, double s
       entry["mesh_volume_mm3"] = mesh.Volume();
       entry["triangles"] = mesh.Triangles.size();
       entry["vertices"] = mesh.Points.size();
+      const auto topology = mesh.ComputeTopology();
+      entry["closed_manifold"] = topology.BadEdges == 0 && topology.MisorientedEdges == 0;
+      entry["euler_characteristic"] = topology.EulerCharacteristic;
+      entry["degenerate_triangles"] = topology.DegenerateTriangles;
       if (l < surfaceFiles.size())
       {
         entry["surface"] = surfaceFiles[l];

@@ -646,13 +646,6 @@ DiscGuidedInterpolationImageFilter<TLabelImage>::GenerateData()
         }
       }
     }
-    // Extent in mm along the image axes (u = (index - begin) * spacing).
-    std::array<double, 3> lo, hi;
-    for (unsigned int d = 0; d < 3; ++d)
-    {
-      lo[d] = std::numeric_limits<double>::max();
-      hi[d] = std::numeric_limits<double>::lowest();
-    }
     unsigned int inPlane[2];
     for (unsigned int d = 0, k = 0; d < 3; ++d)
     {
@@ -661,53 +654,76 @@ DiscGuidedInterpolationImageFilter<TLabelImage>::GenerateData()
         inPlane[k++] = d;
       }
     }
-    for (const auto & section : unionSections)
-    {
-      for (std::size_t j = 0; j < section.GetBoxSize()[1]; ++j)
-      {
-        for (std::size_t i = 0; i < section.GetBoxSize()[0]; ++i)
-        {
-          if (section.GetBoxValue(i, j) > 0.0f)
-          {
-            const double ui = static_cast<double>(i + section.GetBoxIndex()[0]) * spacing[inPlane[0]];
-            const double uj = static_cast<double>(j + section.GetBoxIndex()[1]) * spacing[inPlane[1]];
-            lo[inPlane[0]] = std::min(lo[inPlane[0]], ui);
-            hi[inPlane[0]] = std::max(hi[inPlane[0]], ui);
-            lo[inPlane[1]] = std::min(lo[inPlane[1]], uj);
-            hi[inPlane[1]] = std::max(hi[inPlane[1]], uj);
-          }
-        }
-      }
-    }
-    lo[axis] = static_cast<double>(slices.front() - begin[axis]) * spacing[axis] - cap;
-    hi[axis] = static_cast<double>(slices.back() - begin[axis]) * spacing[axis] + cap;
-    BCCLattice lattice;
-    lattice.Spacing = h;
     const auto & direction = input->GetDirection();
-    for (unsigned int d = 0; d < 3; ++d)
-    {
-      const double margin = (d == axis ? 0.0 : reach + 0.5 * spacing[d]) + 3.0 * h;
-      lo[d] = std::max(lo[d] - margin, -0.5 * spacing[d] - 3.0 * h);
-      hi[d] = std::min(hi[d] + margin, (static_cast<double>(size[d]) - 0.5) * spacing[d] + 3.0 * h);
-      lattice.Size[d] = static_cast<std::size_t>(std::ceil((hi[d] - lo[d]) / h)) + 1;
-      for (unsigned int r = 0; r < 3; ++r)
-      {
-        lattice.Axes[d][r] = direction[r][d];
-      }
-    }
-    typename LabelImageType::IndexType first = begin;
     typename LabelImageType::PointType origin;
-    input->TransformIndexToPhysicalPoint(first, origin);
-    for (unsigned int r = 0; r < 3; ++r)
-    {
-      lattice.Origin[r] = origin[r] + lo[0] * lattice.Axes[0][r] + lo[1] * lattice.Axes[1][r] + lo[2] * lattice.Axes[2][r];
-    }
-    const std::size_t corners = lattice.NumberOfCorners();
-    const std::size_t total = corners + lattice.NumberOfCentres();
-    std::vector<float> values(total);
-    const auto & n = lattice.Size;
+    input->TransformIndexToPhysicalPoint(begin, origin);
     for (std::size_t l = 0; l < labels.size(); ++l)
     {
+      // The lattice covers this label's sections (and their neighbours, where it fades out),
+      // in mm along the image axes (u = (index - begin) * spacing).
+      const std::vector<CrossSection> & own = multiLabel ? labelSections[l] : unionSections;
+      std::size_t                       firstSection = nSections, lastSection = 0;
+      std::array<double, 3>             lo, hi;
+      for (unsigned int d = 0; d < 3; ++d)
+      {
+        lo[d] = std::numeric_limits<double>::max();
+        hi[d] = std::numeric_limits<double>::lowest();
+      }
+      for (std::size_t k = 0; k < nSections; ++k)
+      {
+        const auto & section = own[k];
+        bool         any = false;
+        for (std::size_t j = 0; j < section.GetBoxSize()[1] && !section.IsEmpty(); ++j)
+        {
+          for (std::size_t i = 0; i < section.GetBoxSize()[0]; ++i)
+          {
+            if (section.GetBoxValue(i, j) > 0.0f)
+            {
+              any = true;
+              const double ui = static_cast<double>(i + section.GetBoxIndex()[0]) * spacing[inPlane[0]];
+              const double uj = static_cast<double>(j + section.GetBoxIndex()[1]) * spacing[inPlane[1]];
+              lo[inPlane[0]] = std::min(lo[inPlane[0]], ui);
+              hi[inPlane[0]] = std::max(hi[inPlane[0]], ui);
+              lo[inPlane[1]] = std::min(lo[inPlane[1]], uj);
+              hi[inPlane[1]] = std::max(hi[inPlane[1]], uj);
+            }
+          }
+        }
+        if (any)
+        {
+          firstSection = std::min(firstSection, k);
+          lastSection = std::max(lastSection, k);
+        }
+      }
+      if (firstSection > lastSection)
+      {
+        m_Surfaces.emplace_back(); // the label is on no section: no surface
+        continue;
+      }
+      firstSection = firstSection > 0 ? firstSection - 1 : 0;
+      lastSection = std::min(nSections - 1, lastSection + 1);
+      lo[axis] = static_cast<double>(slices[firstSection] - begin[axis]) * spacing[axis] - cap;
+      hi[axis] = static_cast<double>(slices[lastSection] - begin[axis]) * spacing[axis] + cap;
+      BCCLattice lattice;
+      lattice.Spacing = h;
+      for (unsigned int d = 0; d < 3; ++d)
+      {
+        const double margin = (d == axis ? 0.0 : reach + 0.5 * spacing[d]) + 3.0 * h;
+        lo[d] = std::max(lo[d] - margin, -0.5 * spacing[d] - 3.0 * h);
+        hi[d] = std::min(hi[d] + margin, (static_cast<double>(size[d]) - 0.5) * spacing[d] + 3.0 * h);
+        lattice.Size[d] = static_cast<std::size_t>(std::ceil((hi[d] - lo[d]) / h)) + 1;
+        for (unsigned int r = 0; r < 3; ++r)
+        {
+          lattice.Axes[d][r] = direction[r][d];
+        }
+      }
+      for (unsigned int r = 0; r < 3; ++r)
+      {
+        lattice.Origin[r] =
+          origin[r] + lo[0] * lattice.Axes[0][r] + lo[1] * lattice.Axes[1][r] + lo[2] * lattice.Axes[2][r];
+      }
+      std::vector<float> values(lattice.NumberOfCorners() + lattice.NumberOfCentres());
+      const auto &       n = lattice.Size;
       // Corners and centres, one lattice slice per job; the lattice's outer layer is forced
       // outside so that every surface closes (objects touching the image border included).
       this->GetMultiThreader()->ParallelizeArray(
