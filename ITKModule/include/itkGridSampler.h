@@ -6,63 +6,19 @@
 #define itkGridSampler_h
 
 #include "itkCrossSection.h"
-#include "itkImageScanlineIterator.h"
 #include "itkProcessObject.h"
 
 namespace itk
 {
 
-/** Samples a function of physical position onto the voxels of `region` of `image`:
- * for every voxel, image(index) = fn(x, index), x the voxel centre in physical (LPS)
- * coordinates. Checks `filter`'s abort flag once a row (throws ProcessAborted), so that a
- * long sampling can be cancelled from a progress observer. */
-template <typename TImage, typename TFunction>
-void
-SampleOnImageGrid(TImage * image, const typename TImage::RegionType & region, TFunction fn, const ProcessObject * filter)
-{
-  static_assert(TImage::ImageDimension == 3, "the grid sampler works on 3-D images");
-  using IndexType = typename TImage::IndexType;
-  const auto & direction = image->GetDirection();
-  const auto & spacing = image->GetSpacing();
-  const auto & origin = image->GetOrigin();
-  double       m[3][3];
-  for (unsigned int r = 0; r < 3; ++r)
-  {
-    for (unsigned int c = 0; c < 3; ++c)
-    {
-      m[r][c] = direction[r][c] * spacing[c];
-    }
-  }
-  ImageScanlineIterator<TImage> it(image, region);
-  while (!it.IsAtEnd())
-  {
-    if (filter && filter->GetAbortGenerateData())
-    {
-      ProcessAborted e(__FILE__, __LINE__);
-      e.SetDescription(std::string(filter->GetNameOfClass()) + ": aborted by the user");
-      throw e;
-    }
-    IndexType index = it.GetIndex();
-    while (!it.IsAtEndOfLine())
-    {
-      section_math::Vec3 x;
-      for (unsigned int r = 0; r < 3; ++r)
-      {
-        x[r] = origin[r] + m[r][0] * index[0] + m[r][1] * index[1] + m[r][2] * index[2];
-      }
-      it.Set(fn(x, index));
-      ++it;
-      ++index[0];
-    }
-    it.NextLine();
-  }
-}
-
-/** Row-wise variant: for every row of `region` along index axis 0, calls
+/** Samples a function of physical position onto the voxels of `region` of `image`, row by
+ * row: for every row of `region` along index axis 0, calls
  * fn(x0, dx, index, n, out) with x0 the physical centre of the row's first voxel, dx the
  * physical step between neighbours in the row, `index` the first voxel's index, n the row's
  * length and `out` the row's pixels in the image buffer. Lets a function reuse work along a
- * row (a row parallel to the sections shares one pair of sections). */
+ * row (a row parallel to the sections shares one pair of sections). Checks `filter`'s abort
+ * flag once a row (throws ProcessAborted), so that a long sampling can be cancelled from a
+ * progress observer. */
 template <typename TImage, typename TRowFunction>
 void
 SampleRowsOnImageGrid(TImage * image, const typename TImage::RegionType & region, TRowFunction fn,

@@ -81,10 +81,7 @@ Discs(const CrossSection & s, itk::MaximalDiscParameters parameters = itk::Maxim
 LabelImage::Pointer
 Copy(const LabelImage * image)
 {
-  auto dup = itk::ImageDuplicator<LabelImage>::New();
-  dup->SetInputImage(image);
-  dup->Update();
-  return dup->GetOutput();
+  return dgi::phantom::DeepCopy(image);
 }
 
 // Keeps every k-th axial slice of the truth and interpolates; returns the result and the slab

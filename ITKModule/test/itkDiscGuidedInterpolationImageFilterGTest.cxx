@@ -22,10 +22,7 @@ using dgi::phantom::Shape;
 LabelImage::Pointer
 Copy(const LabelImage * image)
 {
-  auto dup = itk::ImageDuplicator<LabelImage>::New();
-  dup->SetInputImage(image);
-  dup->Update();
-  return dup->GetOutput();
+  return dgi::phantom::DeepCopy(image);
 }
 
 LabelImage::Pointer

@@ -26,10 +26,7 @@ struct Result
 Result
 Extract(const LabelImage * truth, unsigned int k, bool regularise = true, double spacing = 0.0)
 {
-  auto dup = itk::ImageDuplicator<LabelImage>::New();
-  dup->SetInputImage(truth);
-  dup->Update();
-  LabelImage::Pointer sparse = dup->GetOutput();
+  LabelImage::Pointer sparse = dgi::phantom::DeepCopy(truth);
   if (k > 1)
   {
     dgi::phantom::KeepEveryKthSlice(sparse.GetPointer(), 2, k);

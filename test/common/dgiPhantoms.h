@@ -5,6 +5,7 @@
 #define dgiPhantoms_h
 
 #include "itkImage.h"
+#include "itkImageDuplicator.h"
 #include "itkImageRegionIteratorWithIndex.h"
 
 #include <algorithm>
@@ -189,6 +190,17 @@ inline LabelImage::Pointer
 Rasterise(Shape shape, unsigned int n, double spacing = 1.0, const Parameters & parameters = Parameters())
 {
   return Rasterise(shape, { n, n, n }, { spacing, spacing, spacing }, parameters);
+}
+
+/** A deep copy of an image (to sparsify a truth without touching it). */
+template <typename TImage>
+typename TImage::Pointer
+DeepCopy(const TImage * image)
+{
+  auto duplicator = itk::ImageDuplicator<TImage>::New();
+  duplicator->SetInputImage(image);
+  duplicator->Update();
+  return duplicator->GetOutput();
 }
 
 /** Keeps every k-th slice along `axis`, starting at the first slice that holds a label (or
