@@ -44,3 +44,24 @@ target_compile_definitions(ToolsGTest PRIVATE
 add_dependencies(ToolsGTest ${DGI_TOOLS})
 set_target_properties(ToolsGTest PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
 gtest_discover_tests(ToolsGTest DISCOVERY_TIMEOUT 60)
+
+# The benchmark: accuracy, wall time and peak memory of the methods on phantoms and label maps.
+add_executable(DiscGuidedInterpolationBenchmark benchmark/DiscGuidedInterpolationBenchmark.cxx)
+target_include_directories(DiscGuidedInterpolationBenchmark PRIVATE ${TCLAP_INCLUDE_DIR})
+target_link_libraries(DiscGuidedInterpolationBenchmark PRIVATE DiscGuidedInterpolationFilters DGIPhantoms DGICommandLineIO)
+# Its only test: a smoke run (64^3, k = 4, two phantoms, every method) that must exit 0.
+# Benchmarks are not timed tests: nothing here checks a time or a memory figure.
+add_test(NAME Benchmark.QuickRuns COMMAND DiscGuidedInterpolationBenchmark --quick)
+
+# The surface benchmark: the filter's regularised and plain marching tetrahedra against VTK's
+# discrete flying edges on the dense label map (size, volume, closedness, triangle angles, time).
+# VTK's imported targets from SlicerModule/ are not visible here (directory scope): import them.
+if(NOT TARGET VTK::FiltersGeneral)
+  find_package(VTK 9.1 REQUIRED COMPONENTS FiltersGeneral FiltersCore CommonDataModel)
+endif()
+add_executable(DiscGuidedInterpolationSurfaceBenchmark benchmark/DiscGuidedInterpolationSurfaceBenchmark.cxx)
+target_include_directories(DiscGuidedInterpolationSurfaceBenchmark PRIVATE ${TCLAP_INCLUDE_DIR})
+target_link_libraries(DiscGuidedInterpolationSurfaceBenchmark PRIVATE
+  DiscGuidedInterpolationFilters DGIPhantoms DGICommandLineIO VTK::FiltersGeneral VTK::FiltersCore)
+# Its only test: a smoke run (one phantom, 48^3) that must exit 0; nothing checks a time.
+add_test(NAME SurfaceBenchmark.QuickRuns COMMAND DiscGuidedInterpolationSurfaceBenchmark --quick)

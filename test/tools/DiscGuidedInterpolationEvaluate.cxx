@@ -8,6 +8,7 @@
 #include "dgiEvaluation.h"
 #include "dgiImageIO.h"
 #include "dgiPhantoms.h"
+#include "dgiToolSupport.h"
 #include "itkDiscGuidedInterpolationImageFilter.h"
 #include "itkImageRegionConstIterator.h"
 #include "itkImageRegionConstIteratorWithIndex.h"
@@ -35,15 +36,13 @@ namespace
 {
 const char * const ToolName = "DiscGuidedInterpolationEvaluate";
 
-/** TCLAP's error on one line, naming the option where TCLAP knows it. */
-std::string
-ArgumentErrorLine(const TCLAP::ArgException & e)
-{
-  const std::string id = dgi::OneLine(e.argId());
-  return dgi::OneLine(e.error()) + (id.empty() ? std::string() : " (" + id + ")");
-}
+using dgi::tools::ArgumentErrorLine;
+using dgi::tools::Fixed;
+using dgi::tools::Join;
+using dgi::tools::MethodNames;
+using dgi::tools::SplitList;
 
-using ImageType = itk::Image<int, 3>;
+using ImageType = dgi::tools::LabelImage;
 using FilterType = itk::DiscGuidedInterpolationImageFilter<ImageType>;
 using MethodEnum = FilterType::MethodEnum;
 
@@ -53,113 +52,6 @@ class MethodError : public std::runtime_error
 public:
   using std::runtime_error::runtime_error;
 };
-
-const std::vector<std::string> &
-MethodNames()
-{
-  static const std::vector<std::string> names = { "shape", "centroid", "disc-1999", "disc", "disc-aligned" };
-  return names;
-}
-
-std::string
-Join(const std::vector<std::string> & items, const std::string & separator)
-{
-  std::string s;
-  for (std::size_t i = 0; i < items.size(); ++i)
-  {
-    s += (i ? separator : "") + items[i];
-  }
-  return s;
-}
-
-std::vector<std::string>
-SplitList(const std::string & text)
-{
-  std::vector<std::string> items;
-  std::stringstream        in(text);
-  std::string              item;
-  while (std::getline(in, item, ','))
-  {
-    const auto first = item.find_first_not_of(" \t");
-    const auto last = item.find_last_not_of(" \t");
-    items.push_back(first == std::string::npos ? std::string() : item.substr(first, last - first + 1));
-  }
-  if (!text.empty() && text.back() == ',')
-  {
-    items.emplace_back();
-  }
-  return items;
-}
-
-std::string
-Fixed(double value, int decimals)
-{
-  if (std::isinf(value))
-  {
-    return value > 0 ? "inf" : "-inf";
-  }
-  if (std::isnan(value))
-  {
-    return "nan";
-  }
-  std::ostringstream out;
-  out << std::fixed << std::setprecision(decimals) << value;
-  return out.str();
-}
-
-/** Reads a label map whose pixels are not all representable as int (float, double, wide
- * integers) and converts it, refusing non-integer values and values out of int's range. */
-ImageType::Pointer
-ReadConverted(const dgi::ImageHeader & header)
-{
-  using DoubleImage = itk::Image<double, 3>;
-  const auto source = dgi::ReadImage<DoubleImage>(header);
-  auto       image = ImageType::New();
-  image->SetRegions(source->GetLargestPossibleRegion());
-  image->CopyInformation(source);
-  image->Allocate();
-  const bool                                          isFloat = !dgi::IsIntegerComponent(header.ComponentType);
-  itk::ImageRegionConstIteratorWithIndex<DoubleImage> it(source, source->GetLargestPossibleRegion());
-  int *                                               out = image->GetBufferPointer();
-  for (; !it.IsAtEnd(); ++it, ++out)
-  {
-    const double v = it.Get();
-    if (std::floor(v) != v)
-    {
-      std::ostringstream m;
-      m << "truth " << header.Path << " has " << dgi::ComponentName(header.ComponentType)
-        << " pixels and a non-integer value " << std::setprecision(17) << v << " at voxel " << it.GetIndex()
-        << "; a label map needs integer labels";
-      throw dgi::InputError(m.str());
-    }
-    if (v < static_cast<double>(INT_MIN) || v > static_cast<double>(INT_MAX))
-    {
-      std::ostringstream m;
-      m << "truth " << header.Path << " has the value " << std::setprecision(17) << v << " at voxel "
-        << it.GetIndex() << ", outside the range of " << (isFloat ? "" : "32-bit ") << "integer labels";
-      throw dgi::InputError(m.str());
-    }
-    *out = static_cast<int>(v);
-  }
-  return image;
-}
-
-ImageType::Pointer
-ReadTruth(const dgi::ImageHeader & header)
-{
-  using C = itk::IOComponentEnum;
-  switch (header.ComponentType)
-  {
-    case C::UCHAR:
-    case C::CHAR:
-    case C::USHORT:
-    case C::SHORT:
-    case C::INT:
-      return dgi::ReadImage<ImageType>(header);
-    default:
-      return ReadConverted(header);
-  }
-}
 
 /** One row of the table; the numbers are already formatted. */
 struct Row
@@ -188,86 +80,28 @@ Header()
   return header;
 }
 
+std::vector<std::vector<std::string>>
+Cells(const std::vector<Row> & rows)
+{
+  std::vector<std::vector<std::string>> cells;
+  for (const auto & row : rows)
+  {
+    cells.push_back(row.Cells());
+  }
+  return cells;
+}
+
 void
 PrintTable(std::ostream & out, const std::vector<Row> & rows)
 {
-  std::vector<std::size_t> width;
-  for (const auto & h : Header())
-  {
-    width.push_back(h.size());
-  }
-  for (const auto & row : rows)
-  {
-    const auto cells = row.Cells();
-    for (std::size_t c = 0; c < cells.size(); ++c)
-    {
-      width[c] = std::max(width[c], cells[c].size());
-    }
-  }
-  auto print = [&out, &width](const std::vector<std::string> & cells) {
-    std::string line;
-    for (std::size_t c = 0; c < cells.size(); ++c)
-    {
-      const std::string pad(width[c] - cells[c].size(), ' ');
-      // Label and method left-aligned, numbers right-aligned.
-      line += (c ? "  " : "") + (c < 2 ? cells[c] + pad : pad + cells[c]);
-    }
-    line.erase(line.find_last_not_of(' ') + 1);
-    out << line << '\n';
-  };
-  print(Header());
-  for (const auto & row : rows)
-  {
-    print(row.Cells());
-  }
-  out.flush();
+  // Label and method left-aligned, numbers right-aligned.
+  dgi::tools::PrintTable(out, Header(), Cells(rows), { true, true });
 }
 
 void
 WriteTsv(const std::string & path, const std::vector<Row> & rows)
 {
-  dgi::WriteAtomically(path, [&rows](const std::string & tmp) {
-    std::ofstream out(tmp);
-    out << Join(Header(), "\t") << '\n';
-    for (const auto & row : rows)
-    {
-      out << Join(row.Cells(), "\t") << '\n';
-    }
-    out.close();
-    if (!out)
-    {
-      throw std::runtime_error("writing the table failed");
-    }
-  });
-}
-
-/** Checks that the table can be written to `path` before any work is done. */
-void
-CheckTsvPath(const std::string & path, const std::string & truth)
-{
-  namespace fs = std::filesystem;
-  std::error_code ec;
-  fs::path        parent = fs::path(path).parent_path();
-  if (parent.empty())
-  {
-    parent = ".";
-  }
-  if (!fs::is_directory(parent, ec))
-  {
-    throw dgi::InputError("--tsv folder does not exist: " + parent.string());
-  }
-  if (access(parent.c_str(), W_OK) != 0)
-  {
-    throw dgi::InputError("--tsv folder is not writable: " + parent.string());
-  }
-  if (fs::is_directory(path, ec))
-  {
-    throw dgi::InputError("--tsv " + path + " is a folder");
-  }
-  if (fs::exists(path, ec) && fs::exists(truth, ec) && fs::equivalent(path, truth, ec))
-  {
-    throw dgi::InputError("--tsv " + path + " is the truth file; choose another name");
-  }
+  dgi::tools::WriteTsv(path, Header(), Cells(rows));
 }
 
 int
@@ -373,12 +207,12 @@ Run(int argc, char * argv[])
     {
       throw dgi::InputError("--tsv needs a file name");
     }
-    CheckTsvPath(tsvPath, truthPath);
+    dgi::tools::CheckTsvPath(tsvPath, truthPath);
   }
 
   // The truth, restricted to the requested labels.
   const dgi::ImageHeader header = dgi::ReadLabelMapHeader(truthPath, "truth");
-  ImageType::Pointer     truth = ReadTruth(header);
+  ImageType::Pointer     truth = dgi::tools::ReadTruth(header);
   const std::size_t      nPixels = truth->GetBufferedRegion().GetNumberOfPixels();
   int *                  t = truth->GetBufferPointer();
   const std::set<int>    present(t, t + nPixels);
@@ -424,13 +258,10 @@ Run(int argc, char * argv[])
   }
 
   // The sparse map: every k-th slice along the axis.
-  auto sparse = ImageType::New();
-  sparse->SetRegions(truth->GetLargestPossibleRegion());
-  sparse->CopyInformation(truth);
-  sparse->Allocate();
-  std::copy(t, t + nPixels, sparse->GetBufferPointer());
-  const auto kept =
-    dgi::phantom::KeepEveryKthSlice(sparse.GetPointer(), static_cast<unsigned int>(axis), static_cast<unsigned int>(every));
+  const auto sparsified =
+    dgi::tools::Sparsify(truth.GetPointer(), labels, static_cast<unsigned int>(axis), static_cast<unsigned int>(every));
+  const ImageType::Pointer sparse = sparsified.Image;
+  const auto &             kept = sparsified.Kept;
   if (kept.size() < 2)
   {
     std::ostringstream m;
@@ -440,27 +271,9 @@ Run(int argc, char * argv[])
   }
   // The annotated slices: every k-th from the first labelled slice to the last kept one that
   // holds a label, including those left empty (the annotator saw no label there).
-  FilterType::SliceListType annotated;
-  for (itk::IndexValueType s = kept.front(); s <= kept.back(); s += every)
-  {
-    annotated.push_back(s);
-  }
+  const FilterType::SliceListType annotated = sparsified.Annotated;
   // Kept slices holding each label.
-  std::vector<std::set<itk::IndexValueType>> labelKept(labels.size());
-  {
-    const auto keptSet = std::set<itk::IndexValueType>(kept.begin(), kept.end());
-    itk::ImageRegionConstIteratorWithIndex<ImageType> it(sparse, sparse->GetLargestPossibleRegion());
-    for (; !it.IsAtEnd(); ++it)
-    {
-      const int v = it.Get();
-      if (v == 0)
-      {
-        continue;
-      }
-      const auto l = std::lower_bound(labels.begin(), labels.end(), v) - labels.begin();
-      labelKept[l].insert(it.GetIndex()[axis]);
-    }
-  }
+  const auto & labelKept = sparsified.LabelKept;
   const auto slab = dgi::evaluation::Slab(truth.GetPointer(), static_cast<unsigned int>(axis), kept.front(), kept.back());
 
   std::vector<Row> rows;
