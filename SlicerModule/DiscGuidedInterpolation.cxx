@@ -6,6 +6,7 @@
 // Reads a sparsely annotated 3-D label map (NRRD, NIfTI, MetaImage), interpolates it and
 // writes the dense label map with the input's geometry and pixel type. Exit 0 on success; on
 // bad input one line on stderr and exit 1, and no output file.
+#include "dgiCommandLine.h"
 #include "dgiDebugPictures.h"
 #include "dgiImageIO.h"
 #include "dgiSurfaceIO.h"
@@ -330,165 +331,141 @@ int
 main(int argc, char * argv[])
 {
   const std::string name = "DiscGuidedInterpolation";
-  try
-  {
-    TCLAP::CmdLine cmd("Dense label map from a sparsely annotated one by region-correspondence (maximal disc "
-                       "guided) shape-based interpolation.",
-                       ' ', DGI_VERSION, true);
-    cmd.setExceptionHandling(false);
-    TCLAP::ValueArg<std::string> method("", "method",
-                                        "Interpolation method: shape (plain shape-based), centroid (centroid-guided), "
-                                        "disc-1999 (local centroids of internal discs), disc (disc correspondence, "
-                                        "internal and external discs), disc-aligned (disc correspondence after a "
-                                        "region-level alignment). Default: disc-aligned.",
-                                        false, "disc-aligned", "shape|centroid|disc-1999|disc|disc-aligned", cmd);
-    TCLAP::ValueArg<std::string> axis("", "axis",
-                                      "Axis along which the annotated slices are stacked (index axis of the image), or "
-                                      "auto to detect it. Default: auto.",
-                                      false, "auto", "auto|0|1|2", cmd);
-    TCLAP::ValueArg<std::string> labels("", "labels", "Labels to interpolate (default: every non-zero label). Voxels "
-                                                      "of other labels are kept as they are.",
-                                        false, "", "L,..", cmd);
-    TCLAP::ValueArg<std::string> slices("", "slices",
-                                        "Annotated slice indices along the axis (default: the slices holding a label). "
-                                        "A listed empty slice caps the object.",
-                                        false, "", "I,..", cmd);
-    TCLAP::ValueArg<std::string> debugDir("", "debug-dir",
-                                          "Write PNG pictures of section pairs, their maximal discs, disc "
-                                          "correspondences and point-correspondence field into this folder.",
-                                          false, "", "DIR", cmd);
-    TCLAP::ValueArg<std::string> surface(
-      "", "surface",
-      "Write the closed surface (regularised marching tetrahedra on a BCC lattice) to this model file: .vtk, "
-      ".vtp, .stl, .obj or .ply, LPS coordinates. With several labels, one file per label: name-label<L>.ext.",
-      false, "", "FILE", cmd);
-    TCLAP::ValueArg<double> surfaceSpacing("", "surface-spacing",
-                                           "Cell size of the surface lattice in mm (default: the finest input spacing).",
-                                           false, 0.0, "MM", cmd);
-    TCLAP::SwitchArg plainSurface("", "plain-surface",
-                                  "Plain marching tetrahedra, without regularisation (for comparison).", cmd, false);
-    TCLAP::ValueArg<std::string> report("", "report",
-                                        "Write a JSON report: per label voxel volume, mesh volume, triangles; "
-                                        "method, parameters and timings.",
-                                        false, "", "FILE.json", cmd);
-    TCLAP::ValueArg<int> threads("", "threads", "Number of threads (default: all cores).", false, 0, "N", cmd);
-    TCLAP::UnlabeledValueArg<std::string> input("input", "Sparse label map (.nrrd, .nii, .nii.gz, .mha, .mhd).", true,
-                                                "", "INPUT", cmd);
-    TCLAP::UnlabeledValueArg<std::string> output("output", "Dense label map to write (same formats).", true, "",
-                                                 "OUTPUT", cmd);
-    // TCLAP would take an unknown option for a file name: name it instead.
-    for (int i = 1; i < argc; ++i)
-    {
-      const std::string arg = argv[i];
-      if (arg == "--")
+  return dgi::RunCommandLineTool(
+    name,
+    [&] {
+      TCLAP::CmdLine cmd("Dense label map from a sparsely annotated one by region-correspondence (maximal disc "
+                         "guided) shape-based interpolation.",
+                         ' ', DGI_VERSION, true);
+      cmd.setExceptionHandling(false);
+      TCLAP::ValueArg<std::string> method("", "method",
+                                          "Interpolation method: shape (plain shape-based), centroid (centroid-guided), "
+                                          "disc-1999 (local centroids of internal discs), disc (disc correspondence, "
+                                          "internal and external discs), disc-aligned (disc correspondence after a "
+                                          "region-level alignment). Default: disc-aligned.",
+                                          false, "disc-aligned", "shape|centroid|disc-1999|disc|disc-aligned", cmd);
+      TCLAP::ValueArg<std::string> axis("", "axis",
+                                        "Axis along which the annotated slices are stacked (index axis of the image), or "
+                                        "auto to detect it. Default: auto.",
+                                        false, "auto", "auto|0|1|2", cmd);
+      TCLAP::ValueArg<std::string> labels("", "labels", "Labels to interpolate (default: every non-zero label). Voxels "
+                                                        "of other labels are kept as they are.",
+                                          false, "", "L,..", cmd);
+      TCLAP::ValueArg<std::string> slices("", "slices",
+                                          "Annotated slice indices along the axis (default: the slices holding a label). "
+                                          "A listed empty slice caps the object.",
+                                          false, "", "I,..", cmd);
+      TCLAP::ValueArg<std::string> debugDir("", "debug-dir",
+                                            "Write PNG pictures of section pairs, their maximal discs, disc "
+                                            "correspondences and point-correspondence field into this folder.",
+                                            false, "", "DIR", cmd);
+      TCLAP::ValueArg<std::string> surface(
+        "", "surface",
+        "Write the closed surface (regularised marching tetrahedra on a BCC lattice) to this model file: .vtk, "
+        ".vtp, .stl, .obj or .ply, LPS coordinates. With several labels, one file per label: name-label<L>.ext.",
+        false, "", "FILE", cmd);
+      TCLAP::ValueArg<double> surfaceSpacing("", "surface-spacing",
+                                             "Cell size of the surface lattice in mm (default: the finest input spacing).",
+                                             false, 0.0, "MM", cmd);
+      TCLAP::SwitchArg plainSurface("", "plain-surface",
+                                    "Plain marching tetrahedra, without regularisation (for comparison).", cmd, false);
+      TCLAP::ValueArg<std::string> report("", "report",
+                                          "Write a JSON report: per label voxel volume, mesh volume, triangles; "
+                                          "method, parameters and timings.",
+                                          false, "", "FILE.json", cmd);
+      TCLAP::ValueArg<int> threads("", "threads", "Number of threads (default: all cores).", false, 0, "N", cmd);
+      TCLAP::UnlabeledValueArg<std::string> input("input", "Sparse label map (.nrrd, .nii, .nii.gz, .mha, .mhd).", true,
+                                                  "", "INPUT", cmd);
+      TCLAP::UnlabeledValueArg<std::string> output("output", "Dense label map to write (same formats).", true, "",
+                                                   "OUTPUT", cmd);
+      // TCLAP would take an unknown option for a file name: name it instead.
+      for (int i = 1; i < argc; ++i)
       {
-        break;
-      }
-      if (arg.size() > 1 && arg[0] == '-' && !(arg.size() > 1 && std::isdigit(static_cast<unsigned char>(arg[1]))))
-      {
-        const std::string key = arg.substr(0, arg.find('='));
-        bool              known = false;
-        for (const TCLAP::Arg * option : cmd.getArgList())
+        const std::string arg = argv[i];
+        if (arg == "--")
         {
-          known = known || key == "--" + option->getName() || key == "-" + option->getFlag();
+          break;
         }
-        if (!known)
+        if (arg.size() > 1 && arg[0] == '-' && !(arg.size() > 1 && std::isdigit(static_cast<unsigned char>(arg[1]))))
         {
-          throw dgi::InputError("unknown option " + key + " (see --help)");
+          const std::string key = arg.substr(0, arg.find('='));
+          bool              known = false;
+          for (const TCLAP::Arg * option : cmd.getArgList())
+          {
+            known = known || key == "--" + option->getName() || key == "-" + option->getFlag();
+          }
+          if (!known)
+          {
+            throw dgi::InputError("unknown option " + key + " (see --help)");
+          }
         }
       }
-    }
-    cmd.parse(argc, argv);
+      cmd.parse(argc, argv);
 
-    Options options;
-    options.input = input.getValue();
-    options.output = output.getValue();
-    options.method = method.getValue();
-    {
-      using Filter = itk::DiscGuidedInterpolationImageFilter<itk::Image<unsigned char, 3>>;
-      Filter::MethodEnum m;
-      if (!Filter::MethodFromString(options.method, m))
+      Options options;
+      options.input = input.getValue();
+      options.output = output.getValue();
+      options.method = method.getValue();
       {
-        throw dgi::InputError("--method must be one of shape, centroid, disc-1999, disc, disc-aligned; got '" +
-                              options.method + "'");
+        using Filter = itk::DiscGuidedInterpolationImageFilter<itk::Image<unsigned char, 3>>;
+        Filter::MethodEnum m;
+        if (!Filter::MethodFromString(options.method, m))
+        {
+          throw dgi::InputError("--method must be one of shape, centroid, disc-1999, disc, disc-aligned; got '" +
+                                options.method + "'");
+        }
       }
-    }
-    const std::string a = axis.getValue();
-    if (a == "auto")
-    {
-      options.axis = -1;
-    }
-    else if (a == "0" || a == "1" || a == "2")
-    {
-      options.axis = a[0] - '0';
-    }
-    else
-    {
-      throw dgi::InputError("--axis must be auto, 0, 1 or 2; got '" + a + "'");
-    }
-    if (labels.isSet())
-    {
-      options.labels = dgi::ParseIntegerList(labels.getValue(), "--labels");
-    }
-    if (slices.isSet())
-    {
-      options.slices = dgi::ParseIntegerList(slices.getValue(), "--slices");
-      if (options.axis < 0)
+      const std::string a = axis.getValue();
+      if (a == "auto")
       {
-        throw dgi::InputError("--slices needs --axis: slice indices are along one axis");
+        options.axis = -1;
       }
-    }
-    options.debugDir = debugDir.getValue();
-    options.surface = surface.getValue();
-    options.surfaceSpacing = surfaceSpacing.getValue();
-    options.plainSurface = plainSurface.getValue();
-    options.report = report.getValue();
-    if (surfaceSpacing.isSet() && !(options.surfaceSpacing > 0.0 && std::isfinite(options.surfaceSpacing)))
-    {
-      throw dgi::InputError("--surface-spacing must be a positive number of mm; got " +
-                            std::to_string(options.surfaceSpacing));
-    }
-    if (!options.surface.empty() && !dgi::IsModelFile(options.surface))
-    {
-      throw dgi::InputError("--surface " + options.surface + " has an unsupported extension; use .vtk, .vtp, .stl, .obj or .ply");
-    }
-    options.threads = threads.getValue();
-    if (threads.isSet() && (options.threads < 1 || options.threads > static_cast<int>(ITK_MAX_THREADS)))
-    {
-      throw dgi::InputError("--threads must be between 1 and " + std::to_string(ITK_MAX_THREADS) + "; got " +
-                            std::to_string(options.threads));
-    }
-    if (options.threads > 0)
-    {
-      itk::MultiThreaderBase::SetGlobalDefaultNumberOfThreads(static_cast<itk::ThreadIdType>(options.threads));
-    }
-    Run(options);
-    return 0;
-  }
-  catch (const TCLAP::ExitException & e)
-  {
-    return e.getExitStatus();
-  }
-  catch (const TCLAP::ArgException & e)
-  {
-    std::cerr << name << ": error: " << dgi::OneLine(e.error() + (e.argId().empty() ? "" : " (" + e.argId() + ")"))
-              << " (see --help)" << std::endl;
-  }
-  catch (const dgi::InputError & e)
-  {
-    std::cerr << name << ": error: " << e.what() << std::endl;
-  }
-  catch (const itk::ExceptionObject & e)
-  {
-    std::cerr << name << ": error: " << dgi::OneLine(e.GetDescription()) << std::endl;
-  }
-  catch (const std::bad_alloc &)
-  {
-    std::cerr << name << ": error: out of memory" << std::endl;
-  }
-  catch (const std::exception & e)
-  {
-    std::cerr << name << ": error: " << dgi::OneLine(e.what()) << std::endl;
-  }
-  return 1;
+      else if (a == "0" || a == "1" || a == "2")
+      {
+        options.axis = a[0] - '0';
+      }
+      else
+      {
+        throw dgi::InputError("--axis must be auto, 0, 1 or 2; got '" + a + "'");
+      }
+      if (labels.isSet())
+      {
+        options.labels = dgi::ParseIntegerList(labels.getValue(), "--labels");
+      }
+      if (slices.isSet())
+      {
+        options.slices = dgi::ParseIntegerList(slices.getValue(), "--slices");
+        if (options.axis < 0)
+        {
+          throw dgi::InputError("--slices needs --axis: slice indices are along one axis");
+        }
+      }
+      options.debugDir = debugDir.getValue();
+      options.surface = surface.getValue();
+      options.surfaceSpacing = surfaceSpacing.getValue();
+      options.plainSurface = plainSurface.getValue();
+      options.report = report.getValue();
+      if (surfaceSpacing.isSet() && !(options.surfaceSpacing > 0.0 && std::isfinite(options.surfaceSpacing)))
+      {
+        throw dgi::InputError("--surface-spacing must be a positive number of mm; got " +
+                              std::to_string(options.surfaceSpacing));
+      }
+      if (!options.surface.empty() && !dgi::IsModelFile(options.surface))
+      {
+        throw dgi::InputError("--surface " + options.surface + " has an unsupported extension; use .vtk, .vtp, .stl, .obj or .ply");
+      }
+      options.threads = threads.getValue();
+      if (threads.isSet() && (options.threads < 1 || options.threads > static_cast<int>(ITK_MAX_THREADS)))
+      {
+        throw dgi::InputError("--threads must be between 1 and " + std::to_string(ITK_MAX_THREADS) + "; got " +
+                              std::to_string(options.threads));
+      }
+      if (options.threads > 0)
+      {
+        itk::MultiThreaderBase::SetGlobalDefaultNumberOfThreads(static_cast<itk::ThreadIdType>(options.threads));
+      }
+      Run(options);
+      return 0;
+    },
+    "error: ");
 }

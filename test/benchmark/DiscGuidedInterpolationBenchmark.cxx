@@ -50,6 +50,7 @@
 // a label is not a failure); 2 when a run or a case failed (its row says why; the others are
 // still run); 1 on bad options or input (one line on stderr, nothing run).
 #include "dgiEvaluation.h"
+#include "dgiCommandLine.h"
 #include "dgiImageIO.h"
 #include "dgiPhantoms.h"
 #include "dgiToolSupport.h"
@@ -1144,32 +1145,5 @@ Run(int argc, char * argv[])
 int
 main(int argc, char * argv[])
 {
-  try
-  {
-    return Run(argc, argv);
-  }
-  catch (const TCLAP::ArgException & e)
-  {
-    std::cerr << ToolName << ": " << dgi::tools::ArgumentErrorLine(e) << std::endl;
-    return 1;
-  }
-  catch (const TCLAP::ExitException & e)
-  {
-    return e.getExitStatus();
-  }
-  catch (const dgi::InputError & e)
-  {
-    std::cerr << ToolName << ": " << dgi::OneLine(e.what()) << std::endl;
-    return 1;
-  }
-  catch (const itk::ExceptionObject & e)
-  {
-    std::cerr << ToolName << ": " << dgi::OneLine(e.GetDescription()) << std::endl;
-    return 1;
-  }
-  catch (const std::exception & e)
-  {
-    std::cerr << ToolName << ": " << dgi::OneLine(e.what()) << std::endl;
-    return 1;
-  }
+  return dgi::RunCommandLineTool(ToolName, [&] { return Run(argc, argv); });
 }

@@ -48,6 +48,8 @@
 //
 // Exit status: 0 when every case ran; 2 when a case failed (its error on stderr, the other
 // cases still run); 1 on bad options (one line on stderr, nothing run).
+#include "dgiCommandLine.h"
+#include "dgiToolSupport.h"
 #include "dgiImageIO.h"
 #include "dgiPhantoms.h"
 #include "itkDiscGuidedInterpolationImageFilter.h"
@@ -86,27 +88,7 @@ const char * const ToolName = "DiscGuidedInterpolationSurfaceBenchmark";
 using LabelImage = dgi::phantom::LabelImage; // itk::Image<unsigned char, 3>
 using Filter = itk::DiscGuidedInterpolationImageFilter<LabelImage>;
 
-std::string
-ArgumentErrorLine(const TCLAP::ArgException & e)
-{
-  const std::string id = dgi::OneLine(e.argId());
-  return dgi::OneLine(e.error()) + (id.empty() ? std::string() : " (" + id + ")");
-}
-
-std::vector<std::string>
-SplitList(const std::string & text)
-{
-  std::vector<std::string> items;
-  std::stringstream        in(text);
-  std::string              item;
-  while (std::getline(in, item, ','))
-  {
-    const auto first = item.find_first_not_of(" \t");
-    const auto last = item.find_last_not_of(" \t");
-    items.push_back(first == std::string::npos ? std::string() : item.substr(first, last - first + 1));
-  }
-  return items;
-}
+using dgi::tools::SplitList;
 
 std::string
 PhantomNames()
@@ -566,32 +548,5 @@ Run(int argc, char * argv[])
 int
 main(int argc, char * argv[])
 {
-  try
-  {
-    return Run(argc, argv);
-  }
-  catch (const TCLAP::ArgException & e)
-  {
-    std::cerr << ToolName << ": " << ArgumentErrorLine(e) << std::endl;
-    return 1;
-  }
-  catch (const TCLAP::ExitException & e)
-  {
-    return e.getExitStatus();
-  }
-  catch (const dgi::InputError & e)
-  {
-    std::cerr << ToolName << ": " << dgi::OneLine(e.what()) << std::endl;
-    return 1;
-  }
-  catch (const itk::ExceptionObject & e)
-  {
-    std::cerr << ToolName << ": " << dgi::OneLine(e.GetDescription()) << std::endl;
-    return 1;
-  }
-  catch (const std::exception & e)
-  {
-    std::cerr << ToolName << ": " << dgi::OneLine(e.what()) << std::endl;
-    return 1;
-  }
+  return dgi::RunCommandLineTool(ToolName, [&] { return Run(argc, argv); });
 }

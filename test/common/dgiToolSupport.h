@@ -35,14 +35,6 @@ namespace tools
 /** The label maps of the tools: 32-bit integer labels. */
 using LabelImage = itk::Image<int, 3>;
 
-/** TCLAP's error on one line, naming the option where TCLAP knows it. */
-inline std::string
-ArgumentErrorLine(const TCLAP::ArgException & e)
-{
-  const std::string id = dgi::OneLine(e.argId());
-  return dgi::OneLine(e.error()) + (id.empty() ? std::string() : " (" + id + ")");
-}
-
 /** The methods' command-line names, in the order the tools list them. */
 inline const std::vector<std::string> &
 MethodNames()

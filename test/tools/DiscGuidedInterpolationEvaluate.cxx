@@ -6,6 +6,7 @@
 //
 //   DiscGuidedInterpolationEvaluate --truth seg.nii.gz --every 4 --methods shape --tsv out.tsv
 #include "dgiEvaluation.h"
+#include "dgiCommandLine.h"
 #include "dgiImageIO.h"
 #include "dgiPhantoms.h"
 #include "dgiToolSupport.h"
@@ -36,7 +37,6 @@ namespace
 {
 const char * const ToolName = "DiscGuidedInterpolationEvaluate";
 
-using dgi::tools::ArgumentErrorLine;
 using dgi::tools::Fixed;
 using dgi::tools::Join;
 using dgi::tools::MethodNames;
@@ -356,37 +356,5 @@ Run(int argc, char * argv[])
 int
 main(int argc, char * argv[])
 {
-  try
-  {
-    return Run(argc, argv);
-  }
-  catch (const TCLAP::ArgException & e)
-  {
-    std::cerr << ToolName << ": " << ArgumentErrorLine(e) << std::endl;
-    return 1;
-  }
-  catch (const TCLAP::ExitException & e)
-  {
-    return e.getExitStatus();
-  }
-  catch (const MethodError & e)
-  {
-    std::cerr << ToolName << ": " << e.what() << std::endl;
-    return 1;
-  }
-  catch (const dgi::InputError & e)
-  {
-    std::cerr << ToolName << ": " << dgi::OneLine(e.what()) << std::endl;
-    return 1;
-  }
-  catch (const itk::ExceptionObject & e)
-  {
-    std::cerr << ToolName << ": " << dgi::OneLine(e.GetDescription()) << std::endl;
-    return 1;
-  }
-  catch (const std::exception & e)
-  {
-    std::cerr << ToolName << ": " << dgi::OneLine(e.what()) << std::endl;
-    return 1;
-  }
+  return dgi::RunCommandLineTool(ToolName, [&] { return Run(argc, argv); });
 }

@@ -3,6 +3,7 @@
 // interpolation methods on shapes with a known truth.
 //
 //   DiscGuidedInterpolationPhantom --shape sphere --size 64 --every 4 truth.nrrd sparse.nrrd
+#include "dgiCommandLine.h"
 #include "dgiImageIO.h"
 #include "dgiPhantoms.h"
 
@@ -19,12 +20,6 @@ namespace
 const char * const ToolName = "DiscGuidedInterpolationPhantom";
 
 /** TCLAP's error on one line, naming the option where TCLAP knows it. */
-std::string
-ArgumentErrorLine(const TCLAP::ArgException & e)
-{
-  const std::string id = dgi::OneLine(e.argId());
-  return dgi::OneLine(e.error()) + (id.empty() ? std::string() : " (" + id + ")");
-}
 
 std::string
 ShapeNames()
@@ -142,32 +137,5 @@ Run(int argc, char * argv[])
 int
 main(int argc, char * argv[])
 {
-  try
-  {
-    return Run(argc, argv);
-  }
-  catch (const TCLAP::ArgException & e)
-  {
-    std::cerr << ToolName << ": " << ArgumentErrorLine(e) << std::endl;
-    return 1;
-  }
-  catch (const TCLAP::ExitException & e)
-  {
-    return e.getExitStatus();
-  }
-  catch (const dgi::InputError & e)
-  {
-    std::cerr << ToolName << ": " << dgi::OneLine(e.what()) << std::endl;
-    return 1;
-  }
-  catch (const itk::ExceptionObject & e)
-  {
-    std::cerr << ToolName << ": " << dgi::OneLine(e.GetDescription()) << std::endl;
-    return 1;
-  }
-  catch (const std::exception & e)
-  {
-    std::cerr << ToolName << ": " << dgi::OneLine(e.what()) << std::endl;
-    return 1;
-  }
+  return dgi::RunCommandLineTool(ToolName, [&] { return Run(argc, argv); });
 }
