@@ -14,6 +14,7 @@
 
 #include "itkImageRegionConstIterator.h"
 #include "itkImageRegionIterator.h"
+#include "itkCommand.h"
 #include "itkMultiThreaderBase.h"
 
 #include <nlohmann/json.hpp>
@@ -49,6 +50,7 @@ struct Options
   double                 surfaceSpacing = 0.0;
   bool                   plainSurface = false;
   std::string            report;
+  bool                   progress = false;
 };
 
 /** Writes the surfaces and the JSON report of a finished filter. */
@@ -194,6 +196,31 @@ Interpolate(const typename itk::Image<TPixel, 3>::Pointer & image, const Options
   surfaceParameters.Regularise = !options.plainSurface;
   filter->SetSurfaceParameters(surfaceParameters);
   filter->SetInput(image);
+  // Progress for long runs, in the form the Slicer execution model reads on stdout.
+  auto observer = itk::CStyleCommand::New();
+  if (options.progress)
+  {
+    observer->SetCallback([](itk::Object * caller, const itk::EventObject & event, void *) {
+      const auto * process = static_cast<itk::ProcessObject *>(caller);
+      if (itk::StartEvent().CheckEvent(&event))
+      {
+        std::cout << "<filter-start><filter-name>DiscGuidedInterpolation</filter-name>"
+                     "<filter-comment>interpolating the label map</filter-comment></filter-start>"
+                  << std::endl;
+      }
+      else if (itk::ProgressEvent().CheckEvent(&event))
+      {
+        std::cout << "<filter-progress>" << process->GetProgress() << "</filter-progress>" << std::endl;
+      }
+      else if (itk::EndEvent().CheckEvent(&event))
+      {
+        std::cout << "<filter-end><filter-name>DiscGuidedInterpolation</filter-name></filter-end>" << std::endl;
+      }
+    });
+    filter->AddObserver(itk::StartEvent(), observer);
+    filter->AddObserver(itk::ProgressEvent(), observer);
+    filter->AddObserver(itk::EndEvent(), observer);
+  }
   const auto start = std::chrono::steady_clock::now();
   try
   {
@@ -373,6 +400,9 @@ main(int argc, char * argv[])
                                           "Write a JSON report: per label voxel volume, mesh volume, triangles; "
                                           "method, parameters and timings.",
                                           false, "", "FILE.json", cmd);
+      TCLAP::SwitchArg progress("", "progress",
+                                "Print progress on stdout as <filter-progress> lines (the Slicer execution model's form).",
+                                cmd, false);
       TCLAP::ValueArg<int> threads("", "threads", "Number of threads (default: all cores).", false, 0, "N", cmd);
       TCLAP::UnlabeledValueArg<std::string> input("input", "Sparse label map (.nrrd, .nii, .nii.gz, .mha, .mhd).", true,
                                                   "", "INPUT", cmd);
@@ -441,6 +471,7 @@ main(int argc, char * argv[])
         }
       }
       options.debugDir = debugDir.getValue();
+      options.progress = progress.getValue();
       options.surface = surface.getValue();
       options.surfaceSpacing = surfaceSpacing.getValue();
       options.plainSurface = plainSurface.getValue();

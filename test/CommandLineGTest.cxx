@@ -356,6 +356,19 @@ TEST_F(CommandLine, SurfacesInEveryFormatAndAReport)
   ASSERT_EQ(Run("two.nrrd two-dense.nrrd --surface parts.stl").status, 0);
   EXPECT_TRUE(fs::exists(dir / "parts-label1.stl"));
   EXPECT_TRUE(fs::exists(dir / "parts-label2.stl"));
+  // Progress lines for long runs: start, increasing fractions up to 1, end.
+  {
+    const std::string out = (dir / "progress.txt").string();
+    const std::string command = std::string("cd '") + dir.string() + "' && '" + DGI_CLI +
+                                "' --progress sparse.nrrd p.nrrd --surface p.vtk > '" + out + "'";
+    ASSERT_EQ(std::system(command.c_str()), 0);
+    std::ifstream           lines(out);
+    std::string             text((std::istreambuf_iterator<char>(lines)), std::istreambuf_iterator<char>());
+    EXPECT_NE(text.find("<filter-start>"), std::string::npos);
+    EXPECT_NE(text.find("<filter-progress>1</filter-progress>"), std::string::npos) << text;
+    EXPECT_NE(text.find("<filter-end>"), std::string::npos);
+    fs::remove(out);
+  }
   ExpectFailure("sparse.nrrd x.nrrd --surface s.xyz", "--surface");
   ExpectFailure("sparse.nrrd x.nrrd --surface nowhere/s.vtk", "folder does not exist");
   ExpectFailure("sparse.nrrd x.nrrd --surface-spacing 0", "--surface-spacing");

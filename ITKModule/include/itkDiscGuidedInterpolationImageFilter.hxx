@@ -619,7 +619,9 @@ DiscGuidedInterpolationImageFilter<TLabelImage>::GenerateData()
     block.SetIndex(ImageDimension - 1, requested.GetIndex(ImageDimension - 1) + static_cast<IndexValueType>(begin));
     block.SetSize(ImageDimension - 1, end - begin);
     this->GetMultiThreader()->template ParallelizeImageRegion<ImageDimension>(block, sample, nullptr);
-    this->UpdateProgress(0.4f + 0.6f * static_cast<float>(b + 1) / static_cast<float>(blocks));
+    // With surfaces, the dense map takes progress to 0.7 and the surfaces the rest.
+    const float share = m_ComputeSurfaces ? 0.3f : 0.6f;
+    this->UpdateProgress(0.4f + share * static_cast<float>(b + 1) / static_cast<float>(blocks));
     abortCheck();
   }
   // Surfaces: the interpolated signed distance sampled on a BCC lattice aligned with the image
@@ -769,7 +771,10 @@ DiscGuidedInterpolationImageFilter<TLabelImage>::GenerateData()
           }
         },
         nullptr);
+      this->UpdateProgress(0.7f + 0.3f * (static_cast<float>(l) + 0.6f) / static_cast<float>(labels.size()));
+      abortCheck();
       m_Surfaces.push_back(MarchingTetrahedra(lattice, values, m_SurfaceParameters));
+      this->UpdateProgress(0.7f + 0.3f * static_cast<float>(l + 1) / static_cast<float>(labels.size()));
     }
     m_SurfaceSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   }
