@@ -372,4 +372,5 @@ TEST_F(CommandLine, SurfacesInEveryFormatAndAReport)
   ExpectFailure("sparse.nrrd x.nrrd --surface s.xyz", "--surface");
   ExpectFailure("sparse.nrrd x.nrrd --surface nowhere/s.vtk", "folder does not exist");
   ExpectFailure("sparse.nrrd x.nrrd --surface-spacing 0", "--surface-spacing");
+  ExpectFailure("sparse.nrrd x.nrrd --surface s.vtk --surface-spacing 0.001", "raise the surface spacing");
 }

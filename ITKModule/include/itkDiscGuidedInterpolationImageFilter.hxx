@@ -724,6 +724,14 @@ DiscGuidedInterpolationImageFilter<TLabelImage>::GenerateData()
         lattice.Origin[r] =
           origin[r] + lo[0] * lattice.Axes[0][r] + lo[1] * lattice.Axes[1][r] + lo[2] * lattice.Axes[2][r];
       }
+      // Lattice point ids are 32-bit, and each point holds a float: refuse what cannot be held.
+      const double points = 2.0 * static_cast<double>(lattice.Size[0]) * static_cast<double>(lattice.Size[1]) *
+                            static_cast<double>(lattice.Size[2]);
+      if (points > 1.5e9)
+      {
+        itkExceptionMacro("The surface lattice would have " << points << " points (cell " << h
+                                                            << " mm); raise the surface spacing.");
+      }
       std::vector<float> values(lattice.NumberOfCorners() + lattice.NumberOfCentres());
       const auto &       n = lattice.Size;
       // Corners and centres, one lattice slice per job; the lattice's outer layer is forced
