@@ -230,25 +230,28 @@ public:
   void
   Run()
   {
-    // Crossings grouped by the lattice point they were assigned to.
-    std::unordered_map<std::uint32_t, std::vector<std::uint32_t>> clusters;
-    for (std::uint32_t v = 0; v < m_Owner.size(); ++v)
+    // Crossings grouped by the lattice point they were assigned to, in lattice order.
+    std::vector<std::uint32_t> order(m_Owner.size());
+    for (std::uint32_t v = 0; v < order.size(); ++v)
     {
-      clusters[m_Owner[v]].push_back(v);
+      order[v] = v;
     }
-    std::vector<std::uint32_t> keys;
-    keys.reserve(clusters.size());
-    for (const auto & c : clusters)
+    std::stable_sort(order.begin(), order.end(),
+                     [this](std::uint32_t a, std::uint32_t b) { return m_Owner[a] < m_Owner[b]; });
+    std::vector<std::uint32_t> members;
+    for (std::size_t first = 0; first < order.size();)
     {
-      if (c.second.size() > 1)
+      std::size_t last = first;
+      while (last < order.size() && m_Owner[order[last]] == m_Owner[order[first]])
       {
-        keys.push_back(c.first);
+        ++last;
       }
-    }
-    std::sort(keys.begin(), keys.end()); // deterministic order
-    for (const auto key : keys)
-    {
-      auto & members = clusters[key];
+      members.assign(order.begin() + static_cast<std::ptrdiff_t>(first), order.begin() + static_cast<std::ptrdiff_t>(last));
+      first = last;
+      if (members.size() < 2)
+      {
+        continue;
+      }
       // Merge members connected by mesh edges, pass after pass, while merges succeed.
       for (bool merged = true; merged;)
       {
@@ -434,6 +437,9 @@ private:
       m_Incident[into].push_back(t);
     }
     m_Incident[from].clear();
+    // Drop the triangles that died from `into`'s list, so that its neighbourhood stays cheap.
+    auto & list = m_Incident[into];
+    list.erase(std::remove_if(list.begin(), list.end(), [this](std::uint32_t t) { return !m_Alive[t]; }), list.end());
     m_Sum[into] = sum;
     m_Count[into] += m_Count[from];
     m_Mesh.Points[into] = position;
