@@ -33,7 +33,7 @@ case "$mode" in
     build/bin/DiscGuidedInterpolation demo/sparse.nrrd demo/dense.nrrd --surface demo/surface.vtk --report demo/report.json
     echo "Wrote demo/dense.nrrd (dense label map), demo/surface.vtk (closed surface) and demo/report.json (volumes)"
     echo "from demo/sparse.nrrd (every 8th slice of demo/truth.nrrd)."
-    build/bin/DiscGuidedInterpolationEvaluate --truth demo/truth.nrrd --every 8
+    build/bin/DiscGuidedInterpolationEvaluate --truth demo/truth.nrrd --every 8 --methods shape,disc-aligned
     ;;
   test)
     ctest --test-dir build --output-on-failure -j"$jobs"

@@ -550,40 +550,60 @@ MarchingTetrahedra(const BCCLattice & lattice, const std::vector<float> & values
       mesh.Triangles.push_back({ a, c, b });
     }
   };
-  auto tetrahedron = [&](const std::array<std::uint32_t, 4> & id) {
+  // `sign` is the orientation of the tetrahedron in the order given; the order (inside points,
+  // then outside points) is a permutation of it, whose parity flips that sign.
+  auto tetrahedron = [&](const std::array<std::uint32_t, 4> & id, bool sign) {
     std::array<std::uint32_t, 4> in, out;
+    std::array<int, 4>           inPos, outPos;
     int                          ni = 0, no = 0;
-    for (const auto v : id)
+    for (int k = 0; k < 4; ++k)
     {
-      if (value(v) > 0.0)
+      if (value(id[k]) > 0.0)
       {
-        in[ni++] = v;
+        inPos[ni] = k;
+        in[ni++] = id[k];
       }
       else
       {
-        out[no++] = v;
+        outPos[no] = k;
+        out[no++] = id[k];
       }
     }
     if (ni == 0 || no == 0)
     {
       return;
     }
+    std::array<int, 4> perm;
+    for (int k = 0; k < ni; ++k)
+    {
+      perm[k] = inPos[k];
+    }
+    for (int k = 0; k < no; ++k)
+    {
+      perm[ni + k] = outPos[k];
+    }
+    int inversions = 0;
+    for (int a = 0; a < 4; ++a)
+    {
+      for (int b = a + 1; b < 4; ++b)
+      {
+        inversions += perm[a] > perm[b];
+      }
+    }
+    const bool positive = (inversions % 2 == 0) == sign;
     if (ni == 1)
     {
       // Normal away from the inside point a, through the face (b, c, d).
-      const bool positive = orientation(in[0], out[0], out[1], out[2]) > 0.0;
       add(crossing(in[0], out[0]), crossing(in[0], out[1]), crossing(in[0], out[2]), positive);
     }
     else if (ni == 3)
     {
       // Normal towards the outside point d.
-      const bool positive = orientation(in[0], in[1], in[2], out[0]) > 0.0;
       add(crossing(in[0], out[0]), crossing(in[1], out[0]), crossing(in[2], out[0]), positive);
     }
     else
     {
       // Inside a, b; outside c, d: the quadrilateral ac, ad, bd, bc.
-      const bool positive = orientation(in[0], in[1], out[0], out[1]) > 0.0;
       const auto ac = crossing(in[0], out[0]), ad = crossing(in[0], out[1]);
       const auto bd = crossing(in[1], out[1]), bc = crossing(in[1], out[0]);
       add(ac, ad, bd, positive);
@@ -603,6 +623,22 @@ MarchingTetrahedra(const BCCLattice & lattice, const std::vector<float> & values
     const std::size_t faceOffset[4] = { 0, cornerStride[b], cornerStride[b] + cornerStride[c], cornerStride[c] };
     std::size_t       limit[3] = { size[0] - 1, size[1] - 1, size[2] - 1 };
     limit[axis] -= 1; // the next cell along the axis must exist
+    // The lattice is invariant under translation: the orientation of each of a face's four
+    // tetrahedra, in the order (c0, c1, corner m, corner m + 1), is the same for every face.
+    bool sign[4];
+    {
+      std::array<std::size_t, 3> cell{ { 0, 0, 0 } };
+      std::array<std::size_t, 3> next = cell;
+      ++next[axis];
+      const auto c0 = lattice.CentreId(cell[0], cell[1], cell[2]);
+      const auto c1 = lattice.CentreId(next[0], next[1], next[2]);
+      const std::uint32_t origin = lattice.CornerId(next[0], next[1], next[2]);
+      for (int m = 0; m < 4; ++m)
+      {
+        sign[m] = orientation(c0, c1, origin + static_cast<std::uint32_t>(faceOffset[m]),
+                              origin + static_cast<std::uint32_t>(faceOffset[(m + 1) % 4])) > 0.0;
+      }
+    }
     for (std::size_t k = 0; k < limit[2]; ++k)
     {
       for (std::size_t j = 0; j < limit[1]; ++j)
@@ -624,7 +660,7 @@ MarchingTetrahedra(const BCCLattice & lattice, const std::vector<float> & values
           }
           for (int m = 0; m < 4; ++m)
           {
-            tetrahedron({ c0, c1, corner[m], corner[(m + 1) % 4] });
+            tetrahedron({ c0, c1, corner[m], corner[(m + 1) % 4] }, sign[m]);
           }
         }
       }
