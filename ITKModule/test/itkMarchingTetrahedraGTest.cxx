@@ -169,3 +169,30 @@ TEST(Surfaces, ObjectTouchingTheImageBorderStillCloses)
   const double voxel = static_cast<double>(r.voxels[0]) * r.voxelVolume;
   EXPECT_NEAR(r.surfaces[0].Volume(), voxel, 0.05 * voxel);
 }
+
+TEST(Surfaces, DeterministicAcrossThreadsWithTheDefaultMethod)
+{
+  const auto truth = dgi::phantom::Rasterise(Shape::TwoBodiesTwoLabels, 48);
+  auto       sparse = dgi::phantom::DeepCopy(truth.GetPointer());
+  dgi::phantom::KeepEveryKthSlice(sparse.GetPointer(), 2, 4);
+  std::vector<itk::TriangleMesh> meshes[2];
+  LabelImage::Pointer            images[2];
+  for (int run = 0; run < 2; ++run)
+  {
+    auto filter = Filter::New(); // default method: disc-aligned
+    filter->SetInput(sparse);
+    filter->SetNumberOfWorkUnits(run == 0 ? 1 : 5);
+    filter->ComputeSurfacesOn();
+    filter->Update();
+    meshes[run] = filter->GetSurfaces();
+    images[run] = filter->GetOutput();
+  }
+  const std::size_t n = images[0]->GetBufferedRegion().GetNumberOfPixels();
+  EXPECT_TRUE(std::equal(images[0]->GetBufferPointer(), images[0]->GetBufferPointer() + n, images[1]->GetBufferPointer()));
+  ASSERT_EQ(meshes[0].size(), meshes[1].size());
+  for (std::size_t l = 0; l < meshes[0].size(); ++l)
+  {
+    EXPECT_EQ(meshes[0][l].Points, meshes[1][l].Points);
+    EXPECT_EQ(meshes[0][l].Triangles, meshes[1][l].Triangles);
+  }
+}
