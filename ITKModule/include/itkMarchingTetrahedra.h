@@ -358,6 +358,21 @@ private:
   bool
   Collapse(std::uint32_t from, std::uint32_t into)
   {
+    // Cheap test first: most pairs of a cluster share no edge.
+    bool adjacent = false;
+    for (const auto t : m_Incident[from])
+    {
+      const auto & tri = m_Mesh.Triangles[t];
+      if (m_Alive[t] && (tri[0] == into || tri[1] == into || tri[2] == into))
+      {
+        adjacent = true;
+        break;
+      }
+    }
+    if (!adjacent)
+    {
+      return false;
+    }
     const auto nf = this->Neighbours(from);
     const auto ni = this->Neighbours(into);
     if (!std::binary_search(nf.begin(), nf.end(), into))
