@@ -302,33 +302,6 @@ private:
   bool                       m_Empty{ true };
 };
 
-/** Bounding box [lo, hi) of the non-zero pixels of a section mask; false for an empty mask. */
-inline bool
-MaskBoundingBox(const std::vector<unsigned char> & mask,
-                const std::array<std::size_t, 2> & size,
-                std::array<std::size_t, 2> &       lo,
-                std::array<std::size_t, 2> &       hi)
-{
-  bool any = false;
-  lo = { size[0], size[1] };
-  hi = { 0, 0 };
-  for (std::size_t j = 0; j < size[1]; ++j)
-  {
-    for (std::size_t i = 0; i < size[0]; ++i)
-    {
-      if (mask[i + j * size[0]])
-      {
-        any = true;
-        lo[0] = std::min(lo[0], i);
-        lo[1] = std::min(lo[1], j);
-        hi[0] = std::max(hi[0], i + 1);
-        hi[1] = std::max(hi[1], j + 1);
-      }
-    }
-  }
-  return any;
-}
-
 } // namespace itk
 
 #endif

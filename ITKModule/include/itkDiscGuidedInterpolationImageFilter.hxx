@@ -443,12 +443,9 @@ DiscGuidedInterpolationImageFilter<TLabelImage>::GenerateData()
         abortCheck();
         const IndexValueType s = slices[k];
         const auto           mask = ExtractSliceMask(input, axis, s, [&](LabelType v) {
-          if (v == LabelType{} || !std::binary_search(labels.begin(), labels.end(), v))
-          {
-            return false;
-          }
-          const auto l = static_cast<std::size_t>(std::lower_bound(labels.begin(), labels.end(), v) - labels.begin());
-          return inLabelList(labelSlices[l], s);
+          const auto it = std::lower_bound(labels.begin(), labels.end(), v);
+          return v != LabelType{} && it != labels.end() && *it == v &&
+                 inLabelList(labelSlices[static_cast<std::size_t>(it - labels.begin())], s);
         });
         unionSections[k] = CrossSection(poses[k], mask, { 0, 0 }, grid, m_ChamferMask, farValue);
       },
@@ -456,29 +453,23 @@ DiscGuidedInterpolationImageFilter<TLabelImage>::GenerateData()
   }
   if (multiLabel)
   {
+    // Each label's box from its occupancy of the in-plane axes (all its voxels: a superset of
+    // its pixels on the annotated slices, which is all the box must hold).
     for (std::size_t l = 0; l < labels.size(); ++l)
     {
-      for (std::size_t k = 0; k < nSections; ++k)
+      const auto & occupied = occupancy.Occupied[occupancy.Find(labels[l])];
+      for (unsigned int d = 0, k = 0; d < ImageDimension; ++d)
       {
-        if (!inLabelList(labelSlices[l], slices[k]))
+        if (d == axis)
         {
           continue;
         }
-        const auto mask = ExtractSliceMask(input, axis, slices[k], [&](LabelType v) { return v == labels[l]; });
-        std::array<std::size_t, 2> lo, hi;
-        if (MaskBoundingBox(mask, grid, lo, hi))
-        {
-          for (unsigned int d = 0; d < 2; ++d)
-          {
-            boxLo[l][d] = std::min(boxLo[l][d], lo[d]);
-            boxHi[l][d] = std::max(boxHi[l][d], hi[d]);
-          }
-        }
-      }
-      for (unsigned int d = 0; d < 2; ++d)
-      {
-        boxLo[l][d] = boxLo[l][d] > m_SectionMargin ? boxLo[l][d] - m_SectionMargin : 0;
-        boxHi[l][d] = std::min<std::size_t>(grid[d], boxHi[l][d] + m_SectionMargin);
+        const auto & o = occupied[d];
+        const auto   first = static_cast<std::size_t>(std::find(o.begin(), o.end(), 1) - o.begin());
+        const auto   last = static_cast<std::size_t>(o.rend() - std::find(o.rbegin(), o.rend(), 1));
+        boxLo[l][k] = first > m_SectionMargin ? first - m_SectionMargin : 0;
+        boxHi[l][k] = std::min<std::size_t>(grid[k], last + m_SectionMargin);
+        ++k;
       }
     }
     ProgressTransformer progress(0.15f, 0.3f, this);
