@@ -414,14 +414,7 @@ DiscGuidedInterpolationImageFilter<TLabelImage>::GenerateData()
   auto inLabelList = [](const SliceListType & list, IndexValueType s) {
     return std::binary_search(list.begin(), list.end(), s);
   };
-  auto abortCheck = [this]() {
-    if (this->GetAbortGenerateData())
-    {
-      ProcessAborted e(__FILE__, __LINE__);
-      e.SetDescription(std::string(this->GetNameOfClass()) + ": aborted by the user");
-      throw e;
-    }
-  };
+  auto abortCheck = [this]() { ThrowIfAborted(this); };
 
   const std::size_t                      nSections = slices.size();
   const bool                             multiLabel = labels.size() > 1;

@@ -11,6 +11,18 @@
 namespace itk
 {
 
+/** Throws ProcessAborted when `filter`'s abort flag is set (a progress observer's cancel). */
+inline void
+ThrowIfAborted(const ProcessObject * filter)
+{
+  if (filter && filter->GetAbortGenerateData())
+  {
+    ProcessAborted e(__FILE__, __LINE__);
+    e.SetDescription(std::string(filter->GetNameOfClass()) + ": aborted by the user");
+    throw e;
+  }
+}
+
 /** Samples a function of physical position onto the voxels of `region` of `image`, row by
  * row: for every row of `region` along index axis 0, calls
  * fn(x0, dx, index, n, out) with x0 the physical centre of the row's first voxel, dx the
@@ -45,12 +57,7 @@ SampleRowsOnImageGrid(TImage * image, const typename TImage::RegionType & region
     index[2] = region.GetIndex(2) + static_cast<IndexValueType>(k);
     for (SizeValueType j = 0; j < region.GetSize(1); ++j)
     {
-      if (filter && filter->GetAbortGenerateData())
-      {
-        ProcessAborted e(__FILE__, __LINE__);
-        e.SetDescription(std::string(filter->GetNameOfClass()) + ": aborted by the user");
-        throw e;
-      }
+      ThrowIfAborted(filter);
       index[1] = region.GetIndex(1) + static_cast<IndexValueType>(j);
       index[0] = region.GetIndex(0);
       section_math::Vec3 x0;
