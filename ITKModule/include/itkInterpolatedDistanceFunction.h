@@ -349,9 +349,7 @@ public:
     SectionSequence::Ray ray;
     if (m_Sequence->ComputeRay(x, ray))
     {
-      const SectionSequence::Ray plain = ray;
-      const double               u = this->UnionDistanceOnRay(ray);
-      return m_Labels.size() == 1 ? u : std::min(u, this->LabelMargin(m_Guidance.Centroid ? plain : ray, labelIndex));
+      return this->SurfaceDistanceOnRay(ray, labelIndex);
     }
     const auto & poses = m_Sequence->GetPoses();
     if (poses.empty())
@@ -398,10 +396,7 @@ public:
       for (std::size_t s = 0; s < n; ++s)
       {
         SectionSequence::Ray       ray = SectionSequence::RayAt(row, stepA, stepB, static_cast<double>(s));
-        const SectionSequence::Ray plain = ray;
-        const double               u = this->UnionDistanceOnRay(ray);
-        out[s] = static_cast<float>(
-          m_Labels.size() == 1 ? u : std::min(u, this->LabelMargin(m_Guidance.Centroid ? plain : ray, labelIndex)));
+        out[s] = static_cast<float>(this->SurfaceDistanceOnRay(ray, labelIndex));
       }
       return;
     }
@@ -484,6 +479,15 @@ private:
       ApplyCorrespondence(ray, (*m_Guidance.Correspondence)[ray.Pair], poses[ray.Pair], poses[ray.Pair + 1]);
     }
     return InterpolateAlongRay(ray, (*m_Union)[ray.Pair], (*m_Union)[ray.Pair + 1]);
+  }
+
+  /** SurfaceDistance from the ray of a point within the span of the sections. */
+  double
+  SurfaceDistanceOnRay(SectionSequence::Ray & ray, std::size_t labelIndex) const
+  {
+    const SectionSequence::Ray plain = ray;
+    const double               u = this->UnionDistanceOnRay(ray);
+    return m_Labels.size() == 1 ? u : std::min(u, this->LabelMargin(m_Guidance.Centroid ? plain : ray, labelIndex));
   }
 
   /** D_label - max over the other labels of D along a ray. */
