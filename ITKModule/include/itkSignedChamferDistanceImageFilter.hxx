@@ -240,6 +240,7 @@ SignedChamferTransform(const unsigned char *                     inside,
     float                       weight;
   };
   std::vector<LinearStep> backward; // neighbours visited before the pixel in raster order
+  std::vector<LinearStep> forward;  // and after it (the mask is symmetric)
   std::vector<LinearStep> all;
   for (const auto & s : metric.GetSteps())
   {
@@ -249,10 +250,7 @@ SignedChamferTransform(const unsigned char *                     inside,
       ls.linear += s.offset[d] * stride[d];
     }
     all.push_back(ls);
-    if (ls.linear < 0)
-    {
-      backward.push_back(ls);
-    }
+    (ls.linear < 0 ? backward : forward).push_back(ls);
   }
   auto inBounds = [&size](const std::array<std::size_t, VDimension> & c, const std::array<int, VDimension> & o) {
     for (unsigned int d = 0; d < VDimension; ++d)
@@ -330,16 +328,11 @@ SignedChamferTransform(const unsigned char *                     inside,
     for (std::size_t k = n; k-- > 0; retreat(q))
     {
       float v = dist[k];
-      for (const auto & s : backward)
+      for (const auto & s : forward)
       {
-        std::array<int, VDimension> o;
-        for (unsigned int d = 0; d < VDimension; ++d)
+        if (inBounds(q, s.offset))
         {
-          o[d] = -s.offset[d];
-        }
-        if (inBounds(q, o))
-        {
-          v = std::min(v, dist[k - s.linear] + s.weight);
+          v = std::min(v, dist[k + s.linear] + s.weight);
         }
       }
       dist[k] = v;
