@@ -238,6 +238,21 @@ public:
   /** Seconds spent sampling the lattice and extracting the surfaces in the last update. */
   itkGetConstMacro(SurfaceSeconds, double);
 
+  /** Ours (speed): evaluate the interpolated distance only on the lattice points near the
+   * boundary of each label in the dense label map (blocks of at least 2 voxels that hold or
+   * touch the boundary, and their neighbours); every other point takes its block's side. A
+   * ring of evaluated points around that band is checked against the label map, and a label
+   * whose check fails is sampled everywhere, so the surfaces are those of sampling everywhere
+   * (a test compares them). Default on; off samples every lattice point. */
+  itkSetMacro(SparseSurfaceSampling, bool);
+  itkGetConstMacro(SparseSurfaceSampling, bool);
+  itkBooleanMacro(SparseSurfaceSampling);
+
+  /** After an update with ComputeSurfaces: lattice points of all labels, and how many of them
+   * the interpolated distance was evaluated at. */
+  itkGetConstMacro(SurfaceLatticePoints, SizeValueType);
+  itkGetConstMacro(SurfaceEvaluatedPoints, SizeValueType);
+
   /** After an update: number of internal and external discs of each union section (disc-guided
    * methods), in sweep order. */
   const std::vector<std::array<std::size_t, 2>> &
@@ -404,6 +419,9 @@ private:
   MarchingTetrahedraParameters          m_SurfaceParameters;
   std::vector<TriangleMesh>             m_Surfaces;
   double                                m_SurfaceSeconds{ 0.0 };
+  bool                                  m_SparseSurfaceSampling{ true };
+  SizeValueType                         m_SurfaceLatticePoints{ 0 };
+  SizeValueType                         m_SurfaceEvaluatedPoints{ 0 };
   int                                   m_SliceAxis{ -1 };
   int                                   m_UsedSliceAxis{ -1 };
   LabelListType                         m_Labels;

@@ -15,6 +15,7 @@
 #include "itkProgressTransformer.h"
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <set>
@@ -817,6 +818,8 @@ DiscGuidedInterpolationImageFilter<TLabelImage>::GenerateData()
   }
   m_Surfaces.clear();
   m_SurfaceSeconds = 0.0;
+  m_SurfaceEvaluatedPoints = 0;
+  m_SurfaceLatticePoints = 0;
   if (m_ComputeSurfaces)
   {
     const auto start = std::chrono::steady_clock::now();
@@ -1059,69 +1062,226 @@ DiscGuidedInterpolationImageFilter<TLabelImage>::ExtractSurfaces(
              << " mm) and its mesh " << FormatBytes(mesh_bytes + held) << ", 10% for the allocator";
       this->CheckMemory(m_RunMemory + 1.1 * (lattice_bytes + mesh_bytes + held), detail.str());
     }
-    std::vector<float> values(lattice.NumberOfCorners() + lattice.NumberOfCentres());
+    LargeArray<float>  values(lattice.NumberOfCorners() + lattice.NumberOfCentres()); // every point written below
     const auto &       n = lattice.Size;
+    // Ours (speed; SparseSurfaceSampling): the surface of a label lies where its dense label
+    // map has a boundary. The output grid is cut into blocks of `block` voxels; blocks holding
+    // or touching a boundary of the label, and their neighbours, are "evaluated"; a lattice
+    // point in any other block takes the block's side (inside or outside) without evaluating
+    // the distance. The neighbours that touch no boundary form a ring around the evaluated
+    // band: every lattice point there is evaluated and must come out on its block's side, or
+    // the label is sampled everywhere after all. With that check, every lattice edge whose
+    // ends lie on different sides has both ends evaluated, so the mesh is the one that
+    // sampling everywhere gives.
+    std::array<std::size_t, 3> block, blocks;
+    for (unsigned int d = 0; d < 3; ++d)
+    {
+      block[d] = std::max<std::size_t>(2, static_cast<std::size_t>(std::ceil(h / spacing[d])) + 1);
+      blocks[d] = (size[d] + block[d] - 1) / block[d];
+    }
+    // Block states: 0 outside, 1 inside, 2 both; then as below.
+    std::vector<std::uint8_t> state;
+    const LabelType           label = m_UsedLabels[l];
+    if (m_SparseSurfaceSampling)
+    {
+      state.assign(blocks[0] * blocks[1] * blocks[2], 0);
+      const LabelType * map = output->GetBufferPointer();
+      this->GetMultiThreader()->ParallelizeArray(
+        0,
+        blocks[2],
+        [&](SizeValueType bz) {
+          std::vector<std::uint8_t> seen(blocks[0] * blocks[1], 0); // bit 0: outside voxel, bit 1: inside
+          for (std::size_t z = bz * block[2]; z < std::min(size[2], (bz + 1) * block[2]); ++z)
+          {
+            for (std::size_t y = 0; y < size[1]; ++y)
+            {
+              const LabelType * row = map + size[0] * (y + size[1] * z);
+              std::uint8_t *    seenRow = seen.data() + blocks[0] * (y / block[1]);
+              for (std::size_t bx = 0, x = 0; bx < blocks[0]; ++bx)
+              {
+                std::uint8_t seenHere = 0;
+                for (const std::size_t end = std::min(size[0], x + block[0]); x < end; ++x)
+                {
+                  seenHere |= row[x] == label ? 2 : 1;
+                }
+                seenRow[bx] |= seenHere;
+              }
+            }
+          }
+          for (std::size_t b = 0; b < seen.size(); ++b)
+          {
+            state[b + seen.size() * bz] = seen[b] == 3 ? 2 : seen[b] >> 1;
+          }
+        },
+        nullptr);
+      // Near: a block with both sides, or next to a block in another state (26 neighbours:
+      // the smallest and largest state over them differ); evaluated: near or next to a near
+      // block. 3 x 3 x 3 minima and maxima, axis by axis.
+      auto pass = [&](const std::vector<std::uint8_t> & from, std::vector<std::uint8_t> & to, unsigned int axis, bool max) {
+        const std::size_t stride = axis == 0 ? 1 : axis == 1 ? blocks[0] : blocks[0] * blocks[1];
+        this->GetMultiThreader()->ParallelizeArray(
+          0,
+          blocks[2],
+          [&](SizeValueType z) {
+            for (std::size_t y = 0; y < blocks[1]; ++y)
+            {
+              for (std::size_t x = 0; x < blocks[0]; ++x)
+              {
+                const std::size_t at[3] = { x, y, static_cast<std::size_t>(z) };
+                const std::size_t b = x + blocks[0] * (y + blocks[1] * at[2]);
+                std::uint8_t      v = from[b];
+                if (at[axis] > 0)
+                {
+                  v = max ? std::max(v, from[b - stride]) : std::min(v, from[b - stride]);
+                }
+                if (at[axis] + 1 < blocks[axis])
+                {
+                  v = max ? std::max(v, from[b + stride]) : std::min(v, from[b + stride]);
+                }
+                to[b] = v;
+              }
+            }
+          },
+          nullptr);
+      };
+      auto filter3 = [&](const std::vector<std::uint8_t> & from, bool max) {
+        std::vector<std::uint8_t> a(from.size()), b(from.size());
+        pass(from, a, 0, max);
+        pass(a, b, 1, max);
+        pass(b, a, 2, max);
+        return a;
+      };
+      const auto                lowest = filter3(state, false);
+      std::vector<std::uint8_t> near = filter3(state, true);
+      for (std::size_t b = 0; b < state.size(); ++b)
+      {
+        near[b] = state[b] == 2 || lowest[b] != near[b];
+      }
+      const auto evaluated = filter3(near, true);
+      for (std::size_t b = 0; b < state.size(); ++b)
+      {
+        // 4: near; 5, 6: ring, outside or inside; 0, 1: skipped, outside or inside.
+        state[b] = near[b] ? 4 : evaluated[b] ? static_cast<std::uint8_t>(5 + state[b]) : state[b];
+      }
+    }
+    // The side of a skipped point, as a distance no larger than its distance to the boundary.
+    const float         far = static_cast<float>(std::min({ block[0] * spacing[0], block[1] * spacing[1], block[2] * spacing[2] }));
+    std::atomic<bool>   disagreed{ false };
+    std::atomic<size_t> evaluatedPoints{ 0 };
     // Corners and centres, one lattice slice per job; the lattice's outer layer is forced
     // outside so that every surface closes (objects touching the grid's border included).
-    this->GetMultiThreader()->ParallelizeArray(
-      0,
-      2 * n[2],
-      [&](SizeValueType job) {
-        ThrowIfAborted(this);
-        const bool        centre = job >= n[2];
-        const std::size_t k = centre ? job - n[2] : job;
-        if (centre && k + 1 >= n[2])
-        {
-          return;
-        }
-        const std::size_t  ni = centre ? n[0] - 1 : n[0], nj = centre ? n[1] - 1 : n[1];
-        const double       off = centre ? 0.5 : 0.0;
-        const auto         dx = section_math::Scale(lattice.Axes[0], lattice.Spacing);
-        std::vector<float> row(ni);
-        for (std::size_t j = 0; j < nj; ++j)
-        {
-          const section_math::Vec3 x0 = lattice.Position(off, j + off, k + off);
-          if (interpolators.size() == 1)
+    auto sample = [&](bool everywhere) {
+      this->GetMultiThreader()->ParallelizeArray(
+        0,
+        2 * n[2],
+        [&](SizeValueType job) {
+          ThrowIfAborted(this);
+          const bool        centre = job >= n[2];
+          const std::size_t k = centre ? job - n[2] : job;
+          if (centre && k + 1 >= n[2])
           {
-            interpolators[0]->GetFunction().SurfaceDistanceRow(x0, dx, ni, l, interpolators[0]->GetCap(), row.data());
+            return;
           }
-          else
+          const std::size_t         ni = centre ? n[0] - 1 : n[0], nj = centre ? n[1] - 1 : n[1];
+          const double              off = centre ? 0.5 : 0.0;
+          const auto                dx = section_math::Scale(lattice.Axes[0], lattice.Spacing);
+          std::vector<float>        row(ni);
+          std::vector<std::uint8_t> kind(ni, 4); // the block state of each point of the row
+          std::size_t               count = 0;
+          auto                      blockOf = [&](double u, unsigned int d) {
+            const double      x = std::round(u / spacing[d]);
+            const std::size_t v = x <= 0.0 ? 0 : std::min(size[d] - 1, static_cast<std::size_t>(x));
+            return v / block[d];
+          };
+          for (std::size_t j = 0; j < nj; ++j)
           {
+            const section_math::Vec3 x0 = lattice.Position(off, j + off, k + off);
+            if (!everywhere)
+            {
+              const std::size_t by = blockOf(lo[1] + (j + off) * h, 1), bz = blockOf(lo[2] + (k + off) * h, 2);
+              for (std::size_t i = 0; i < ni; ++i)
+              {
+                kind[i] = state[blockOf(lo[0] + (i + off) * h, 0) + blocks[0] * (by + blocks[1] * bz)];
+              }
+            }
+            // Runs of points to evaluate.
+            for (std::size_t first = 0; first < ni;)
+            {
+              if (kind[first] < 2)
+              {
+                row[first] = kind[first] == 1 ? far : -far;
+                ++first;
+                continue;
+              }
+              std::size_t last = first;
+              while (last < ni && kind[last] >= 2)
+              {
+                ++last;
+              }
+              const section_math::Vec3 xs = section_math::Add(x0, section_math::Scale(dx, static_cast<double>(first)));
+              if (interpolators.size() == 1)
+              {
+                interpolators[0]->GetFunction().SurfaceDistanceRow(xs, dx, last - first, l, interpolators[0]->GetCap(),
+                                                                   row.data() + first);
+              }
+              else
+              {
+                for (std::size_t i = first; i < last; ++i)
+                {
+                  row[i] = static_cast<float>(SurfaceDistanceOfSequences(
+                    interpolators, section_math::Add(x0, section_math::Scale(dx, static_cast<double>(i))), l));
+                }
+              }
+              count += last - first;
+              for (std::size_t i = first; i < last; ++i)
+              {
+                // Ring points must lie on their block's side (see above).
+                if (kind[i] >= 5 && (row[i] > 0.0f) != (kind[i] == 6))
+                {
+                  disagreed = true;
+                }
+              }
+              first = last;
+            }
             for (std::size_t i = 0; i < ni; ++i)
             {
-              row[i] = static_cast<float>(SurfaceDistanceOfSequences(
-                interpolators, section_math::Add(x0, section_math::Scale(dx, static_cast<double>(i))), l));
+              float v = row[i];
+              // The grid's border closes objects that touch it half a voxel beyond the last
+              // voxels, where their voxels end (the far-point rule would extend them): the
+              // field is capped by the signed distance to the grid's box.
+              const double u[3] = { lo[0] + (i + off) * h, lo[1] + (j + off) * h, lo[2] + (k + off) * h };
+              double       box = std::numeric_limits<double>::max();
+              for (unsigned int d = 0; d < 3; ++d)
+              {
+                box = std::min({ box, u[d] + 0.5 * spacing[d], (static_cast<double>(size[d]) - 0.5) * spacing[d] - u[d] });
+              }
+              v = std::min(v, static_cast<float>(box));
+              // Two layers of corners and of centres: the tetrahedra end at the outer cells'
+              // centres, whose faces reach the second layer of corners.
+              const bool border =
+                i < 2 || j < 2 || k < 2 || i + 2 >= ni || j + 2 >= nj || k + 2 >= (centre ? n[2] - 1 : n[2]);
+              if (border || !std::isfinite(v))
+              {
+                v = std::min(std::isfinite(v) ? v : -static_cast<float>(h), -static_cast<float>(h));
+              }
+              values[centre ? lattice.CentreId(i, j, k) : lattice.CornerId(i, j, k)] = v;
             }
           }
-          for (std::size_t i = 0; i < ni; ++i)
-          {
-            float v = row[i];
-            // The grid's border closes objects that touch it half a voxel beyond the last
-            // voxels, where their voxels end (the far-point rule would extend them): the
-            // field is capped by the signed distance to the grid's box.
-            const double u[3] = { lo[0] + (i + off) * h, lo[1] + (j + off) * h, lo[2] + (k + off) * h };
-            double       box = std::numeric_limits<double>::max();
-            for (unsigned int d = 0; d < 3; ++d)
-            {
-              box = std::min({ box, u[d] + 0.5 * spacing[d], (static_cast<double>(size[d]) - 0.5) * spacing[d] - u[d] });
-            }
-            v = std::min(v, static_cast<float>(box));
-            // Two layers of corners and of centres: the tetrahedra end at the outer cells'
-            // centres, whose faces reach the second layer of corners.
-            const bool border =
-              i < 2 || j < 2 || k < 2 || i + 2 >= ni || j + 2 >= nj || k + 2 >= (centre ? n[2] - 1 : n[2]);
-            if (border || !std::isfinite(v))
-            {
-              v = std::min(std::isfinite(v) ? v : -static_cast<float>(h), -static_cast<float>(h));
-            }
-            values[centre ? lattice.CentreId(i, j, k) : lattice.CornerId(i, j, k)] = v;
-          }
-        }
-      },
-      nullptr);
+          evaluatedPoints += count;
+        },
+        nullptr);
+    };
+    sample(!m_SparseSurfaceSampling);
+    if (disagreed)
+    {
+      evaluatedPoints = 0;
+      sample(true);
+    }
+    m_SurfaceEvaluatedPoints += evaluatedPoints;
+    m_SurfaceLatticePoints += values.size();
     this->UpdateProgress(0.7f + 0.3f * (static_cast<float>(l) + 0.6f) / static_cast<float>(nLabels));
     ThrowIfAborted(this);
-    m_Surfaces.push_back(MarchingTetrahedra(lattice, values, m_SurfaceParameters));
+    m_Surfaces.push_back(MarchingTetrahedra(lattice, values.data(), m_SurfaceParameters, this->GetMultiThreader()));
     this->UpdateProgress(0.7f + 0.3f * static_cast<float>(l + 1) / static_cast<float>(nLabels));
   }
 }
@@ -1271,6 +1431,11 @@ DiscGuidedInterpolationImageFilter<TLabelImage>::PrintSelf(std::ostream & os, In
      << std::endl;
   os << indent << "BandMarginPixels: " << m_BandMarginPixels << std::endl;
   os << indent << "KeepIntermediates: " << m_KeepIntermediates << std::endl;
+  os << indent << "ComputeSurfaces: " << m_ComputeSurfaces << std::endl;
+  os << indent << "SurfaceSpacing: " << m_SurfaceSpacing << std::endl;
+  os << indent << "SurfaceParameters: regularise " << m_SurfaceParameters.Regularise << ", maximum normal change "
+     << m_SurfaceParameters.MaximumNormalChangeDegrees << " degrees" << std::endl;
+  os << indent << "SparseSurfaceSampling: " << m_SparseSurfaceSampling << std::endl;
 }
 
 } // namespace itk

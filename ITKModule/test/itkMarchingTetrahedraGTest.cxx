@@ -196,3 +196,55 @@ TEST(Surfaces, DeterministicAcrossThreadsWithTheDefaultMethod)
     EXPECT_EQ(meshes[0][l].Triangles, meshes[1][l].Triangles);
   }
 }
+
+// The lattice is evaluated only near the label map's boundaries (SparseSurfaceSampling, on by
+// default): the meshes must be exactly those of sampling every lattice point, with far fewer
+// evaluations, for one and two labels, thin shells, a coarser lattice and fewer slices.
+TEST(Surfaces, SparseSamplingGivesTheMeshesOfSamplingEverywhere)
+{
+  struct Case
+  {
+    Shape        shape;
+    unsigned int size, every;
+    double       spacing;
+  };
+  const Case cases[] = { { Shape::Sphere, 56, 6, 0.0 },         { Shape::TorusStanding, 56, 4, 0.0 },
+                         { Shape::TwoBodiesTwoLabels, 48, 4, 0.0 }, { Shape::ThinShell, 56, 4, 0.0 },
+                         { Shape::YBranch, 56, 8, 0.0 },        { Shape::Sphere, 56, 6, 2.5 },
+                         { Shape::TwoLeaningTubes, 48, 8, 0.7 } };
+  for (const auto & c : cases)
+  {
+    const auto truth = dgi::phantom::Rasterise(c.shape, c.size);
+    auto       sparse = dgi::phantom::DeepCopy(truth.GetPointer());
+    dgi::phantom::KeepEveryKthSlice(sparse.GetPointer(), 2, c.every);
+    std::vector<itk::TriangleMesh> meshes[2];
+    itk::SizeValueType             evaluated[2], points[2];
+    for (int run = 0; run < 2; ++run)
+    {
+      auto filter = Filter::New();
+      filter->SetInput(sparse);
+      filter->SetSliceAxis(2);
+      filter->ComputeSurfacesOn();
+      filter->SetSurfaceSpacing(c.spacing);
+      filter->SetSparseSurfaceSampling(run == 0);
+      filter->Update();
+      meshes[run] = filter->GetSurfaces();
+      evaluated[run] = filter->GetSurfaceEvaluatedPoints();
+      points[run] = filter->GetSurfaceLatticePoints();
+    }
+    SCOPED_TRACE("shape " + std::to_string(static_cast<int>(c.shape)) + " every " + std::to_string(c.every) + ", lattice " +
+                 std::to_string(c.spacing));
+    EXPECT_EQ(points[0], points[1]);
+    EXPECT_EQ(evaluated[1], points[1]) << "sampling everywhere evaluates every point";
+    // Blocks grow with the lattice cell (at least one cell and a voxel): on a 56-voxel grid a
+    // 2.5 mm lattice's band covers most of the box.
+    EXPECT_LT(evaluated[0], c.spacing > 1.0 ? points[0] : points[0] * 3 / 4) << "the sparse sampling skips far points";
+    ASSERT_EQ(meshes[0].size(), meshes[1].size());
+    for (std::size_t l = 0; l < meshes[0].size(); ++l)
+    {
+      EXPECT_GT(meshes[0][l].Triangles.size(), 100u);
+      EXPECT_EQ(meshes[0][l].Points, meshes[1][l].Points);
+      EXPECT_EQ(meshes[0][l].Triangles, meshes[1][l].Triangles);
+    }
+  }
+}
