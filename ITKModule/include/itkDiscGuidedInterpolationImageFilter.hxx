@@ -9,6 +9,7 @@
 
 #include "itkContinuousIndex.h"
 #include "itkGridSampler.h"
+#include "itkLargeArray.h"
 #include "itkImageRegionConstIterator.h"
 #include "itkImageRegionIterator.h"
 #include "itkMultiThreaderBase.h"
@@ -694,6 +695,11 @@ DiscGuidedInterpolationImageFilter<TLabelImage>::GenerateData()
   // Nothing large is allocated yet: the sections' pixels only. Estimate the run, then allocate.
   this->CheckMemoryOfRun(sequences, labels);
   this->AllocateOutputs();
+  {
+    // Every voxel is written below; a large map faults in 2 MB pages where the system allows.
+    LabelImageType * output = this->GetOutput();
+    AdviseHugePages(output->GetBufferPointer(), output->GetBufferedRegion().GetNumberOfPixels() * sizeof(LabelType));
+  }
 
   // The interpolation of each sequence: distances, discs, correspondences, label function.
   SectionInterpolationParameters parameters;
