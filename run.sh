@@ -1,15 +1,15 @@
 #!/usr/bin/env bash
 # One command for a fresh Debian 12 machine: installs what is missing (apt), builds into
 # build/ (Release) and then
-#   ./run.sh demo   interpolates a built-in phantom: writes demo/sparse.nrrd -> demo/dense.nrrd
-#   ./run.sh test      runs the whole test suite (CTest; valgrind memcheck of the command line
-#                      included)
-#   ./run.sh sanitize  builds build-asan (clang-14, AddressSanitizer + UndefinedBehaviorSanitizer,
-#                      the libFuzzer harnesses) and runs its tests: the unit and end-to-end tests
-#                      under the sanitizers, the fuzz corpora and regressions, and a short fuzzing
-#                      run per harness (about 20 minutes more on 2 cores; not part of `test`,
-#                      which CI runs and which must stay well under 25 minutes)
-#   ./run.sh build  only builds
+#   ./run.sh demo      interpolates a built-in phantom: writes demo/sparse.nrrd -> demo/dense.nrrd
+#   ./run.sh test      runs the whole test suite (what CI runs): the CTest tests of build/
+#                      (valgrind memcheck of the command line included), then the sanitizer
+#                      stage below
+#   ./run.sh sanitize  only the sanitizer stage: builds build-asan (clang-14, AddressSanitizer +
+#                      UndefinedBehaviorSanitizer, the libFuzzer harnesses) and runs its tests:
+#                      the unit and end-to-end tests under the sanitizers, the fuzz corpora and
+#                      regressions, and a short fuzzing run per harness (fixed seed and length)
+#   ./run.sh build     only builds build/
 set -euo pipefail
 cd "$(dirname "$0")"
 mode="${1:-demo}"
@@ -33,6 +33,19 @@ jobs="$(nproc 2>/dev/null || echo 2)"
 cmake -S . -B build -DCMAKE_BUILD_TYPE=Release
 cmake --build build -j"$jobs"
 
+sanitizer_stage() {
+  # The sanitizer build (README.md, "Reliability"): the tests and the tools they run, and the
+  # fuzz harnesses; no Python package (numpy's extension cannot load under ASan) and no
+  # benchmarks. -O1 with line tables keeps it quick and its reports readable.
+  cmake -S . -B build-asan -DCMAKE_C_COMPILER=clang-14 -DCMAKE_CXX_COMPILER=clang++-14 \
+    -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1" -DCMAKE_C_FLAGS_RELWITHDEBINFO="-O1 -g1" \
+    -DDGI_SANITIZE=ON -DDGI_BUILD_FUZZERS=ON -DDGI_BUILD_PYTHON=OFF -DDGI_BUILD_BENCHMARKS=OFF
+  # shellcheck source=/dev/null
+  . build-asan/sanitizer-environment.sh
+  cmake --build build-asan -j"$jobs"
+  ctest --test-dir build-asan --output-on-failure -j"$jobs"
+}
+
 case "$mode" in
   build) ;;
   demo)
@@ -44,19 +57,14 @@ case "$mode" in
     build/bin/DiscGuidedInterpolationEvaluate --truth demo/truth.nrrd --every 8 --methods shape,disc-aligned
     ;;
   test)
+    start=$SECONDS
     ctest --test-dir build --output-on-failure -j"$jobs"
+    echo "run.sh test: the build/ tests passed after $((SECONDS - start)) s; now the sanitizer stage (build-asan/)"
+    sanitizer_stage
+    echo "run.sh test: every test passed, the sanitizer stage included ($((SECONDS - start)) s after the build)"
     ;;
   sanitize)
-    # The sanitizer build (README.md, "Reliability"): the tests and the tools they run, and the
-    # fuzz harnesses; no Python package (numpy's extension cannot load under ASan) and no
-    # benchmarks. -O1 with line tables keeps it quick and its reports readable.
-    cmake -S . -B build-asan -DCMAKE_C_COMPILER=clang-14 -DCMAKE_CXX_COMPILER=clang++-14 \
-      -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1" -DCMAKE_C_FLAGS_RELWITHDEBINFO="-O1 -g1" \
-      -DDGI_SANITIZE=ON -DDGI_BUILD_FUZZERS=ON -DDGI_BUILD_PYTHON=OFF -DDGI_BUILD_BENCHMARKS=OFF
-    # shellcheck source=/dev/null
-    . build-asan/sanitizer-environment.sh
-    cmake --build build-asan -j"$jobs"
-    ctest --test-dir build-asan --output-on-failure -j"$jobs"
+    sanitizer_stage
     ;;
   *)
     echo "usage: $0 [demo|test|sanitize|build]" >&2

@@ -3,10 +3,16 @@
 #   Fuzz.<harness>.Corpus       replays the seed corpus corpus/<harness>/ (small valid examples)
 #   Fuzz.<harness>.Regressions  replays every input that once crashed it, regressions/<harness>/
 #                               (for the harnesses that have such a folder)
-#   Fuzz.<harness>.Run          fuzzes for DGI_FUZZ_SECONDS from the seeds (new inputs are kept
-#                               in the build folder, crashes written to fuzz-artifacts/<harness>/)
+#   Fuzz.<harness>.Run          fuzzes from the seeds for a fixed number of executions with a
+#                               fixed seed (-runs, -seed=1: the same inputs on every machine,
+#                               so the CI run is reproducible), at most DGI_FUZZ_SECONDS; new
+#                               inputs are kept in the build folder, crashes written to
+#                               fuzz-artifacts/<harness>/
 # Any crash, sanitizer report, leak or hang (-timeout) fails the test.
-set(DGI_FUZZ_SECONDS 20 CACHE STRING "Seconds of each harness's fuzzing test (Fuzz.<harness>.Run)")
+set(DGI_FUZZ_SECONDS 60 CACHE STRING "At most this many seconds of each harness's fuzzing test (Fuzz.<harness>.Run)")
+set(DGI_FUZZ_RUNS_SCALE 1 CACHE STRING "Multiplies each harness's number of fuzzing executions in Fuzz.<harness>.Run")
+# Harness and its executions in Fuzz.<harness>.Run (each about 10 s under ASan on the
+# 2-core development machine).
 set(DGI_FUZZ_HARNESSES
   FuzzTrackedSequence
   FuzzContours
@@ -15,6 +21,12 @@ set(DGI_FUZZ_HARNESSES
   FuzzCommandLine
   FuzzFilter
 )
+set(DGI_FUZZ_RUNS_FuzzTrackedSequence 20000)
+set(DGI_FUZZ_RUNS_FuzzContours 20000)
+set(DGI_FUZZ_RUNS_FuzzSectionList 20000)
+set(DGI_FUZZ_RUNS_FuzzIntegerList 100000)
+set(DGI_FUZZ_RUNS_FuzzCommandLine 30000)
+set(DGI_FUZZ_RUNS_FuzzFilter 1500)
 find_path(TCLAP_INCLUDE_DIR tclap/CmdLine.h REQUIRED)
 set(_dgi_cli_dir ${PROJECT_SOURCE_DIR}/SlicerModule)
 add_executable(FuzzTrackedSequence FuzzTrackedSequence.cxx)
@@ -49,8 +61,10 @@ foreach(name ${DGI_FUZZ_HARNESSES})
               -DINPUTS=${CMAKE_CURRENT_SOURCE_DIR}/regressions/${name} -P ${CMAKE_CURRENT_SOURCE_DIR}/RunFuzzer.cmake)
     list(APPEND _dgi_fuzz_tests Fuzz.${name}.Regressions)
   endif()
+  math(EXPR _dgi_runs "${DGI_FUZZ_RUNS_${name}} * ${DGI_FUZZ_RUNS_SCALE}")
   add_test(NAME Fuzz.${name}.Run
     COMMAND ${CMAKE_COMMAND} -DHARNESS=$<TARGET_FILE:${name}> -DMODE=fuzz -DSECONDS=${DGI_FUZZ_SECONDS}
+            -DRUNS=${_dgi_runs}
             -DINPUTS=${CMAKE_CURRENT_SOURCE_DIR}/corpus/${name} -DCORPUS=${CMAKE_BINARY_DIR}/fuzz-corpus/${name}
             -DARTIFACTS=${CMAKE_BINARY_DIR}/fuzz-artifacts/${name} -P ${CMAKE_CURRENT_SOURCE_DIR}/RunFuzzer.cmake)
   set_tests_properties(${_dgi_fuzz_tests} PROPERTIES
