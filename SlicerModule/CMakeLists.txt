@@ -3,7 +3,8 @@ find_package(VTK 9.1 REQUIRED COMPONENTS CommonCore CommonDataModel FiltersCore 
 find_package(nlohmann_json 3 REQUIRED)
 
 # File handling shared by the command-line tools.
-add_library(DGICommandLineIO STATIC dgiImageIO.cxx dgiDebugPictures.cxx dgiSurfaceIO.cxx dgiSectionIO.cxx dgiContourIO.cxx)
+add_library(DGICommandLineIO STATIC dgiImageIO.cxx dgiDebugPictures.cxx dgiSurfaceIO.cxx dgiSectionIO.cxx dgiContourIO.cxx
+  dgiLegacyPolyData.cxx)
 target_include_directories(DGICommandLineIO PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(DGICommandLineIO PUBLIC DiscGuidedInterpolationFilters ${ITK_LIBRARIES}
   VTK::CommonCore VTK::CommonDataModel VTK::FiltersCore VTK::IOLegacy VTK::IOXML VTK::IOGeometry VTK::IOPLY)

@@ -1,7 +1,9 @@
 #include "dgiContourIO.h"
 
 #include "dgiImageIO.h"
+#include "dgiLegacyPolyData.h"
 
+#include <vtkAbstractArray.h>
 #include <vtkCellArray.h>
 #include <vtkCellData.h>
 #include <vtkDataArray.h>
@@ -9,23 +11,15 @@
 #include <vtkNew.h>
 #include <vtkObject.h>
 #include <vtkPolyData.h>
-#include <vtkPolyDataReader.h>
 #include <vtkSmartPointer.h>
 #include <vtkXMLPolyDataReader.h>
 
 #include <algorithm>
-#include <cerrno>
-#include <cstdint>
-#include <cstdio>
-#include <cstdlib>
-#include <fstream>
-#include <iterator>
-#include <cctype>
 #include <cmath>
+#include <cstdint>
 #include <filesystem>
 #include <limits>
 #include <map>
-#include <sstream>
 
 namespace dgi
 {
@@ -61,213 +55,124 @@ SegmentsCross(const std::array<double, 2> & a, const std::array<double, 2> & b, 
   return ((o1 > 0) != (o2 > 0)) && ((o3 > 0) != (o4 > 0)) && o1 != 0 && o2 != 0 && o3 != 0 && o4 != 0;
 }
 
-/** VTK 9.1's legacy reader dereferences a closed stream (a crash, not an error) when a cell
- * block of the legacy (before 5.0) layout -- VERTICES, LINES, POLYGONS or TRIANGLE_STRIPS
- * "n size" and then size integers, each cell its point count and ids -- holds fewer integers
- * than it declares or a non-integer. This walks such a file as VTK does up to its attributes
- * (FIELD, POINTS and cell blocks; ASCII and BINARY) and throws InputError on a cell block that
- * is short, malformed or whose cells do not add up to its size, and on a POINTS or FIELD block
- * it cannot read (VTK's reader crashes after those too). Files of version 5 and later (OFFSETS
- * and CONNECTIVITY arrays) are read by another VTK path and left to VTK. */
-void
-CheckLegacyCellBlocks(const std::string & path)
+/** What the contour reader takes from a polydata file: its points, its line cells and the
+ * per-cell labels (component 0 of the label array, indexed by VTK's cell order: vertices,
+ * then lines). */
+struct PolyLines
 {
-  std::ifstream in(path, std::ios::binary);
-  std::string   text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  std::size_t   pos = 0;
-  auto          line = [&]() {
-    const std::size_t end = text.find('\n', pos);
-    std::string       l = text.substr(pos, end == std::string::npos ? std::string::npos : end - pos);
-    pos = end == std::string::npos ? text.size() : end + 1;
-    return l;
-  };
-  auto token = [&]() {
-    while (pos < text.size() && std::isspace(static_cast<unsigned char>(text[pos])))
-    {
-      ++pos;
-    }
-    const std::size_t start = pos; // as VTK reads a word: at most 255 characters
-    while (pos < text.size() && pos - start < 255 && !std::isspace(static_cast<unsigned char>(text[pos])))
-    {
-      ++pos;
-    }
-    std::string t = text.substr(start, pos - start);
-    std::transform(t.begin(), t.end(), t.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-    return t;
-  };
-  auto integer = [](const std::string & t, long long & v) {
-    if (t.empty())
-    {
-      return false;
-    }
-    char * end = nullptr;
-    errno = 0;
-    v = std::strtoll(t.c_str(), &end, 10);
-    return end != t.c_str() && end == t.c_str() + t.size() && errno == 0; // the whole word (NULs too)
-  };
-  auto typeSize = [](const std::string & t) -> std::size_t {
-    static const std::map<std::string, std::size_t> sizes = {
-      { "char", 1 },          { "unsigned_char", 1 },  { "short", 2 },       { "unsigned_short", 2 },
-      { "int", 4 },           { "unsigned_int", 4 },   { "long", 8 },        { "unsigned_long", 8 },
-      { "float", 4 },         { "double", 8 },         { "vtkidtype", 4 },   { "vtktypeint8", 1 },
-      { "vtktypeuint8", 1 },  { "vtktypeint16", 2 },   { "vtktypeuint16", 2 }, { "vtktypeint32", 4 },
-      { "vtktypeuint32", 4 }, { "vtktypeint64", 8 },   { "vtktypeuint64", 8 }
-    };
-    // VTK matches type names by their first letters too ("double...." is double): the longest
-    // name that begins the word.
-    std::size_t size = 0, matched = 0;
-    for (const auto & s : sizes)
-    {
-      if (s.first.size() > matched && t.compare(0, s.first.size(), s.first) == 0)
-      {
-        size = s.second;
-        matched = s.first.size();
-      }
-    }
-    return size;
-  };
-  // The version as VTK reads it: the first 20 characters must match, and a number that does not
-  // parse is version 0 (the legacy layout).
-  const std::string version = line();
-  int               major = 0, minor = 0;
-  if (version.compare(0, 20, "# vtk DataFile Versi") != 0)
+  std::vector<Vec3>   Points;
+  LegacyCells         Lines;
+  std::vector<double> Labels;
+  std::size_t         FirstLine = 0;
+};
+
+/** The label array's index among `names` (numeric[k]: a data array, not strings): "Label", else
+ * "label", else the only array; -1 if none (as vtkFieldData::GetArray finds them). */
+int
+LabelArray(const std::vector<std::string> & names, const std::vector<bool> & numeric)
+{
+  for (const char * wanted : { "Label", "label" })
   {
-    return; // VTK refuses it
-  }
-  if (std::sscanf(version.c_str(), "# vtk DataFile Version %d.%d", &major, &minor) != 2)
-  {
-    major = 0;
-  }
-  if (major >= 5)
-  {
-    return;
-  }
-  line(); // title
-  auto is = [](const std::string & word, const std::string & keyword) { return word.compare(0, keyword.size(), keyword) == 0; };
-  const std::string kind = token();
-  const bool        binary = is(kind, "binary");
-  if ((!binary && !is(kind, "ascii")) || !is(token(), "dataset") || !is(token(), "polydata"))
-  {
-    return;
-  }
-  // Skips `count` values of `size` bytes (binary: after the rest of the line) or `count` numbers.
-  auto skip = [&](long long count, std::size_t size, const std::string & block) {
-    if (binary)
+    for (std::size_t k = 0; k < names.size(); ++k)
     {
-      line();
-      const double bytes = static_cast<double>(count) * static_cast<double>(size);
-      pos = bytes > static_cast<double>(text.size() - pos) ? text.size() : pos + static_cast<std::size_t>(bytes);
-      return;
-    }
-    for (long long k = 0; k < count; ++k)
-    {
-      // Each a number as VTK reads it (operator>>): VTK's reader also crashes after a short or
-      // malformed POINTS or FIELD block (a fuzzing find).
-      std::istringstream value(token());
-      double             v = 0.0;
-      if (!(value >> v) || value.peek() != std::char_traits<char>::eof())
+      if (names[k] == wanted)
       {
-        throw InputError(path + ": a " + block + " block holds fewer than its " + std::to_string(count) +
-                         " numbers, or one that is not a number");
-      }
-    }
-  };
-  // VTK matches a keyword by its first letters ("pointsXYZ" is "points"): so does this.
-  for (;;)
-  {
-    const std::string word = token();
-    std::string       keyword;
-    for (const char * k : { "points", "field", "vertices", "lines", "polygons", "triangle_strips" })
-    {
-      keyword = is(word, k) ? k : keyword;
-    }
-    long long n = 0, size = 0;
-    if (keyword == "points")
-    {
-      const bool        counted = integer(token(), n);
-      const std::size_t bytes = typeSize(token());
-      if (!counted || n < 0 || bytes == 0)
-      {
-        // VTK's reader refuses it and then crashes: refuse it here.
-        throw InputError(path + ": the POINTS block has no count or a type VTK cannot read");
-      }
-      skip(3 * n, bytes, "POINTS");
-    }
-    else if (keyword == "field")
-    {
-      token(); // its name
-      long long arrays = 0;
-      if (!integer(token(), arrays))
-      {
-        throw InputError(path + ": the FIELD block has no array count");
-      }
-      for (long long a = 0; a < arrays; ++a)
-      {
-        if (is(token(), "null_array"))
+        if (numeric[k])
         {
-          continue;
+          return static_cast<int>(k);
         }
-        long long         components = 0, tuples = 0;
-        const bool        counted = integer(token(), components) && integer(token(), tuples);
-        const std::size_t bytes = typeSize(token());
-        if (!counted || components < 0 || tuples < 0 || bytes == 0)
-        {
-          throw InputError(path + ": a FIELD array has no size or a type this reader does not take");
-        }
-        skip(components * tuples, bytes, "FIELD");
+        break; // a string array of that name: not a data array
       }
-    }
-    else if (keyword == "vertices" || keyword == "lines" || keyword == "polygons" || keyword == "triangle_strips")
-    {
-      const std::string block = path + ": the " + keyword + " block";
-      if (!integer(token(), n) || !integer(token(), size) || n < 0 || size < 0)
-      {
-        throw InputError(block + " does not start with its cell count and size");
-      }
-      if (binary)
-      {
-        line();
-      }
-      if (binary && static_cast<double>(size) * 4.0 > static_cast<double>(text.size() - pos))
-      {
-        throw InputError(block + " is shorter than its size of " + std::to_string(size) + " integers");
-      }
-      long long cells = 0, next = 0; // the index of the next cell's point count
-      for (long long k = 0; k < size; ++k)
-      {
-        long long v = 0;
-        if (binary)
-        {
-          const auto * b = reinterpret_cast<const unsigned char *>(text.data() + pos);
-          v = static_cast<std::int32_t>((std::uint32_t(b[0]) << 24) | (std::uint32_t(b[1]) << 16) |
-                                        (std::uint32_t(b[2]) << 8) | std::uint32_t(b[3]));
-          pos += 4;
-        }
-        else if (!integer(token(), v))
-        {
-          throw InputError(block + " holds fewer than its size of " + std::to_string(size) +
-                           " integers, or one that is not an integer");
-        }
-        if (k == next)
-        {
-          if (v < 0 || v > size - k - 1)
-          {
-            throw InputError(block + ": cell " + std::to_string(cells) + " has more points than the block holds");
-          }
-          next = k + 1 + v;
-          ++cells;
-        }
-      }
-      if (next != size || cells != n)
-      {
-        throw InputError(block + " declares " + std::to_string(n) + " cells but holds " + std::to_string(cells));
-      }
-    }
-    else
-    {
-      return; // attributes (CELL_DATA, POINT_DATA), the end, or what VTK refuses itself
     }
   }
+  return names.size() == 1 && numeric[0] ? 0 : -1;
+}
+
+PolyLines
+ReadLegacyPolyLines(const std::string & path)
+{
+  LegacyPolyData data = ReadLegacyPolyData(path);
+  PolyLines      lines;
+  lines.Points = std::move(data.Points);
+  lines.Lines = std::move(data.Lines);
+  lines.FirstLine = data.Vertices.Count();
+  std::vector<std::string> names;
+  std::vector<bool>        numeric;
+  for (const auto & a : data.CellData)
+  {
+    names.push_back(a.Name);
+    numeric.push_back(a.Numeric);
+  }
+  const int label = LabelArray(names, numeric);
+  if (label >= 0)
+  {
+    lines.Labels = std::move(data.CellData[static_cast<std::size_t>(label)].Values);
+  }
+  return lines;
+}
+
+PolyLines
+ReadXMLPolyLines(const std::string & path)
+{
+  vtkSmartPointer<vtkPolyData> polydata;
+  {
+    // VTK reports a bad file through its own log, not std::cerr: silence it while reading
+    // (the error below says what is wrong).
+    CaptureConsole console;
+    const int      display = vtkObject::GetGlobalWarningDisplay();
+    vtkObject::GlobalWarningDisplayOff();
+    vtkNew<vtkXMLPolyDataReader> reader;
+    reader->SetFileName(path.c_str());
+    reader->Update();
+    if (reader->GetErrorCode() == 0)
+    {
+      polydata = reader->GetOutput();
+    }
+    vtkObject::SetGlobalWarningDisplay(display);
+  }
+  PolyLines lines;
+  if (!polydata || !polydata->GetLines())
+  {
+    return lines;
+  }
+  for (vtkIdType k = 0; k < polydata->GetNumberOfPoints(); ++k)
+  {
+    double p[3];
+    polydata->GetPoint(k, p);
+    lines.Points.push_back({ p[0], p[1], p[2] });
+  }
+  vtkNew<vtkIdList> ids;
+  vtkCellArray *    cells = polydata->GetLines();
+  lines.Lines.Offsets.push_back(0);
+  cells->InitTraversal();
+  while (cells->GetNextCell(ids))
+  {
+    for (vtkIdType k = 0; k < ids->GetNumberOfIds(); ++k)
+    {
+      lines.Lines.Connectivity.push_back(ids->GetId(k));
+    }
+    lines.Lines.Offsets.push_back(static_cast<std::int64_t>(lines.Lines.Connectivity.size()));
+  }
+  lines.FirstLine = static_cast<std::size_t>(polydata->GetNumberOfVerts());
+  vtkCellData *            cellData = polydata->GetCellData();
+  std::vector<std::string> names;
+  std::vector<bool>        numeric;
+  for (int k = 0; k < cellData->GetNumberOfArrays(); ++k)
+  {
+    vtkAbstractArray * array = cellData->GetAbstractArray(k);
+    names.push_back(array && array->GetName() ? array->GetName() : "");
+    numeric.push_back(cellData->GetArray(k) != nullptr);
+  }
+  const int label = LabelArray(names, numeric);
+  if (label >= 0)
+  {
+    vtkDataArray * array = cellData->GetArray(label);
+    for (vtkIdType k = 0; k < array->GetNumberOfTuples(); ++k)
+    {
+      lines.Labels.push_back(array->GetComponent(k, 0));
+    }
+  }
+  return lines;
 }
 } // namespace
 
@@ -286,78 +191,32 @@ ReadContourSections(const std::string & path, double spacing)
   {
     throw InputError("contour file does not exist: " + path + (ec ? " (" + ec.message() + ")" : ""));
   }
-  if (!EndsWithIgnoringCase(path, ".vtp"))
-  {
-    CheckLegacyCellBlocks(path); // before VTK's reader, which would crash on what it refuses
-  }
-  vtkSmartPointer<vtkPolyData> polydata;
-  {
-    // VTK reports a bad file through its own log, not std::cerr: silence it while reading
-    // (the error below says what is wrong).
-    CaptureConsole console;
-    const int      display = vtkObject::GetGlobalWarningDisplay();
-    vtkObject::GlobalWarningDisplayOff();
-    if (EndsWithIgnoringCase(path, ".vtp"))
-    {
-      vtkNew<vtkXMLPolyDataReader> reader;
-      reader->SetFileName(path.c_str());
-      reader->Update();
-      if (reader->GetErrorCode() == 0)
-      {
-        polydata = reader->GetOutput();
-      }
-    }
-    else
-    {
-      vtkNew<vtkPolyDataReader> reader;
-      reader->SetFileName(path.c_str());
-      if (reader->IsFilePolyData())
-      {
-        reader->Update();
-        polydata = reader->GetOutput();
-      }
-    }
-    vtkObject::SetGlobalWarningDisplay(display);
-  }
-  if (!polydata || !polydata->GetLines() || polydata->GetLines()->GetNumberOfCells() == 0)
+  const PolyLines input = EndsWithIgnoringCase(path, ".vtp") ? ReadXMLPolyLines(path) : ReadLegacyPolyLines(path);
+  if (input.Lines.Count() == 0)
   {
     throw InputError("contour file " + path + " holds no polylines (expected VTK polydata with closed planar lines)");
   }
-  // Labels from cell data (line cells come after vertices in VTK's cell order).
-  vtkDataArray * labels = polydata->GetCellData()->GetArray("Label");
-  if (!labels)
-  {
-    labels = polydata->GetCellData()->GetArray("label");
-  }
-  if (!labels && polydata->GetCellData()->GetNumberOfArrays() == 1)
-  {
-    labels = polydata->GetCellData()->GetArray(0);
-  }
-  const vtkIdType firstLine = polydata->GetNumberOfVerts();
+  const std::size_t           pointCount = input.Points.size();
   std::vector<ContourSection> sections;
   Vec3                        lastNormal{};
   double                      lastOffset = 0.0;
-  vtkNew<vtkIdList>           ids;
-  vtkCellArray *              lines = polydata->GetLines();
-  lines->InitTraversal();
-  for (vtkIdType c = 0; lines->GetNextCell(ids); ++c)
+  for (std::size_t c = 0; c < input.Lines.Count(); ++c)
   {
     const std::string name = path + ": contour " + std::to_string(c);
     std::vector<Vec3> points;
-    for (vtkIdType k = 0; k < ids->GetNumberOfIds(); ++k)
+    for (auto k = input.Lines.Offsets[c]; k < input.Lines.Offsets[c + 1]; ++k)
     {
-      if (ids->GetId(k) < 0 || ids->GetId(k) >= polydata->GetNumberOfPoints())
+      const std::int64_t id = input.Lines.Connectivity[static_cast<std::size_t>(k)];
+      if (id < 0 || static_cast<std::uint64_t>(id) >= pointCount)
       {
-        throw InputError(name + " refers to point " + std::to_string(ids->GetId(k)) + " of " +
-                         std::to_string(polydata->GetNumberOfPoints()));
+        throw InputError(name + " refers to point " + std::to_string(id) + " of " + std::to_string(pointCount));
       }
-      double p[3];
-      polydata->GetPoint(ids->GetId(k), p);
+      const Vec3 & p = input.Points[static_cast<std::size_t>(id)];
       if (!std::isfinite(p[0]) || !std::isfinite(p[1]) || !std::isfinite(p[2]))
       {
         throw InputError(name + " has a point that is not finite");
       }
-      points.push_back({ p[0], p[1], p[2] });
+      points.push_back(p);
     }
     if (points.size() >= 2)
     {
@@ -443,9 +302,9 @@ ReadContourSections(const std::string & path, double spacing)
       throw InputError(name + " is not planar: a point lies " + std::to_string(off) + " mm off its plane");
     }
     double label = 1.0;
-    if (labels && firstLine + c < labels->GetNumberOfTuples())
+    if (input.FirstLine + c < input.Labels.size())
     {
-      label = labels->GetComponent(firstLine + c, 0);
+      label = input.Labels[input.FirstLine + c];
     }
     if (!(label >= 1.0) || label > 65535.0 || label != std::round(label))
     {

@@ -27,7 +27,8 @@ struct ContourSection
   std::vector<std::vector<std::array<double, 2>>> Contours;
 };
 
-/** Reads the closed planar polylines of a VTK polydata file (.vtk legacy or .vtp XML) and groups
+/** Reads the closed planar polylines of a VTK polydata file (.vtk legacy, by
+ * dgi::ReadLegacyPolyData; .vtp XML, by VTK's reader) and groups
  * consecutive contours that lie in one plane into one section, in file order. A contour's label
  * is its cell value in the cell-data array "Label" (or "label", or the only cell-data array),
  * else 1. A contour whose ends are apart closes implicitly if they are within two pixels

@@ -45,6 +45,13 @@ foreach(name ${DGI_TOOLS})
 endforeach()
 
 # The tools run end to end, on phantoms and on the real label maps in data/.
+# The legacy VTK polydata parser and the contour reader (compared with VTK's own reader).
+add_executable(LegacyPolyDataGTest LegacyPolyDataGTest.cxx)
+target_link_libraries(LegacyPolyDataGTest PRIVATE DGICommandLineIO VTK::IOLegacy VTK::CommonDataModel GTest::gtest
+  GTest::gtest_main)
+set_target_properties(LegacyPolyDataGTest PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
+gtest_discover_tests(LegacyPolyDataGTest DISCOVERY_TIMEOUT 60)
+
 add_executable(ToolsGTest ToolsGTest.cxx)
 target_link_libraries(ToolsGTest PRIVATE DGICommandLineIO GTest::gtest GTest::gtest_main)
 target_compile_definitions(ToolsGTest PRIVATE
