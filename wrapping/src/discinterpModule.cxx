@@ -352,6 +352,8 @@ struct Options
   bool                   Surfaces = false;
   double                 SurfaceSpacing = 0.0;
   bool                   Regularise = true;
+  unsigned long long     MemoryLimit = ~0ull; // bytes (memory_limit_mb; default 80% of the physical memory)
+  double                 HeldBytes = 0.0;     // copies the package makes besides the filter's input
 };
 
 long long
@@ -405,11 +407,28 @@ IntegerList(const py::handle & value, const std::string & name)
   return values;
 }
 
+/** memory_limit_mb as the command line's --memory-limit MB: None or 0 for 80% of the physical
+ * memory (no limit when that is unknown), else 1 to 2^40 megabytes. */
+unsigned long long
+MemoryLimit(const py::handle & value)
+{
+  const long long mb = value.is_none() ? 0 : Integer(value, "memory_limit_mb");
+  if (mb < 0 || mb > (1ll << 40))
+  {
+    throw py::value_error("memory_limit_mb must be a number of megabytes between 1 and 2^40, or None (or 0) for 80% "
+                          "of the physical memory; got " + std::to_string(mb));
+  }
+  const unsigned long long bytes = mb > 0 ? static_cast<unsigned long long>(mb) << 20
+                                          : static_cast<unsigned long long>(0.8 * static_cast<double>(dgi::PhysicalMemoryBytes()));
+  return bytes == 0 ? ~0ull : bytes;
+}
+
 Options
 MakeOptions(const std::string & method, const py::handle & axis, const py::handle & labels, const py::handle & slices,
-            const py::handle & threads)
+            const py::handle & threads, const py::handle & memoryLimit)
 {
   Options options;
+  options.MemoryLimit = MemoryLimit(memoryLimit);
   {
     using Filter = itk::DiscGuidedInterpolationImageFilter<itk::Image<unsigned char, 3>>;
     Filter::MethodEnum m;
@@ -632,9 +651,34 @@ RunFilter(const typename itk::Image<TPixel, 3>::Pointer & image, const Options &
   observer->SetCallback(&OnProgress);
   observer->SetClientData(&state);
   filter->AddObserver(itk::ProgressEvent(), observer);
+  // The memory budget, as on the command line: the limit less what is held besides the
+  // filter's input (which the filter counts itself).
+  const double held = options.HeldBytes;
+  filter->SetMemoryBudget(
+    static_cast<itk::SizeValueType>(std::max(1.0, static_cast<double>(options.MemoryLimit) - held)));
   try
   {
     filter->Update();
+  }
+  catch (const itk::MemoryAllocationError & e)
+  {
+    // The command line's refusal (DiscGuidedInterpolation.cxx, MemoryLimitError), naming this
+    // keyword instead of --memory-limit MB: "this run needs about X (DETAIL), above the memory
+    // limit of Y (memory_limit_mb)".
+    const std::string description = e.GetDescription();
+    const auto        open = description.find(" (");
+    const auto        close = description.rfind("), above");
+    std::string       detail = open != std::string::npos && close != std::string::npos && close > open
+                                 ? description.substr(open + 2, close - open - 2)
+                                 : std::string();
+    if (!detail.empty() && held > 0.0)
+    {
+      detail += ", copies " + Filter::FormatBytes(held);
+    }
+    throw py::value_error("this run needs about " +
+                          Filter::FormatBytes(static_cast<double>(filter->GetEstimatedMemory()) + held) +
+                          (detail.empty() ? "" : " (" + detail + ")") + ", above the memory limit of " +
+                          Filter::FormatBytes(static_cast<double>(options.MemoryLimit)) + " (memory_limit_mb)");
   }
   catch (const itk::ProcessAborted &)
   {
@@ -750,7 +794,7 @@ InterpolateInteger(const TPixel * buffer, const py::handle & keepAlive, const it
 
 /** The common path of interpolate() and surface(). */
 std::pair<py::array, std::vector<SurfaceData>>
-Compute(const py::handle & labelMap, const Geometry & geometry, const Options & options, const py::object & progress)
+Compute(const py::handle & labelMap, const Geometry & geometry, Options options, const py::object & progress)
 {
   if (!progress.is_none() && !PyCallable_Check(progress.ptr()))
   {
@@ -777,6 +821,8 @@ Compute(const py::handle & labelMap, const Geometry & geometry, const Options & 
   // as int32 and returned in the input's float dtype.
   py::array_t<double, py::array::c_style | py::array::forcecast> values(in.Array);
   std::vector<int>                                               ints(in.Voxels());
+  // Held besides the filter's (int32) input: the float64 copy, when one was made.
+  options.HeldBytes += values.data() != in.Array.data() ? 8.0 * static_cast<double>(in.Voxels()) : 0.0;
   {
     const double * v = values.data();
     for (std::size_t n = 0; n < ints.size(); ++n)
@@ -804,10 +850,10 @@ py::array
 Interpolate(const py::handle & labelMap, const py::handle & spacing, const py::handle & origin,
             const py::handle & direction, const std::string & method, const py::handle & axis,
             const py::handle & labels, const py::handle & slices, const py::handle & threads,
-            const py::object & progress)
+            const py::object & progress, const py::handle & memoryLimit)
 {
   const Geometry geometry = MakeGeometry(spacing, origin, direction);
-  const Options  options = MakeOptions(method, axis, labels, slices, threads);
+  const Options  options = MakeOptions(method, axis, labels, slices, threads, memoryLimit);
   return Compute(labelMap, geometry, options, progress).first;
 }
 
@@ -839,10 +885,10 @@ py::tuple
 Surface(const py::handle & labelMap, const py::handle & spacing, const py::handle & origin,
         const py::handle & direction, const std::string & method, const py::handle & axis, const py::handle & labels,
         const py::handle & slices, const py::handle & threads, const py::object & progress,
-        const py::handle & surfaceSpacing, bool regularise)
+        const py::handle & surfaceSpacing, bool regularise, const py::handle & memoryLimit)
 {
   const Geometry geometry = MakeGeometry(spacing, origin, direction);
-  Options        options = MakeOptions(method, axis, labels, slices, threads);
+  Options        options = MakeOptions(method, axis, labels, slices, threads, memoryLimit);
   options.Surfaces = true;
   options.Regularise = regularise;
   options.SurfaceSpacing = SurfaceSpacing(surfaceSpacing);
@@ -1192,6 +1238,7 @@ ComputeSections(const py::handle & sectionObjects, const py::handle & reference,
     }
     buffers.push_back(ints[s].data());
   }
+
   const auto labels = LabelsOfType<int>(options.Labels, dtypeName);
   auto result = InterpolateSectionsOf<int>(buffers, sections, grid, options, labels, state, py::dtype::of<int>());
   result.Array = py::reinterpret_borrow<py::array>(result.Array.attr("astype")(first.Dtype));
@@ -1212,9 +1259,9 @@ OrderList(const std::vector<long long> & order)
 py::tuple
 InterpolateSections(const py::handle & sections, const py::handle & reference, const py::handle & spacing,
                     const std::string & method, const py::handle & labels, const py::handle & threads,
-                    const py::object & progress)
+                    const py::object & progress, const py::handle & memoryLimit)
 {
-  const Options options = MakeOptions(method, py::none(), labels, py::none(), threads);
+  const Options options = MakeOptions(method, py::none(), labels, py::none(), threads, memoryLimit);
   auto          result = ComputeSections(sections, reference, spacing, options, progress);
   return py::make_tuple(result.Array, result.Geometry, OrderList(result.Order));
 }
@@ -1222,9 +1269,10 @@ InterpolateSections(const py::handle & sections, const py::handle & reference, c
 py::tuple
 SurfaceSections(const py::handle & sections, const py::handle & reference, const py::handle & spacing,
                 const std::string & method, const py::handle & labels, const py::handle & threads,
-                const py::object & progress, const py::handle & surfaceSpacing, bool regularise)
+                const py::object & progress, const py::handle & surfaceSpacing, bool regularise,
+                const py::handle & memoryLimit)
 {
-  Options options = MakeOptions(method, py::none(), labels, py::none(), threads);
+  Options options = MakeOptions(method, py::none(), labels, py::none(), threads, memoryLimit);
   options.Surfaces = true;
   options.Regularise = regularise;
   options.SurfaceSpacing = SurfaceSpacing(surfaceSpacing);
@@ -1466,19 +1514,21 @@ PYBIND11_MODULE(_discinterp, m)
   m.def("interpolate", &Interpolate, py::arg("label_map"), py::pos_only(), py::arg("spacing") = py::make_tuple(1.0, 1.0, 1.0),
         py::arg("origin") = py::make_tuple(0.0, 0.0, 0.0), py::arg("direction") = identity,
         py::arg("method") = "disc-aligned", py::arg("axis") = "auto", py::arg("labels") = py::none(),
-        py::arg("slices") = py::none(), py::arg("threads") = py::none(), py::arg("progress") = py::none());
+        py::arg("slices") = py::none(), py::arg("threads") = py::none(), py::arg("progress") = py::none(),
+        py::arg("memory_limit_mb") = py::none());
   m.def("surface", &Surface, py::arg("label_map"), py::pos_only(), py::arg("spacing") = py::make_tuple(1.0, 1.0, 1.0),
         py::arg("origin") = py::make_tuple(0.0, 0.0, 0.0), py::arg("direction") = identity,
         py::arg("method") = "disc-aligned", py::arg("axis") = "auto", py::arg("labels") = py::none(),
         py::arg("slices") = py::none(), py::arg("threads") = py::none(), py::arg("progress") = py::none(),
-        py::arg("surface_spacing") = py::none(), py::arg("regularise") = true);
+        py::arg("surface_spacing") = py::none(), py::arg("regularise") = true, py::arg("memory_limit_mb") = py::none());
   m.def("interpolate_sections", &InterpolateSections, py::arg("sections"), py::pos_only(),
         py::arg("reference") = py::none(), py::arg("spacing") = py::none(), py::arg("method") = "disc-aligned",
-        py::arg("labels") = py::none(), py::arg("threads") = py::none(), py::arg("progress") = py::none());
+        py::arg("labels") = py::none(), py::arg("threads") = py::none(), py::arg("progress") = py::none(),
+        py::arg("memory_limit_mb") = py::none());
   m.def("surface_sections", &SurfaceSections, py::arg("sections"), py::pos_only(), py::arg("reference") = py::none(),
         py::arg("spacing") = py::none(), py::arg("method") = "disc-aligned", py::arg("labels") = py::none(),
         py::arg("threads") = py::none(), py::arg("progress") = py::none(), py::arg("surface_spacing") = py::none(),
-        py::arg("regularise") = true);
+        py::arg("regularise") = true, py::arg("memory_limit_mb") = py::none());
   m.def("read_image", &ReadImage, py::arg("path"));
   m.def("read_sections", &ReadSectionsFile, py::arg("path"), py::arg("contour_spacing") = py::none());
   m.def("write_image", &WriteImage, py::arg("path"), py::arg("array"), py::arg("spacing") = py::make_tuple(1.0, 1.0, 1.0),

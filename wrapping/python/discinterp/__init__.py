@@ -20,6 +20,14 @@ Errors: ``TypeError`` (not a 3-D array, a dtype that cannot hold labels, an argu
 type), ``ValueError`` (bad values, labels or geometry; the command line's messages),
 ``OSError`` (a file that cannot be read or written; ``FileNotFoundError`` when missing),
 :class:`Cancelled` (the progress callback returned False).
+
+Memory: ``memory_limit_mb`` (interpolate, surface, interpolate_sections, surface_sections), as
+the command line's ``--memory-limit MB``: a run whose estimated memory (input, output, distance
+and correspondence fields, surface lattices and meshes, and the package's own copy of a float
+map) is above the limit is refused before it allocates, with ``ValueError`` and the command
+line's message ("this run needs about ..., above the memory limit of ... (memory_limit_mb)"):
+the command line treats the refusal as bad input (exit status 1), which is ``ValueError`` here.
+None (the default) or 0: 80% of the physical memory.
 """
 
 from collections import namedtuple
@@ -69,7 +77,7 @@ matrix, in the order write_image takes them: write_image(path, array, *geometry)
 
 def interpolate(label_map, /, spacing=(1.0, 1.0, 1.0), origin=(0.0, 0.0, 0.0), direction=None,
                 method="disc-aligned", axis="auto", labels=None, slices=None, threads=None,
-                progress=None):
+                progress=None, memory_limit_mb=None):
     """Interpolates a sparsely annotated 3-D label map; returns the dense map.
 
     label_map: 3-D array indexed [k, j, i] of any integer dtype (int8..uint64), bool, or a
@@ -87,6 +95,8 @@ def interpolate(label_map, /, spacing=(1.0, 1.0, 1.0), origin=(0.0, 0.0, 0.0), d
     progress: None or a callable taking a float from 0 to 1, called with increasing values; if
         it returns False the computation stops and Cancelled is raised. An exception it raises
         stops the computation and propagates.
+    memory_limit_mb: refuse (ValueError, before allocating) a run whose estimated memory is above
+        this many megabytes (an integer from 1 to 2^40); None or 0: 80% of the physical memory.
 
     Returns a new array of the input's shape and dtype (native byte order), C order. The result
     is identical, voxel for voxel, to the command line's on the same map and options. The GIL is
@@ -94,24 +104,25 @@ def interpolate(label_map, /, spacing=(1.0, 1.0, 1.0), origin=(0.0, 0.0, 0.0), d
     them while it runs: it is read in place).
     """
     return _interpolate(label_map, spacing, origin, direction, method, axis, labels, slices, threads,
-                        progress)
+                        progress, memory_limit_mb)
 
 
 def surface(label_map, /, spacing=(1.0, 1.0, 1.0), origin=(0.0, 0.0, 0.0), direction=None,
             method="disc-aligned", axis="auto", labels=None, slices=None, threads=None,
-            progress=None, surface_spacing=None, regularise=True, return_labels=False):
+            progress=None, surface_spacing=None, regularise=True, return_labels=False, memory_limit_mb=None):
     """Interpolates like :func:`interpolate` and extracts the closed surface of every
     interpolated label.
 
     surface_spacing: the cell of the body-centred cubic lattice in mm (default: the finest
         spacing). regularise: False gives plain marching tetrahedra (the command line's
-        --plain-surface).
+        --plain-surface). memory_limit_mb: as for :func:`interpolate` (the surfaces' lattices and
+        meshes count too).
 
     Returns a dict {label: Surface(vertices, faces, volume, voxel_volume, closed)} in label
     order; with return_labels=True, the pair (that dict, the dense label map).
     """
     entries, dense = _surface(label_map, spacing, origin, direction, method, axis, labels, slices,
-                              threads, progress, surface_spacing, bool(regularise))
+                              threads, progress, surface_spacing, bool(regularise), memory_limit_mb)
     surfaces = {e["label"]: Surface(e["vertices"], e["faces"], e["volume"], e["voxel_volume"],
                                     e["closed"]) for e in entries}
     return (surfaces, dense) if return_labels else surfaces
@@ -148,13 +159,14 @@ _SECTIONS_DOC = """
         read_image's result may be passed as it is); its geometry only.
     spacing: instead of reference, isotropic voxels of this size (mm) over the sections'
         bounding box, axes along LPS. Give exactly one of reference and spacing.
-    method, labels, threads, progress: as for :func:`interpolate`.
+    method, labels, threads, progress, memory_limit_mb: as for :func:`interpolate`.
 """
 
 
 def interpolate_sections(sections, /, reference=None, spacing=None, method="disc-aligned", labels=None,
-                         threads=None, progress=None, return_order=False):
-    array, geometry, order = _interpolate_sections(sections, reference, spacing, method, labels, threads, progress)
+                         threads=None, progress=None, return_order=False, memory_limit_mb=None):
+    array, geometry, order = _interpolate_sections(sections, reference, spacing, method, labels, threads, progress,
+                                                   memory_limit_mb)
     geometry = Geometry(*geometry)
     return (array, geometry, order) if return_order else (array, geometry)
 
@@ -173,9 +185,10 @@ interpolate_sections.__doc__ = """Interpolates oriented cross-sections (any pose
 
 
 def surface_sections(sections, /, reference=None, spacing=None, method="disc-aligned", labels=None, threads=None,
-                     progress=None, surface_spacing=None, regularise=True, return_labels=False):
+                     progress=None, surface_spacing=None, regularise=True, return_labels=False,
+                     memory_limit_mb=None):
     entries, dense, geometry, _ = _surface_sections(sections, reference, spacing, method, labels, threads, progress,
-                                                    surface_spacing, bool(regularise))
+                                                    surface_spacing, bool(regularise), memory_limit_mb)
     surfaces = {e["label"]: Surface(e["vertices"], e["faces"], e["volume"], e["voxel_volume"],
                                     e["closed"]) for e in entries}
     return (surfaces, dense, Geometry(*geometry)) if return_labels else surfaces
