@@ -1,5 +1,5 @@
 # VTK: surfaces as vtkPolyData and model files.
-find_package(VTK 9.1 REQUIRED COMPONENTS CommonCore CommonDataModel FiltersCore FiltersGeneral IOLegacy IOXML IOGeometry IOPLY)
+find_package(VTK 9.1 REQUIRED COMPONENTS CommonCore CommonDataModel FiltersCore FiltersGeneral IOLegacy IOXML IOXMLParser IOGeometry IOPLY)
 find_package(nlohmann_json 3 REQUIRED)
 
 # File handling shared by the command-line tools.
@@ -7,7 +7,8 @@ add_library(DGICommandLineIO STATIC dgiImageIO.cxx dgiDebugPictures.cxx dgiSurfa
   dgiLegacyPolyData.cxx)
 target_include_directories(DGICommandLineIO PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(DGICommandLineIO PUBLIC DiscGuidedInterpolationFilters ${ITK_LIBRARIES}
-  VTK::CommonCore VTK::CommonDataModel VTK::FiltersCore VTK::IOLegacy VTK::IOXML VTK::IOGeometry VTK::IOPLY)
+  VTK::CommonCore VTK::CommonDataModel VTK::FiltersCore VTK::IOLegacy VTK::IOXML VTK::IOXMLParser VTK::IOGeometry
+  VTK::IOPLY)
 
 # The Slicer execution model description of the command line: version and homepage filled in,
 # then embedded in the executable (a raw string in a generated header), which prints it for

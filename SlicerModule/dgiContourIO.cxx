@@ -12,6 +12,8 @@
 #include <vtkObject.h>
 #include <vtkPolyData.h>
 #include <vtkSmartPointer.h>
+#include <vtkXMLDataElement.h>
+#include <vtkXMLDataParser.h>
 #include <vtkXMLPolyDataReader.h>
 
 #include <algorithm>
@@ -20,6 +22,7 @@
 #include <filesystem>
 #include <limits>
 #include <map>
+#include <set>
 
 namespace dgi
 {
@@ -111,6 +114,52 @@ ReadLegacyPolyLines(const std::string & path)
   return lines;
 }
 
+/** VTK 9.1's XML reader crashes (a null dereference in vtkXMLPolyDataReader::ReadArrayForCells,
+ * a fuzzing find) on a piece whose CellData or cell block (Lines, ...) holds two arrays of one
+ * name. This parses the file's XML structure with VTK's parser (as the reader does first; the
+ * array data are not decoded) and throws InputError on an element holding two DataArray (or
+ * Array) elements of one Name. A file the parser refuses is left to the reader, which refuses it
+ * too. */
+void
+CheckXMLArrayNames(const std::string & path)
+{
+  vtkNew<vtkXMLDataParser> parser;
+  parser->SetFileName(path.c_str());
+  if (!parser->Parse() || !parser->GetRootElement())
+  {
+    return;
+  }
+  std::vector<vtkXMLDataElement *> pending{ parser->GetRootElement() }; // no recursion: any depth
+  while (!pending.empty())
+  {
+    vtkXMLDataElement * element = pending.back();
+    pending.pop_back();
+    std::set<std::string> names;
+    for (int k = 0; k < element->GetNumberOfNestedElements(); ++k)
+    {
+      vtkXMLDataElement * child = element->GetNestedElement(k);
+      if (!child)
+      {
+        continue;
+      }
+      pending.push_back(child);
+      const char * kind = child->GetName();
+      const char * name = child->GetAttribute("Name");
+      if (kind && name && (std::string(kind) == "DataArray" || std::string(kind) == "Array") &&
+          !names.insert(name).second)
+      {
+        std::string shown;
+        for (const char * c = name; *c && shown.size() < 40; ++c)
+        {
+          shown += (*c >= 32 && *c < 127 && *c != '"') ? *c : '?';
+        }
+        throw InputError(path + ": its <" + std::string(element->GetName() ? element->GetName() : "?") +
+                         "> element holds two arrays named \"" + shown + "\"");
+      }
+    }
+  }
+}
+
 PolyLines
 ReadXMLPolyLines(const std::string & path)
 {
@@ -121,6 +170,12 @@ ReadXMLPolyLines(const std::string & path)
     CaptureConsole console;
     const int      display = vtkObject::GetGlobalWarningDisplay();
     vtkObject::GlobalWarningDisplayOff();
+    struct Restore
+    {
+      int Display;
+      ~Restore() { vtkObject::SetGlobalWarningDisplay(Display); }
+    } restore{ display };
+    CheckXMLArrayNames(path); // before VTK's reader, which would crash on what it refuses
     vtkNew<vtkXMLPolyDataReader> reader;
     reader->SetFileName(path.c_str());
     reader->Update();
@@ -128,7 +183,6 @@ ReadXMLPolyLines(const std::string & path)
     {
       polydata = reader->GetOutput();
     }
-    vtkObject::SetGlobalWarningDisplay(display);
   }
   PolyLines lines;
   if (!polydata || !polydata->GetLines())

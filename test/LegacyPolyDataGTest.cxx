@@ -464,3 +464,39 @@ TEST_F(LegacyPolyData, AttributesAsVTKKeepsThem)
   EXPECT_FALSE(d.CellData[4].Numeric);
   EXPECT_EQ(d.CellData[5].Values, (std::vector<double>{ 1 }));
 }
+
+// .vtp files go through VTK's XML reader, which crashed (a fuzzing find,
+// test/fuzz/regressions/FuzzContours/vtp-cell-data-two-arrays-of-one-name) on two arrays of one
+// name in a piece's CellData or cell block: refused first.
+TEST_F(LegacyPolyData, XMLArraysOfOneNameAreRefused)
+{
+  const std::string head = "<?xml version=\"1.0\"?>\n<VTKFile type=\"PolyData\" version=\"0.1\" byte_order=\"LittleEndian\">\n"
+                           "<PolyData><Piece NumberOfPoints=\"4\" NumberOfVerts=\"0\" NumberOfLines=\"1\" NumberOfStrips=\"0\" "
+                           "NumberOfPolys=\"0\">\n<Points><DataArray type=\"Float64\" NumberOfComponents=\"3\" "
+                           "format=\"ascii\">0 0 1 5 0 1 5 5 1 0 5 1</DataArray></Points>\n";
+  const std::string connectivity = "<DataArray type=\"Int64\" Name=\"connectivity\" format=\"ascii\">0 1 2 3 0</DataArray>\n";
+  const std::string lines = "<Lines>" + connectivity + "<DataArray type=\"Int64\" Name=\"offsets\" format=\"ascii\">5</DataArray></Lines>\n";
+  const std::string label = "<DataArray type=\"Int32\" Name=\"Label\" format=\"ascii\">3</DataArray>\n";
+  const std::string tail = "</Piece></PolyData></VTKFile>\n";
+  const auto sections = dgi::ReadContourSections(Write("good.vtp", head + lines + "<CellData>" + label + "</CellData>" + tail), 1.0);
+  ASSERT_EQ(sections.size(), 1u);
+  EXPECT_EQ(sections[0].Labels, (std::vector<unsigned long>{ 3 }));
+  const std::string twoLabels = Write("labels.vtp", head + lines + "<CellData>" + label + label + "</CellData>" + tail);
+  EXPECT_THROW(
+    {
+      try
+      {
+        dgi::ReadContourSections(twoLabels, 1.0);
+      }
+      catch (const dgi::InputError & e)
+      {
+        EXPECT_EQ(std::string(e.what()), twoLabels + ": its <CellData> element holds two arrays named \"Label\"");
+        throw;
+      }
+    },
+    dgi::InputError);
+  const std::string twoConnectivity =
+    Write("lines.vtp", head + "<Lines>" + connectivity + connectivity +
+                         "<DataArray type=\"Int64\" Name=\"offsets\" format=\"ascii\">5</DataArray></Lines>\n" + tail);
+  EXPECT_THROW(dgi::ReadContourSections(twoConnectivity, 1.0), dgi::InputError);
+}
