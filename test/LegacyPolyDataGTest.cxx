@@ -312,9 +312,9 @@ TEST_F(LegacyPolyData, AgreesWithVTKsReaderOnVTKsOwnFiles)
   }
 }
 
-// The crash left open after the pre-check (test/fuzz/regressions/FuzzContours/
-// v60-field-array-lies-about-its-size): a version 6.0 file whose FIELD array declares more
-// values than it holds.
+// The case the old pre-check left to VTK (whose reader crashed on a version 6.0 file with a
+// malformed FIELD block): FIELD arrays whose headers lie, as in the constructed regression inputs
+// test/fuzz/regressions/FuzzContours/v60-*field-array-lies-about-its-size.
 TEST_F(LegacyPolyData, MalformedFieldBlock)
 {
   const std::string head = std::string("# vtk DataFile Version 6.0\nc\nASCII\nDATASET POLYDATA\n") + asciiPoints +
