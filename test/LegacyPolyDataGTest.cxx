@@ -314,7 +314,10 @@ TEST_F(LegacyPolyData, AgreesWithVTKsReaderOnVTKsOwnFiles)
 
 // The case the old pre-check left to VTK (whose reader crashed on a version 6.0 file with a
 // malformed FIELD block): FIELD arrays whose headers lie, as in the constructed regression inputs
-// test/fuzz/regressions/FuzzContours/v60-*field-array-lies-about-its-size.
+// test/fuzz/regressions/FuzzContours/v60-*field-*. Of those, VTK 9.1's reader (under
+// AddressSanitizer) fails on v60-binary-field-array-claims-4e9-tuples (it allocates the 32 GB
+// the header declares) and v60-binary-field-string-length-header (a string length read from the
+// data); this parser refuses both before allocating.
 TEST_F(LegacyPolyData, MalformedFieldBlock)
 {
   const std::string head = std::string("# vtk DataFile Version 6.0\nc\nASCII\nDATASET POLYDATA\n") + asciiPoints +
@@ -331,6 +334,10 @@ TEST_F(LegacyPolyData, MalformedFieldBlock)
   std::string binary = "# vtk DataFile Version 6.0\nc\nBINARY\nDATASET POLYDATA\nPOINTS 1 float\n" + Float(0) + Float(0) +
                        Float(0) + "\nCELL_DATA 1\nFIELD FieldData 1\nLabel 1 3 double\n" + std::string(16, '\0');
   ExpectRefused(binary, "a FIELD block's array 0 (\"Label\") is shorter than its 3 x 1 values");
+  std::string second = "# vtk DataFile Version 6.0\nc\nBINARY\nDATASET POLYDATA\nPOINTS 1 float\n" + Float(0) +
+                       Float(0) + Float(0) + "\nCELL_DATA 1\nFIELD FieldData 2\nLabel 1 1 int\n" + Int32(1) +
+                       "\nw 1 4000000000 double\n" + std::string(8, '\0');
+  ExpectRefused(second, "a FIELD block's array 1 (\"w\") is shorter than its 4000000000 x 1 values");
 }
 
 TEST_F(LegacyPolyData, CountsLargerThanTheFile)
