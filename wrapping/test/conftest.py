@@ -74,3 +74,12 @@ def fan(tmp_path_factory):
         return made[key]
 
     return make
+
+
+@pytest.fixture(scope="module")
+def ybranch(phantom):
+    """The y-branch phantom (48^3, every 4th slice along ITK axis 2): (array, spacing, origin, direction, path)."""
+    import discinterp
+
+    _, sparse = phantom("y-branch", 48, 4)
+    return (*discinterp.read_image(sparse), sparse)

@@ -12,13 +12,6 @@ from dgi_test_helpers import ORIGIN, ROTATION, SPACING, cli_message  # noqa: F40
 
 
 @pytest.fixture(scope="module")
-def ybranch(phantom):
-    """The y-branch phantom (48^3, every 4th slice along ITK axis 2): (array, spacing, origin, direction, path)."""
-    _, sparse = phantom("y-branch", 48, 4)
-    return (*discinterp.read_image(sparse), sparse)
-
-
-@pytest.fixture(scope="module")
 def reference(ybranch):
     """interpolate() of the y-branch with default options (itself checked against the CLI below)."""
     return discinterp.interpolate(ybranch[0], *ybranch[1:4])

@@ -15,12 +15,6 @@ REFUSAL = r"^this run needs about [0-9.]+ (KB|MB|GB) \(.*\), above the memory li
 
 
 @pytest.fixture(scope="module")
-def ybranch(phantom):
-    _, sparse = phantom("y-branch", 48, 4)
-    return (*discinterp.read_image(sparse), sparse)
-
-
-@pytest.fixture(scope="module")
 def fan_sections(fan):
     truth, folder = fan("y-branch", 48, 8)
     return discinterp.read_image(truth), discinterp.read_sections(pathlib.Path(folder) / "sections.txt")
