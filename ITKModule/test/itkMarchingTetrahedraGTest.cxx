@@ -5,10 +5,14 @@
 #include "dgiPhantoms.h"
 
 #include "itkImageDuplicator.h"
+#include "itkImageFileReader.h"
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <iostream>
+#include <string>
 
 namespace
 {
@@ -245,6 +249,59 @@ TEST(Surfaces, SparseSamplingGivesTheMeshesOfSamplingEverywhere)
       EXPECT_GT(meshes[0][l].Triangles.size(), 100u);
       EXPECT_EQ(meshes[0][l].Points, meshes[1][l].Points);
       EXPECT_EQ(meshes[0][l].Triangles, meshes[1][l].Triangles);
+    }
+  }
+}
+
+// Real label maps (test/data: the MRIcrop atlas, 8 labels; the thin skull of headsq): every
+// label's surface closed, manifold, consistently oriented, without degenerate triangles, its
+// volume near the dense map's voxel volume.
+TEST(Surfaces, RealMapsGiveClosedManifoldMeshes)
+{
+  struct Case
+  {
+    const char * file;
+    unsigned int every;
+    double       volumeTolerance; // relative, mesh against voxels, labels of 2000 voxels or more
+  };
+  for (const Case & c : { Case{ "MRIcrop-seg.nii.gz", 4, 0.05 }, Case{ "headsq_bone_thr1250_lcc.nii.gz", 6, 0.05 } })
+  {
+    SCOPED_TRACE(c.file);
+    auto reader = itk::ImageFileReader<LabelImage>::New();
+    reader->SetFileName(std::string(DGI_TEST_DATA_DIR) + "/" + c.file);
+    reader->Update();
+    LabelImage::Pointer sparse = dgi::phantom::DeepCopy(reader->GetOutput());
+    dgi::phantom::KeepEveryKthSlice(sparse.GetPointer(), 2, c.every);
+    auto filter = Filter::New();
+    filter->SetInput(sparse);
+    filter->SetSliceAxis(2);
+    filter->ComputeSurfacesOn();
+    filter->Update();
+    const auto & labels = filter->GetUsedLabels();
+    const auto & surfaces = filter->GetSurfaces();
+    ASSERT_EQ(surfaces.size(), labels.size());
+    const auto * out = filter->GetOutput();
+    const auto & sp = out->GetSpacing();
+    for (std::size_t l = 0; l < labels.size(); ++l)
+    {
+      SCOPED_TRACE("label " + std::to_string(static_cast<int>(labels[l])));
+      const auto & mesh = surfaces[l];
+      const auto   t = mesh.ComputeTopology(1e-10);
+      EXPECT_GT(mesh.Triangles.size(), 20u);
+      EXPECT_EQ(t.BadEdges, 0u) << "boundary or non-manifold edges";
+      EXPECT_EQ(t.MisorientedEdges, 0u);
+      EXPECT_EQ(t.DegenerateTriangles, 0u);
+      EXPECT_GT(mesh.Volume(), 0.0);
+      const auto   n = out->GetBufferedRegion().GetNumberOfPixels();
+      const auto   voxels = static_cast<double>(std::count(out->GetBufferPointer(), out->GetBufferPointer() + n, labels[l]));
+      const double voxelVolume = voxels * sp[0] * sp[1] * sp[2];
+      std::cout << c.file << " label " << static_cast<int>(labels[l]) << ": " << mesh.Triangles.size()
+                << " triangles, Euler " << t.EulerCharacteristic << ", mesh " << mesh.Volume() << " mm3, voxels "
+                << voxelVolume << " mm3" << std::endl;
+      if (voxels >= 2000)
+      {
+        EXPECT_NEAR(mesh.Volume(), voxelVolume, c.volumeTolerance * voxelVolume);
+      }
     }
   }
 }
