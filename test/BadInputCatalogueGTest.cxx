@@ -28,6 +28,7 @@
 
 #include "dgiPhantoms.h"
 #include "dgiSections.h"
+#include "dgiTestFiles.h"
 
 #include "itkImageFileReader.h"
 #include "itkImageFileWriter.h"
@@ -62,15 +63,6 @@ constexpr double Pi = 3.14159265358979323846;
 
 // --- Helpers -------------------------------------------------------------------------------
 
-std::string
-ReadAll(const fs::path & path)
-{
-  std::ifstream     in(path, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
 /** Every file of the folder (recursively) with a hash of its bytes. */
 std::map<std::string, std::size_t>
 Snapshot(const fs::path & dir)
@@ -80,7 +72,7 @@ Snapshot(const fs::path & dir)
   {
     if (e.is_regular_file() && !e.is_symlink())
     {
-      files[fs::relative(e.path(), dir).string()] = std::hash<std::string>()(ReadAll(e.path()));
+      files[fs::relative(e.path(), dir).string()] = std::hash<std::string>()(dgi::test::ReadFile(e.path()));
     }
     else
     {
@@ -599,7 +591,7 @@ RunCli(const fs::path & dir, const std::string & args)
   const std::string command =
     "cd '" + dir.string() + "' && '" + DGI_CLI + "' " + args + " 2> '" + err.string() + "' > /dev/null";
   const int raw = std::system(command.c_str());
-  CliRun    r{ WIFEXITED(raw) ? WEXITSTATUS(raw) : -1, ReadAll(err) };
+  CliRun    r{ WIFEXITED(raw) ? WEXITSTATUS(raw) : -1, dgi::test::ReadFile(err) };
   fs::remove(err);
   return r;
 }
@@ -710,7 +702,7 @@ ExpectInterrupted(int signal)
   ASSERT_EQ(waitpid(child, &status, 0), child);
   ASSERT_TRUE(WIFEXITED(status)) << "killed by signal " << (WIFSIGNALED(status) ? WTERMSIG(status) : 0);
   EXPECT_EQ(WEXITSTATUS(status), 128 + signal);
-  EXPECT_EQ(ReadAll(err), "DiscGuidedInterpolation: interrupted\n");
+  EXPECT_EQ(dgi::test::ReadFile(err), "DiscGuidedInterpolation: interrupted\n");
   EXPECT_EQ(Snapshot(dir), before) << "an interrupted run left a file behind";
   fs::remove(err);
   fs::remove_all(dir);

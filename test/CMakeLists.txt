@@ -54,6 +54,7 @@ gtest_discover_tests(LegacyPolyDataGTest DISCOVERY_TIMEOUT 60)
 
 add_executable(ToolsGTest ToolsGTest.cxx)
 target_link_libraries(ToolsGTest PRIVATE DGICommandLineIO GTest::gtest GTest::gtest_main)
+target_include_directories(ToolsGTest PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/common)
 target_compile_definitions(ToolsGTest PRIVATE
   DGI_PHANTOM_TOOL="$<TARGET_FILE:DiscGuidedInterpolationPhantom>"
   DGI_EVALUATE_TOOL="$<TARGET_FILE:DiscGuidedInterpolationEvaluate>"

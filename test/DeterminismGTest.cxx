@@ -6,6 +6,7 @@
 
 #include "dgiPhantoms.h"
 #include "dgiSections.h"
+#include "dgiTestFiles.h"
 
 #include "itkImageFileWriter.h"
 #include "itkMultiThreaderBase.h"
@@ -119,15 +120,6 @@ TEST(Determinism, FanOfOrientedSectionsEveryMethodAndThreadCount)
   });
 }
 
-std::string
-ReadAll(const fs::path & path)
-{
-  std::ifstream     in(path, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
 TEST(Determinism, CommandLineFilesAreByteIdenticalForOneAndEightThreads)
 {
   const fs::path dir = fs::temp_directory_path() / ("dgi-determinism-" + std::to_string(getpid()));
@@ -144,15 +136,15 @@ TEST(Determinism, CommandLineFilesAreByteIdenticalForOneAndEightThreads)
                                 " --surface m" + t + ".vtk --report r" + t + ".json";
     ASSERT_EQ(std::system(command.c_str()), 0) << command;
   }
-  EXPECT_EQ(ReadAll(dir / "d1.nrrd"), ReadAll(dir / "d8.nrrd"));
+  EXPECT_EQ(dgi::test::ReadFile(dir / "d1.nrrd"), dgi::test::ReadFile(dir / "d8.nrrd"));
   for (const char * label : { "-label1.vtk", "-label2.vtk" })
   {
-    const std::string a = ReadAll(dir / ("m1" + std::string(label)));
+    const std::string a = dgi::test::ReadFile(dir / ("m1" + std::string(label)));
     EXPECT_GT(a.size(), 1000u) << label;
-    EXPECT_EQ(a, ReadAll(dir / ("m8" + std::string(label)))) << label;
+    EXPECT_EQ(a, dgi::test::ReadFile(dir / ("m8" + std::string(label)))) << label;
   }
-  auto r1 = nlohmann::json::parse(ReadAll(dir / "r1.json"));
-  auto r8 = nlohmann::json::parse(ReadAll(dir / "r8.json"));
+  auto r1 = nlohmann::json::parse(dgi::test::ReadFile(dir / "r1.json"));
+  auto r8 = nlohmann::json::parse(dgi::test::ReadFile(dir / "r8.json"));
   ASSERT_EQ(r1["labels"].size(), 2u);
   for (auto * r : { &r1, &r8 })
   {

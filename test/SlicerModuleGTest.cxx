@@ -3,6 +3,7 @@
 // against the tool's options), and end-to-end runs with the command line built from that
 // description exactly as Slicer's CLI runner (vtkSlicerCLIModuleLogic::ApplyTask) builds it.
 #include "dgiPhantoms.h"
+#include "dgiTestFiles.h"
 
 #include "itkImageFileReader.h"
 #include "itkImageFileWriter.h"
@@ -44,26 +45,6 @@ struct Result
   std::string out;
   std::string err;
 };
-
-std::string
-ReadText(const fs::path & path)
-{
-  std::ifstream     in(path, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
-std::string
-Quote(const std::string & s)
-{
-  std::string q = "'";
-  for (const char c : s)
-  {
-    q += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  }
-  return q + "'";
-}
 
 bool
 IsVariableName(const std::string & s)
@@ -168,10 +149,10 @@ protected:
   SetUpTestSuite()
   {
     const fs::path out = fs::temp_directory_path() / ("dgi-slicer-xml-" + std::to_string(getpid()) + ".xml");
-    const std::string command = Quote(DGI_CLI) + " --xml > " + Quote(out.string()) + " 2>/dev/null";
+    const std::string command = dgi::test::ShellQuote(DGI_CLI) + " --xml > " + dgi::test::ShellQuote(out.string()) + " 2>/dev/null";
     const int         raw = std::system(command.c_str());
     s_XmlStatus = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
-    s_Xml = new std::string(ReadText(out));
+    s_Xml = new std::string(dgi::test::ReadFile(out));
     fs::remove(out);
     s_Root = vtkXMLUtilities::ReadElementFromString(s_Xml->c_str());
   }
@@ -207,10 +188,10 @@ protected:
   Run(const std::string & args) const
   {
     const fs::path    outFile = dir / "stdout.txt", errFile = dir / "stderr.txt";
-    const std::string command = "cd " + Quote(dir.string()) + " && " + Quote(DGI_CLI) + " " + args + " > " +
-                                Quote(outFile.string()) + " 2> " + Quote(errFile.string());
+    const std::string command = "cd " + dgi::test::ShellQuote(dir.string()) + " && " + dgi::test::ShellQuote(DGI_CLI) + " " + args + " > " +
+                                dgi::test::ShellQuote(outFile.string()) + " 2> " + dgi::test::ShellQuote(errFile.string());
     const int raw = std::system(command.c_str());
-    Result    r{ WIFEXITED(raw) ? WEXITSTATUS(raw) : -1, ReadText(outFile), ReadText(errFile) };
+    Result    r{ WIFEXITED(raw) ? WEXITSTATUS(raw) : -1, dgi::test::ReadFile(outFile), dgi::test::ReadFile(errFile) };
     fs::remove(outFile);
     fs::remove(errFile);
     return r;
@@ -318,7 +299,7 @@ protected:
     std::string s;
     for (const auto & a : args)
     {
-      s += (s.empty() ? "" : " ") + Quote(a);
+      s += (s.empty() ? "" : " ") + dgi::test::ShellQuote(a);
     }
     return s;
   }
@@ -622,7 +603,7 @@ TEST_F(SlicerModule, EnumerationsAreExactlyTheValuesTheToolAccepts)
     for (const auto & e : ChildTexts(p, "element"))
     {
       elements.insert(e);
-      const auto r = Run(flag + " " + Quote(e) + " sparse.nrrd out.nrrd");
+      const auto r = Run(flag + " " + dgi::test::ShellQuote(e) + " sparse.nrrd out.nrrd");
       EXPECT_EQ(r.status, 0) << flag << " " << e << ": " << r.err;
     }
     // A wrong value is refused with the list of accepted values: exactly the elements.
@@ -681,7 +662,7 @@ TEST_F(SlicerModule, RunsAsSlicerRunsIt)
   // And with the arguments Slicer adds in front for modules with return parameters and for
   // shared-library modules (this one declares no return parameters: the file is created empty).
   const std::string params = (dir / "12345_abcdefghij.params").string();
-  const auto        r = Run("--returnparameterfile " + Quote(params) + " --processinformationaddress 0x55d0c0ffee00 " +
+  const auto        r = Run("--returnparameterfile " + dgi::test::ShellQuote(params) + " --processinformationaddress 0x55d0c0ffee00 " +
                      joined);
   ASSERT_EQ(r.status, 0) << joined << "\n" << r.err;
   EXPECT_TRUE(r.err.empty()) << r.err;
@@ -691,7 +672,7 @@ TEST_F(SlicerModule, RunsAsSlicerRunsIt)
 
   // The dense map equals a plain command-line run's.
   ASSERT_TRUE(fs::exists(out));
-  ASSERT_EQ(Run(Quote(in) + " plain.nrrd").status, 0);
+  ASSERT_EQ(Run(dgi::test::ShellQuote(in) + " plain.nrrd").status, 0);
   auto a = Read(out), b = Read((dir / "plain.nrrd").string());
   ASSERT_EQ(a->GetLargestPossibleRegion(), b->GetLargestPossibleRegion());
   itk::ImageRegionConstIterator<LabelImage> ia(a, a->GetLargestPossibleRegion()), ib(b, b->GetLargestPossibleRegion());
@@ -706,12 +687,12 @@ TEST_F(SlicerModule, RunsAsSlicerRunsIt)
 
   // The model Slicer loads: a legacy VTK file with Slicer's LPS header and triangles.
   ASSERT_TRUE(fs::exists(model));
-  EXPECT_NE(ReadText(model).find("SPACE=LPS"), std::string::npos);
+  EXPECT_NE(dgi::test::ReadFile(model).find("SPACE=LPS"), std::string::npos);
   vtkNew<vtkPolyDataReader> reader;
   reader->SetFileName(model.c_str());
   reader->Update();
   EXPECT_GT(reader->GetOutput()->GetNumberOfPolys(), 100);
-  const auto json = nlohmann::json::parse(ReadText(report));
+  const auto json = nlohmann::json::parse(dgi::test::ReadFile(report));
   EXPECT_EQ(json["method"], "disc-aligned");
   EXPECT_GT(json["labels"][0]["mesh_volume_mm3"].get<double>(), 0.0);
 }

@@ -1,6 +1,7 @@
 // End-to-end tests of the command-line tools: DiscGuidedInterpolationPhantom and
 // DiscGuidedInterpolationEvaluate run as separate processes in a fresh temporary folder.
 #include "dgiImageIO.h"
+#include "dgiTestFiles.h"
 
 #include "itkImageRegionConstIteratorWithIndex.h"
 
@@ -27,26 +28,6 @@ struct Outcome
   std::string Out;
   std::string Err;
 };
-
-std::string
-Quote(const std::string & s)
-{
-  std::string q = "'";
-  for (const char c : s)
-  {
-    q += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  }
-  return q + "'";
-}
-
-std::string
-ReadText(const fs::path & path)
-{
-  std::ifstream      in(path);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
 
 std::vector<std::vector<std::string>>
 ReadTsv(const fs::path & path)
@@ -125,13 +106,13 @@ protected:
   {
     const fs::path out = Path("stdout.txt");
     const fs::path err = Path("stderr.txt");
-    const std::string command = "cd " + Quote(m_Folder.string()) + " && " + Quote(tool) + " " + arguments + " >" +
-                                Quote(out.string()) + " 2>" + Quote(err.string());
+    const std::string command = "cd " + dgi::test::ShellQuote(m_Folder.string()) + " && " + dgi::test::ShellQuote(tool) + " " + arguments + " >" +
+                                dgi::test::ShellQuote(out.string()) + " 2>" + dgi::test::ShellQuote(err.string());
     const int status = std::system(command.c_str());
     Outcome   o;
     o.Status = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    o.Out = ReadText(out);
-    o.Err = ReadText(err);
+    o.Out = dgi::test::ReadFile(out);
+    o.Err = dgi::test::ReadFile(err);
     fs::remove(out);
     fs::remove(err);
     return o;
@@ -340,7 +321,7 @@ TEST_F(Tools, EvaluateFailsCleanlyOnMethodsNotImplemented)
 
 TEST_F(Tools, EvaluateMRIcropAllLabels)
 {
-  const std::string truth = Quote(std::string(DGI_TEST_DATA_DIR) + "/MRIcrop-seg.nii.gz");
+  const std::string truth = dgi::test::ShellQuote(std::string(DGI_TEST_DATA_DIR) + "/MRIcrop-seg.nii.gz");
   const Outcome     o = Run(DGI_EVALUATE_TOOL, "--truth " + truth + " --every 4 --axis 2 --tsv table.tsv");
   ASSERT_EQ(o.Status, 0) << o.Err;
   std::cout << o.Out;
@@ -356,7 +337,7 @@ TEST_F(Tools, EvaluateFanOfObliqueSectionsOfARealMap)
   // The brain segmentation cut by a fan of 16 planes (4 to 9 mm apart across it): the table has
   // the same form as for parallel slices; measured 0.852 / 0.854 all-label Dice (shape /
   // disc-aligned), 0.733 / 0.750 mean per-label.
-  const std::string truth = Quote(std::string(DGI_TEST_DATA_DIR) + "/MRIcrop-seg.nii.gz");
+  const std::string truth = dgi::test::ShellQuote(std::string(DGI_TEST_DATA_DIR) + "/MRIcrop-seg.nii.gz");
   const Outcome     o =
     Run(DGI_EVALUATE_TOOL, "--truth " + truth + " --fan 16 --methods shape,disc-aligned --tsv table.tsv");
   ASSERT_EQ(o.Status, 0) << o.Err;
