@@ -1048,8 +1048,9 @@ DiscGuidedInterpolationImageFilter<TLabelImage>::ExtractSurfaces(
                                                           << " mm); raise the surface spacing.");
     }
     {
-      // The lattice's values, and the mesh: crossings (position, owner, edge key, triangles,
-      // the regulariser's incidence lists, with the vectors' growth: about 300 bytes each) of a
+      // The lattice's values, and the mesh: crossings (position, owner, crossing-table entry,
+      // triangles, the regulariser's incidence lists, with the vectors' growth: at most about
+      // 300 bytes each; the sides' bit rows and block states are a few percent more) of a
       // surface no larger than the lattice box's, about 3 per cell face of it; the meshes of
       // the labels before it.
       const double a = static_cast<double>(lattice.Size[0]), b = static_cast<double>(lattice.Size[1]),
