@@ -8,6 +8,7 @@
 #include "itkMaximalDiscs.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <vector>
 
@@ -296,6 +297,38 @@ private:
   std::vector<float>         m_Data;
 };
 
+namespace correspondence_detail
+{
+/** The end of equations 4-5 at a pixel with distance dp, from the sums over the internal
+ * discs (weights, weighted lengths, weighted vectors) and over the external ones. */
+inline section_math::Vec3
+CombinePointCorrespondence(double wInt, double lInt, section_math::Vec3 cInt, double wExt, double lExt,
+                           section_math::Vec3 cExt, double dp)
+{
+  if (wExt == 0.0)
+  {
+    return wInt > 0.0 ? section_math::Scale(cInt, 1.0 / wInt) : section_math::Vec3{ 0.0, 0.0, 0.0 };
+  }
+  cExt = section_math::Scale(cExt, 1.0 / wExt);
+  lExt /= wExt;
+  if (wInt > 0.0)
+  {
+    cInt = section_math::Scale(cInt, 1.0 / wInt);
+    lInt /= wInt;
+  }
+  double alphaInt;
+  if (dp > 0.0)
+  {
+    alphaInt = (lInt + 2.0 * dp) / (2.0 * (lInt + dp));
+  }
+  else
+  {
+    alphaInt = (lExt - dp) > 0.0 ? lExt / (2.0 * (lExt - dp)) : 0.5;
+  }
+  return section_math::Add(section_math::Scale(cInt, alphaInt), section_math::Scale(cExt, 1.0 - alphaInt));
+}
+} // namespace correspondence_detail
+
 /** Point correspondence at pixel p of a section (paper equations 4-7) from the section's discs
  * with correspondence.
  *
@@ -338,28 +371,139 @@ PointCorrespondence(const std::vector<CorrespondingDisc> & discs, const ChamferM
       cExt = section_math::Add(cExt, section_math::Scale(d.Vector, w));
     }
   }
-  if (wExt == 0.0)
-  {
-    return wInt > 0.0 ? section_math::Scale(cInt, 1.0 / wInt) : section_math::Vec3{ 0.0, 0.0, 0.0 };
-  }
-  cExt = section_math::Scale(cExt, 1.0 / wExt);
-  lExt /= wExt;
-  if (wInt > 0.0)
-  {
-    cInt = section_math::Scale(cInt, 1.0 / wInt);
-    lInt /= wInt;
-  }
-  double alphaInt;
-  if (dp > 0.0)
-  {
-    alphaInt = (lInt + 2.0 * dp) / (2.0 * (lInt + dp));
-  }
-  else
-  {
-    alphaInt = (lExt - dp) > 0.0 ? lExt / (2.0 * (lExt - dp)) : 0.5;
-  }
-  return section_math::Add(section_math::Scale(cInt, alphaInt), section_math::Scale(cExt, 1.0 - alphaInt));
+  return correspondence_detail::CombinePointCorrespondence(wInt, lInt, cInt, wExt, lExt, cExt, dp);
 }
+
+/** \class PointCorrespondenceRows
+ * \brief Equations 4-7 for many pixels of a row at once: the sums of PointCorrespondence, in
+ * the same order, but looping over the pixels inside the loop over the discs, which the
+ * compiler vectorises (a pair's field costs pixels x discs; on a
+ * real map with hundreds of discs per section this loop is most of the disc-guided method's
+ * time). */
+class PointCorrespondenceRows
+{
+public:
+  PointCorrespondenceRows(const std::vector<CorrespondingDisc> & discs, const ChamferMetric<2> & metric, double mu)
+    : m_Discs(discs)
+    , m_Metric(metric)
+    , m_Mu(mu)
+  {
+    m_Fast = metric.GetWeights34(m_WeightX, m_WeightY, m_WeightDiagonal);
+    for (const auto & d : discs)
+    {
+      if (!d.Corresponds)
+      {
+        continue; // no correspondence: ignored (paper 3.2.4)
+      }
+      Table & t = d.Disc.Internal ? m_Internal : m_External;
+      t.I.push_back(static_cast<Real>(d.Disc.Centre[0]));
+      t.J.push_back(static_cast<Real>(d.Disc.Centre[1]));
+      t.Radius.push_back(static_cast<Real>(d.Disc.Radius));
+      for (unsigned int c = 0; c < 3; ++c)
+      {
+        t.Vector[c].push_back(static_cast<Real>(d.Vector[c]));
+      }
+    }
+  }
+
+  /** The point correspondence at pixels (is[p], j), p < n, whose section distances are dp[p]. */
+  void
+  Evaluate(const double * is, double j, const double * dp, std::size_t n, section_math::Vec3 * out)
+  {
+    if (!m_Fast)
+    {
+      for (std::size_t p = 0; p < n; ++p)
+      {
+        out[p] = PointCorrespondence(m_Discs, m_Metric, m_Mu, is[p], j, dp[p]);
+      }
+      return;
+    }
+    m_Is.resize(n);
+    m_Field.resize(n);
+    m_Negated.resize(n);
+    for (std::size_t p = 0; p < n; ++p)
+    {
+      m_Is[p] = static_cast<Real>(is[p]);
+      m_Field[p] = static_cast<Real>(dp[p]);
+      m_Negated[p] = -m_Field[p];
+    }
+    const auto jj = static_cast<Real>(j);
+    const auto wx = static_cast<Real>(m_WeightX), wy = static_cast<Real>(m_WeightY);
+    const auto wd = static_cast<Real>(m_WeightDiagonal), mu = static_cast<Real>(m_Mu);
+    m_Internal.Accumulate(m_Is.data(), jj, m_Field.data(), n, wx, wy, wd, mu);
+    m_External.Accumulate(m_Is.data(), jj, m_Negated.data(), n, wx, wy, wd, mu);
+    for (std::size_t p = 0; p < n; ++p)
+    {
+      out[p] = correspondence_detail::CombinePointCorrespondence(
+        m_Internal.Weight[p], m_Internal.Length[p],
+        { m_Internal.Sum[0][p], m_Internal.Sum[1][p], m_Internal.Sum[2][p] }, m_External.Weight[p],
+        m_External.Length[p], { m_External.Sum[0][p], m_External.Sum[1][p], m_External.Sum[2][p] }, dp[p]);
+    }
+  }
+
+private:
+  /** The loop runs in single precision (our choice): the division in it costs half as much
+   * as in double, the pair's loop twice as fast, and the fields are stored as float anyway. Sums
+   * over a few hundred discs differ from the double ones by about 1e-6 of the vectors. */
+  using Real = float;
+
+  /** The corresponding discs of one kind (columns) and, per pixel of a row, their sums. */
+  struct Table
+  {
+    std::vector<Real>                I, J, Radius;
+    std::array<std::vector<Real>, 3> Vector;
+    std::vector<Real>                Weight, Length;
+    std::array<std::vector<Real>, 3> Sum;
+
+    void
+    Accumulate(const Real * __restrict is, Real j, const Real * __restrict field, std::size_t n, Real wx,
+               Real wy, Real wd, Real mu)
+    {
+      Weight.assign(n, Real{ 0 });
+      Length.assign(n, Real{ 0 });
+      for (auto & c : Sum)
+      {
+        c.assign(n, Real{ 0 });
+      }
+      Real * __restrict weight = Weight.data();
+      Real * __restrict length = Length.data();
+      Real * __restrict sx = Sum[0].data();
+      Real * __restrict sy = Sum[1].data();
+      Real * __restrict sz = Sum[2].data();
+      for (std::size_t k = 0; k < I.size(); ++k)
+      {
+        const Real ci = I[k];
+        const Real ay = std::abs(j - J[k]);
+        const Real r = Radius[k];
+        const Real vx = Vector[0][k], vy = Vector[1][k], vz = Vector[2][k];
+        for (std::size_t p = 0; p < n; ++p)
+        {
+          // ChamferMetric::Length of (is[p] - ci, j - J[k]), then equations 6-7.
+          // Both cases computed and one kept by a 0/1 factor (x + 0 * y is x for finite
+          // values): a select the vectoriser takes, where a branch it will not.
+          const Real ax = std::abs(is[p] - ci);
+          const Real xLonger = static_cast<Real>(ax >= ay);
+          const Real l = xLonger * ((ax - ay) * wx + ay * wd) + (Real{ 1 } - xLonger) * ((ay - ax) * wy + ax * wd);
+          const Real e = l - std::abs(r - field[p]);
+          const Real w = Real{ 1 } / (e * e + mu);
+          weight[p] += w;
+          length[p] += w * l;
+          sx[p] += vx * w;
+          sy[p] += vy * w;
+          sz[p] += vz * w;
+        }
+      }
+    }
+  };
+
+  const std::vector<CorrespondingDisc> & m_Discs;
+  const ChamferMetric<2> &               m_Metric;
+  double                                 m_Mu;
+  bool                                   m_Fast{ false };
+  double                                 m_WeightX{ 1.0 }, m_WeightY{ 1.0 }, m_WeightDiagonal{ 1.0 };
+  Table                                  m_Internal, m_External;
+  std::vector<Real>                      m_Is, m_Field, m_Negated;
+};
 
 /** Local centroid of a section's internal discs at pixel p (our reading of the earlier
  * disc-guided method, paper figure 4a): the mean of the disc centres (physical) with the
@@ -413,23 +557,33 @@ enum class CorrespondenceFieldKind : uint8_t
 
 namespace correspondence_detail
 {
-/** Fills `field` on the band of `self` (towards `other`): pixels where the section's or the
- * projected neighbour's distance exceeds -reach. Beyond it the interpolated distance is negative
- * whatever the correspondence (a point's samples move by at most the largest vector). */
-template <typename TValue>
-CorrespondenceField
-FillBand(const SectionPose & self, const SectionPose & other, const section_math::Vec3 & direction,
-         const CrossSection & selfSection, const CrossSection & otherSection, double reach, TValue value)
+/** The band of `self` (towards `other`): pixels where the section's or the projected
+ * neighbour's distance exceeds -reach, and the field over its bounding box (empty where the
+ * band is). Beyond the band the interpolated distance is negative whatever the correspondence
+ * (a point's samples move by at most the largest vector). */
+inline CorrespondenceField
+FindBand(const SectionPose & self, const SectionPose & other, const section_math::Vec3 & direction,
+         const CrossSection & selfSection, const CrossSection & otherSection, double reach,
+         std::vector<unsigned char> & band)
 {
-  const auto &                        size = self.Size;
-  std::vector<unsigned char>          band(size[0] * size[1], 0);
-  std::array<std::size_t, 2>          lo{ size[0], size[1] }, hi{ 0, 0 };
+  const auto &               size = self.Size;
+  std::array<std::size_t, 2> lo{ size[0], size[1] }, hi{ 0, 0 };
+  band.assign(size[0] * size[1], 0);
+  // The projection is affine: its value at (0, 0) and its steps along i and j.
+  double o[2], oi1[2], oj1[2];
+  SectionPairGeometry::Project(self, other, direction, 0.0, 0.0, o[0], o[1]);
+  SectionPairGeometry::Project(self, other, direction, 1.0, 0.0, oi1[0], oi1[1]);
+  SectionPairGeometry::Project(self, other, direction, 0.0, 1.0, oj1[0], oj1[1]);
+  const double stepI[2] = { oi1[0] - o[0], oi1[1] - o[1] };
+  const double stepJ[2] = { oj1[0] - o[0], oj1[1] - o[1] };
   for (std::size_t j = 0; j < size[1]; ++j)
   {
+    const double rowI = o[0] + static_cast<double>(j) * stepJ[0];
+    const double rowJ = o[1] + static_cast<double>(j) * stepJ[1];
     for (std::size_t i = 0; i < size[0]; ++i)
     {
-      double oi, oj;
-      SectionPairGeometry::Project(self, other, direction, static_cast<double>(i), static_cast<double>(j), oi, oj);
+      const double oi = rowI + static_cast<double>(i) * stepI[0];
+      const double oj = rowJ + static_cast<double>(i) * stepI[1];
       if (selfSection.Sample(static_cast<double>(i), static_cast<double>(j)) > -reach ||
           otherSection.Sample(oi, oj) > -reach)
       {
@@ -443,15 +597,60 @@ FillBand(const SectionPose & self, const SectionPose & other, const section_math
   {
     return CorrespondenceField();
   }
-  CorrespondenceField field(lo, { hi[0] - lo[0], hi[1] - lo[1] });
-  for (std::size_t j = lo[1]; j < hi[1]; ++j)
+  return CorrespondenceField(lo, { hi[0] - lo[0], hi[1] - lo[1] });
+}
+
+/** The field of `self` on its band, value(i, j) at each band pixel. */
+template <typename TValue>
+CorrespondenceField
+FillBand(const SectionPose & self, const SectionPose & other, const section_math::Vec3 & direction,
+         const CrossSection & selfSection, const CrossSection & otherSection, double reach, TValue value)
+{
+  std::vector<unsigned char> band;
+  CorrespondenceField        field = FindBand(self, other, direction, selfSection, otherSection, reach, band);
+  for (std::size_t j = field.GetIndex()[1]; j < field.GetIndex()[1] + field.GetSize()[1]; ++j)
   {
-    for (std::size_t i = lo[0]; i < hi[0]; ++i)
+    for (std::size_t i = field.GetIndex()[0]; i < field.GetIndex()[0] + field.GetSize()[0]; ++i)
     {
-      if (band[i + j * size[0]])
+      if (band[i + j * self.Size[0]])
       {
         field.Set(i, j, value(i, j));
       }
+    }
+  }
+  return field;
+}
+
+/** The point correspondence of `self` (equations 4-7 from its discs) on its band, a row at a
+ * time. */
+inline CorrespondenceField
+FillBandWithPointCorrespondence(const SectionPose & self, const SectionPose & other,
+                                const section_math::Vec3 & direction, const CrossSection & selfSection,
+                                const CrossSection & otherSection, double reach,
+                                const std::vector<CorrespondingDisc> & discs, const ChamferMetric<2> & metric, double mu)
+{
+  std::vector<unsigned char> band;
+  CorrespondenceField        field = FindBand(self, other, direction, selfSection, otherSection, reach, band);
+  PointCorrespondenceRows         rows(discs, metric, mu);
+  std::vector<double>             is, dp;
+  std::vector<section_math::Vec3> values;
+  for (std::size_t j = field.GetIndex()[1]; j < field.GetIndex()[1] + field.GetSize()[1]; ++j)
+  {
+    is.clear();
+    dp.clear();
+    for (std::size_t i = field.GetIndex()[0]; i < field.GetIndex()[0] + field.GetSize()[0]; ++i)
+    {
+      if (band[i + j * self.Size[0]])
+      {
+        is.push_back(static_cast<double>(i));
+        dp.push_back(selfSection.Sample(static_cast<double>(i), static_cast<double>(j)));
+      }
+    }
+    values.resize(is.size());
+    rows.Evaluate(is.data(), static_cast<double>(j), dp.data(), is.size(), values.data());
+    for (std::size_t p = 0; p < is.size(); ++p)
+    {
+      field.Set(static_cast<std::size_t>(is[p]), j, values[p]);
     }
   }
   return field;
@@ -494,16 +693,10 @@ BuildPairCorrespondence(const CrossSection & sectionA, const CrossSection & sect
     }
     if (reach > 0.0)
     {
-      result.OnA = correspondence_detail::FillBand(
-        poseA, poseB, direction, sectionA, sectionB, reach + margin, [&](std::size_t i, std::size_t j) {
-          return PointCorrespondence(discsA, metricA, muA, static_cast<double>(i), static_cast<double>(j),
-                                     sectionA.Sample(static_cast<double>(i), static_cast<double>(j)));
-        });
-      result.OnB = correspondence_detail::FillBand(
-        poseB, poseA, direction, sectionB, sectionA, reach + margin, [&](std::size_t i, std::size_t j) {
-          return PointCorrespondence(discsB, metricB, muB, static_cast<double>(i), static_cast<double>(j),
-                                     sectionB.Sample(static_cast<double>(i), static_cast<double>(j)));
-        });
+      result.OnA = correspondence_detail::FillBandWithPointCorrespondence(
+        poseA, poseB, direction, sectionA, sectionB, reach + margin, discsA, metricA, muA);
+      result.OnB = correspondence_detail::FillBandWithPointCorrespondence(
+        poseB, poseA, direction, sectionB, sectionA, reach + margin, discsB, metricB, muB);
     }
   }
   else

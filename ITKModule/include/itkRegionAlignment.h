@@ -10,6 +10,8 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <map>
+#include <utility>
 #include <vector>
 
 namespace itk
@@ -62,6 +64,13 @@ struct SectionRegions
     double bestD = std::numeric_limits<double>::max();
     for (std::size_t r = 0; r < Regions.size(); ++r)
     {
+      // A region whose bounding box is no nearer than the best pixel so far has no nearer pixel.
+      const double bx = std::max({ Regions[r].Lo[0] - i, 0.0, i - Regions[r].Hi[0] }) * spacing[0];
+      const double by = std::max({ Regions[r].Lo[1] - j, 0.0, j - Regions[r].Hi[1] }) * spacing[1];
+      if (bx * bx + by * by >= bestD)
+      {
+        continue;
+      }
       for (const auto & p : Regions[r].Pixels)
       {
         const double dx = (static_cast<double>(p[0]) - i) * spacing[0];
@@ -286,49 +295,85 @@ MatchRegions(const CrossSection & sectionA, const SectionRegions & regionsA, con
       continue;
     }
     // Disagreement of the two distance maps over both regions with B moved by (ti, tj) pixels
-    // of A: |D_A(p) - D_B(p + t)| on A's pixels, |D_B(q) - D_A(q - t)| on B's.
+    // of A: |D_A(p) - D_B(p + t)| on A's pixels, |D_B(q) - D_A(q - t)| on B's. What does not
+    // depend on t is computed once: each pixel's own distance, and its projection (affine, so
+    // p + t projects to the projection of p plus the projection's steps times t).
     const auto & ra = regionsA.Regions[a];
     const auto & rb = regionsB.Regions[static_cast<std::size_t>(b)];
+    double       origin[2], alongI[2], alongJ[2];
+    geometry.AToB(0.0, 0.0, origin[0], origin[1]);
+    geometry.AToB(1.0, 0.0, alongI[0], alongI[1]);
+    geometry.AToB(0.0, 1.0, alongJ[0], alongJ[1]);
+    const double stepI[2] = { alongI[0] - origin[0], alongI[1] - origin[1] };
+    const double stepJ[2] = { alongJ[0] - origin[0], alongJ[1] - origin[1] };
+    struct PixelSample
+    {
+      double Value, I, J;
+    };
+    std::vector<PixelSample> onA(ra.Pixels.size()), onB(rb.Pixels.size());
+    for (std::size_t k = 0; k < ra.Pixels.size(); ++k)
+    {
+      const double i = static_cast<double>(ra.Pixels[k][0]), j = static_cast<double>(ra.Pixels[k][1]);
+      geometry.AToB(i, j, onA[k].I, onA[k].J);
+      onA[k].Value = sectionA.Sample(i, j);
+    }
+    for (std::size_t k = 0; k < rb.Pixels.size(); ++k)
+    {
+      const double i = static_cast<double>(rb.Pixels[k][0]), j = static_cast<double>(rb.Pixels[k][1]);
+      geometry.BToA(i, j, onB[k].I, onB[k].J);
+      onB[k].Value = sectionB.Sample(i, j);
+    }
     auto cost = [&](double ti, double tj) {
-      double sum = 0.0;
-      for (const auto & p : ra.Pixels)
+      const double bi = ti * stepI[0] + tj * stepJ[0], bj = ti * stepI[1] + tj * stepJ[1];
+      double       sum = 0.0;
+      for (const auto & s : onA)
       {
-        double bi, bj;
-        geometry.AToB(static_cast<double>(p[0]) + ti, static_cast<double>(p[1]) + tj, bi, bj);
-        sum += std::abs(sectionA.Sample(static_cast<double>(p[0]), static_cast<double>(p[1])) - sectionB.Sample(bi, bj)) /
-               static_cast<double>(ra.Pixels.size());
+        sum += std::abs(s.Value - sectionB.Sample(s.I + bi, s.J + bj)) / static_cast<double>(onA.size());
       }
-      for (const auto & q : rb.Pixels)
+      for (const auto & s : onB)
       {
-        double ai, aj;
-        geometry.BToA(static_cast<double>(q[0]), static_cast<double>(q[1]), ai, aj);
-        sum += std::abs(sectionB.Sample(static_cast<double>(q[0]), static_cast<double>(q[1])) - sectionA.Sample(ai - ti, aj - tj)) /
-               static_cast<double>(rb.Pixels.size());
+        sum += std::abs(s.Value - sectionA.Sample(s.I - ti, s.J - tj)) / static_cast<double>(onB.size());
       }
       return sum;
     };
-    double ti = centroidB[b][0] - ra.Centroid[0];
-    double tj = centroidB[b][1] - ra.Centroid[1];
-    double best = cost(ti, tj);
-    for (double step = 1.0; step >= 0.25; step *= 0.5)
+    // Local search from the centroids' translation on a quarter-pixel lattice, by steps of 1,
+    // 1/2 and 1/4 pixel; each lattice point's cost is computed once.
+    const double                                    ti0 = centroidB[b][0] - ra.Centroid[0];
+    const double                                    tj0 = centroidB[b][1] - ra.Centroid[1];
+    std::map<std::pair<long, long>, double>         costs;
+    auto costAt = [&](long qi, long qj) {
+      const auto it = costs.find({ qi, qj });
+      if (it != costs.end())
+      {
+        return it->second;
+      }
+      const double c = cost(ti0 + 0.25 * static_cast<double>(qi), tj0 + 0.25 * static_cast<double>(qj));
+      costs.emplace(std::make_pair(qi, qj), c);
+      return c;
+    };
+    long   qi = 0, qj = 0;
+    double best = costAt(0, 0);
+    for (long step = 4; step >= 1; step /= 2)
     {
       for (bool moved = true; moved;)
       {
         moved = false;
-        for (const auto & d : { std::array<double, 2>{ 1, 0 }, std::array<double, 2>{ -1, 0 },
-                                std::array<double, 2>{ 0, 1 }, std::array<double, 2>{ 0, -1 } })
+        for (const auto & d : { std::array<long, 2>{ 1, 0 }, std::array<long, 2>{ -1, 0 },
+                                std::array<long, 2>{ 0, 1 }, std::array<long, 2>{ 0, -1 } })
         {
-          const double c = cost(ti + step * d[0], tj + step * d[1]);
+          const double c = costAt(qi + step * d[0], qj + step * d[1]);
           if (c < best - 1e-9)
           {
             best = c;
-            ti += step * d[0];
-            tj += step * d[1];
+            qi += step * d[0];
+            qj += step * d[1];
             moved = true;
           }
         }
       }
     }
+    const double ti = ti0 + 0.25 * static_cast<double>(qi);
+    const double tj = tj0 + 0.25 * static_cast<double>(qj);
     if (!(best < parameters.MinimumImprovement * cost(0.0, 0.0)))
     {
       continue;

@@ -109,6 +109,18 @@ public:
   double
   Length(const std::array<double, VDimension> & pixels) const;
 
+  /** For the 2-D 3-4 mask, the weights of its x step, y step and diagonal step, with which
+   * Length(dx, dy) = (max - min) * (|dx| >= |dy| ? x : y) + min * diagonal of |dx|, |dy|
+   * (what loops over many vectors use). False for other masks. */
+  bool
+  GetWeights34(double & x, double & y, double & diagonal) const
+  {
+    x = m_WeightX;
+    y = m_WeightY;
+    diagonal = m_WeightDiagonal;
+    return m_Fast34;
+  }
+
 private:
   double
   GeneralLength(const std::array<double, VDimension> & pixels) const;

@@ -301,6 +301,47 @@ TEST(PointCorrespondence, LimitsOfEquation4)
   EXPECT_EQ(c[0], 0.0);
 }
 
+
+TEST(PointCorrespondence, RowsAgreeWithThePixelByPixelSums)
+{
+  // The row evaluation (vectorised, single precision) against equations 4-7 pixel by pixel
+  // (double): hundreds of random discs, internal and external, some without correspondence, on
+  // an anisotropic grid; pixels inside, on and outside the contour.
+  std::mt19937                           random(7);
+  std::uniform_real_distribution<double> coordinate(0.0, 200.0), radius(0.5, 12.0), vector(-20.0, 20.0);
+  for (const std::array<double, 2> spacing : { std::array<double, 2>{ 1.0, 1.0 }, std::array<double, 2>{ 0.34, 0.9 } })
+  {
+    const itk::ChamferMetric<2>    metric(Chamfer34, spacing);
+    const double                   mu = std::pow(std::min(spacing[0], spacing[1]), 2);
+    std::vector<CorrespondingDisc> discs(400);
+    for (std::size_t k = 0; k < discs.size(); ++k)
+    {
+      discs[k].Disc = MaximalDisc{ { coordinate(random), coordinate(random) }, radius(random), k % 3 != 0 };
+      discs[k].Vector = { vector(random), vector(random), vector(random) };
+      discs[k].Corresponds = k % 7 != 0;
+    }
+    itk::PointCorrespondenceRows rows(discs, metric, mu);
+    std::vector<double>          is, dp;
+    for (std::size_t i = 0; i < 200; i += 3)
+    {
+      is.push_back(static_cast<double>(i));
+      dp.push_back(i % 9 == 0 ? 0.0 : std::fmod(static_cast<double>(i) * 0.37, 30.0) - 15.0); // mm, -15..15
+    }
+    std::vector<itk::section_math::Vec3> out(is.size());
+    for (const double j : { 0.0, 57.0, 133.0 })
+    {
+      rows.Evaluate(is.data(), j, dp.data(), is.size(), out.data());
+      for (std::size_t p = 0; p < is.size(); ++p)
+      {
+        const auto expected = itk::PointCorrespondence(discs, metric, mu, is[p], j, dp[p]);
+        for (unsigned int c = 0; c < 3; ++c)
+        {
+          EXPECT_NEAR(out[p][c], expected[c], 1e-4) << "pixel " << is[p] << ", " << j << " component " << c;
+        }
+      }
+    }
+  }
+}
 TEST(PointCorrespondence, ZeroCorrespondenceIsShapeBasedBitForBit)
 {
   // The same sections with and without an all-zero correspondence field: identical distances.
