@@ -213,6 +213,27 @@ public:
     m_Distance.resize(box.size());
     SignedChamferTransform<2>(box.data(), boxSize, ChamferMetric<2>(chamferMask, pose.Spacing), farValue,
                               m_Distance.data());
+    // Bilinear interpolation's slope along i (j) is a blend of the differences between
+    // neighbours along i (j); the far-point rule adds a slope of 1 across the box's border.
+    double gi = 0.0, gj = 0.0;
+    for (std::size_t j = 0; j < boxSize[1]; ++j)
+    {
+      for (std::size_t i = 0; i < boxSize[0]; ++i)
+      {
+        const float v = m_Distance[i + j * boxSize[0]];
+        if (i + 1 < boxSize[0])
+        {
+          gi = std::max(gi, static_cast<double>(std::abs(m_Distance[i + 1 + j * boxSize[0]] - v)));
+        }
+        if (j + 1 < boxSize[1])
+        {
+          gj = std::max(gj, static_cast<double>(std::abs(m_Distance[i + (j + 1) * boxSize[0]] - v)));
+        }
+      }
+    }
+    gi /= pose.Spacing[0];
+    gj /= pose.Spacing[1];
+    m_Lipschitz = std::sqrt(gi * gi + gj * gj + 1.0);
   }
 
   /** An empty section (the object is absent on it). */
@@ -251,6 +272,14 @@ public:
   {
     return m_BoxSize;
   }
+  /** A bound on how fast Sample changes: |Sample(p) - Sample(q)| <= L |p - q| (mm per mm) for
+   * any two points of the plane (from the largest differences between neighbouring pixels). */
+  double
+  GetLipschitzBound() const
+  {
+    return m_Lipschitz;
+  }
+
   /** Distance at a pixel of the box (box coordinates). */
   float
   GetBoxValue(std::size_t i, std::size_t j) const
@@ -301,6 +330,10 @@ private:
     const std::size_t j1 = m_BoxSize[1] > 1 ? j0 + 1 : j0;
     const float *     d = m_Distance.data();
     const std::size_t w = m_BoxSize[0];
+    if (fx == 0.0 && fy == 0.0)
+    {
+      return d[i0 + j0 * w]; // on a pixel (rays of parallel slices on their own grid): the same value
+    }
     return (1.0 - fy) * ((1.0 - fx) * d[i0 + j0 * w] + fx * d[i1 + j0 * w]) +
            fy * ((1.0 - fx) * d[i0 + j1 * w] + fx * d[i1 + j1 * w]);
   }
@@ -310,6 +343,7 @@ private:
   std::array<std::size_t, 2> m_BoxSize{ { 0, 0 } };
   std::vector<float>         m_Distance;
   float                      m_FarValue{ 0.0f };
+  double                     m_Lipschitz{ 1.0 }; // an empty section is constant
   bool                       m_Empty{ true };
 };
 

@@ -233,6 +233,18 @@ public:
   {
     return m_Data.empty();
   }
+  /** The length of the longest vector of the field. */
+  double
+  GetMaximumLength() const
+  {
+    double longest = 0.0;
+    for (std::size_t k = 0; k + 2 < m_Data.size(); k += 3)
+    {
+      const double x = m_Data[k], y = m_Data[k + 1], z = m_Data[k + 2];
+      longest = std::max(longest, x * x + y * y + z * z);
+    }
+    return std::sqrt(longest);
+  }
   const std::array<std::size_t, 2> &
   GetIndex() const
   {
@@ -283,6 +295,11 @@ public:
     const std::size_t i1 = m_Size[0] > 1 ? i0 + 1 : i0;
     const std::size_t j1 = m_Size[1] > 1 ? j0 + 1 : j0;
     const std::size_t w = m_Size[0];
+    if (fx == 0.0 && fy == 0.0)
+    {
+      const float * p = &m_Data[3 * (i0 + j0 * w)];
+      return { p[0], p[1], p[2] }; // on a pixel: the same value
+    }
     for (unsigned int c = 0; c < 3; ++c)
     {
       v[c] = (1.0 - fy) * ((1.0 - fx) * m_Data[3 * (i0 + j0 * w) + c] + fx * m_Data[3 * (i1 + j0 * w) + c]) +
@@ -542,6 +559,9 @@ struct PairCorrespondence
 {
   CorrespondenceField            OnA;
   CorrespondenceField            OnB;
+  /** A bound on the length of the moving vector of any ray of the pair, (c_A - c_B) / 2: the
+   * mean of the two fields' longest vectors. */
+  double                         Reach{ 0.0 };
   std::vector<CorrespondingDisc> DiscsA;
   std::vector<CorrespondingDisc> DiscsB;
 };
@@ -744,6 +764,7 @@ BuildPairCorrespondence(const CrossSection & sectionA, const CrossSection & sect
         });
     }
   }
+  result.Reach = 0.5 * (result.OnA.GetMaximumLength() + result.OnB.GetMaximumLength());
   result.DiscsA = std::move(discsA);
   result.DiscsB = std::move(discsB);
   return result;

@@ -471,7 +471,12 @@ public:
           continue;
         }
         SectionSequence::Ray ray = SectionSequence::RayAt(row, stepA, stepB, static_cast<double>(s));
-        double               unionDistance;
+        if (this->SurelyOutside(ray))
+        {
+          out[s] = TLabel{};
+          continue;
+        }
+        double unionDistance;
         out[s] = this->EvaluateOnRay(ray, unionDistance);
       }
       return;
@@ -482,9 +487,15 @@ public:
       {
         continue;
       }
-      const Vec3 x = section_math::Add(x0, section_math::Scale(dx, static_cast<double>(s)));
-      double     unionDistance;
-      out[s] = this->Evaluate(x, unionDistance);
+      const Vec3           x = section_math::Add(x0, section_math::Scale(dx, static_cast<double>(s)));
+      SectionSequence::Ray ray;
+      if (!m_Sequence->ComputeRay(x, ray) || this->SurelyOutside(ray))
+      {
+        out[s] = TLabel{};
+        continue;
+      }
+      double unionDistance;
+      out[s] = this->EvaluateOnRay(ray, unionDistance);
     }
   }
 
@@ -498,6 +509,26 @@ public:
   }
 
 private:
+  /** True where the ray's point is outside whatever the correspondence moves its samples to, so
+   * that the label (background) needs no correspondence (ours, for speed; the same labels). The
+   * samples move by at most t |c| on A and (1 - t) |c| on B, |c| <= the pair's reach, and a
+   * section's distance changes by at most its Lipschitz bound L per mm, so the moved value is at
+   * most the plain one plus t (1 - t) |c| (L_A + L_B). */
+  bool
+  SurelyOutside(const SectionSequence::Ray & ray) const
+  {
+    if (!m_Guidance.Correspondence || m_Guidance.Centroid)
+    {
+      return false;
+    }
+    const double reach = (*m_Guidance.Correspondence)[ray.Pair].Reach;
+    const auto & a = (*m_Union)[ray.Pair];
+    const auto & b = (*m_Union)[ray.Pair + 1];
+    const double slack = ray.T * (1.0 - ray.T) * reach * (a.GetLipschitzBound() + b.GetLipschitzBound());
+    // The margin covers the rounding of the bound's terms.
+    return InterpolateAlongRay(ray, a, b) + slack * (1.0 + 1e-6) < -1e-6;
+  }
+
   double
   UnionDistanceOnRay(SectionSequence::Ray & ray) const
   {

@@ -173,6 +173,58 @@ struct RegionAlignmentParameters
   double MinimumImprovement{ 0.5 };
 };
 
+/** A set of integer pixel offsets, as a bitmap over their bounding box: the matching's
+ * overlap counts look up every pixel of a region in it. */
+class PixelSet
+{
+public:
+  PixelSet() = default;
+  explicit PixelSet(const std::vector<std::array<long, 2>> & offsets)
+  {
+    if (offsets.empty())
+    {
+      return;
+    }
+    std::array<long, 2> hi = offsets.front();
+    m_Lo = offsets.front();
+    for (const auto & o : offsets)
+    {
+      for (unsigned int d = 0; d < 2; ++d)
+      {
+        m_Lo[d] = std::min(m_Lo[d], o[d]);
+        hi[d] = std::max(hi[d], o[d]);
+      }
+    }
+    m_Width = hi[0] - m_Lo[0] + 1;
+    m_Height = hi[1] - m_Lo[1] + 1;
+    m_Bits.assign(static_cast<std::size_t>(m_Width * m_Height), 0);
+    for (const auto & o : offsets)
+    {
+      auto & bit = m_Bits[static_cast<std::size_t>((o[0] - m_Lo[0]) + (o[1] - m_Lo[1]) * m_Width)];
+      m_Size += bit == 0;
+      bit = 1;
+    }
+  }
+  /** The number of distinct offsets. */
+  std::size_t
+  Size() const
+  {
+    return m_Size;
+  }
+  bool
+  Contains(const std::array<long, 2> & o) const
+  {
+    const long x = o[0] - m_Lo[0], y = o[1] - m_Lo[1];
+    return x >= 0 && y >= 0 && x < m_Width && y < m_Height && m_Bits[static_cast<std::size_t>(x + y * m_Width)] != 0;
+  }
+
+private:
+  std::array<long, 2>        m_Lo{ { 0, 0 } };
+  long                       m_Width{ 0 }, m_Height{ 0 };
+  std::vector<unsigned char> m_Bits;
+  std::size_t                m_Size{ 0 };
+};
+
 /** A matched pair of regions and the translation (physical, A towards B) that aligns them. */
 struct RegionMatch
 {
@@ -203,19 +255,20 @@ MatchRegions(const CrossSection & sectionA, const SectionRegions & regionsA, con
   }
   // B's regions in A's pixel coordinates: centroids, and each pixel.
   std::vector<std::array<double, 2>>              centroidB(nb);
-  std::vector<std::vector<std::array<long, 2>>> pixelsB(nb);
+  std::vector<PixelSet>                           pixelsB(nb);
   for (std::size_t b = 0; b < nb; ++b)
   {
     const auto & r = regionsB.Regions[b];
     geometry.BToA(r.Centroid[0], r.Centroid[1], centroidB[b][0], centroidB[b][1]);
+    std::vector<std::array<long, 2>> offsets;
+    offsets.reserve(r.Pixels.size());
     for (const auto & p : r.Pixels)
     {
       double ai, aj;
       geometry.BToA(static_cast<double>(p[0]), static_cast<double>(p[1]), ai, aj);
-      pixelsB[b].push_back({ std::lround(ai - centroidB[b][0]), std::lround(aj - centroidB[b][1]) });
+      offsets.push_back({ std::lround(ai - centroidB[b][0]), std::lround(aj - centroidB[b][1]) });
     }
-    std::sort(pixelsB[b].begin(), pixelsB[b].end());
-    pixelsB[b].erase(std::unique(pixelsB[b].begin(), pixelsB[b].end()), pixelsB[b].end());
+    pixelsB[b] = PixelSet(offsets);
   }
   auto distance = [&](std::size_t a, std::size_t b) {
     const double dx = (centroidB[b][0] - regionsA.Regions[a].Centroid[0]) * poseA.Spacing[0];
@@ -232,10 +285,10 @@ MatchRegions(const CrossSection & sectionA, const SectionRegions & regionsA, con
     {
       const std::array<long, 2> key{ std::lround(static_cast<double>(p[0]) - static_cast<double>(ox) - fx),
                                      std::lround(static_cast<double>(p[1]) - static_cast<double>(oy) - fy) };
-      overlap += std::binary_search(pixelsB[b].begin(), pixelsB[b].end(), key);
+      overlap += pixelsB[b].Contains(key);
     }
     return static_cast<double>(overlap) /
-           static_cast<double>(std::max(ra.Pixels.size(), pixelsB[b].size()));
+           static_cast<double>(std::max(ra.Pixels.size(), pixelsB[b].Size()));
   };
   auto alike = [&](std::size_t a, std::size_t b) {
     const auto & ra = regionsA.Regions[a];
@@ -245,7 +298,7 @@ MatchRegions(const CrossSection & sectionA, const SectionRegions & regionsA, con
       return false;
     }
     const double areaA = static_cast<double>(ra.Pixels.size());
-    const double areaB = static_cast<double>(pixelsB[b].size());
+    const double areaB = static_cast<double>(pixelsB[b].Size());
     if (areaA > parameters.MaximumAreaRatio * areaB || areaB > parameters.MaximumAreaRatio * areaA)
     {
       return false;
@@ -255,7 +308,7 @@ MatchRegions(const CrossSection & sectionA, const SectionRegions & regionsA, con
     {
       const std::array<long, 2> key{ std::lround(static_cast<double>(p[0]) - ra.Centroid[0]),
                                      std::lround(static_cast<double>(p[1]) - ra.Centroid[1]) };
-      overlap += std::binary_search(pixelsB[b].begin(), pixelsB[b].end(), key);
+      overlap += pixelsB[b].Contains(key);
     }
     return static_cast<double>(overlap) >= parameters.MinimumAlignedOverlap * std::min(areaA, areaB);
   };

@@ -367,6 +367,69 @@ TEST(PointCorrespondence, ZeroCorrespondenceIsShapeBasedBitForBit)
   }
 }
 
+TEST(CrossSection, LipschitzBoundHolds)
+{
+  // |D(p) - D(q)| <= L |p - q| for points inside, between pixels and beyond the box (the
+  // far-point rule), on an anisotropic crop with two objects.
+  SectionPose pose = Pose(60, 50, 0.0);
+  pose.Spacing = { 0.4, 1.3 };
+  std::vector<unsigned char> mask(pose.Size[0] * pose.Size[1], 0);
+  for (std::size_t j = 0; j < pose.Size[1]; ++j)
+  {
+    for (std::size_t i = 0; i < pose.Size[0]; ++i)
+    {
+      mask[i + j * pose.Size[0]] = (std::hypot(i - 20.0, (j - 25.0) * 3.0) < 12.0 || (i > 40 && i < 44 && j > 5)) ? 1 : 0;
+    }
+  }
+  const CrossSection section(pose, mask, { 5, 3 }, { 45, 44 }, Chamfer34, 1000.0f);
+  const double       bound = section.GetLipschitzBound();
+  EXPECT_GE(bound, 1.0);
+  EXPECT_LT(bound, 2.5);
+  std::mt19937                           rng(3);
+  std::uniform_real_distribution<double> u(-20.0, 80.0), step(-3.0, 3.0);
+  for (int n = 0; n < 200000; ++n)
+  {
+    const double i = u(rng), j = u(rng), di = step(rng), dj = step(rng);
+    const double change = std::abs(section.Sample(i + di, j + dj) - section.Sample(i, j));
+    const double length = std::hypot(di * pose.Spacing[0], dj * pose.Spacing[1]);
+    ASSERT_LE(change, bound * length + 1e-9) << "at " << i << ", " << j;
+  }
+}
+
+TEST(PointCorrespondence, RowsSkipOnlyWhatIsOutside)
+{
+  // Rows skip the correspondence where the point is outside whatever it moves the samples to;
+  // the labels equal those of the point-by-point evaluation, which never skips, on a pair whose
+  // disc has moved 7 pixels and whose bar 2.
+  std::vector<SectionPose>  poses{ Pose(80, 40, 0.0), Pose(80, 40, 8.0) };
+  std::vector<CrossSection> sections{ Section(poses[0], { { 18, 20, 8 } }, { { 50, 5, 70, 12 } }),
+                                      Section(poses[1], { { 25, 21, 8 } }, { { 52, 6, 72, 13 } }) };
+  const itk::SectionSequence           sequence(poses);
+  std::vector<itk::PairCorrespondence> pairs(1);
+  pairs[0] = itk::BuildPairCorrespondence(sections[0], sections[1], Discs(sections[0]), Discs(sections[1]),
+                                          itk::CorrespondenceFieldKind::PointCorrespondence);
+  ASSERT_GT(pairs[0].Reach, 3.0);
+  itk::InterpolationGuidance guidance;
+  guidance.Correspondence = &pairs;
+  const itk::InterpolatedLabelFunction<unsigned char> function(&sequence, &sections, { 1 }, nullptr, guidance);
+  std::size_t inside = 0;
+  for (double z = 0.5; z < 8.0; z += 0.5)
+  {
+    for (double y = 0.0; y < 40.0; y += 1.0)
+    {
+      std::vector<unsigned char> row(80, 7);
+      function.EvaluateRow({ 0.0, y, z }, { 1.0, 0.0, 0.0 }, row.size(), row.data(), [](std::size_t) { return false; });
+      for (std::size_t i = 0; i < row.size(); ++i)
+      {
+        double d;
+        ASSERT_EQ(row[i], function.Evaluate({ static_cast<double>(i), y, z }, d)) << i << ", " << y << ", " << z;
+        inside += row[i] != 0;
+      }
+    }
+  }
+  EXPECT_GT(inside, 1000u);
+}
+
 TEST(RegionAlignment, MatchesShiftedTubeSectionsButNotABranching)
 {
   // An ellipse moved by 22 pixels (a thin tube at 70 degrees): matched, translation 22.
