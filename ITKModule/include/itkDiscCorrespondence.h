@@ -435,26 +435,43 @@ public:
       }
       return;
     }
+    // Inside pixels (d > 0) first: equation 4 needs the internal discs' mean length there and
+    // the external discs' outside, so each table sums lengths over one part only.
+    m_Order.resize(n);
+    std::size_t inside = 0;
+    for (std::size_t p = 0; p < n; ++p)
+    {
+      inside += dp[p] > 0.0;
+    }
+    for (std::size_t p = 0, in = 0, out = inside; p < n; ++p)
+    {
+      m_Order[dp[p] > 0.0 ? in++ : out++] = p;
+    }
     m_Is.resize(n);
     m_Field.resize(n);
     m_Negated.resize(n);
-    for (std::size_t p = 0; p < n; ++p)
+    for (std::size_t q = 0; q < n; ++q)
     {
-      m_Is[p] = static_cast<Real>(is[p]);
-      m_Field[p] = static_cast<Real>(dp[p]);
-      m_Negated[p] = -m_Field[p];
+      m_Is[q] = static_cast<Real>(is[m_Order[q]]);
+      m_Field[q] = static_cast<Real>(dp[m_Order[q]]);
+      m_Negated[q] = -m_Field[q];
     }
     const auto jj = static_cast<Real>(j);
     const auto wx = static_cast<Real>(m_WeightX), wy = static_cast<Real>(m_WeightY);
     const auto wd = static_cast<Real>(m_WeightDiagonal), mu = static_cast<Real>(m_Mu);
-    m_Internal.Accumulate(m_Is.data(), jj, m_Field.data(), n, wx, wy, wd, mu);
-    m_External.Accumulate(m_Is.data(), jj, m_Negated.data(), n, wx, wy, wd, mu);
-    for (std::size_t p = 0; p < n; ++p)
+    m_Internal.Reset(n);
+    m_External.Reset(n);
+    m_Internal.Accumulate<true>(m_Is.data(), jj, m_Field.data(), 0, inside, wx, wy, wd, mu);
+    m_Internal.Accumulate<false>(m_Is.data(), jj, m_Field.data(), inside, n, wx, wy, wd, mu);
+    m_External.Accumulate<false>(m_Is.data(), jj, m_Negated.data(), 0, inside, wx, wy, wd, mu);
+    m_External.Accumulate<true>(m_Is.data(), jj, m_Negated.data(), inside, n, wx, wy, wd, mu);
+    for (std::size_t q = 0; q < n; ++q)
     {
+      const std::size_t p = m_Order[q];
       out[p] = correspondence_detail::CombinePointCorrespondence(
-        m_Internal.Weight[p], m_Internal.Length[p],
-        { m_Internal.Sum[0][p], m_Internal.Sum[1][p], m_Internal.Sum[2][p] }, m_External.Weight[p],
-        m_External.Length[p], { m_External.Sum[0][p], m_External.Sum[1][p], m_External.Sum[2][p] }, dp[p]);
+        m_Internal.Weight[q], m_Internal.Length[q],
+        { m_Internal.Sum[0][q], m_Internal.Sum[1][q], m_Internal.Sum[2][q] }, m_External.Weight[q],
+        m_External.Length[q], { m_External.Sum[0][q], m_External.Sum[1][q], m_External.Sum[2][q] }, dp[p]);
     }
   }
 
@@ -473,8 +490,7 @@ private:
     std::array<std::vector<Real>, 3> Sum;
 
     void
-    Accumulate(const Real * __restrict is, Real j, const Real * __restrict field, std::size_t n, Real wx,
-               Real wy, Real wd, Real mu)
+    Reset(std::size_t n)
     {
       Weight.assign(n, Real{ 0 });
       Length.assign(n, Real{ 0 });
@@ -482,6 +498,15 @@ private:
       {
         c.assign(n, Real{ 0 });
       }
+    }
+
+    /** Adds the discs' terms to the sums of pixels [begin, end); their weighted lengths too
+     * if `VLength`. */
+    template <bool VLength>
+    void
+    Accumulate(const Real * __restrict is, Real j, const Real * __restrict field, std::size_t begin, std::size_t end,
+               Real wx, Real wy, Real wd, Real mu)
+    {
       Real * __restrict weight = Weight.data();
       Real * __restrict length = Length.data();
       Real * __restrict sx = Sum[0].data();
@@ -493,7 +518,7 @@ private:
         const Real ay = std::abs(j - J[k]);
         const Real r = Radius[k];
         const Real vx = Vector[0][k], vy = Vector[1][k], vz = Vector[2][k];
-        for (std::size_t p = 0; p < n; ++p)
+        for (std::size_t p = begin; p < end; ++p)
         {
           // ChamferMetric::Length of (is[p] - ci, j - J[k]), then equations 6-7.
           // Both cases computed and one kept by a 0/1 factor (x + 0 * y is x for finite
@@ -504,7 +529,10 @@ private:
           const Real e = l - std::abs(r - field[p]);
           const Real w = Real{ 1 } / (e * e + mu);
           weight[p] += w;
-          length[p] += w * l;
+          if (VLength)
+          {
+            length[p] += w * l;
+          }
           sx[p] += vx * w;
           sy[p] += vy * w;
           sz[p] += vz * w;
@@ -520,6 +548,7 @@ private:
   double                                 m_WeightX{ 1.0 }, m_WeightY{ 1.0 }, m_WeightDiagonal{ 1.0 };
   Table                                  m_Internal, m_External;
   std::vector<Real>                      m_Is, m_Field, m_Negated;
+  std::vector<std::size_t>               m_Order;
 };
 
 /** Local centroid of a section's internal discs at pixel p (our reading of the earlier
