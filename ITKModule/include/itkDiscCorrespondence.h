@@ -394,9 +394,8 @@ PointCorrespondence(const std::vector<CorrespondingDisc> & discs, const ChamferM
 /** \class PointCorrespondenceRows
  * \brief Equations 4-7 for many pixels of a row at once: the sums of PointCorrespondence, in
  * the same order, but looping over the pixels inside the loop over the discs, which the
- * compiler vectorises (a pair's field costs pixels x discs; on a
- * real map with hundreds of discs per section this loop is most of the disc-guided method's
- * time). */
+ * compiler vectorises. A pair's field costs pixels x discs; on a real map with hundreds of
+ * discs per section this loop was most of the disc-guided method's time. */
 class PointCorrespondenceRows
 {
 public:
