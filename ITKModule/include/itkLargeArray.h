@@ -87,13 +87,12 @@ public:
     void *                p = nullptr;
     if (bytes >= huge)
     {
-      p = std::aligned_alloc(huge, (bytes + huge - 1) / huge * huge);
-#if defined(__linux__) && defined(MADV_HUGEPAGE)
+      const std::size_t whole = (bytes + huge - 1) / huge * huge;
+      p = std::aligned_alloc(huge, whole);
       if (p != nullptr)
       {
-        madvise(p, bytes, MADV_HUGEPAGE); // advice only: without huge pages it is ordinary memory
+        AdviseHugePages(p, whole); // advice only: without huge pages it is ordinary memory
       }
-#endif
     }
     else
     {
