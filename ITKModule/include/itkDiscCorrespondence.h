@@ -50,6 +50,35 @@ public:
     const double s = std::abs(c) > 1e-12 ? to.Height(x) / c : 0.0;
     to.ToPixel(section_math::Sub(x, section_math::Scale(direction, s)), ti, tj);
   }
+  /** Project is affine in (i, j): its value at pixel (0, 0) and its steps along i and j, for
+   * loops over many pixels that step it instead of projecting each. */
+  struct AffineProjection
+  {
+    double Origin[2];
+    double StepI[2];
+    double StepJ[2];
+  };
+  static AffineProjection
+  ProjectionSteps(const SectionPose & from, const SectionPose & to, const Vec3 & direction)
+  {
+    AffineProjection a;
+    double           alongI[2], alongJ[2];
+    Project(from, to, direction, 0.0, 0.0, a.Origin[0], a.Origin[1]);
+    Project(from, to, direction, 1.0, 0.0, alongI[0], alongI[1]);
+    Project(from, to, direction, 0.0, 1.0, alongJ[0], alongJ[1]);
+    for (unsigned int d = 0; d < 2; ++d)
+    {
+      a.StepI[d] = alongI[d] - a.Origin[d];
+      a.StepJ[d] = alongJ[d] - a.Origin[d];
+    }
+    return a;
+  }
+  AffineProjection
+  AToBSteps() const
+  {
+    return ProjectionSteps(m_A, m_B, m_Direction);
+  }
+
   void
   AToB(double i, double j, double & bi, double & bj) const
   {
@@ -617,21 +646,15 @@ FindBand(const SectionPose & self, const SectionPose & other, const section_math
   const auto &               size = self.Size;
   std::array<std::size_t, 2> lo{ size[0], size[1] }, hi{ 0, 0 };
   band.assign(size[0] * size[1], 0);
-  // The projection is affine: its value at (0, 0) and its steps along i and j.
-  double o[2], oi1[2], oj1[2];
-  SectionPairGeometry::Project(self, other, direction, 0.0, 0.0, o[0], o[1]);
-  SectionPairGeometry::Project(self, other, direction, 1.0, 0.0, oi1[0], oi1[1]);
-  SectionPairGeometry::Project(self, other, direction, 0.0, 1.0, oj1[0], oj1[1]);
-  const double stepI[2] = { oi1[0] - o[0], oi1[1] - o[1] };
-  const double stepJ[2] = { oj1[0] - o[0], oj1[1] - o[1] };
+  const auto projection = SectionPairGeometry::ProjectionSteps(self, other, direction);
   for (std::size_t j = 0; j < size[1]; ++j)
   {
-    const double rowI = o[0] + static_cast<double>(j) * stepJ[0];
-    const double rowJ = o[1] + static_cast<double>(j) * stepJ[1];
+    const double rowI = projection.Origin[0] + static_cast<double>(j) * projection.StepJ[0];
+    const double rowJ = projection.Origin[1] + static_cast<double>(j) * projection.StepJ[1];
     for (std::size_t i = 0; i < size[0]; ++i)
     {
-      const double oi = rowI + static_cast<double>(i) * stepI[0];
-      const double oj = rowJ + static_cast<double>(i) * stepI[1];
+      const double oi = rowI + static_cast<double>(i) * projection.StepI[0];
+      const double oj = rowJ + static_cast<double>(i) * projection.StepI[1];
       if (selfSection.Sample(static_cast<double>(i), static_cast<double>(j)) > -reach ||
           otherSection.Sample(oi, oj) > -reach)
       {

@@ -353,12 +353,9 @@ MatchRegions(const CrossSection & sectionA, const SectionRegions & regionsA, con
     // p + t projects to the projection of p plus the projection's steps times t).
     const auto & ra = regionsA.Regions[a];
     const auto & rb = regionsB.Regions[static_cast<std::size_t>(b)];
-    double       origin[2], alongI[2], alongJ[2];
-    geometry.AToB(0.0, 0.0, origin[0], origin[1]);
-    geometry.AToB(1.0, 0.0, alongI[0], alongI[1]);
-    geometry.AToB(0.0, 1.0, alongJ[0], alongJ[1]);
-    const double stepI[2] = { alongI[0] - origin[0], alongI[1] - origin[1] };
-    const double stepJ[2] = { alongJ[0] - origin[0], alongJ[1] - origin[1] };
+    const auto   projection = geometry.AToBSteps();
+    const auto & stepI = projection.StepI;
+    const auto & stepJ = projection.StepJ;
     struct PixelSample
     {
       double Value, I, J;
