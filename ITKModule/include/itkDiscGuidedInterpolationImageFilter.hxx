@@ -1243,7 +1243,7 @@ DiscGuidedInterpolationImageFilter<TLabelImage>::ExtractSurfaces(
               for (std::size_t i = first; i < last; ++i)
               {
                 // Ring points must lie on their block's side (see above).
-                if (kind[i] >= 5 && (row[i] > 0.0f) != (kind[i] == 6))
+                if (kind[i] >= 5 && (row[i] >= 0.0f) != (kind[i] == 6))
                 {
                   disagreed = true;
                 }
@@ -1288,7 +1288,22 @@ DiscGuidedInterpolationImageFilter<TLabelImage>::ExtractSurfaces(
     m_SurfaceLatticePoints += values.size();
     this->UpdateProgress(0.7f + 0.3f * (static_cast<float>(l) + 0.6f) / static_cast<float>(nLabels));
     ThrowIfAborted(this);
-    m_Surfaces.push_back(MarchingTetrahedra(lattice, values.data(), m_SurfaceParameters, this->GetMultiThreader()));
+    // The function the lattice samples, for the crossings' refinement: the label's distance
+    // capped by the signed distance to the grid's box (as above).
+    const auto function = [&](const section_math::Vec3 & x) {
+      double v = interpolators.size() == 1
+                   ? interpolators[0]->GetFunction().SurfaceDistance(x, l, interpolators[0]->GetCap())
+                   : SurfaceDistanceOfSequences(interpolators, x, l);
+      const section_math::Vec3 r = section_math::Sub(x, frameOrigin);
+      for (unsigned int d = 0; d < 3; ++d)
+      {
+        const double u = section_math::Dot(r, axes[d]);
+        v = std::min({ v, u + 0.5 * spacing[d], (static_cast<double>(size[d]) - 0.5) * spacing[d] - u });
+      }
+      return v;
+    };
+    m_Surfaces.push_back(
+      MarchingTetrahedra(lattice, values.data(), m_SurfaceParameters, this->GetMultiThreader(), function));
     this->UpdateProgress(0.7f + 0.3f * static_cast<float>(l + 1) / static_cast<float>(nLabels));
   }
 }
@@ -1441,7 +1456,8 @@ DiscGuidedInterpolationImageFilter<TLabelImage>::PrintSelf(std::ostream & os, In
   os << indent << "ComputeSurfaces: " << m_ComputeSurfaces << std::endl;
   os << indent << "SurfaceSpacing: " << m_SurfaceSpacing << std::endl;
   os << indent << "SurfaceParameters: regularise " << m_SurfaceParameters.Regularise << ", maximum normal change "
-     << m_SurfaceParameters.MaximumNormalChangeDegrees << " degrees" << std::endl;
+     << m_SurfaceParameters.MaximumNormalChangeDegrees << " degrees, refine crossings "
+     << m_SurfaceParameters.RefineCrossings << std::endl;
   os << indent << "SparseSurfaceSampling: " << m_SparseSurfaceSampling << std::endl;
 }
 

@@ -309,12 +309,21 @@ struct InterpolationGuidance
  *
  * Holds the sections of the union of the labels (one per pose of the sequence) and, for more
  * than one label, each label's sections on the same poses. Inside the union (interpolated
- * union distance > 0) a point takes the label with the largest interpolated distance (the
+ * union distance >= 0) a point takes the label with the largest interpolated distance (the
  * first on ties); elsewhere background. Labels that touch or tile a region therefore leave no
  * gaps and no overlaps (the notes' lesson 2: interpolate the union, then assign labels inside
  * it), and a label missing from one section fades out towards the middle of the gap. The labels
  * follow the union's correspondence (the same moved ray); with the centroid-guided method,
  * whose pairs move contours separately, they are assigned along the plain ray.
+ *
+ * A point exactly on the zero level is inside (our choice). With the zero level half a pixel
+ * from the pixels on either side, such ties are frequent where t is a binary fraction: a
+ * boundary that moves by one pixel between two sections passes through the middle voxels of an
+ * even gap. Counted outside, they shrank every method; counted inside, the thin tilted tube at
+ * every 4th slice went from Dice 0.958 to 0.970 (default method), 0.969 to 0.982 (centroid) and
+ * 0.778 to 0.806 (shape), and shape-based cut the thin skull of headsq at k=4 into 7 pieces
+ * instead of 29. A section's own pixels are reproduced either way (their distances are at
+ * least half a pixel from 0).
  * \ingroup DiscGuidedInterpolation
  */
 template <typename TLabel>
@@ -442,7 +451,7 @@ public:
   {
     const SectionSequence::Ray plain = ray;
     unionDistance = this->UnionDistanceOnRay(ray);
-    if (!(unionDistance > 0.0))
+    if (!(unionDistance >= 0.0))
     {
       return TLabel{};
     }

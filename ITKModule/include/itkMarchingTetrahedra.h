@@ -16,6 +16,7 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <functional>
 #include <limits>
 #include <map>
 #include <unordered_map>
@@ -202,6 +203,12 @@ struct MarchingTetrahedraParameters
   /** A merge is undone (not made) when it would turn a triangle by more than this angle
    * (degrees) or flatten it: no fold-over, no self-intersection made locally. */
   double MaximumNormalChangeDegrees{ 80.0 };
+  /** Place each edge crossing by one step of regula falsi on the function itself, where the
+   * caller gives it (ours): the linear crossing of the two lattice values lies inside the zero
+   * level wherever the distance is concave across it, as on any convex part, so the plain
+   * crossings shrink a surface (measured: 4-6% of the volume of an atlas label a few voxels
+   * thick). The step keeps the crossing on its edge, so the mesh's topology is unchanged. */
+  bool RefineCrossings{ true };
 };
 
 namespace marching_detail
@@ -649,7 +656,10 @@ private:
  * for every face shared by two cells, the two cell centres and two consecutive corners of the
  * face. A tetrahedron with one or three points inside gives one triangle, with two inside a
  * quadrilateral (two triangles), vertices at the linear crossings of its edges; crossings are
- * shared between tetrahedra, so the mesh is watertight. Values of exactly 0 count as outside.
+ * shared between tetrahedra, so the mesh is watertight. Values of exactly 0 count as inside (the
+ * label map's rule: the zero level belongs to the object). Where `function` is given (the
+ * values' function of physical position) and RefineCrossings is on, each linear crossing is
+ * moved by one step of regula falsi on it (see MarchingTetrahedraParameters).
  * Points on the lattice's border must be outside for the mesh to be closed (the caller pads).
  * With Regularise on, the guarded merge of MarchingTetrahedraParameters follows.
  *
@@ -660,9 +670,11 @@ private:
 inline TriangleMesh
 MarchingTetrahedra(const BCCLattice & lattice, const float * values,
                    const MarchingTetrahedraParameters & parameters = MarchingTetrahedraParameters(),
-                   MultiThreaderBase *                  threader = nullptr)
+                   MultiThreaderBase *                  threader = nullptr,
+                   const std::function<double(const section_math::Vec3 &)> & function = {})
 {
   using marching_detail::CrossingLayer;
+  const bool refine = parameters.RefineCrossings && static_cast<bool>(function);
   TriangleMesh mesh;
   const auto & size = lattice.Size;
   if (size[0] < 2 || size[1] < 2 || size[2] < 2)
@@ -673,9 +685,9 @@ MarchingTetrahedra(const BCCLattice & lattice, const float * values,
   const std::size_t cornerStride[3] = { 1, n0, n0 * n1 };
   const std::size_t centreStride[3] = { 1, n0 - 1, (n0 - 1) * (n1 - 1) };
   const std::size_t corners = lattice.NumberOfCorners();
-  // A value of exactly 0 counts as (just) outside: a tiny negative value keeps every crossing
+  // A value of exactly 0 counts as (just) inside: a tiny positive value keeps every crossing
   // strictly inside its edge, so no two crossings coincide.
-  const double zero = -1e-4 * lattice.Spacing;
+  const double zero = 1e-4 * lattice.Spacing;
   const float * v = values;
   auto          value = [v, zero](std::size_t id) {
     const double x = static_cast<double>(v[id]);
@@ -701,7 +713,7 @@ MarchingTetrahedra(const BCCLattice & lattice, const float * values,
         std::uint64_t word = 0;
         for (std::size_t i = 64 * w, end = std::min(ni, 64 * w + 64); i < end; ++i)
         {
-          word |= static_cast<std::uint64_t>(row[i] > 0.0f) << (i - 64 * w);
+          word |= static_cast<std::uint64_t>(row[i] >= 0.0f) << (i - 64 * w);
         }
         bits[w] = word;
       }
@@ -740,7 +752,22 @@ MarchingTetrahedra(const BCCLattice & lattice, const float * values,
       const double vi = pIn ? vp : vq, vo = pIn ? vq : vp;
       const auto & xi = pIn ? xp : xq;
       const auto & xo = pIn ? xq : xp;
-      const double t = vi / (vi - vo); // in (0, 1]: vi > 0 >= vo
+      double       t = vi / (vi - vo); // in (0, 1): vi > 0 > vo
+      if (refine)
+      {
+        // One step of regula falsi: the function at the linear crossing decides which part of
+        // the edge holds the zero, and the crossing of that part's chord replaces it.
+        const double f = function({ xi[0] + t * (xo[0] - xi[0]), xi[1] + t * (xo[1] - xi[1]), xi[2] + t * (xo[2] - xi[2]) });
+        if (f > 0.0)
+        {
+          t += (1.0 - t) * f / (f - vo);
+        }
+        else if (f < 0.0)
+        {
+          t *= vi / (vi - f);
+        }
+        t = std::min(1.0 - 1e-6, std::max(1e-6, t));
+      }
       layer.Points.push_back({ xi[0] + t * (xo[0] - xi[0]), xi[1] + t * (xo[1] - xi[1]), xi[2] + t * (xo[2] - xi[2]) });
       const std::size_t in = pIn ? p : q, out = pIn ? q : p;
       layer.Owners.push_back(static_cast<std::uint32_t>(t < 0.5 ? in : out));
@@ -1059,14 +1086,15 @@ MarchingTetrahedra(const BCCLattice & lattice, const float * values,
 inline TriangleMesh
 MarchingTetrahedra(const BCCLattice & lattice, const std::vector<float> & values,
                    const MarchingTetrahedraParameters & parameters = MarchingTetrahedraParameters(),
-                   MultiThreaderBase *                  threader = nullptr)
+                   MultiThreaderBase *                  threader = nullptr,
+                   const std::function<double(const section_math::Vec3 &)> & function = {})
 {
   if (values.size() != static_cast<std::size_t>(lattice.NumberOfCorners()) + lattice.NumberOfCentres())
   {
     itkGenericExceptionMacro("MarchingTetrahedra: " << values.size() << " values for a lattice of "
                                                     << lattice.NumberOfCorners() + lattice.NumberOfCentres() << " points");
   }
-  return MarchingTetrahedra(lattice, values.data(), parameters, threader);
+  return MarchingTetrahedra(lattice, values.data(), parameters, threader, function);
 }
 
 /** The mesh as an itk::Mesh of triangle cells (for ITK pipelines, itk::MeshFileWriter and

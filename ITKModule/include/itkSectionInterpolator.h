@@ -500,7 +500,7 @@ EvaluateSequences(const std::vector<const SectionInterpolator<TLabel> *> & seque
     }
     sum += d / (near * near);
     weights += 1.0 / (near * near);
-    if (d > 0.0 && near < nearestInside)
+    if (d >= 0.0 && near < nearestInside)
     {
       nearestInside = near;
       label = v;
@@ -512,7 +512,7 @@ EvaluateSequences(const std::vector<const SectionInterpolator<TLabel> *> & seque
     return TLabel{};
   }
   distance = sum / weights;
-  return distance > 0.0 ? label : TLabel{};
+  return distance >= 0.0 ? label : TLabel{};
 }
 
 /** The surface distance of label `labelIndex` combined over several sequences with the weights

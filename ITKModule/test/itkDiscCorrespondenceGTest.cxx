@@ -477,10 +477,10 @@ TEST(DiscGuidedMethods, ThinTiltedTubeStaysConnected)
   const auto truth = dgi::phantom::Rasterise(Shape::ThinTiltedTube, 160);
   const auto k8 = Evaluate(truth, 8, Method::DiscGuidedAligned);
   EXPECT_EQ(k8.ResultComponents, 1u);
-  EXPECT_GE(k8.Dice, 0.85); // measured 0.915 (shape-based 0.29 in 7 pieces)
+  EXPECT_GE(k8.Dice, 0.85); // measured 0.926 (shape-based 0.29 in 7 pieces)
   const auto k4 = Evaluate(truth, 4, Method::DiscGuidedAligned);
   EXPECT_EQ(k4.ResultComponents, 1u);
-  EXPECT_GE(k4.Dice, 0.955); // measured 0.958; the target is 0.96 (see README)
+  EXPECT_GE(k4.Dice, 0.96); // measured 0.970 (the target)
 }
 
 TEST(DiscGuidedMethods, AtLeastShapeBasedOnSmoothPhantoms)

@@ -28,7 +28,7 @@ struct Result
 };
 
 Result
-Extract(const LabelImage * truth, unsigned int k, bool regularise = true, double spacing = 0.0)
+Extract(const LabelImage * truth, unsigned int k, bool regularise = true, double spacing = 0.0, bool refine = true)
 {
   LabelImage::Pointer sparse = dgi::phantom::DeepCopy(truth);
   if (k > 1)
@@ -42,6 +42,7 @@ Extract(const LabelImage * truth, unsigned int k, bool regularise = true, double
   filter->SetSurfaceSpacing(spacing);
   itk::MarchingTetrahedraParameters p;
   p.Regularise = regularise;
+  p.RefineCrossings = refine;
   filter->SetSurfaceParameters(p);
   filter->Update();
   Result r;
@@ -115,6 +116,38 @@ TEST(Surfaces, MeshAndVoxelVolumesAgreeOnSmoothPhantoms)
     const double voxel = static_cast<double>(r.voxels[0]) * r.voxelVolume;
     EXPECT_NEAR(r.surfaces[0].Volume(), voxel, 0.02 * voxel) << static_cast<int>(shape);
     ExpectClosedManifold(r.surfaces[0], shape == Shape::TorusStanding ? 0 : 2);
+  }
+}
+
+TEST(Surfaces, RefinedCrossingsBringTheMeshVolumeNearerTheVoxels)
+{
+  // The crossings' regula falsi step (MarchingTetrahedraParameters::RefineCrossings) against
+  // the linear crossings: the same topology, a volume nearer the dense map's on a smooth
+  // phantom and on the real atlas (MRIcrop, every 4th slice; measured 2.9% -> 2.3% below).
+  auto reader = itk::ImageFileReader<LabelImage>::New();
+  reader->SetFileName(DGI_TEST_DATA_DIR "/MRIcrop-seg.nii.gz");
+  reader->Update();
+  const auto ellipsoid = dgi::phantom::Rasterise(Shape::Ellipsoid, 96);
+  for (const LabelImage * truth : { static_cast<const LabelImage *>(ellipsoid.GetPointer()),
+                                    static_cast<const LabelImage *>(reader->GetOutput()) })
+  {
+    const auto refined = Extract(truth, truth == ellipsoid.GetPointer() ? 6 : 4);
+    const auto linear = Extract(truth, truth == ellipsoid.GetPointer() ? 6 : 4, true, 0.0, false);
+    ASSERT_EQ(refined.surfaces.size(), linear.surfaces.size());
+    double voxels = 0.0, a = 0.0, b = 0.0;
+    for (std::size_t l = 0; l < refined.surfaces.size(); ++l)
+    {
+      const auto ta = refined.surfaces[l].ComputeTopology(1e-10);
+      const auto tb = linear.surfaces[l].ComputeTopology(1e-10);
+      EXPECT_EQ(ta.BadEdges, 0u);
+      EXPECT_EQ(ta.MisorientedEdges, 0u);
+      EXPECT_EQ(ta.EulerCharacteristic, tb.EulerCharacteristic) << "label index " << l;
+      voxels += static_cast<double>(refined.voxels[l]) * refined.voxelVolume;
+      a += refined.surfaces[l].Volume();
+      b += linear.surfaces[l].Volume();
+    }
+    std::cout << "voxels " << voxels << " mm3, refined mesh " << a << ", linear " << b << std::endl;
+    EXPECT_LT(std::abs(a - voxels), std::abs(b - voxels));
   }
 }
 
@@ -255,7 +288,15 @@ TEST(Surfaces, SparseSamplingGivesTheMeshesOfSamplingEverywhere)
 
 // Real label maps (test/data: the MRIcrop atlas, 8 labels; the thin skull of headsq): every
 // label's surface closed, manifold, consistently oriented, without degenerate triangles, its
-// volume near the dense map's voxel volume.
+// volume near the dense map's voxel volume, and the whole map's meshes near its voxels.
+//
+// The mesh is the zero level of the continuous interpolation, whose sections are the
+// bilinear zero contours of the pixel outlines: they cut the outlines' staircase corners, so a
+// label a few voxels thick has less volume than its voxels even on a fine lattice (MRIcrop
+// label 2 at k=4, alone: 3.0% less at a 0.25 mm lattice, 4.7% at 1 mm). The per-label
+// tolerance of MRIcrop was 5% until voxels exactly on the zero level counted inside (label 2:
+// 2429 -> 2472 voxels, mesh 2348 mm3 with the refined crossings, 5.0% less): now 6%, with the
+// whole map's 3% beside it (measured 2.3%).
 TEST(Surfaces, RealMapsGiveClosedManifoldMeshes)
 {
   struct Case
@@ -263,8 +304,10 @@ TEST(Surfaces, RealMapsGiveClosedManifoldMeshes)
     const char * file;
     unsigned int every;
     double       volumeTolerance; // relative, mesh against voxels, labels of 2000 voxels or more
+    double       totalTolerance;  // relative, all labels' meshes against all their voxels
   };
-  for (const Case & c : { Case{ "MRIcrop-seg.nii.gz", 4, 0.05 }, Case{ "headsq_bone_thr1250_lcc.nii.gz", 6, 0.05 } })
+  for (const Case & c :
+       { Case{ "MRIcrop-seg.nii.gz", 4, 0.06, 0.03 }, Case{ "headsq_bone_thr1250_lcc.nii.gz", 6, 0.05, 0.03 } })
   {
     SCOPED_TRACE(c.file);
     auto reader = itk::ImageFileReader<LabelImage>::New();
@@ -282,6 +325,7 @@ TEST(Surfaces, RealMapsGiveClosedManifoldMeshes)
     ASSERT_EQ(surfaces.size(), labels.size());
     const auto * out = filter->GetOutput();
     const auto & sp = out->GetSpacing();
+    double       meshTotal = 0.0, voxelTotal = 0.0;
     for (std::size_t l = 0; l < labels.size(); ++l)
     {
       SCOPED_TRACE("label " + std::to_string(static_cast<int>(labels[l])));
@@ -302,6 +346,9 @@ TEST(Surfaces, RealMapsGiveClosedManifoldMeshes)
       {
         EXPECT_NEAR(mesh.Volume(), voxelVolume, c.volumeTolerance * voxelVolume);
       }
+      meshTotal += mesh.Volume();
+      voxelTotal += voxelVolume;
     }
+    EXPECT_NEAR(meshTotal, voxelTotal, c.totalTolerance * voxelTotal);
   }
 }
