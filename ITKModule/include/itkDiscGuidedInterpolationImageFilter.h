@@ -325,6 +325,13 @@ public:
   itkSetMacro(MaximumDirectionAngle, double);
   itkGetConstMacro(MaximumDirectionAngle, double);
 
+  /** Disc-guided methods: a point inside both neighbouring sections (along the plain
+   * interpolation direction) stays inside, whatever the correspondence (ours; a moving convex
+   * body keeps that intersection). Default on. */
+  itkSetMacro(KeepIntersection, bool);
+  itkGetConstMacro(KeepIntersection, bool);
+  itkBooleanMacro(KeepIntersection);
+
   /** Memory budget in bytes (0, the default: no limit). Before allocating, GenerateData
    * estimates what the run needs (its inputs, the output image, the sections and their distance
    * fields, the correspondence fields) and the surface extraction what each label's lattice and
@@ -434,6 +441,7 @@ private:
   unsigned int                          m_NumberOfSections{ 0 };
   double                                m_OutputSpacing{ 0.0 };
   double                                m_MaximumDirectionAngle{ 80.0 };
+  bool                                  m_KeepIntersection{ true };
   std::array<SliceListType, 3>          m_UsedAxisSlices;
   SliceListType                         m_UsedSectionOrder;
   SizeValueType                         m_MemoryBudget{ 0 };

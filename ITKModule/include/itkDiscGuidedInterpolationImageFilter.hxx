@@ -710,6 +710,7 @@ DiscGuidedInterpolationImageFilter<TLabelImage>::GenerateData()
   parameters.Alignment = m_AlignmentParameters;
   parameters.BandMarginPixels = m_BandMarginPixels;
   parameters.MaximumDirectionAngle = m_MaximumDirectionAngle;
+  parameters.KeepIntersection = m_KeepIntersection;
   this->GetMultiThreader()->SetNumberOfWorkUnits(this->GetNumberOfWorkUnits());
   std::vector<std::unique_ptr<Interpolator>> interpolators;
   for (std::size_t q = 0; q < sequences.size(); ++q)
@@ -1451,6 +1452,8 @@ DiscGuidedInterpolationImageFilter<TLabelImage>::PrintSelf(std::ostream & os, In
   os << indent << "AlignmentParameters: area ratio " << m_AlignmentParameters.MaximumAreaRatio << ", overlap "
      << m_AlignmentParameters.MinimumAlignedOverlap << ", ambiguity " << m_AlignmentParameters.AmbiguityRatio
      << std::endl;
+  os << indent << "MaximumDirectionAngle: " << m_MaximumDirectionAngle << std::endl;
+  os << indent << "KeepIntersection: " << m_KeepIntersection << std::endl;
   os << indent << "BandMarginPixels: " << m_BandMarginPixels << std::endl;
   os << indent << "KeepIntermediates: " << m_KeepIntermediates << std::endl;
   os << indent << "ComputeSurfaces: " << m_ComputeSurfaces << std::endl;

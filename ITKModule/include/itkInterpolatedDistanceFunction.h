@@ -302,6 +302,21 @@ struct InterpolationGuidance
   const std::vector<CentroidGuidedPair> * Centroid{ nullptr };
   /** Largest slope of the correspondence across the plain ray (ApplyCorrespondence). */
   double MaximumSlope{ std::numeric_limits<double>::infinity() };
+  /** With a correspondence: a point inside both sections along the plain ray is inside (ours).
+   * A convex body that moves keeps the intersection of any two of its positions in every
+   * position between them; the correspondence, which moves each plane's samples apart by t c
+   * and (1 - t) c, could push such a point out where the sections change shape, which plain
+   * shape-based interpolation never does (measured on the vertebrae at k=2, where a vertebra
+   * shrinks by half between two sections: 1083 voxels of one slice inside both sections and the
+   * truth came out background). The interpolated distance is max(moved, min(d_A, d_B)).
+   * Only where the point's regions on A and B are one body (Bodies): two bodies side by side
+   * whose sections move towards each other overlap across the gap, and filling that lens would
+   * join them. Needs Regions and Bodies. */
+  bool KeepIntersection{ true };
+  /** The connected regions of each section, and per pair of sections the region pairs that are
+   * one body (RegionPairs). */
+  const std::vector<SectionRegions> * Regions{ nullptr };
+  const std::vector<RegionPairs> *    Bodies{ nullptr };
 };
 
 /** \class InterpolatedLabelFunction
@@ -353,7 +368,7 @@ public:
     {
       return -std::numeric_limits<double>::infinity();
     }
-    return this->UnionDistanceOnRay(ray);
+    return this->UnionDistanceOnRay(ray, true);
   }
 
   /** The interpolated label at x (0 outside); `unionDistance` receives the union's distance
@@ -450,7 +465,7 @@ public:
   EvaluateOnRay(SectionSequence::Ray & ray, double & unionDistance) const
   {
     const SectionSequence::Ray plain = ray;
-    unionDistance = this->UnionDistanceOnRay(ray);
+    unionDistance = this->UnionDistanceOnRay(ray, false);
     if (!(unionDistance >= 0.0))
     {
       return TLabel{};
@@ -513,7 +528,7 @@ public:
   SurfaceDistanceOnRay(SectionSequence::Ray & ray, std::size_t labelIndex) const
   {
     const SectionSequence::Ray plain = ray;
-    const double               u = this->UnionDistanceOnRay(ray);
+    const double               u = this->UnionDistanceOnRay(ray, true);
     return m_Labels.size() == 1 ? u : std::min(u, this->LabelMargin(m_Guidance.Centroid ? plain : ray, labelIndex));
   }
 
@@ -539,19 +554,46 @@ private:
   }
 
   double
-  UnionDistanceOnRay(SectionSequence::Ray & ray) const
+  UnionDistanceOnRay(SectionSequence::Ray & ray, bool exact) const
   {
     const auto & poses = m_Sequence->GetPoses();
     if (m_Guidance.Centroid)
     {
       return (*m_Guidance.Centroid)[ray.Pair].Evaluate(poses[ray.Pair], poses[ray.Pair + 1], ray.A, ray.B, ray.T);
     }
-    if (m_Guidance.Correspondence)
+    const auto & a = (*m_Union)[ray.Pair];
+    const auto & b = (*m_Union)[ray.Pair + 1];
+    if (!m_Guidance.Correspondence)
     {
-      ApplyCorrespondence(ray, (*m_Guidance.Correspondence)[ray.Pair], poses[ray.Pair], poses[ray.Pair + 1],
-                          m_Guidance.MaximumSlope);
+      return InterpolateAlongRay(ray, a, b);
     }
-    return InterpolateAlongRay(ray, (*m_Union)[ray.Pair], (*m_Union)[ray.Pair + 1]);
+    const SectionSequence::Ray plain = ray;
+    ApplyCorrespondence(ray, (*m_Guidance.Correspondence)[ray.Pair], poses[ray.Pair], poses[ray.Pair + 1],
+                        m_Guidance.MaximumSlope);
+    const double moved = InterpolateAlongRay(ray, a, b);
+    // The sections' intersection (see InterpolationGuidance::KeepIntersection): the value is
+    // max(moved, min(d_A, d_B) on the plain ray), and where the intersection decides, the
+    // labels are read along the plain ray. Labels need only the sign: a point already inside,
+    // or outside A, needs nothing more.
+    if (!m_Guidance.KeepIntersection || !m_Guidance.Bodies || (moved >= 0.0 && !exact) ||
+        (ray.A[0] == plain.A[0] && ray.A[1] == plain.A[1] && ray.B[0] == plain.B[0] && ray.B[1] == plain.B[1]))
+    {
+      return moved;
+    }
+    const double da = a.Sample(plain.A[0], plain.A[1]);
+    if (!(da > moved) || (!exact && da < 0.0))
+    {
+      return moved;
+    }
+    const double both = std::min(da, b.Sample(plain.B[0], plain.B[1]));
+    if (both > moved && (*m_Guidance.Bodies)[ray.Pair].Contains(
+                          (*m_Guidance.Regions)[ray.Pair].LabelAt(plain.A[0], plain.A[1]),
+                          (*m_Guidance.Regions)[ray.Pair + 1].LabelAt(plain.B[0], plain.B[1])))
+    {
+      ray = plain;
+      return both;
+    }
+    return moved;
   }
 
   /** D_label - max over the other labels of D along a ray. */

@@ -9,6 +9,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <map>
 #include <utility>
@@ -436,6 +437,70 @@ MatchRegions(const CrossSection & sectionA, const SectionRegions & regionsA, con
   }
   return matches;
 }
+
+/** The pairs of regions of two neighbouring sections that are one body as they lie (ours, for
+ * InterpolationGuidance::KeepIntersection): of like structure (as MatchRegions), and
+ * overlapping, B projected onto A, by at least `minimumOverlap` of the smaller. Two bodies side
+ * by side whose sections each move towards the other's overlap a little (a lens); a body that
+ * shrinks or grows between the sections overlaps itself mostly. */
+class RegionPairs
+{
+public:
+  RegionPairs() = default;
+  RegionPairs(const CrossSection & sectionA, const SectionRegions & regionsA, const CrossSection & sectionB,
+              const SectionRegions & regionsB, double minimumOverlap)
+  {
+    const SectionPairGeometry  geometry(sectionA.GetPose(), sectionB.GetPose());
+    std::map<std::uint64_t, std::size_t> overlap;
+    const std::size_t                    nb = regionsB.Regions.size();
+    for (std::size_t a = 0; a < regionsA.Regions.size(); ++a)
+    {
+      for (const auto & p : regionsA.Regions[a].Pixels)
+      {
+        double bi, bj;
+        geometry.AToB(static_cast<double>(p[0]), static_cast<double>(p[1]), bi, bj);
+        const int b = regionsB.LabelAt(bi, bj);
+        if (b >= 0)
+        {
+          ++overlap[Key(a, static_cast<std::size_t>(b), nb)];
+        }
+      }
+    }
+    for (const auto & o : overlap)
+    {
+      const std::size_t a = static_cast<std::size_t>(o.first / nb), b = static_cast<std::size_t>(o.first % nb);
+      const auto &      ra = regionsA.Regions[a];
+      const auto &      rb = regionsB.Regions[b];
+      const bool        alike = !(ra.StructureLabel && rb.StructureLabel && ra.StructureLabel != rb.StructureLabel);
+      if (alike && static_cast<double>(o.second) >= minimumOverlap * static_cast<double>(std::min(ra.Pixels.size(), rb.Pixels.size())))
+      {
+        m_Keys.push_back(o.first); // in increasing order (std::map)
+      }
+    }
+    m_NB = nb;
+  }
+  /** True if region a of A and region b of B are one body. */
+  bool
+  Contains(int a, int b) const
+  {
+    return a >= 0 && b >= 0 && static_cast<std::size_t>(b) < m_NB &&
+           std::binary_search(m_Keys.begin(), m_Keys.end(), Key(static_cast<std::size_t>(a), static_cast<std::size_t>(b), m_NB));
+  }
+  std::size_t
+  Size() const
+  {
+    return m_Keys.size();
+  }
+
+private:
+  static std::uint64_t
+  Key(std::size_t a, std::size_t b, std::size_t nb)
+  {
+    return static_cast<std::uint64_t>(a) * static_cast<std::uint64_t>(nb) + static_cast<std::uint64_t>(b);
+  }
+  std::vector<std::uint64_t> m_Keys;
+  std::size_t                m_NB{ 0 };
+};
 
 /** Sets the prior of every disc: the translation of the matched region it lies in (internal
  * discs) or nearest to (external discs), towards the other section; zero where that region

@@ -80,6 +80,11 @@ struct SectionInterpolationParameters
   /** Largest angle in degrees between the moved interpolation direction and the plain one (the
    * notes' constraint near-parallel to a plane; our choice, see InterpolationGuidance). */
   double MaximumDirectionAngle{ 80.0 };
+  /** A point inside both sections along the plain ray stays inside where its two regions are
+   * one body, overlapping by at least IntersectionOverlap of the smaller (InterpolationGuidance,
+   * RegionPairs; ours). */
+  bool   KeepIntersection{ true };
+  double IntersectionOverlap{ 0.5 };
 };
 
 /** \class AnnotatedSection
@@ -254,7 +259,9 @@ public:
         discParameters.External = false; // the earlier method has internal discs only
       }
       std::vector<std::vector<CorrespondingDisc>> discs(nSections);
-      std::vector<SectionRegions> regions(parameters.Method == MethodEnum::DiscGuidedAligned ? nSections : 0);
+      const bool aligned = parameters.Method == MethodEnum::DiscGuidedAligned;
+      std::vector<SectionRegions> & regions = m_Regions;
+      regions.resize(aligned || parameters.KeepIntersection ? nSections : 0);
       threader->ParallelizeArray(
         0,
         nSections,
@@ -308,6 +315,7 @@ public:
       const auto kind = parameters.Method == MethodEnum::DiscGuided1999 ? CorrespondenceFieldKind::LocalCentroids
                                                                         : CorrespondenceFieldKind::PointCorrespondence;
       m_Correspondences.resize(nSections - 1);
+      m_Bodies.resize(parameters.KeepIntersection ? nSections - 1 : 0);
       threader->ParallelizeArray(
         0,
         nSections - 1,
@@ -315,7 +323,11 @@ public:
           abortCheck();
           std::vector<CorrespondingDisc> discsA = discs[k];
           std::vector<CorrespondingDisc> discsB = discs[k + 1];
-          if (!regions.empty())
+          if (!m_Bodies.empty())
+          {
+            m_Bodies[k] = RegionPairs(m_Union[k], regions[k], m_Union[k + 1], regions[k + 1], parameters.IntersectionOverlap);
+          }
+          if (aligned)
           {
             const auto matches =
               MatchRegions(m_Union[k], regions[k], m_Union[k + 1], regions[k + 1], parameters.Alignment);
@@ -327,6 +339,11 @@ public:
         },
         nullptr);
       m_Guidance.Correspondence = &m_Correspondences;
+      if (!m_Bodies.empty())
+      {
+        m_Guidance.Regions = &m_Regions;
+        m_Guidance.Bodies = &m_Bodies;
+      }
       for (const auto & pair : m_Correspondences)
       {
         for (const auto * list : { &pair.DiscsA, &pair.DiscsB })
@@ -339,6 +356,7 @@ public:
       }
     }
     m_Guidance.MaximumSlope = std::tan(parameters.MaximumDirectionAngle * 3.14159265358979323846 / 180.0);
+    m_Guidance.KeepIntersection = parameters.KeepIntersection;
     m_Function = std::make_unique<InterpolatedLabelFunction<TLabel>>(&m_Sequence, &m_Union, m_Labels,
                                                                        &m_LabelSections, m_Guidance);
     filter->UpdateProgress(progressEnd);
@@ -460,6 +478,8 @@ private:
   std::vector<CrossSection>                          m_Union;
   std::vector<std::vector<CrossSection>>             m_LabelSections;
   std::vector<PairCorrespondence>                    m_Correspondences;
+  std::vector<SectionRegions>                        m_Regions; // disc-guided: per section
+  std::vector<RegionPairs>                           m_Bodies;  // KeepIntersection: per pair
   std::vector<CentroidGuidedPair>                    m_Centroid;
   std::vector<std::array<std::size_t, 2>>            m_DiscCounts;
   InterpolationGuidance                              m_Guidance;

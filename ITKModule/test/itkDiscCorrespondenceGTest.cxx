@@ -457,6 +457,64 @@ TEST(RegionAlignment, MatchesShiftedTubeSectionsButNotABranching)
   EXPECT_TRUE(itk::MatchRegions(trunk, itk::FindSectionRegions(trunk), c, itk::FindSectionRegions(c)).empty());
 }
 
+TEST(DiscGuidedMethods, APointInsideBothSectionsStaysInside)
+{
+  // Three axial slices of the vertebrae (test/data/vb-seg_crop_z61-63.nii.gz): a vertebra's
+  // outline shrinks from 8204 to 4746 pixels over two slices, the middle one (6764) is the
+  // truth. The disc correspondences slide the part that vanishes, and without KeepIntersection
+  // that pushed about a thousand voxels inside both sections (and the truth) out.
+  auto reader = itk::ImageFileReader<LabelImage>::New();
+  reader->SetFileName(DGI_TEST_DATA_DIR "/vb-seg_crop_z61-63.nii.gz");
+  reader->Update();
+  const LabelImage * truth = reader->GetOutput();
+  auto               sparse = Copy(truth);
+  const auto         size = truth->GetLargestPossibleRegion().GetSize();
+  for (long j = 0; j < static_cast<long>(size[1]); ++j)
+  {
+    for (long i = 0; i < static_cast<long>(size[0]); ++i)
+    {
+      sparse->SetPixel({ { i, j, 1 } }, 0);
+    }
+  }
+  auto run = [&](Method m, bool keep, std::size_t & lost) {
+    auto filter = Filter::New();
+    filter->SetInput(sparse);
+    filter->SetMethod(m);
+    filter->SetSliceAxis(2);
+    filter->SetKeepIntersection(keep);
+    filter->Update();
+    std::size_t common = 0, a = 0, b = 0;
+    lost = 0;
+    for (long j = 0; j < static_cast<long>(size[1]); ++j)
+    {
+      for (long i = 0; i < static_cast<long>(size[0]); ++i)
+      {
+        const bool out = filter->GetOutput()->GetPixel({ { i, j, 1 } }) != 0;
+        const bool in = truth->GetPixel({ { i, j, 1 } }) != 0;
+        lost += !out && sparse->GetPixel({ { i, j, 0 } }) && sparse->GetPixel({ { i, j, 2 } });
+        common += out && in;
+        a += out;
+        b += in;
+      }
+    }
+    return 2.0 * static_cast<double>(common) / static_cast<double>(a + b);
+  };
+  std::size_t  lost = 0;
+  const double shape = run(Method::ShapeBased, true, lost);
+  EXPECT_EQ(lost, 0u);
+  for (Method m : { Method::DiscGuided, Method::DiscGuidedAligned })
+  {
+    std::size_t  lostWithout = 0, lostWith = 0;
+    const double without = run(m, false, lostWithout);
+    const double with = run(m, true, lostWith);
+    std::cout << m << ": Dice " << without << " -> " << with << " (shape-based " << shape << "), voxels inside both sections lost "
+              << lostWithout << " -> " << lostWith << std::endl;
+    EXPECT_GT(lostWithout, 500u) << m; // the failure the rule mends
+    EXPECT_EQ(lostWith, 0u) << m;
+    EXPECT_GT(with, without + 0.05) << m;
+  }
+}
+
 // Issue targets on phantoms at 160^3 (k = 8 unless said otherwise).
 TEST(DiscGuidedMethods, TwoLeaningTubesStayApart)
 {
