@@ -326,7 +326,8 @@ public:
   itkGetConstMacro(MaximumDirectionAngle, double);
 
   /** Disc-guided methods: a point inside both neighbouring sections (along the plain
-   * interpolation direction) stays inside, whatever the correspondence (ours; a moving convex
+   * interpolation direction) stays inside, whatever the correspondence, where its two regions
+   * are one body: the same structure, overlapping by half the smaller (ours; a moving convex
    * body keeps that intersection). Default on. */
   itkSetMacro(KeepIntersection, bool);
   itkGetConstMacro(KeepIntersection, bool);

@@ -206,8 +206,9 @@ struct MarchingTetrahedraParameters
   /** Place each edge crossing by one step of regula falsi on the function itself, where the
    * caller gives it (ours): the linear crossing of the two lattice values lies inside the zero
    * level wherever the distance is concave across it, as on any convex part, so the plain
-   * crossings shrink a surface (measured: 4-6% of the volume of an atlas label a few voxels
-   * thick). The step keeps the crossing on its edge, so the mesh's topology is unchanged. */
+   * crossings shrink a surface (measured on MRIcrop at every 4th slice: all labels' meshes 2.9%
+   * below their voxels with linear crossings, 2.3% with the step). The step keeps the crossing
+   * on its edge, so the mesh's topology is unchanged. */
   bool RefineCrossings{ true };
 };
 

@@ -440,7 +440,7 @@ MatchRegions(const CrossSection & sectionA, const SectionRegions & regionsA, con
 
 /** The pairs of regions of two neighbouring sections that are one body as they lie (ours, for
  * InterpolationGuidance::KeepIntersection): of like structure (as MatchRegions), and
- * overlapping, B projected onto A, by at least `minimumOverlap` of the smaller. Two bodies side
+ * overlapping, A's pixels projected onto B, by at least `minimumOverlap` of the smaller. Two bodies side
  * by side whose sections each move towards the other's overlap a little (a lens); a body that
  * shrinks or grows between the sections overlaps itself mostly. */
 class RegionPairs
