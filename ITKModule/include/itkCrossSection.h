@@ -287,6 +287,21 @@ public:
     return m_Empty ? -m_FarValue : m_Distance[i + j * m_BoxSize[0]];
   }
 
+  /** Signed distance at pixel (i, j) of the section grid: Sample(i, j), read directly inside
+   * the box. */
+  double
+  SampleAtPixel(std::size_t i, std::size_t j) const
+  {
+    // Unsigned differences: a pixel before the box wraps to a large value.
+    const std::size_t x = i - m_BoxIndex[0];
+    const std::size_t y = j - m_BoxIndex[1];
+    if (!m_Empty && x < m_BoxSize[0] && y < m_BoxSize[1])
+    {
+      return m_Distance[x + y * m_BoxSize[0]];
+    }
+    return Sample(static_cast<double>(i), static_cast<double>(j));
+  }
+
   /** Signed distance at continuous pixel coordinates (i, j) of the section grid: bilinear
    * between pixel centres, far-point rule outside the box. */
   double

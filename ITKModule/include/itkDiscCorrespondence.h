@@ -12,6 +12,19 @@
 #include <cmath>
 #include <vector>
 
+// Run-time choice of an AVX2 build of the point-correspondence loop (GCC and Clang on x86
+// without AVX2 enabled at compile time); elsewhere the one portable build.
+#if (defined(__GNUC__) || defined(__clang__)) && (defined(__x86_64__) || defined(__i386__)) && !defined(__AVX2__)
+#  define DGI_DISPATCH_AVX2 1
+#else
+#  define DGI_DISPATCH_AVX2 0
+#endif
+#if defined(__GNUC__) || defined(__clang__)
+#  define DGI_ALWAYS_INLINE inline __attribute__((always_inline))
+#else
+#  define DGI_ALWAYS_INLINE inline
+#endif
+
 namespace itk
 {
 
@@ -489,10 +502,17 @@ public:
     const auto wd = static_cast<Real>(m_WeightDiagonal), mu = static_cast<Real>(m_Mu);
     m_Internal.Reset(n);
     m_External.Reset(n);
-    m_Internal.Accumulate<true>(m_Is.data(), jj, m_Field.data(), 0, inside, wx, wy, wd, mu);
-    m_Internal.Accumulate<false>(m_Is.data(), jj, m_Field.data(), inside, n, wx, wy, wd, mu);
-    m_External.Accumulate<false>(m_Is.data(), jj, m_Negated.data(), 0, inside, wx, wy, wd, mu);
-    m_External.Accumulate<true>(m_Is.data(), jj, m_Negated.data(), inside, n, wx, wy, wd, mu);
+#if DGI_DISPATCH_AVX2
+    static const bool avx2 = __builtin_cpu_supports("avx2");
+    if (avx2)
+    {
+      AccumulateAllAvx2(jj, inside, n, wx, wy, wd, mu);
+    }
+    else
+#endif
+    {
+      AccumulateAll(jj, inside, n, wx, wy, wd, mu);
+    }
     for (std::size_t q = 0; q < n; ++q)
     {
       const std::size_t p = m_Order[q];
@@ -531,7 +551,7 @@ private:
     /** Adds the discs' terms to the sums of pixels [begin, end); their weighted lengths too
      * if `VLength`. */
     template <bool VLength>
-    void
+    DGI_ALWAYS_INLINE void
     Accumulate(const Real * __restrict is, Real j, const Real * __restrict field, std::size_t begin, std::size_t end,
                Real wx, Real wy, Real wd, Real mu)
     {
@@ -568,6 +588,26 @@ private:
       }
     }
   };
+
+  /** The four sums of a row: internal and external discs over the inside and the outside
+   * pixels (the lengths where equation 4 needs them). */
+  DGI_ALWAYS_INLINE void
+  AccumulateAll(Real j, std::size_t inside, std::size_t n, Real wx, Real wy, Real wd, Real mu)
+  {
+    m_Internal.Accumulate<true>(m_Is.data(), j, m_Field.data(), 0, inside, wx, wy, wd, mu);
+    m_Internal.Accumulate<false>(m_Is.data(), j, m_Field.data(), inside, n, wx, wy, wd, mu);
+    m_External.Accumulate<false>(m_Is.data(), j, m_Negated.data(), 0, inside, wx, wy, wd, mu);
+    m_External.Accumulate<true>(m_Is.data(), j, m_Negated.data(), inside, n, wx, wy, wd, mu);
+  }
+#if DGI_DISPATCH_AVX2
+  /** The same loops compiled for AVX2 (eight floats a step), chosen at run time where the
+   * processor has it. Without FMA, which would round differently: both give the same bits. */
+  __attribute__((target("avx2"))) void
+  AccumulateAllAvx2(Real j, std::size_t inside, std::size_t n, Real wx, Real wy, Real wd, Real mu)
+  {
+    AccumulateAll(j, inside, n, wx, wy, wd, mu);
+  }
+#endif
 
   const std::vector<CorrespondingDisc> & m_Discs;
   const ChamferMetric<2> &               m_Metric;
@@ -634,31 +674,73 @@ enum class CorrespondenceFieldKind : uint8_t
 
 namespace correspondence_detail
 {
-/** The band of `self` (towards `other`): pixels where the section's or the projected
- * neighbour's distance exceeds -reach, and the field over its bounding box (empty where the
- * band is). Beyond the band the interpolated distance is negative whatever the correspondence
- * (a point's samples move by at most the largest vector). */
+/** How far a pair's correspondence can raise a ray's value (see FindBand): by at most
+ * t (1 - t) Slack at parameter t, Slack = reach (L_A + L_B), where a ray's moved samples are
+ * a - t c and b + (1 - t) c with |c| <= reach and L the sections' Lipschitz bounds; Margin, added
+ * to both plain distances, covers the field's bilinear cells at the band's edge (a point within
+ * a pixel's cell is within sqrt(2) pixels of it). */
+struct BandBound
+{
+  double Slack{ 0.0 };
+  double Margin{ 0.0 };
+
+  /** Whether a ray whose plain distances are dSelf at t = 0 and dOther at t = 1 (each raised
+   * by the margin) can be inside for some t in [0, 1]: the maximum of the concave (1 - t) dSelf
+   * + t dOther + t (1 - t) Slack. */
+  bool
+  CanBeInside(double dSelf, double dOther) const
+  {
+    const double a = dSelf + Margin;
+    const double b = dOther + Margin;
+    if (a >= 0.0 || b >= 0.0)
+    {
+      return true;
+    }
+    if (!(Slack > 0.0))
+    {
+      return false;
+    }
+    const double t = std::min(1.0, std::max(0.0, 0.5 + (b - a) / (2.0 * Slack)));
+    return (1.0 - t) * a + t * b + t * (1.0 - t) * Slack >= 0.0;
+  }
+};
+
+/** The band of `self` (towards `other`): the pixels whose ray to the projected neighbour can
+ * be inside at some t (BandBound::CanBeInside), and the field over its bounding box (empty
+ * where the band is). Beyond the band the interpolated distance is negative whatever the
+ * correspondence. `selfValues`: the section's distance at each pixel of the band (row-major
+ * over the section grid; other pixels unset). */
 inline CorrespondenceField
 FindBand(const SectionPose & self, const SectionPose & other, const section_math::Vec3 & direction,
-         const CrossSection & selfSection, const CrossSection & otherSection, double reach,
-         std::vector<unsigned char> & band)
+         const CrossSection & selfSection, const CrossSection & otherSection, const BandBound & bound,
+         std::vector<unsigned char> & band, std::vector<double> & selfValues)
 {
   const auto &               size = self.Size;
   std::array<std::size_t, 2> lo{ size[0], size[1] }, hi{ 0, 0 };
   band.assign(size[0] * size[1], 0);
+  selfValues.resize(size[0] * size[1]);
   const auto projection = SectionPairGeometry::ProjectionSteps(self, other, direction);
+  // Parallel sections of one grid project pixel onto pixel: read the neighbour directly.
+  const bool onPixels = projection.StepI[0] == 1.0 && projection.StepI[1] == 0.0 && projection.StepJ[0] == 0.0 &&
+                        projection.StepJ[1] == 1.0 && projection.Origin[0] == 0.0 && projection.Origin[1] == 0.0 &&
+                        other.Size == size;
   for (std::size_t j = 0; j < size[1]; ++j)
   {
     const double rowI = projection.Origin[0] + static_cast<double>(j) * projection.StepJ[0];
     const double rowJ = projection.Origin[1] + static_cast<double>(j) * projection.StepJ[1];
     for (std::size_t i = 0; i < size[0]; ++i)
     {
-      const double oi = rowI + static_cast<double>(i) * projection.StepI[0];
-      const double oj = rowJ + static_cast<double>(i) * projection.StepI[1];
-      if (selfSection.Sample(static_cast<double>(i), static_cast<double>(j)) > -reach ||
-          otherSection.Sample(oi, oj) > -reach)
+      const std::size_t p = i + j * size[0];
+      const double      v = selfSection.SampleAtPixel(i, j);
+      // The neighbour is read only where the section alone does not decide.
+      if (v + bound.Margin >= 0.0 ||
+          bound.CanBeInside(v,
+                            onPixels ? otherSection.SampleAtPixel(i, j)
+                                     : otherSection.Sample(rowI + static_cast<double>(i) * projection.StepI[0],
+                                                           rowJ + static_cast<double>(i) * projection.StepI[1])))
       {
-        band[i + j * size[0]] = 1;
+        band[p] = 1;
+        selfValues[p] = v;
         lo = { std::min(lo[0], i), std::min(lo[1], j) };
         hi = { std::max(hi[0], i + 1), std::max(hi[1], j + 1) };
       }
@@ -675,10 +757,11 @@ FindBand(const SectionPose & self, const SectionPose & other, const section_math
 template <typename TValue>
 CorrespondenceField
 FillBand(const SectionPose & self, const SectionPose & other, const section_math::Vec3 & direction,
-         const CrossSection & selfSection, const CrossSection & otherSection, double reach, TValue value)
+         const CrossSection & selfSection, const CrossSection & otherSection, const BandBound & bound, TValue value)
 {
   std::vector<unsigned char> band;
-  CorrespondenceField        field = FindBand(self, other, direction, selfSection, otherSection, reach, band);
+  std::vector<double>        selfValues;
+  CorrespondenceField field = FindBand(self, other, direction, selfSection, otherSection, bound, band, selfValues);
   for (std::size_t j = field.GetIndex()[1]; j < field.GetIndex()[1] + field.GetSize()[1]; ++j)
   {
     for (std::size_t i = field.GetIndex()[0]; i < field.GetIndex()[0] + field.GetSize()[0]; ++i)
@@ -697,11 +780,12 @@ FillBand(const SectionPose & self, const SectionPose & other, const section_math
 inline CorrespondenceField
 FillBandWithPointCorrespondence(const SectionPose & self, const SectionPose & other,
                                 const section_math::Vec3 & direction, const CrossSection & selfSection,
-                                const CrossSection & otherSection, double reach,
+                                const CrossSection & otherSection, const BandBound & bound,
                                 const std::vector<CorrespondingDisc> & discs, const ChamferMetric<2> & metric, double mu)
 {
   std::vector<unsigned char> band;
-  CorrespondenceField        field = FindBand(self, other, direction, selfSection, otherSection, reach, band);
+  std::vector<double>        selfValues;
+  CorrespondenceField field = FindBand(self, other, direction, selfSection, otherSection, bound, band, selfValues);
   PointCorrespondenceRows         rows(discs, metric, mu);
   std::vector<double>             is, dp;
   std::vector<section_math::Vec3> values;
@@ -711,10 +795,11 @@ FillBandWithPointCorrespondence(const SectionPose & self, const SectionPose & ot
     dp.clear();
     for (std::size_t i = field.GetIndex()[0]; i < field.GetIndex()[0] + field.GetSize()[0]; ++i)
     {
-      if (band[i + j * self.Size[0]])
+      const std::size_t p = i + j * self.Size[0];
+      if (band[p])
       {
         is.push_back(static_cast<double>(i));
-        dp.push_back(selfSection.Sample(static_cast<double>(i), static_cast<double>(j)));
+        dp.push_back(selfValues[p]);
       }
     }
     values.resize(is.size());
@@ -748,6 +833,12 @@ BuildPairCorrespondence(const CrossSection & sectionA, const CrossSection & sect
   const double              margin = bandMarginPixels * std::max({ poseA.Spacing[0], poseA.Spacing[1],
                                                                     poseB.Spacing[0], poseB.Spacing[1] });
 
+  const double lipschitz = sectionA.GetLipschitzBound() + sectionB.GetLipschitzBound();
+  auto         bandBound = [&](double reach) {
+    // The relative margin covers the rounding of the bound's terms.
+    return correspondence_detail::BandBound{ reach * lipschitz * (1.0 + 1e-6), margin };
+  };
+
   if (kind == CorrespondenceFieldKind::PointCorrespondence)
   {
     ComputeDiscCorrespondences(geometry, sectionA, sectionB, discsA, discsB);
@@ -764,10 +855,11 @@ BuildPairCorrespondence(const CrossSection & sectionA, const CrossSection & sect
     }
     if (reach > 0.0)
     {
-      result.OnA = correspondence_detail::FillBandWithPointCorrespondence(
-        poseA, poseB, direction, sectionA, sectionB, reach + margin, discsA, metricA, muA);
-      result.OnB = correspondence_detail::FillBandWithPointCorrespondence(
-        poseB, poseA, direction, sectionB, sectionA, reach + margin, discsB, metricB, muB);
+      const auto band = bandBound(reach);
+      result.OnA = correspondence_detail::FillBandWithPointCorrespondence(poseA, poseB, direction, sectionA,
+                                                                          sectionB, band, discsA, metricA, muA);
+      result.OnB = correspondence_detail::FillBandWithPointCorrespondence(poseB, poseA, direction, sectionB,
+                                                                          sectionA, band, discsB, metricB, muB);
     }
   }
   else
@@ -804,12 +896,12 @@ BuildPairCorrespondence(const CrossSection & sectionA, const CrossSection & sect
     if (reach > 0.0)
     {
       result.OnA = correspondence_detail::FillBand(
-        poseA, poseB, direction, sectionA, sectionB, reach + margin, [&](std::size_t i, std::size_t j) {
+        poseA, poseB, direction, sectionA, sectionB, bandBound(reach), [&](std::size_t i, std::size_t j) {
           return vector(poseA, poseB, sectionA, sectionB, discsA, discsB, metricA, metricB, muA, muB,
                         static_cast<double>(i), static_cast<double>(j));
         });
       result.OnB = correspondence_detail::FillBand(
-        poseB, poseA, direction, sectionB, sectionA, reach + margin, [&](std::size_t i, std::size_t j) {
+        poseB, poseA, direction, sectionB, sectionA, bandBound(reach), [&](std::size_t i, std::size_t j) {
           return vector(poseB, poseA, sectionB, sectionA, discsB, discsA, metricB, metricA, muB, muA,
                         static_cast<double>(i), static_cast<double>(j));
         });

@@ -316,8 +316,8 @@ public:
                                                                         : CorrespondenceFieldKind::PointCorrespondence;
       m_Correspondences.resize(nSections - 1);
       m_Bodies.resize(parameters.KeepIntersection ? nSections - 1 : 0);
-      threader->ParallelizeArray(
-        0,
+      ParallelizeInterleaved(
+        threader,
         nSections - 1,
         [&](SizeValueType k) {
           abortCheck();
@@ -473,6 +473,27 @@ public:
   }
 
 private:
+  /** fn(k) for k in [0, n) on the threader's work units, the jobs dealt to the units in turn
+   * (ours): ParallelizeArray hands each unit one contiguous run, and neighbouring sections cost
+   * alike, so a costly stretch of the stack would land on one unit. */
+  template <typename TFunction>
+  static void
+  ParallelizeInterleaved(MultiThreaderBase * threader, std::size_t n, TFunction fn, std::nullptr_t)
+  {
+    const std::size_t units =
+      std::max<std::size_t>(1, std::min<std::size_t>(n, static_cast<std::size_t>(threader->GetNumberOfWorkUnits())));
+    threader->ParallelizeArray(
+      0,
+      units,
+      [&](SizeValueType u) {
+        for (std::size_t k = static_cast<std::size_t>(u); k < n; k += units)
+        {
+          fn(static_cast<SizeValueType>(k));
+        }
+      },
+      nullptr);
+  }
+
   std::vector<TLabel>                                m_Labels;
   SectionSequence                                    m_Sequence;
   std::vector<CrossSection>                          m_Union;
