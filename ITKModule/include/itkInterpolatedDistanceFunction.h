@@ -460,12 +460,21 @@ public:
     return m_Labels.size();
   }
 
-  /** The label at x and the union distance, from a ray already computed for x. */
+  /** The two sections' distances at a ray's plain points, where already read. */
+  struct PlainSamples
+  {
+    double A{ 0.0 };
+    double B{ 0.0 };
+    bool   Valid{ false };
+  };
+
+  /** The label at x and the union distance, from a ray already computed for x (`samples`: its
+   * plain distances, if read). */
   TLabel
-  EvaluateOnRay(SectionSequence::Ray & ray, double & unionDistance) const
+  EvaluateOnRay(SectionSequence::Ray & ray, double & unionDistance, const PlainSamples & samples = PlainSamples()) const
   {
     const SectionSequence::Ray plain = ray;
-    unionDistance = this->UnionDistanceOnRay(ray, false);
+    unionDistance = this->UnionDistanceOnRay(ray, false, samples);
     if (!(unionDistance >= 0.0))
     {
       return TLabel{};
@@ -495,13 +504,14 @@ public:
           continue;
         }
         SectionSequence::Ray ray = SectionSequence::RayAt(row, stepA, stepB, static_cast<double>(s));
-        if (this->SurelyOutside(ray))
+        PlainSamples         samples;
+        if (this->SurelyOutside(ray, samples))
         {
           out[s] = TLabel{};
           continue;
         }
         double unionDistance;
-        out[s] = this->EvaluateOnRay(ray, unionDistance);
+        out[s] = this->EvaluateOnRay(ray, unionDistance, samples);
       }
       return;
     }
@@ -513,13 +523,14 @@ public:
       }
       const Vec3           x = section_math::Add(x0, section_math::Scale(dx, static_cast<double>(s)));
       SectionSequence::Ray ray;
-      if (!m_Sequence->ComputeRay(x, ray) || this->SurelyOutside(ray))
+      PlainSamples         samples;
+      if (!m_Sequence->ComputeRay(x, ray) || this->SurelyOutside(ray, samples))
       {
         out[s] = TLabel{};
         continue;
       }
       double unionDistance;
-      out[s] = this->EvaluateOnRay(ray, unionDistance);
+      out[s] = this->EvaluateOnRay(ray, unionDistance, samples);
     }
   }
 
@@ -539,7 +550,7 @@ private:
    * section's distance changes by at most its Lipschitz bound L per mm, so the moved value is at
    * most the plain one plus t (1 - t) |c| (L_A + L_B). */
   bool
-  SurelyOutside(const SectionSequence::Ray & ray) const
+  SurelyOutside(const SectionSequence::Ray & ray, PlainSamples & samples) const
   {
     if (!m_Guidance.Correspondence || m_Guidance.Centroid)
     {
@@ -549,12 +560,13 @@ private:
     const auto & a = (*m_Union)[ray.Pair];
     const auto & b = (*m_Union)[ray.Pair + 1];
     const double slack = ray.T * (1.0 - ray.T) * reach * (a.GetLipschitzBound() + b.GetLipschitzBound());
-    // The margin covers the rounding of the bound's terms.
-    return InterpolateAlongRay(ray, a, b) + slack * (1.0 + 1e-6) < -1e-6;
+    samples = { a.Sample(ray.A[0], ray.A[1]), b.Sample(ray.B[0], ray.B[1]), true };
+    // As InterpolateAlongRay; the margin covers the rounding of the bound's terms.
+    return (1.0 - ray.T) * samples.A + ray.T * samples.B + slack * (1.0 + 1e-6) < -1e-6;
   }
 
   double
-  UnionDistanceOnRay(SectionSequence::Ray & ray, bool exact) const
+  UnionDistanceOnRay(SectionSequence::Ray & ray, bool exact, const PlainSamples & samples = PlainSamples()) const
   {
     const auto & poses = m_Sequence->GetPoses();
     if (m_Guidance.Centroid)
@@ -580,12 +592,12 @@ private:
     {
       return moved;
     }
-    const double da = a.Sample(plain.A[0], plain.A[1]);
+    const double da = samples.Valid ? samples.A : a.Sample(plain.A[0], plain.A[1]);
     if (!(da > moved) || (!exact && da < 0.0))
     {
       return moved;
     }
-    const double both = std::min(da, b.Sample(plain.B[0], plain.B[1]));
+    const double both = std::min(da, samples.Valid ? samples.B : b.Sample(plain.B[0], plain.B[1]));
     if (both > moved && (*m_Guidance.Bodies)[ray.Pair].Contains(
                           (*m_Guidance.Regions)[ray.Pair].LabelAt(plain.A[0], plain.A[1]),
                           (*m_Guidance.Regions)[ray.Pair + 1].LabelAt(plain.B[0], plain.B[1])))

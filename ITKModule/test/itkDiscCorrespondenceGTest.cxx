@@ -430,6 +430,74 @@ TEST(PointCorrespondence, RowsSkipOnlyWhatIsOutside)
   EXPECT_GT(inside, 1000u);
 }
 
+TEST(PointCorrespondence, TheBandHoldsEveryPointThatCanBeInside)
+{
+  // The fields are filled only on the band, where a ray can be inside at some t; filled over
+  // the whole of both sections instead, every point of the pair keeps its label and the sign
+  // of its distance. A disc that moves 12 pixels and shrinks, and a bar that grows.
+  std::vector<SectionPose>  poses{ Pose(80, 40, 0.0), Pose(80, 40, 8.0) };
+  std::vector<CrossSection> sections{ Section(poses[0], { { 18, 20, 8 } }, { { 50, 5, 70, 12 } }),
+                                      Section(poses[1], { { 30, 21, 5 } }, { { 46, 4, 76, 18 } }) };
+  const itk::SectionSequence           sequence(poses);
+  std::vector<itk::PairCorrespondence> banded(1);
+  banded[0] = itk::BuildPairCorrespondence(sections[0], sections[1], Discs(sections[0]), Discs(sections[1]),
+                                           itk::CorrespondenceFieldKind::PointCorrespondence);
+  ASSERT_GT(banded[0].Reach, 3.0);
+  std::vector<itk::PairCorrespondence> whole = banded;
+  const itk::section_math::Vec3        direction = itk::section_math::Add(poses[0].Normal, poses[1].Normal);
+  const itk::ChamferMetric<2>          metric(Chamfer34, poses[0].Spacing);
+  const itk::correspondence_detail::BandBound everywhere{ 0.0, 1.0e9 };
+  whole[0].OnA = itk::correspondence_detail::FillBandWithPointCorrespondence(
+    poses[0], poses[1], direction, sections[0], sections[1], everywhere, banded[0].DiscsA, metric, 1.0);
+  whole[0].OnB = itk::correspondence_detail::FillBandWithPointCorrespondence(
+    poses[1], poses[0], direction, sections[1], sections[0], everywhere, banded[0].DiscsB, metric, 1.0);
+  whole[0].Reach = 0.5 * (whole[0].OnA.GetMaximumLength() + whole[0].OnB.GetMaximumLength());
+  // The band leaves out much of the sections, and the fields agree on it.
+  std::size_t outsideBand = 0;
+  for (std::size_t j = 0; j < 40; ++j)
+  {
+    for (std::size_t i = 0; i < 80; ++i)
+    {
+      const auto b = banded[0].OnA.Sample(static_cast<double>(i), static_cast<double>(j));
+      const auto w = whole[0].OnA.Sample(static_cast<double>(i), static_cast<double>(j));
+      if (b[0] == 0.0 && b[1] == 0.0 && (w[0] != 0.0 || w[1] != 0.0))
+      {
+        ++outsideBand;
+      }
+      else
+      {
+        ASSERT_NEAR(b[0], w[0], 1e-9) << i << ", " << j;
+        ASSERT_NEAR(b[1], w[1], 1e-9) << i << ", " << j;
+      }
+    }
+  }
+  EXPECT_GT(outsideBand, 800u);
+  itk::InterpolationGuidance bandedGuidance, wholeGuidance;
+  bandedGuidance.Correspondence = &banded;
+  wholeGuidance.Correspondence = &whole;
+  const itk::InterpolatedLabelFunction<unsigned char> bandedFunction(&sequence, &sections, { 1 }, nullptr,
+                                                                     bandedGuidance);
+  const itk::InterpolatedLabelFunction<unsigned char> wholeFunction(&sequence, &sections, { 1 }, nullptr,
+                                                                    wholeGuidance);
+  std::size_t inside = 0;
+  for (double z = 0.25; z < 8.0; z += 0.25)
+  {
+    for (double y = -0.5; y < 40.0; y += 0.75)
+    {
+      for (double x = -0.5; x < 80.0; x += 0.75)
+      {
+        double     db, dw;
+        const auto lb = bandedFunction.Evaluate({ x, y, z }, db);
+        const auto lw = wholeFunction.Evaluate({ x, y, z }, dw);
+        ASSERT_EQ(lb, lw) << x << ", " << y << ", " << z;
+        ASSERT_EQ(db >= 0.0, dw >= 0.0) << x << ", " << y << ", " << z;
+        inside += lb != 0;
+      }
+    }
+  }
+  EXPECT_GT(inside, 10000u);
+}
+
 TEST(RegionAlignment, MatchesShiftedTubeSectionsButNotABranching)
 {
   // An ellipse moved by 22 pixels (a thin tube at 70 degrees): matched, translation 22.
