@@ -915,4 +915,7 @@ BuildPairCorrespondence(const CrossSection & sectionA, const CrossSection & sect
 
 } // namespace itk
 
+#undef DGI_DISPATCH_AVX2
+#undef DGI_ALWAYS_INLINE
+
 #endif
