@@ -308,7 +308,8 @@ struct InterpolationGuidance
    * and (1 - t) c, could push such a point out where the sections change shape, which plain
    * shape-based interpolation never does (measured on the vertebrae at k=2, where a vertebra
    * shrinks by half between two sections: 1085 voxels of one slice inside both sections and the
-   * truth came out background; test/data/vb-seg_crop_z61-63.nii.gz). The interpolated distance is max(moved, min(d_A, d_B)).
+   * truth came out background; test/data/vb-seg_crop_z61-63.nii.gz). The interpolated distance
+   * is max(moved, min(d_A, d_B)).
    * Only where the point's regions on A and B are one body (Bodies): two bodies side by side
    * whose sections move towards each other overlap across the gap, and filling that lens would
    * join them. Needs Regions and Bodies. */
