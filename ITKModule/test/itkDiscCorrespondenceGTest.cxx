@@ -396,22 +396,38 @@ TEST(CrossSection, LipschitzBoundHolds)
   }
 }
 
+// Two 80x40 sections 8 mm apart, each a disc (x, y, radius) and a bar (x0, y0, x1, y1), and
+// the point correspondence of the pair.
+struct DiscAndBarPair
+{
+  DiscAndBarPair(const std::array<double, 3> & discA, const std::array<double, 4> & barA,
+                 const std::array<double, 3> & discB, const std::array<double, 4> & barB)
+    : Poses{ Pose(80, 40, 0.0), Pose(80, 40, 8.0) }
+    , Sections{ Section(Poses[0], { discA }, { barA }), Section(Poses[1], { discB }, { barB }) }
+    , Sequence(Poses)
+    , Pairs(1)
+  {
+    Pairs[0] = itk::BuildPairCorrespondence(Sections[0], Sections[1], Discs(Sections[0]), Discs(Sections[1]),
+                                            itk::CorrespondenceFieldKind::PointCorrespondence);
+  }
+
+  std::vector<SectionPose>             Poses;
+  std::vector<CrossSection>            Sections;
+  itk::SectionSequence                 Sequence;
+  std::vector<itk::PairCorrespondence> Pairs;
+};
+
 TEST(PointCorrespondence, RowsSkipOnlyWhatIsOutside)
 {
   // Rows skip the correspondence where the point is outside whatever it moves the samples to;
   // the labels equal those of the point-by-point evaluation, which never skips, on a pair whose
   // disc has moved 7 pixels and whose bar 2.
-  std::vector<SectionPose>  poses{ Pose(80, 40, 0.0), Pose(80, 40, 8.0) };
-  std::vector<CrossSection> sections{ Section(poses[0], { { 18, 20, 8 } }, { { 50, 5, 70, 12 } }),
-                                      Section(poses[1], { { 25, 21, 8 } }, { { 52, 6, 72, 13 } }) };
-  const itk::SectionSequence           sequence(poses);
-  std::vector<itk::PairCorrespondence> pairs(1);
-  pairs[0] = itk::BuildPairCorrespondence(sections[0], sections[1], Discs(sections[0]), Discs(sections[1]),
-                                          itk::CorrespondenceFieldKind::PointCorrespondence);
-  ASSERT_GT(pairs[0].Reach, 3.0);
+  DiscAndBarPair pair({ 18, 20, 8 }, { 50, 5, 70, 12 }, { 25, 21, 8 }, { 52, 6, 72, 13 });
+  ASSERT_GT(pair.Pairs[0].Reach, 3.0);
   itk::InterpolationGuidance guidance;
-  guidance.Correspondence = &pairs;
-  const itk::InterpolatedLabelFunction<unsigned char> function(&sequence, &sections, { 1 }, nullptr, guidance);
+  guidance.Correspondence = &pair.Pairs;
+  const itk::InterpolatedLabelFunction<unsigned char> function(&pair.Sequence, &pair.Sections, { 1 }, nullptr,
+                                                               guidance);
   std::size_t inside = 0;
   for (double z = 0.5; z < 8.0; z += 0.5)
   {
@@ -435,13 +451,11 @@ TEST(PointCorrespondence, TheBandHoldsEveryPointThatCanBeInside)
   // The fields are filled only on the band, where a ray can be inside at some t; filled over
   // the whole of both sections instead, every point of the pair keeps its label and the sign
   // of its distance. A disc that moves 12 pixels and shrinks, and a bar that grows.
-  std::vector<SectionPose>  poses{ Pose(80, 40, 0.0), Pose(80, 40, 8.0) };
-  std::vector<CrossSection> sections{ Section(poses[0], { { 18, 20, 8 } }, { { 50, 5, 70, 12 } }),
-                                      Section(poses[1], { { 30, 21, 5 } }, { { 46, 4, 76, 18 } }) };
-  const itk::SectionSequence           sequence(poses);
-  std::vector<itk::PairCorrespondence> banded(1);
-  banded[0] = itk::BuildPairCorrespondence(sections[0], sections[1], Discs(sections[0]), Discs(sections[1]),
-                                           itk::CorrespondenceFieldKind::PointCorrespondence);
+  DiscAndBarPair pair({ 18, 20, 8 }, { 50, 5, 70, 12 }, { 30, 21, 5 }, { 46, 4, 76, 18 });
+  const auto &   poses = pair.Poses;
+  const auto &   sections = pair.Sections;
+  const auto &   sequence = pair.Sequence;
+  std::vector<itk::PairCorrespondence> banded = pair.Pairs;
   ASSERT_GT(banded[0].Reach, 3.0);
   std::vector<itk::PairCorrespondence> whole = banded;
   const itk::section_math::Vec3        direction = itk::section_math::Add(poses[0].Normal, poses[1].Normal);
