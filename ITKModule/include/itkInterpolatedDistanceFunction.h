@@ -247,11 +247,18 @@ private:
   double                   m_Tolerance{ 1e-9 };
 };
 
+/** The blend of a ray's two section distances: (1 - t) dA + t dB. */
+inline double
+BlendAlongRay(const SectionSequence::Ray & ray, double dA, double dB)
+{
+  return (1.0 - ray.T) * dA + ray.T * dB;
+}
+
 /** Interpolated signed distance along a ray: (1 - t) d_A(a) + t d_B(b). */
 inline double
 InterpolateAlongRay(const SectionSequence::Ray & ray, const CrossSection & a, const CrossSection & b)
 {
-  return (1.0 - ray.T) * a.Sample(ray.A[0], ray.A[1]) + ray.T * b.Sample(ray.B[0], ray.B[1]);
+  return BlendAlongRay(ray, a.Sample(ray.A[0], ray.A[1]), b.Sample(ray.B[0], ray.B[1]));
 }
 
 /** Moves a ray's two sample points along the correspondence of its pair of sections (notes,
@@ -562,8 +569,8 @@ private:
     const auto & b = (*m_Union)[ray.Pair + 1];
     const double slack = ray.T * (1.0 - ray.T) * reach * (a.GetLipschitzBound() + b.GetLipschitzBound());
     samples = { a.Sample(ray.A[0], ray.A[1]), b.Sample(ray.B[0], ray.B[1]), true };
-    // As InterpolateAlongRay; the margin covers the rounding of the bound's terms.
-    return (1.0 - ray.T) * samples.A + ray.T * samples.B + slack * (1.0 + 1e-6) < -1e-6;
+    // The margin covers the rounding of the bound's terms.
+    return BlendAlongRay(ray, samples.A, samples.B) + slack * (1.0 + 1e-6) < -1e-6;
   }
 
   double

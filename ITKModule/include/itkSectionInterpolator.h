@@ -336,8 +336,7 @@ public:
           }
           m_Correspondences[k] = BuildPairCorrespondence(m_Union[k], m_Union[k + 1], std::move(discsA),
                                                          std::move(discsB), kind, parameters.BandMarginPixels);
-        },
-        nullptr);
+        });
       m_Guidance.Correspondence = &m_Correspondences;
       if (!m_Bodies.empty())
       {
@@ -478,7 +477,7 @@ private:
    * alike, so a costly stretch of the stack would land on one unit. */
   template <typename TFunction>
   static void
-  ParallelizeInterleaved(MultiThreaderBase * threader, std::size_t n, TFunction fn, std::nullptr_t)
+  ParallelizeInterleaved(MultiThreaderBase * threader, std::size_t n, TFunction fn)
   {
     const std::size_t units =
       std::max<std::size_t>(1, std::min<std::size_t>(n, static_cast<std::size_t>(threader->GetNumberOfWorkUnits())));
