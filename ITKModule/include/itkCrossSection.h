@@ -280,6 +280,12 @@ public:
     return m_Lipschitz;
   }
 
+  /** The distances over the box, first box index fastest (empty for an empty section). */
+  const float *
+  GetBoxData() const
+  {
+    return m_Distance.data();
+  }
   /** Distance at a pixel of the box (box coordinates). */
   float
   GetBoxValue(std::size_t i, std::size_t j) const

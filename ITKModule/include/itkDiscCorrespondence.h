@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <limits>
 #include <vector>
 
 // Run-time choice of an AVX2 build of the point-correspondence loop (GCC and Clang on x86
@@ -140,6 +141,8 @@ struct CorrespondingDisc
    * structures that touch, or follow each other along the stack like vertebrae, are not one
    * object moving). */
   unsigned int Label{ 0 };
+  /** The section region of the disc (AssignDiscRegions; -1: none or not assigned). */
+  int Region{ -1 };
 };
 
 /** Value of a section's field for a disc's kind: the signed distance for internal discs, its
@@ -185,6 +188,11 @@ ComputeDiscCorrespondences(const SectionPairGeometry &        geometry,
   {
     geometry.AToB(discsA[k].Disc.Centre[0], discsA[k].Disc.Centre[1], aOnB[k][0], aOnB[k][1]);
   }
+  // Where both discs of a pair have no prior, d_b depends on b alone and d_a on a alone: each is
+  // sampled once, on first use (NaN: not yet).
+  auto zero = [](const section_math::Vec3 & v) { return v[0] == 0.0 && v[1] == 0.0 && v[2] == 0.0; };
+  std::vector<double> plainDb(discsB.size(), std::numeric_limits<double>::quiet_NaN());
+  std::vector<double> plainDa(discsA.size(), std::numeric_limits<double>::quiet_NaN());
   std::vector<section_math::Vec3> sumA(discsA.size(), { 0.0, 0.0, 0.0 });
   std::vector<section_math::Vec3> sumB(discsB.size(), { 0.0, 0.0, 0.0 });
   std::vector<double>             weightA(discsA.size(), 0.0);
@@ -200,21 +208,37 @@ ComputeDiscCorrespondences(const SectionPairGeometry &        geometry,
         continue;
       }
       // Mean alignment prior of the pair, A -> B, in A's and B's pixel units.
-      const section_math::Vec3 s =
-        section_math::Scale(section_math::Sub(discsA[ka].Prior, discsB[kb].Prior), 0.5);
-      double sAi, sAj, sBi, sBj;
-      SectionPairGeometry::ToPixelVector(poseA, s, sAi, sAj);
-      SectionPairGeometry::ToPixelVector(poseB, s, sBi, sBj);
+      const bool noPrior = zero(discsA[ka].Prior) && zero(discsB[kb].Prior);
+      double     sAi = 0.0, sAj = 0.0, sBi = 0.0, sBj = 0.0;
+      if (!noPrior)
+      {
+        const section_math::Vec3 s =
+          section_math::Scale(section_math::Sub(discsA[ka].Prior, discsB[kb].Prior), 0.5);
+        SectionPairGeometry::ToPixelVector(poseA, s, sAi, sAj);
+        SectionPairGeometry::ToPixelVector(poseB, s, sBi, sBj);
+      }
       const double li = bOnA[kb][0] - sAi - a.Centre[0];
       const double lj = bOnA[kb][1] - sAj - a.Centre[1];
       const double length = metric.Length({ li, lj });
-      const double db = FieldForKind(sectionA, a.Internal, bOnA[kb][0] - sAi, bOnA[kb][1] - sAj);
+      auto         fieldAt = [&](std::vector<double> & cache, std::size_t k, const CrossSection & section, double i,
+                         double j) {
+        if (!noPrior)
+        {
+          return FieldForKind(section, a.Internal, i, j);
+        }
+        if (std::isnan(cache[k]))
+        {
+          cache[k] = FieldForKind(section, a.Internal, i, j);
+        }
+        return cache[k];
+      };
+      const double db = fieldAt(plainDb, kb, sectionA, bOnA[kb][0] - sAi, bOnA[kb][1] - sAj);
       const double ea = length - std::abs(a.Radius - db);
       if (!(ea < a.Radius))
       {
         continue;
       }
-      const double da = FieldForKind(sectionB, b.Internal, aOnB[ka][0] + sBi, aOnB[ka][1] + sBj);
+      const double da = fieldAt(plainDa, ka, sectionB, aOnB[ka][0] + sBi, aOnB[ka][1] + sBj);
       const double eb = length - std::abs(b.Radius - da);
       if (!(eb < b.Radius))
       {
@@ -462,6 +486,7 @@ public:
         t.Vector[c].push_back(static_cast<Real>(d.Vector[c]));
       }
     }
+    m_Third = m_Internal.HasThirdComponent() || m_External.HasThirdComponent();
   }
 
   /** The point correspondence at pixels (is[p], j), p < n, whose section distances are dp[p]. */
@@ -548,9 +573,17 @@ private:
       }
     }
 
+    /** Whether any vector has a third component (none for sections across the third axis,
+     * whose third sums then stay zero without being added to). */
+    bool
+    HasThirdComponent() const
+    {
+      return std::any_of(Vector[2].begin(), Vector[2].end(), [](Real v) { return v != Real{ 0 }; });
+    }
+
     /** Adds the discs' terms to the sums of pixels [begin, end); their weighted lengths too
-     * if `VLength`. */
-    template <bool VLength>
+     * if `VLength`, the third components if `VThird`. */
+    template <bool VLength, bool VThird>
     DGI_ALWAYS_INLINE void
     Accumulate(const Real * __restrict is, Real j, const Real * __restrict field, std::size_t begin, std::size_t end,
                Real wx, Real wy, Real wd, Real mu)
@@ -583,7 +616,10 @@ private:
           }
           sx[p] += vx * w;
           sy[p] += vy * w;
-          sz[p] += vz * w;
+          if (VThird)
+          {
+            sz[p] += vz * w;
+          }
         }
       }
     }
@@ -591,13 +627,26 @@ private:
 
   /** The four sums of a row: internal and external discs over the inside and the outside
    * pixels (the lengths where equation 4 needs them). */
+  template <bool VThird>
   DGI_ALWAYS_INLINE void
   AccumulateAll(Real j, std::size_t inside, std::size_t n, Real wx, Real wy, Real wd, Real mu)
   {
-    m_Internal.Accumulate<true>(m_Is.data(), j, m_Field.data(), 0, inside, wx, wy, wd, mu);
-    m_Internal.Accumulate<false>(m_Is.data(), j, m_Field.data(), inside, n, wx, wy, wd, mu);
-    m_External.Accumulate<false>(m_Is.data(), j, m_Negated.data(), 0, inside, wx, wy, wd, mu);
-    m_External.Accumulate<true>(m_Is.data(), j, m_Negated.data(), inside, n, wx, wy, wd, mu);
+    m_Internal.Accumulate<true, VThird>(m_Is.data(), j, m_Field.data(), 0, inside, wx, wy, wd, mu);
+    m_Internal.Accumulate<false, VThird>(m_Is.data(), j, m_Field.data(), inside, n, wx, wy, wd, mu);
+    m_External.Accumulate<false, VThird>(m_Is.data(), j, m_Negated.data(), 0, inside, wx, wy, wd, mu);
+    m_External.Accumulate<true, VThird>(m_Is.data(), j, m_Negated.data(), inside, n, wx, wy, wd, mu);
+  }
+  DGI_ALWAYS_INLINE void
+  AccumulateAll(Real j, std::size_t inside, std::size_t n, Real wx, Real wy, Real wd, Real mu)
+  {
+    if (m_Third)
+    {
+      AccumulateAll<true>(j, inside, n, wx, wy, wd, mu);
+    }
+    else
+    {
+      AccumulateAll<false>(j, inside, n, wx, wy, wd, mu);
+    }
   }
 #if DGI_DISPATCH_AVX2
   /** The same loops compiled for AVX2 (eight floats a step), chosen at run time where the
@@ -613,6 +662,7 @@ private:
   const ChamferMetric<2> &               m_Metric;
   double                                 m_Mu;
   bool                                   m_Fast{ false };
+  bool                                   m_Third{ true };
   double                                 m_WeightX{ 1.0 }, m_WeightY{ 1.0 }, m_WeightDiagonal{ 1.0 };
   Table                                  m_Internal, m_External;
   std::vector<Real>                      m_Is, m_Field, m_Negated;
@@ -700,6 +750,12 @@ struct BandBound
     {
       return false;
     }
+    // The maximum is at most max(a, b) + Slack / 4: far from both objects, no division (the
+    // relative margin keeps the answer the formula's below).
+    if (std::max(a, b) + 0.25 * Slack < -1e-12 * (std::abs(a) + std::abs(b) + Slack))
+    {
+      return false;
+    }
     const double t = std::min(1.0, std::max(0.0, 0.5 + (b - a) / (2.0 * Slack)));
     return (1.0 - t) * a + t * b + t * (1.0 - t) * Slack >= 0.0;
   }
@@ -724,25 +780,51 @@ FindBand(const SectionPose & self, const SectionPose & other, const section_math
   const bool onPixels = projection.StepI[0] == 1.0 && projection.StepI[1] == 0.0 && projection.StepJ[0] == 0.0 &&
                         projection.StepJ[1] == 1.0 && projection.Origin[0] == 0.0 && projection.Origin[1] == 0.0 &&
                         other.Size == size;
-  for (std::size_t j = 0; j < size[1]; ++j)
+  auto take = [&](std::size_t p, std::size_t i, std::size_t j, double v) {
+    band[p] = 1;
+    selfValues[p] = v;
+    lo = { std::min(lo[0], i), std::min(lo[1], j) };
+    hi = { std::max(hi[0], i + 1), std::max(hi[1], j + 1) };
+  };
+  // ... and where both sections' boxes are the whole grid, straight from their boxes.
+  auto wholeGrid = [&size](const CrossSection & c) {
+    return !c.IsEmpty() && c.GetBoxIndex()[0] == 0 && c.GetBoxIndex()[1] == 0 && c.GetBoxSize() == size;
+  };
+  if (onPixels && wholeGrid(selfSection) && wholeGrid(otherSection))
   {
-    const double rowI = projection.Origin[0] + static_cast<double>(j) * projection.StepJ[0];
-    const double rowJ = projection.Origin[1] + static_cast<double>(j) * projection.StepJ[1];
-    for (std::size_t i = 0; i < size[0]; ++i)
+    const float * selfData = selfSection.GetBoxData();
+    const float * otherData = otherSection.GetBoxData();
+    for (std::size_t j = 0, p = 0; j < size[1]; ++j)
     {
-      const std::size_t p = i + j * size[0];
-      const double      v = selfSection.SampleAtPixel(i, j);
-      // The neighbour is read only where the section alone does not decide.
-      if (v + bound.Margin >= 0.0 ||
-          bound.CanBeInside(v,
-                            onPixels ? otherSection.SampleAtPixel(i, j)
-                                     : otherSection.Sample(rowI + static_cast<double>(i) * projection.StepI[0],
-                                                           rowJ + static_cast<double>(i) * projection.StepI[1])))
+      for (std::size_t i = 0; i < size[0]; ++i, ++p)
       {
-        band[p] = 1;
-        selfValues[p] = v;
-        lo = { std::min(lo[0], i), std::min(lo[1], j) };
-        hi = { std::max(hi[0], i + 1), std::max(hi[1], j + 1) };
+        const double v = selfData[p];
+        if (v + bound.Margin >= 0.0 || bound.CanBeInside(v, otherData[p]))
+        {
+          take(p, i, j, v);
+        }
+      }
+    }
+  }
+  else
+  {
+    for (std::size_t j = 0; j < size[1]; ++j)
+    {
+      const double rowI = projection.Origin[0] + static_cast<double>(j) * projection.StepJ[0];
+      const double rowJ = projection.Origin[1] + static_cast<double>(j) * projection.StepJ[1];
+      for (std::size_t i = 0; i < size[0]; ++i)
+      {
+        const std::size_t p = i + j * size[0];
+        const double      v = selfSection.SampleAtPixel(i, j);
+        // The neighbour is read only where the section alone does not decide.
+        if (v + bound.Margin >= 0.0 ||
+            bound.CanBeInside(v,
+                              onPixels ? otherSection.SampleAtPixel(i, j)
+                                       : otherSection.Sample(rowI + static_cast<double>(i) * projection.StepI[0],
+                                                             rowJ + static_cast<double>(i) * projection.StepI[1])))
+        {
+          take(p, i, j, v);
+        }
       }
     }
   }

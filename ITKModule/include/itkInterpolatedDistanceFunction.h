@@ -587,6 +587,12 @@ private:
     {
       return InterpolateAlongRay(ray, a, b);
     }
+    // On a section (t = 0 or 1) the other section weighs zero, so the moved ray gives the plain
+    // value (up to the sign of a zero): no correspondence to read.
+    if (ray.T == 0.0 || ray.T == 1.0)
+    {
+      return samples.Valid ? BlendAlongRay(ray, samples.A, samples.B) : InterpolateAlongRay(ray, a, b);
+    }
     const SectionSequence::Ray plain = ray;
     ApplyCorrespondence(ray, (*m_Guidance.Correspondence)[ray.Pair], poses[ray.Pair], poses[ray.Pair + 1],
                         m_Guidance.MaximumSlope);

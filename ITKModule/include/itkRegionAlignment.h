@@ -502,20 +502,30 @@ private:
   std::size_t                m_NB{ 0 };
 };
 
-/** Sets the prior of every disc: the translation of the matched region it lies in (internal
- * discs) or nearest to (external discs), towards the other section; zero where that region
- * has no match. `towardsB` is false for B's discs (the prior then points towards A). */
+/** The region of every disc of a section, once per section (the same for both of its
+ * pairs): the region it lies in (internal discs) or is nearest to (external discs). */
 inline void
-SetAlignmentPriors(std::vector<CorrespondingDisc> & discs, const SectionRegions & regions,
-                   const std::vector<RegionMatch> & matches, const std::array<double, 2> & spacing, bool towardsB)
+AssignDiscRegions(std::vector<CorrespondingDisc> & discs, const SectionRegions & regions,
+                  const std::array<double, 2> & spacing)
+{
+  for (auto & d : discs)
+  {
+    d.Region = regions.Nearest(d.Disc.Centre[0], d.Disc.Centre[1], spacing);
+  }
+}
+
+/** Sets the prior of every disc: the translation of the matched region of the disc's region
+ * (AssignDiscRegions), towards the other section; zero where that region has no match.
+ * `towardsB` is false for B's discs (the prior then points towards A). */
+inline void
+SetAlignmentPriors(std::vector<CorrespondingDisc> & discs, const std::vector<RegionMatch> & matches, bool towardsB)
 {
   for (auto & d : discs)
   {
     d.Prior = { 0.0, 0.0, 0.0 };
-    const int region = regions.Nearest(d.Disc.Centre[0], d.Disc.Centre[1], spacing);
     for (const auto & m : matches)
     {
-      if ((towardsB ? m.RegionA : m.RegionB) == region && region >= 0)
+      if ((towardsB ? m.RegionA : m.RegionB) == d.Region && d.Region >= 0)
       {
         d.Prior = towardsB ? m.Translation : section_math::Scale(m.Translation, -1.0);
       }

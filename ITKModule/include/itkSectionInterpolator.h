@@ -300,6 +300,10 @@ public:
                 region.StructureLabel = most != votes.end() ? static_cast<unsigned int>(most->first + 1) : 0u;
               }
             }
+            if (aligned)
+            {
+              AssignDiscRegions(discs[k], regions[k], pose.Spacing);
+            }
           }
         },
         nullptr);
@@ -331,8 +335,8 @@ public:
           {
             const auto matches =
               MatchRegions(m_Union[k], regions[k], m_Union[k + 1], regions[k + 1], parameters.Alignment);
-            SetAlignmentPriors(discsA, regions[k], matches, poses[k].Spacing, true);
-            SetAlignmentPriors(discsB, regions[k + 1], matches, poses[k + 1].Spacing, false);
+            SetAlignmentPriors(discsA, matches, true);
+            SetAlignmentPriors(discsB, matches, false);
           }
           m_Correspondences[k] = BuildPairCorrespondence(m_Union[k], m_Union[k + 1], std::move(discsA),
                                                          std::move(discsB), kind, parameters.BandMarginPixels);
