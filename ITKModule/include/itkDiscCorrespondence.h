@@ -281,18 +281,31 @@ ComputeDiscCorrespondences(const SectionPairGeometry &        geometry,
 /** \class CorrespondenceField
  * \brief A 2-D field of physical in-plane vectors on (a box of) a section grid: the point
  * correspondence towards the neighbouring section. Zero outside the band where it was
- * computed. */
+ * computed. Where every vector has one physical component zero (parallel sections across an
+ * image axis), that component is not stored (`zeroComponent`, -1: none): a third less memory,
+ * the same values. */
 class CorrespondenceField
 {
 public:
   using Vec3 = section_math::Vec3;
 
   CorrespondenceField() = default;
-  CorrespondenceField(const std::array<std::size_t, 2> & index, const std::array<std::size_t, 2> & size)
+  CorrespondenceField(const std::array<std::size_t, 2> & index, const std::array<std::size_t, 2> & size,
+                      int zeroComponent = -1)
     : m_Index(index)
     , m_Size(size)
-    , m_Data(3 * size[0] * size[1], 0.0f)
-  {}
+    , m_Zero(zeroComponent >= 0 && zeroComponent < 3 ? zeroComponent : -1)
+    , m_Stride(m_Zero >= 0 ? 2 : 3)
+    , m_Data(m_Stride * size[0] * size[1], 0.0f)
+  {
+    for (unsigned int c = 0, k = 0; c < 3; ++c)
+    {
+      if (static_cast<int>(c) != m_Zero)
+      {
+        m_Stored[k++] = c;
+      }
+    }
+  }
 
   bool
   IsEmpty() const
@@ -304,10 +317,14 @@ public:
   GetMaximumLength() const
   {
     double longest = 0.0;
-    for (std::size_t k = 0; k + 2 < m_Data.size(); k += 3)
+    for (std::size_t k = 0; k + m_Stride - 1 < m_Data.size(); k += m_Stride)
     {
-      const double x = m_Data[k], y = m_Data[k + 1], z = m_Data[k + 2];
-      longest = std::max(longest, x * x + y * y + z * z);
+      double squared = 0.0;
+      for (std::size_t c = 0; c < m_Stride; ++c)
+      {
+        squared += static_cast<double>(m_Data[k + c]) * m_Data[k + c];
+      }
+      longest = std::max(longest, squared);
     }
     return std::sqrt(longest);
   }
@@ -322,19 +339,20 @@ public:
     return m_Size;
   }
 
+  /** Stores v at pixel (i, j) of the box; its unstored component, if any, must be zero. */
   void
   Set(std::size_t i, std::size_t j, const Vec3 & v)
   {
-    float * p = &m_Data[3 * ((i - m_Index[0]) + (j - m_Index[1]) * m_Size[0])];
-    p[0] = static_cast<float>(v[0]);
-    p[1] = static_cast<float>(v[1]);
-    p[2] = static_cast<float>(v[2]);
+    float * p = &m_Data[m_Stride * ((i - m_Index[0]) + (j - m_Index[1]) * m_Size[0])];
+    for (std::size_t c = 0; c < m_Stride; ++c)
+    {
+      p[c] = static_cast<float>(v[m_Stored[c]]);
+    }
   }
   Vec3
   Get(std::size_t i, std::size_t j) const
   {
-    const float * p = &m_Data[3 * ((i - m_Index[0]) + (j - m_Index[1]) * m_Size[0])];
-    return { p[0], p[1], p[2] };
+    return this->At(m_Stride * ((i - m_Index[0]) + (j - m_Index[1]) * m_Size[0]));
   }
 
   /** Bilinear at continuous pixel coordinates of the section grid; zero outside the box. */
@@ -363,21 +381,38 @@ public:
     const std::size_t w = m_Size[0];
     if (fx == 0.0 && fy == 0.0)
     {
-      const float * p = &m_Data[3 * (i0 + j0 * w)];
-      return { p[0], p[1], p[2] }; // on a pixel: the same value
+      return this->At(m_Stride * (i0 + j0 * w)); // on a pixel: the same value
     }
-    for (unsigned int c = 0; c < 3; ++c)
+    const float * d00 = &m_Data[m_Stride * (i0 + j0 * w)];
+    const float * d10 = &m_Data[m_Stride * (i1 + j0 * w)];
+    const float * d01 = &m_Data[m_Stride * (i0 + j1 * w)];
+    const float * d11 = &m_Data[m_Stride * (i1 + j1 * w)];
+    for (std::size_t c = 0; c < m_Stride; ++c)
     {
-      v[c] = (1.0 - fy) * ((1.0 - fx) * m_Data[3 * (i0 + j0 * w) + c] + fx * m_Data[3 * (i1 + j0 * w) + c]) +
-             fy * ((1.0 - fx) * m_Data[3 * (i0 + j1 * w) + c] + fx * m_Data[3 * (i1 + j1 * w) + c]);
+      v[m_Stored[c]] =
+        (1.0 - fy) * ((1.0 - fx) * d00[c] + fx * d10[c]) + fy * ((1.0 - fx) * d01[c] + fx * d11[c]);
     }
     return v;
   }
 
 private:
-  std::array<std::size_t, 2> m_Index{ { 0, 0 } };
-  std::array<std::size_t, 2> m_Size{ { 0, 0 } };
-  std::vector<float>         m_Data;
+  Vec3
+  At(std::size_t offset) const
+  {
+    Vec3 v{ 0.0, 0.0, 0.0 };
+    for (std::size_t c = 0; c < m_Stride; ++c)
+    {
+      v[m_Stored[c]] = m_Data[offset + c];
+    }
+    return v;
+  }
+
+  std::array<std::size_t, 2>  m_Index{ { 0, 0 } };
+  std::array<std::size_t, 2>  m_Size{ { 0, 0 } };
+  int                         m_Zero{ -1 };
+  std::size_t                 m_Stride{ 3 };
+  std::array<unsigned int, 3> m_Stored{ { 0, 1, 2 } };
+  std::vector<float>          m_Data;
 };
 
 namespace correspondence_detail
@@ -765,11 +800,13 @@ struct BandBound
  * be inside at some t (BandBound::CanBeInside), and the field over its bounding box (empty
  * where the band is). Beyond the band the interpolated distance is negative whatever the
  * correspondence. `selfValues`: the section's distance at each pixel of the band (row-major
- * over the section grid; other pixels unset). */
+ * over the section grid; other pixels unset). `inPlaneValues`: the field will hold sums of
+ * vectors along the two planes' axes, so a physical component that both planes lack is not
+ * stored (CorrespondenceField). */
 inline CorrespondenceField
 FindBand(const SectionPose & self, const SectionPose & other, const section_math::Vec3 & direction,
          const CrossSection & selfSection, const CrossSection & otherSection, const BandBound & bound,
-         std::vector<unsigned char> & band, std::vector<double> & selfValues)
+         std::vector<unsigned char> & band, std::vector<double> & selfValues, bool inPlaneValues)
 {
   const auto &               size = self.Size;
   std::array<std::size_t, 2> lo{ size[0], size[1] }, hi{ 0, 0 };
@@ -832,8 +869,35 @@ FindBand(const SectionPose & self, const SectionPose & other, const section_math
   {
     return CorrespondenceField();
   }
-  return CorrespondenceField(lo, { hi[0] - lo[0], hi[1] - lo[1] });
+  // With `inPlaneValues` (sums of vectors along the two planes' axes), a physical axis across
+  // both planes is one along which every value is zero.
+  int zero = -1;
+  for (unsigned int c = 0; c < 3 && inPlaneValues && zero < 0; ++c)
+  {
+    if (self.Axis[0][c] == 0.0 && self.Axis[1][c] == 0.0 && other.Axis[0][c] == 0.0 && other.Axis[1][c] == 0.0)
+    {
+      zero = static_cast<int>(c);
+    }
+  }
+  return CorrespondenceField(lo, { hi[0] - lo[0], hi[1] - lo[1] }, zero);
 }
+
+/** The band and distances of FindBand, kept per thread from one field to the next (ours, for
+ * speed): made afresh for each of a run's fields they kept landing on new pages, and a first
+ * run in a fresh process pays a page fault for each (some microseconds on a virtual machine;
+ * measured on the headsq skull, a fifth of the disc-aligned run's faults). */
+struct BandScratch
+{
+  std::vector<unsigned char> Band;
+  std::vector<double>        SelfValues;
+
+  static BandScratch &
+  OfThisThread()
+  {
+    thread_local BandScratch scratch;
+    return scratch;
+  }
+};
 
 /** The field of `self` on its band, value(i, j) at each band pixel. */
 template <typename TValue>
@@ -841,9 +905,11 @@ CorrespondenceField
 FillBand(const SectionPose & self, const SectionPose & other, const section_math::Vec3 & direction,
          const CrossSection & selfSection, const CrossSection & otherSection, const BandBound & bound, TValue value)
 {
-  std::vector<unsigned char> band;
-  std::vector<double>        selfValues;
-  CorrespondenceField field = FindBand(self, other, direction, selfSection, otherSection, bound, band, selfValues);
+  BandScratch &               scratch = BandScratch::OfThisThread();
+  std::vector<unsigned char> & band = scratch.Band;
+  std::vector<double> &        selfValues = scratch.SelfValues;
+  CorrespondenceField field =
+    FindBand(self, other, direction, selfSection, otherSection, bound, band, selfValues, false);
   for (std::size_t j = field.GetIndex()[1]; j < field.GetIndex()[1] + field.GetSize()[1]; ++j)
   {
     for (std::size_t i = field.GetIndex()[0]; i < field.GetIndex()[0] + field.GetSize()[0]; ++i)
@@ -865,9 +931,11 @@ FillBandWithPointCorrespondence(const SectionPose & self, const SectionPose & ot
                                 const CrossSection & otherSection, const BandBound & bound,
                                 const std::vector<CorrespondingDisc> & discs, const ChamferMetric<2> & metric, double mu)
 {
-  std::vector<unsigned char> band;
-  std::vector<double>        selfValues;
-  CorrespondenceField field = FindBand(self, other, direction, selfSection, otherSection, bound, band, selfValues);
+  BandScratch &               scratch = BandScratch::OfThisThread();
+  std::vector<unsigned char> & band = scratch.Band;
+  std::vector<double> &        selfValues = scratch.SelfValues;
+  CorrespondenceField field =
+    FindBand(self, other, direction, selfSection, otherSection, bound, band, selfValues, true);
   PointCorrespondenceRows         rows(discs, metric, mu);
   std::vector<double>             is, dp;
   std::vector<section_math::Vec3> values;

@@ -8,6 +8,7 @@
 #include "itkCrossSection.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <vector>
 
@@ -92,7 +93,11 @@ ExtractMaximalDiscs(const CrossSection & section, const MaximalDiscParameters & 
     }
   }
   const double keep = 1.0 - parameters.RidgeTolerance;
-  std::vector<MaximalDisc> candidates[2];
+  // Candidates per kind, kept per thread from one section to the next (ours, as BandScratch:
+  // fewer first touches of new pages).
+  thread_local std::array<std::vector<MaximalDisc>, 2> candidates;
+  candidates[0].clear();
+  candidates[1].clear();
   // Pixels at least `stepReach` from the box's edge have every neighbour inside it: read directly.
   const float * data = section.GetBoxData();
   long          stepReach = 0;
