@@ -884,8 +884,8 @@ FindBand(const SectionPose & self, const SectionPose & other, const section_math
 
 /** The band and distances of FindBand, kept per thread from one field to the next (ours, for
  * speed): made afresh for each of a run's fields they kept landing on new pages, and a first
- * run in a fresh process pays a page fault for each (some microseconds on a virtual machine;
- * measured on the headsq skull, a fifth of the disc-aligned run's faults). */
+ * run in a fresh process pays a page fault for each new page (some microseconds on a virtual
+ * machine). */
 struct BandScratch
 {
   std::vector<unsigned char> Band;
