@@ -99,12 +99,13 @@ ExtractMaximalDiscs(const CrossSection & section, const MaximalDiscParameters & 
   candidates[0].clear();
   candidates[1].clear();
   // Pixels at least `stepReach` from the box's edge have every neighbour inside it: read directly.
-  const float * data = section.GetBoxData();
-  long          stepReach = 0;
+  const float *               data = section.GetBoxData();
+  long                        stepReach = 0;
   std::vector<std::ptrdiff_t> offsets;
   for (const auto & step : metric.GetSteps())
   {
-    stepReach = std::max({ stepReach, std::abs(static_cast<long>(step.offset[0])), std::abs(static_cast<long>(step.offset[1])) });
+    stepReach = std::max(
+      { stepReach, std::abs(static_cast<long>(step.offset[0])), std::abs(static_cast<long>(step.offset[1])) });
     offsets.push_back(static_cast<std::ptrdiff_t>(step.offset[0]) +
                       static_cast<std::ptrdiff_t>(step.offset[1]) * static_cast<std::ptrdiff_t>(size[0]));
   }
@@ -116,7 +117,7 @@ ExtractMaximalDiscs(const CrossSection & section, const MaximalDiscParameters & 
     {
       const std::size_t p = i + j * size[0];
       const double      v = data[p];
-      const bool   internal = v > 0.0;
+      const bool        internal = v > 0.0;
       if (!internal && (!parameters.External || i < lo[0] || j < lo[1] || i >= hi[0] || j >= hi[1]))
       {
         continue;
@@ -207,7 +208,8 @@ ExtractMaximalDiscs(const CrossSection & section, const MaximalDiscParameters & 
     }
     std::vector<std::vector<std::size_t>> grid(cells[0] * cells[1]);
     auto cellOf = [&](const MaximalDisc & c, unsigned int d) {
-      return std::min(cells[d] - 1, static_cast<std::size_t>((c.Centre[d] - static_cast<double>(index[d])) / cell[d]));
+      return std::min(cells[d] - 1,
+                      static_cast<std::size_t>((c.Centre[d] - static_cast<double>(index[d])) / cell[d]));
     };
     // Discs below the minimum radius are kept only where no kept disc is near (within its
     // coverage plus twice the minimum radius): a region too small for any larger disc, such as
