@@ -10,7 +10,6 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
-#include <limits>
 #include <vector>
 
 // Run-time choice of an AVX2 build of the point-correspondence loop (GCC and Clang on x86
@@ -188,11 +187,19 @@ ComputeDiscCorrespondences(const SectionPairGeometry &        geometry,
   {
     geometry.AToB(discsA[k].Disc.Centre[0], discsA[k].Disc.Centre[1], aOnB[k][0], aOnB[k][1]);
   }
-  // Where both discs of a pair have no prior, d_b depends on b alone and d_a on a alone: each is
-  // sampled once, on first use (NaN: not yet).
+  // Where both discs of a pair have no prior, d_b depends on b alone and d_a on a alone: each
+  // disc's distance on the other section, sampled once.
   auto zero = [](const section_math::Vec3 & v) { return v[0] == 0.0 && v[1] == 0.0 && v[2] == 0.0; };
-  std::vector<double> plainDb(discsB.size(), std::numeric_limits<double>::quiet_NaN());
-  std::vector<double> plainDa(discsA.size(), std::numeric_limits<double>::quiet_NaN());
+  std::vector<double> plainDb(discsB.size());
+  for (std::size_t k = 0; k < discsB.size(); ++k)
+  {
+    plainDb[k] = FieldForKind(sectionA, discsB[k].Disc.Internal, bOnA[k][0], bOnA[k][1]);
+  }
+  std::vector<double> plainDa(discsA.size());
+  for (std::size_t k = 0; k < discsA.size(); ++k)
+  {
+    plainDa[k] = FieldForKind(sectionB, discsA[k].Disc.Internal, aOnB[k][0], aOnB[k][1]);
+  }
   std::vector<section_math::Vec3> sumA(discsA.size(), { 0.0, 0.0, 0.0 });
   std::vector<section_math::Vec3> sumB(discsB.size(), { 0.0, 0.0, 0.0 });
   std::vector<double>             weightA(discsA.size(), 0.0);
@@ -220,25 +227,15 @@ ComputeDiscCorrespondences(const SectionPairGeometry &        geometry,
       const double li = bOnA[kb][0] - sAi - a.Centre[0];
       const double lj = bOnA[kb][1] - sAj - a.Centre[1];
       const double length = metric.Length({ li, lj });
-      auto         fieldAt = [&](std::vector<double> & cache, std::size_t k, const CrossSection & section, double i,
-                         double j) {
-        if (!noPrior)
-        {
-          return FieldForKind(section, a.Internal, i, j);
-        }
-        if (std::isnan(cache[k]))
-        {
-          cache[k] = FieldForKind(section, a.Internal, i, j);
-        }
-        return cache[k];
-      };
-      const double db = fieldAt(plainDb, kb, sectionA, bOnA[kb][0] - sAi, bOnA[kb][1] - sAj);
+      const double db =
+        noPrior ? plainDb[kb] : FieldForKind(sectionA, a.Internal, bOnA[kb][0] - sAi, bOnA[kb][1] - sAj);
       const double ea = length - std::abs(a.Radius - db);
       if (!(ea < a.Radius))
       {
         continue;
       }
-      const double da = fieldAt(plainDa, ka, sectionB, aOnB[ka][0] + sBi, aOnB[ka][1] + sBj);
+      const double da =
+        noPrior ? plainDa[ka] : FieldForKind(sectionB, b.Internal, aOnB[ka][0] + sBi, aOnB[ka][1] + sBj);
       const double eb = length - std::abs(b.Radius - da);
       if (!(eb < b.Radius))
       {
@@ -782,12 +779,6 @@ struct BandBound
       return true;
     }
     if (!(Slack > 0.0))
-    {
-      return false;
-    }
-    // The maximum is at most max(a, b) + Slack / 4: far from both objects, no division (the
-    // relative margin keeps the answer the formula's below).
-    if (std::max(a, b) + 0.25 * Slack < -1e-12 * (std::abs(a) + std::abs(b) + Slack))
     {
       return false;
     }

@@ -98,69 +98,38 @@ ExtractMaximalDiscs(const CrossSection & section, const MaximalDiscParameters & 
   thread_local std::array<std::vector<MaximalDisc>, 2> candidates;
   candidates[0].clear();
   candidates[1].clear();
-  // Pixels at least `stepReach` from the box's edge have every neighbour inside it: read directly.
-  const float *               data = section.GetBoxData();
-  long                        stepReach = 0;
-  std::vector<std::ptrdiff_t> offsets;
-  for (const auto & step : metric.GetSteps())
-  {
-    stepReach = std::max(
-      { stepReach, std::abs(static_cast<long>(step.offset[0])), std::abs(static_cast<long>(step.offset[1])) });
-    offsets.push_back(static_cast<std::ptrdiff_t>(step.offset[0]) +
-                      static_cast<std::ptrdiff_t>(step.offset[1]) * static_cast<std::ptrdiff_t>(size[0]));
-  }
-  const auto r0 = static_cast<std::size_t>(stepReach);
   for (std::size_t j = 0; j < size[1]; ++j)
   {
-    const bool rowInside = j >= r0 && j + r0 < size[1];
     for (std::size_t i = 0; i < size[0]; ++i)
     {
-      const std::size_t p = i + j * size[0];
-      const double      v = data[p];
-      const bool        internal = v > 0.0;
+      const double v = section.GetBoxValue(i, j);
+      const bool   internal = v > 0.0;
       if (!internal && (!parameters.External || i < lo[0] || j < lo[1] || i >= hi[0] || j >= hi[1]))
       {
         continue;
       }
       const double r = internal ? v : -v; // radius in the field of this disc's kind
       bool maximal = true;
-      if (rowInside && i >= r0 && i + r0 < size[0])
+      for (const auto & step : metric.GetSteps())
       {
-        const auto & steps = metric.GetSteps();
-        for (std::size_t k = 0; k < steps.size(); ++k)
+        const long ni = static_cast<long>(i) + step.offset[0];
+        const long nj = static_cast<long>(j) + step.offset[1];
+        double     q;
+        if (ni < 0 || nj < 0 || ni >= static_cast<long>(size[0]) || nj >= static_cast<long>(size[1]))
         {
-          const double nv = data[static_cast<std::ptrdiff_t>(p) + offsets[k]];
-          const double q = internal ? nv : -nv;
-          if (q >= r + keep * steps[k].weight - 1e-6 * steps[k].weight)
-          {
-            maximal = false;
-            break;
-          }
+          // Far-point rule: the neighbour beyond the box is one step farther from the boundary
+          // on the outside, one step nearer on the inside.
+          q = r + (internal ? -step.weight : step.weight);
         }
-      }
-      else
-      {
-        for (const auto & step : metric.GetSteps())
+        else
         {
-          const long ni = static_cast<long>(i) + step.offset[0];
-          const long nj = static_cast<long>(j) + step.offset[1];
-          double     q;
-          if (ni < 0 || nj < 0 || ni >= static_cast<long>(size[0]) || nj >= static_cast<long>(size[1]))
-          {
-            // Far-point rule: the neighbour beyond the box is one step farther from the boundary
-            // on the outside, one step nearer on the inside.
-            q = r + (internal ? -step.weight : step.weight);
-          }
-          else
-          {
-            const double nv = section.GetBoxValue(static_cast<std::size_t>(ni), static_cast<std::size_t>(nj));
-            q = internal ? nv : -nv;
-          }
-          if (q >= r + keep * step.weight - 1e-6 * step.weight)
-          {
-            maximal = false;
-            break;
-          }
+          const double nv = section.GetBoxValue(static_cast<std::size_t>(ni), static_cast<std::size_t>(nj));
+          q = internal ? nv : -nv;
+        }
+        if (q >= r + keep * step.weight - 1e-6 * step.weight)
+        {
+          maximal = false;
+          break;
         }
       }
       if (maximal)
@@ -191,55 +160,23 @@ ExtractMaximalDiscs(const CrossSection & section, const MaximalDiscParameters & 
   {
     std::stable_sort(list.begin(), list.end(),
                      [](const MaximalDisc & a, const MaximalDisc & b) { return a.Radius > b.Radius; });
-    if (list.empty())
-    {
-      continue;
-    }
-    // The kept discs by centre on a grid of cells at least the farthest reach wide (radii
-    // decrease, so the first candidate's bounds them all): a disc can cover a candidate only
-    // from the candidate's cell or one next to it.
-    const double farthest = parameters.CoverageFactor * list.front().Radius + 2.0 * minimumRadius;
-    double       cell[2];
-    std::size_t  cells[2];
-    for (unsigned int d = 0; d < 2; ++d)
-    {
-      cell[d] = std::max(1.0, farthest / spacing[d] * (1.0 + 1e-6) + 1e-6);
-      cells[d] = static_cast<std::size_t>(static_cast<double>(size[d]) / cell[d]) + 1;
-    }
-    std::vector<std::vector<std::size_t>> grid(cells[0] * cells[1]);
-    auto cellOf = [&](const MaximalDisc & c, unsigned int d) {
-      return std::min(cells[d] - 1,
-                      static_cast<std::size_t>((c.Centre[d] - static_cast<double>(index[d])) / cell[d]));
-    };
+    const std::size_t first = discs.size();
     // Discs below the minimum radius are kept only where no kept disc is near (within its
     // coverage plus twice the minimum radius): a region too small for any larger disc, such as
     // a tube's thin end, still gets one disc and so can correspond (our choice).
     for (const auto & c : list)
     {
-      const bool        small = c.Radius < minimumRadius;
-      bool              covered = false;
-      const std::size_t ci = cellOf(c, 0), cj = cellOf(c, 1);
-      for (std::size_t gj = cj > 0 ? cj - 1 : 0; gj <= std::min(cells[1] - 1, cj + 1) && !covered; ++gj)
+      const bool small = c.Radius < minimumRadius;
+      bool       covered = false;
+      for (std::size_t k = first; k < discs.size() && !covered; ++k)
       {
-        for (std::size_t gi = ci > 0 ? ci - 1 : 0; gi <= std::min(cells[0] - 1, ci + 1) && !covered; ++gi)
-        {
-          for (const std::size_t k : grid[gi + gj * cells[0]])
-          {
-            const double dx = (c.Centre[0] - discs[k].Centre[0]) * spacing[0];
-            const double dy = (c.Centre[1] - discs[k].Centre[1]) * spacing[1];
-            const double reach = parameters.CoverageFactor * discs[k].Radius + (small ? 2.0 * minimumRadius : 0.0);
-            // sqrt(dx^2 + dy^2) >= max(|dx|, |dy|), also as rounded: no root needed beyond that.
-            if (std::abs(dx) < reach && std::abs(dy) < reach && std::sqrt(dx * dx + dy * dy) < reach)
-            {
-              covered = true;
-              break;
-            }
-          }
-        }
+        const double dx = (c.Centre[0] - discs[k].Centre[0]) * spacing[0];
+        const double dy = (c.Centre[1] - discs[k].Centre[1]) * spacing[1];
+        const double reach = parameters.CoverageFactor * discs[k].Radius + (small ? 2.0 * minimumRadius : 0.0);
+        covered = std::sqrt(dx * dx + dy * dy) < reach;
       }
       if (!covered)
       {
-        grid[ci + cj * cells[0]].push_back(discs.size());
         discs.push_back(c);
       }
     }
