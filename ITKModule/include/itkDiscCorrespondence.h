@@ -533,32 +533,62 @@ public:
       }
       return;
     }
-    // Inside pixels (d > 0) first: equation 4 needs the internal discs' mean length there and
-    // the external discs' outside, so each table sums lengths over one part only.
+    // Inside pixels (d > 0) first, as EvaluatePartitioned takes them.
     m_Order.resize(n);
     std::size_t inside = 0;
     for (std::size_t p = 0; p < n; ++p)
     {
       inside += dp[p] > 0.0;
     }
-    for (std::size_t p = 0, in = 0, out = inside; p < n; ++p)
+    for (std::size_t p = 0, in = 0, outside = inside; p < n; ++p)
     {
-      m_Order[dp[p] > 0.0 ? in++ : out++] = p;
+      m_Order[dp[p] > 0.0 ? in++ : outside++] = p;
     }
+    m_OrderedI.resize(n);
+    m_OrderedD.resize(n);
+    m_OrderedOut.resize(n);
+    for (std::size_t q = 0; q < n; ++q)
+    {
+      m_OrderedI[q] = is[m_Order[q]];
+      m_OrderedD[q] = dp[m_Order[q]];
+    }
+    this->EvaluatePartitioned(m_OrderedI.data(), j, m_OrderedD.data(), inside, n, m_OrderedOut.data());
+    for (std::size_t q = 0; q < n; ++q)
+    {
+      out[m_Order[q]] = m_OrderedOut[q];
+    }
+  }
+
+  /** As Evaluate, for pixels whose first `inside` have d > 0 and the others d <= 0 (as the
+   * band lists them). */
+  void
+  EvaluatePartitioned(const double * is, double j, const double * dp, std::size_t inside, std::size_t n,
+                      section_math::Vec3 * out)
+  {
+    if (!m_Fast)
+    {
+      for (std::size_t p = 0; p < n; ++p)
+      {
+        out[p] = PointCorrespondence(m_Discs, m_Metric, m_Mu, is[p], j, dp[p]);
+      }
+      return;
+    }
+    // Equation 4 needs the internal discs' mean length inside (d > 0) and the external discs'
+    // outside, so each table sums lengths over one part only.
     m_Is.resize(n);
     m_Field.resize(n);
     m_Negated.resize(n);
     for (std::size_t q = 0; q < n; ++q)
     {
-      m_Is[q] = static_cast<Real>(is[m_Order[q]]);
-      m_Field[q] = static_cast<Real>(dp[m_Order[q]]);
+      m_Is[q] = static_cast<Real>(is[q]);
+      m_Field[q] = static_cast<Real>(dp[q]);
       m_Negated[q] = -m_Field[q];
     }
     const auto jj = static_cast<Real>(j);
     const auto wx = static_cast<Real>(m_WeightX), wy = static_cast<Real>(m_WeightY);
     const auto wd = static_cast<Real>(m_WeightDiagonal), mu = static_cast<Real>(m_Mu);
-    m_Internal.Reset(n);
-    m_External.Reset(n);
+    m_Internal.Resize(n);
+    m_External.Resize(n);
 #if DGI_DISPATCH_AVX2
     static const bool avx2 = __builtin_cpu_supports("avx2");
     if (avx2)
@@ -570,13 +600,18 @@ public:
     {
       AccumulateAll(jj, inside, n, wx, wy, wd, mu);
     }
+    // The lengths are summed where equation 4 reads them (internal inside, external outside);
+    // the third sums only where a vector has a third component.
+    const Table & in = m_Internal;
+    const Table & ex = m_External;
     for (std::size_t q = 0; q < n; ++q)
     {
-      const std::size_t p = m_Order[q];
-      out[p] = correspondence_detail::CombinePointCorrespondence(
-        m_Internal.Weight[q], m_Internal.Length[q],
-        { m_Internal.Sum[0][q], m_Internal.Sum[1][q], m_Internal.Sum[2][q] }, m_External.Weight[q],
-        m_External.Length[q], { m_External.Sum[0][q], m_External.Sum[1][q], m_External.Sum[2][q] }, dp[p]);
+      const bool positive = q < inside;
+      out[q] = correspondence_detail::CombinePointCorrespondence(
+        in.Weight[q], positive ? in.Length[q] : Real{ 0 },
+        { in.Sum[0][q], in.Sum[1][q], m_Third ? in.Sum[2][q] : Real{ 0 } }, ex.Weight[q],
+        positive ? Real{ 0 } : ex.Length[q], { ex.Sum[0][q], ex.Sum[1][q], m_Third ? ex.Sum[2][q] : Real{ 0 } },
+        dp[q]);
     }
   }
 
@@ -594,28 +629,30 @@ private:
     std::vector<Real>                Weight, Length;
     std::array<std::vector<Real>, 3> Sum;
 
+    /** Room for the sums of n pixels; Accumulate writes them (no zeroing first). */
     void
-    Reset(std::size_t n)
+    Resize(std::size_t n)
     {
-      Weight.assign(n, Real{ 0 });
-      Length.assign(n, Real{ 0 });
+      Weight.resize(n);
+      Length.resize(n);
       for (auto & c : Sum)
       {
-        c.assign(n, Real{ 0 });
+        c.resize(n);
       }
     }
 
     /** Whether any vector has a third component (none for sections across the third axis,
-     * whose third sums then stay zero without being added to). */
+     * whose third sums are then neither added to nor read). */
     bool
     HasThirdComponent() const
     {
       return std::any_of(Vector[2].begin(), Vector[2].end(), [](Real v) { return v != Real{ 0 }; });
     }
 
-    /** Adds the discs' terms to the sums of pixels [begin, end); their weighted lengths too
-     * if `VLength`, the third components if `VThird`. */
-    template <bool VLength, bool VThird>
+    /** The sums of pixels [begin, end) over the discs: their weighted lengths too if
+     * `VLength`, the third components if `VThird`. `VIsotropic`: the chamfer weights of the
+     * two axes are equal. */
+    template <bool VLength, bool VThird, bool VIsotropic>
     DGI_ALWAYS_INLINE void
     Accumulate(const Real * __restrict is, Real j, const Real * __restrict field, std::size_t begin, std::size_t end,
                Real wx, Real wy, Real wd, Real mu)
@@ -625,22 +662,77 @@ private:
       Real * __restrict sx = Sum[0].data();
       Real * __restrict sy = Sum[1].data();
       Real * __restrict sz = Sum[2].data();
-      for (std::size_t k = 0; k < I.size(); ++k)
+      if (I.empty())
       {
-        const Real ci = I[k];
-        const Real ay = std::abs(j - J[k]);
-        const Real r = Radius[k];
-        const Real vx = Vector[0][k], vy = Vector[1][k], vz = Vector[2][k];
         for (std::size_t p = begin; p < end; ++p)
         {
-          // ChamferMetric::Length of (is[p] - ci, j - J[k]), then equations 6-7.
-          // Both cases computed and one kept by a 0/1 factor (x + 0 * y is x for finite
-          // values): a select the vectoriser takes, where a branch it will not.
-          const Real ax = std::abs(is[p] - ci);
+          weight[p] = sx[p] = sy[p] = Real{ 0 };
+          if (VLength)
+          {
+            length[p] = Real{ 0 };
+          }
+          if (VThird)
+          {
+            sz[p] = Real{ 0 };
+          }
+        }
+        return;
+      }
+      // The first disc starts each sum (0 + its term, as when adding to zeroed sums).
+      AccumulateDisc<VLength, VThird, VIsotropic, true>(0, is, j, field, begin, end, wx, wy, wd, mu, weight, length,
+                                                          sx, sy, sz);
+      for (std::size_t k = 1; k < I.size(); ++k)
+      {
+        AccumulateDisc<VLength, VThird, VIsotropic, false>(k, is, j, field, begin, end, wx, wy, wd, mu, weight,
+                                                             length, sx, sy, sz);
+      }
+    }
+
+    template <bool VLength, bool VThird, bool VIsotropic, bool VFirst>
+    DGI_ALWAYS_INLINE void
+    AccumulateDisc(std::size_t k, const Real * __restrict is, Real j, const Real * __restrict field, std::size_t begin,
+                   std::size_t end, Real wx, Real wy, Real wd, Real mu, Real * __restrict weight,
+                   Real * __restrict length, Real * __restrict sx, Real * __restrict sy, Real * __restrict sz)
+    {
+      const Real ci = I[k];
+      const Real ay = std::abs(j - J[k]);
+      const Real r = Radius[k];
+      const Real vx = Vector[0][k], vy = Vector[1][k], vz = Vector[2][k];
+      for (std::size_t p = begin; p < end; ++p)
+      {
+        // ChamferMetric::Length of (is[p] - ci, j - J[k]): the longer component's excess at
+        // its axis weight plus the shorter at the diagonal weight (the same operations, in the
+        // same order, as ChamferMetric's two cases), then equations 6-7. Minimum, maximum and
+        // a 0/1 factor (x + 0 * y is x for finite values) instead of branches: the vectoriser
+        // takes them.
+        const Real ax = std::abs(is[p] - ci);
+        const Real shorter = std::min(ax, ay);
+        const Real excess = std::max(ax, ay) - shorter;
+        Real       axis = wx;
+        if (!VIsotropic)
+        {
           const Real xLonger = static_cast<Real>(ax >= ay);
-          const Real l = xLonger * ((ax - ay) * wx + ay * wd) + (Real{ 1 } - xLonger) * ((ay - ax) * wy + ax * wd);
-          const Real e = l - std::abs(r - field[p]);
-          const Real w = Real{ 1 } / (e * e + mu);
+          axis = xLonger * wx + (Real{ 1 } - xLonger) * wy;
+        }
+        const Real l = excess * axis + shorter * wd;
+        const Real e = l - std::abs(r - field[p]);
+        const Real w = Real{ 1 } / (e * e + mu);
+        if (VFirst)
+        {
+          weight[p] = Real{ 0 } + w;
+          if (VLength)
+          {
+            length[p] = Real{ 0 } + w * l;
+          }
+          sx[p] = Real{ 0 } + vx * w;
+          sy[p] = Real{ 0 } + vy * w;
+          if (VThird)
+          {
+            sz[p] = Real{ 0 } + vz * w;
+          }
+        }
+        else
+        {
           weight[p] += w;
           if (VLength)
           {
@@ -659,25 +751,36 @@ private:
 
   /** The four sums of a row: internal and external discs over the inside and the outside
    * pixels (the lengths where equation 4 needs them). */
-  template <bool VThird>
+  template <bool VThird, bool VIsotropic>
   DGI_ALWAYS_INLINE void
   AccumulateAll(Real j, std::size_t inside, std::size_t n, Real wx, Real wy, Real wd, Real mu)
   {
-    m_Internal.Accumulate<true, VThird>(m_Is.data(), j, m_Field.data(), 0, inside, wx, wy, wd, mu);
-    m_Internal.Accumulate<false, VThird>(m_Is.data(), j, m_Field.data(), inside, n, wx, wy, wd, mu);
-    m_External.Accumulate<false, VThird>(m_Is.data(), j, m_Negated.data(), 0, inside, wx, wy, wd, mu);
-    m_External.Accumulate<true, VThird>(m_Is.data(), j, m_Negated.data(), inside, n, wx, wy, wd, mu);
+    m_Internal.Accumulate<true, VThird, VIsotropic>(m_Is.data(), j, m_Field.data(), 0, inside, wx, wy, wd, mu);
+    m_Internal.Accumulate<false, VThird, VIsotropic>(m_Is.data(), j, m_Field.data(), inside, n, wx, wy, wd, mu);
+    m_External.Accumulate<false, VThird, VIsotropic>(m_Is.data(), j, m_Negated.data(), 0, inside, wx, wy, wd, mu);
+    m_External.Accumulate<true, VThird, VIsotropic>(m_Is.data(), j, m_Negated.data(), inside, n, wx, wy, wd, mu);
   }
   DGI_ALWAYS_INLINE void
   AccumulateAll(Real j, std::size_t inside, std::size_t n, Real wx, Real wy, Real wd, Real mu)
   {
     if (m_Third)
     {
-      AccumulateAll<true>(j, inside, n, wx, wy, wd, mu);
+      if (wx == wy)
+      {
+        AccumulateAll<true, true>(j, inside, n, wx, wy, wd, mu);
+      }
+      else
+      {
+        AccumulateAll<true, false>(j, inside, n, wx, wy, wd, mu);
+      }
+    }
+    else if (wx == wy)
+    {
+      AccumulateAll<false, true>(j, inside, n, wx, wy, wd, mu);
     }
     else
     {
-      AccumulateAll<false>(j, inside, n, wx, wy, wd, mu);
+      AccumulateAll<false, false>(j, inside, n, wx, wy, wd, mu);
     }
   }
 #if DGI_DISPATCH_AVX2
@@ -699,6 +802,8 @@ private:
   Table                                  m_Internal, m_External;
   std::vector<Real>                      m_Is, m_Field, m_Negated;
   std::vector<std::size_t>               m_Order;
+  std::vector<double>                    m_OrderedI, m_OrderedD;
+  std::vector<section_math::Vec3>        m_OrderedOut;
 };
 
 /** Local centroid of a section's internal discs at pixel p (our reading of the earlier
@@ -787,32 +892,82 @@ struct BandBound
   }
 };
 
+/** The pixels of a band, row by row: row j's are entries RowStart[j] to RowStart[j + 1] of I
+ * (pixel index) and D (the section's distance there), its pixels inside the section (D > 0)
+ * first, RowInside[j] of them, then the others, each part in increasing i. I and D may be
+ * longer than the band (RowStart.back() entries). */
+struct BandPixels
+{
+  std::vector<std::size_t> RowStart;
+  std::vector<std::size_t> RowInside;
+  std::vector<double>      I;
+  std::vector<double>      D;
+  // The current row's pixels outside the section, appended after its inside ones.
+  std::vector<double> OutsideI;
+  std::vector<double> OutsideD;
+};
+
 /** The band of `self` (towards `other`): the pixels whose ray to the projected neighbour can
- * be inside at some t (BandBound::CanBeInside), and the field over its bounding box (empty
- * where the band is). Beyond the band the interpolated distance is negative whatever the
- * correspondence. `selfValues`: the section's distance at each pixel of the band (row-major
- * over the section grid; other pixels unset). `inPlaneValues`: the field will hold sums of
- * vectors along the two planes' axes, so a physical component that both planes lack is not
- * stored (CorrespondenceField). */
+ * be inside at some t (BandBound::CanBeInside), listed in `band`, and the field over its
+ * bounding box (empty where the band is). Beyond the band the interpolated distance is
+ * negative whatever the correspondence. `inPlaneValues`: the field will hold sums of vectors
+ * along the two planes' axes, so a physical component that both planes lack is not stored
+ * (CorrespondenceField). */
 inline CorrespondenceField
 FindBand(const SectionPose & self, const SectionPose & other, const section_math::Vec3 & direction,
          const CrossSection & selfSection, const CrossSection & otherSection, const BandBound & bound,
-         std::vector<unsigned char> & band, std::vector<double> & selfValues, bool inPlaneValues)
+         BandPixels & band, bool inPlaneValues)
 {
   const auto &               size = self.Size;
   std::array<std::size_t, 2> lo{ size[0], size[1] }, hi{ 0, 0 };
-  band.assign(size[0] * size[1], 0);
-  selfValues.resize(size[0] * size[1]);
+  // Room for every pixel (the lists are per thread and reused), written through plain
+  // pointers; RowStart.back() is the number of band pixels.
+  band.RowStart.assign(1, 0);
+  band.RowInside.clear();
+  band.I.resize(size[0] * size[1]);
+  band.D.resize(size[0] * size[1]);
+  band.OutsideI.resize(size[0]);
+  band.OutsideD.resize(size[0]);
+  double *    bandI = band.I.data();
+  double *    bandD = band.D.data();
+  double *    outsideI = band.OutsideI.data();
+  double *    outsideD = band.OutsideD.data();
+  std::size_t count = 0, outside = 0;
   const auto projection = SectionPairGeometry::ProjectionSteps(self, other, direction);
   // Parallel sections of one grid project pixel onto pixel: read the neighbour directly.
   const bool onPixels = projection.StepI[0] == 1.0 && projection.StepI[1] == 0.0 && projection.StepJ[0] == 0.0 &&
                         projection.StepJ[1] == 1.0 && projection.Origin[0] == 0.0 && projection.Origin[1] == 0.0 &&
                         other.Size == size;
-  auto take = [&](std::size_t p, std::size_t i, std::size_t j, double v) {
-    band[p] = 1;
-    selfValues[p] = v;
-    lo = { std::min(lo[0], i), std::min(lo[1], j) };
-    hi = { std::max(hi[0], i + 1), std::max(hi[1], j + 1) };
+  // The row's first and last band pixel (pixels are taken in increasing i).
+  std::size_t rowFirst = size[0], rowLast = 0;
+  auto        take = [&](std::size_t i, double v) {
+    rowFirst = std::min(rowFirst, i);
+    rowLast = i;
+    if (v > 0.0)
+    {
+      bandI[count] = static_cast<double>(i);
+      bandD[count++] = v;
+    }
+    else
+    {
+      outsideI[outside] = static_cast<double>(i);
+      outsideD[outside++] = v;
+    }
+  };
+  auto endRow = [&](std::size_t j) {
+    if (rowFirst <= rowLast)
+    {
+      lo = { std::min(lo[0], rowFirst), std::min(lo[1], j) };
+      hi = { std::max(hi[0], rowLast + 1), std::max(hi[1], j + 1) };
+    }
+    rowFirst = size[0];
+    rowLast = 0;
+    band.RowInside.push_back(count - band.RowStart.back());
+    std::copy(outsideI, outsideI + outside, bandI + count);
+    std::copy(outsideD, outsideD + outside, bandD + count);
+    count += outside;
+    outside = 0;
+    band.RowStart.push_back(count);
   };
   // ... and where both sections' boxes are the whole grid, straight from their boxes.
   auto wholeGrid = [&size](const CrossSection & c) {
@@ -829,9 +984,10 @@ FindBand(const SectionPose & self, const SectionPose & other, const section_math
         const double v = selfData[p];
         if (v + bound.Margin >= 0.0 || bound.CanBeInside(v, otherData[p]))
         {
-          take(p, i, j, v);
+          take(i, v);
         }
       }
+      endRow(j);
     }
   }
   else
@@ -842,8 +998,7 @@ FindBand(const SectionPose & self, const SectionPose & other, const section_math
       const double rowJ = projection.Origin[1] + static_cast<double>(j) * projection.StepJ[1];
       for (std::size_t i = 0; i < size[0]; ++i)
       {
-        const std::size_t p = i + j * size[0];
-        const double      v = selfSection.SampleAtPixel(i, j);
+        const double v = selfSection.SampleAtPixel(i, j);
         // The neighbour is read only where the section alone does not decide.
         if (v + bound.Margin >= 0.0 ||
             bound.CanBeInside(v,
@@ -851,9 +1006,10 @@ FindBand(const SectionPose & self, const SectionPose & other, const section_math
                                        : otherSection.Sample(rowI + static_cast<double>(i) * projection.StepI[0],
                                                              rowJ + static_cast<double>(i) * projection.StepI[1])))
         {
-          take(p, i, j, v);
+          take(i, v);
         }
       }
+      endRow(j);
     }
   }
   if (hi[0] <= lo[0])
@@ -873,22 +1029,16 @@ FindBand(const SectionPose & self, const SectionPose & other, const section_math
   return CorrespondenceField(lo, { hi[0] - lo[0], hi[1] - lo[1] }, zero);
 }
 
-/** The band and distances of FindBand, kept per thread from one field to the next (ours, for
- * speed): made afresh for each of a run's fields they kept landing on new pages, and a first
- * run in a fresh process pays a page fault for each new page (some microseconds on a virtual
+/** The band pixels of FindBand, kept per thread from one field to the next (ours, for speed):
+ * made afresh for each of a run's fields they kept landing on new pages, and a first run in a
+ * fresh process pays a page fault for each new page (some microseconds on a virtual
  * machine). */
-struct BandScratch
+inline BandPixels &
+BandScratchOfThisThread()
 {
-  std::vector<unsigned char> Band;
-  std::vector<double>        SelfValues;
-
-  static BandScratch &
-  OfThisThread()
-  {
-    thread_local BandScratch scratch;
-    return scratch;
-  }
-};
+  thread_local BandPixels scratch;
+  return scratch;
+}
 
 /** The field of `self` on its band, value(i, j) at each band pixel. */
 template <typename TValue>
@@ -896,19 +1046,14 @@ CorrespondenceField
 FillBand(const SectionPose & self, const SectionPose & other, const section_math::Vec3 & direction,
          const CrossSection & selfSection, const CrossSection & otherSection, const BandBound & bound, TValue value)
 {
-  BandScratch &               scratch = BandScratch::OfThisThread();
-  std::vector<unsigned char> & band = scratch.Band;
-  std::vector<double> &        selfValues = scratch.SelfValues;
-  CorrespondenceField field =
-    FindBand(self, other, direction, selfSection, otherSection, bound, band, selfValues, false);
-  for (std::size_t j = field.GetIndex()[1]; j < field.GetIndex()[1] + field.GetSize()[1]; ++j)
+  BandPixels &        band = BandScratchOfThisThread();
+  CorrespondenceField field = FindBand(self, other, direction, selfSection, otherSection, bound, band, false);
+  for (std::size_t j = 0; j + 1 < band.RowStart.size(); ++j)
   {
-    for (std::size_t i = field.GetIndex()[0]; i < field.GetIndex()[0] + field.GetSize()[0]; ++i)
+    for (std::size_t q = band.RowStart[j]; q < band.RowStart[j + 1]; ++q)
     {
-      if (band[i + j * self.Size[0]])
-      {
-        field.Set(i, j, value(i, j));
-      }
+      const auto i = static_cast<std::size_t>(band.I[q]);
+      field.Set(i, j, value(i, j));
     }
   }
   return field;
@@ -922,32 +1067,24 @@ FillBandWithPointCorrespondence(const SectionPose & self, const SectionPose & ot
                                 const CrossSection & otherSection, const BandBound & bound,
                                 const std::vector<CorrespondingDisc> & discs, const ChamferMetric<2> & metric, double mu)
 {
-  BandScratch &               scratch = BandScratch::OfThisThread();
-  std::vector<unsigned char> & band = scratch.Band;
-  std::vector<double> &        selfValues = scratch.SelfValues;
-  CorrespondenceField field =
-    FindBand(self, other, direction, selfSection, otherSection, bound, band, selfValues, true);
+  BandPixels &        band = BandScratchOfThisThread();
+  CorrespondenceField field = FindBand(self, other, direction, selfSection, otherSection, bound, band, true);
   PointCorrespondenceRows         rows(discs, metric, mu);
-  std::vector<double>             is, dp;
   std::vector<section_math::Vec3> values;
-  for (std::size_t j = field.GetIndex()[1]; j < field.GetIndex()[1] + field.GetSize()[1]; ++j)
+  for (std::size_t j = 0; j + 1 < band.RowStart.size(); ++j)
   {
-    is.clear();
-    dp.clear();
-    for (std::size_t i = field.GetIndex()[0]; i < field.GetIndex()[0] + field.GetSize()[0]; ++i)
+    const std::size_t start = band.RowStart[j];
+    const std::size_t n = band.RowStart[j + 1] - start;
+    if (n == 0)
     {
-      const std::size_t p = i + j * self.Size[0];
-      if (band[p])
-      {
-        is.push_back(static_cast<double>(i));
-        dp.push_back(selfValues[p]);
-      }
+      continue;
     }
-    values.resize(is.size());
-    rows.Evaluate(is.data(), static_cast<double>(j), dp.data(), is.size(), values.data());
-    for (std::size_t p = 0; p < is.size(); ++p)
+    values.resize(n);
+    rows.EvaluatePartitioned(band.I.data() + start, static_cast<double>(j), band.D.data() + start,
+                             band.RowInside[j], n, values.data());
+    for (std::size_t q = 0; q < n; ++q)
     {
-      field.Set(static_cast<std::size_t>(is[p]), j, values[p]);
+      field.Set(static_cast<std::size_t>(band.I[start + q]), j, values[q]);
     }
   }
   return field;
