@@ -308,6 +308,30 @@ public:
     return Sample(static_cast<double>(i), static_cast<double>(j));
   }
 
+  /** Sample(i, j), read directly where (i, j) is a pixel of the box (the value Sample gives
+   * there, whose bilinear weights are then 0 and 1), and by Sample elsewhere. For the rays of
+   * parallel sections on their own grid, which fall on pixels. */
+#if defined(__GNUC__) || defined(__clang__)
+  __attribute__((always_inline))
+#endif
+  double
+  SampleOnPixel(double i, double j) const
+  {
+    const double x = i - static_cast<double>(m_BoxIndex[0]);
+    const double y = j - static_cast<double>(m_BoxIndex[1]);
+    if (!m_Empty && x >= 0.0 && y >= 0.0 && x < static_cast<double>(m_BoxSize[0]) &&
+        y < static_cast<double>(m_BoxSize[1]))
+    {
+      const auto xi = static_cast<std::size_t>(x);
+      const auto yi = static_cast<std::size_t>(y);
+      if (static_cast<double>(xi) == x && static_cast<double>(yi) == y)
+      {
+        return m_Distance[xi + yi * m_BoxSize[0]];
+      }
+    }
+    return Sample(i, j);
+  }
+
   /** Signed distance at continuous pixel coordinates (i, j) of the section grid: bilinear
    * between pixel centres, far-point rule outside the box. */
   double

@@ -568,7 +568,7 @@ private:
     const auto & a = (*m_Union)[ray.Pair];
     const auto & b = (*m_Union)[ray.Pair + 1];
     const double slack = ray.T * (1.0 - ray.T) * reach * (a.GetLipschitzBound() + b.GetLipschitzBound());
-    samples = { a.Sample(ray.A[0], ray.A[1]), b.Sample(ray.B[0], ray.B[1]), true };
+    samples = { a.SampleOnPixel(ray.A[0], ray.A[1]), b.SampleOnPixel(ray.B[0], ray.B[1]), true };
     // The margin covers the rounding of the bound's terms.
     return BlendAlongRay(ray, samples.A, samples.B) + slack * (1.0 + 1e-6) < -1e-6;
   }
