@@ -10,7 +10,6 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
-#include <cstdint>
 #include <vector>
 
 // Run-time choice of an AVX2 build of the point-correspondence loop (GCC and Clang on x86
@@ -891,19 +890,6 @@ struct BandBound
     const double t = std::min(1.0, std::max(0.0, 0.5 + (b - a) / (2.0 * Slack)));
     return (1.0 - t) * a + t * b + t * (1.0 - t) * Slack >= 0.0;
   }
-
-  /** CanBeInside computed whole and combined without branches: the same decisions (the
-   * quadratic's value counts only where the branches would reach it), in a form that the
-   * vectoriser takes (all operands by value). */
-  static bool
-  CanBeInsideSelect(double dSelf, double dOther, double margin, double slack)
-  {
-    const double a = dSelf + margin;
-    const double b = dOther + margin;
-    const double t = std::min(1.0, std::max(0.0, 0.5 + (b - a) / (2.0 * slack)));
-    const bool   quadratic = (1.0 - t) * a + t * b + t * (1.0 - t) * slack >= 0.0;
-    return (a >= 0.0) | (b >= 0.0) | ((slack > 0.0) & quadratic);
-  }
 };
 
 /** The pixels of a band, row by row: row j's are entries RowStart[j] to RowStart[j + 1] of I
@@ -916,11 +902,9 @@ struct BandPixels
   std::vector<std::size_t> RowInside;
   std::vector<double>      I;
   std::vector<double>      D;
-  // The current row's pixels outside the section, appended after its inside ones, and its
-  // pixels' band decisions.
-  std::vector<double>        OutsideI;
-  std::vector<double>        OutsideD;
-  std::vector<std::int64_t>  Mask;
+  // The current row's pixels outside the section, appended after its inside ones.
+  std::vector<double> OutsideI;
+  std::vector<double> OutsideD;
 };
 
 /** The band of `self` (towards `other`): the pixels whose ray to the projected neighbour can
@@ -991,34 +975,17 @@ FindBand(const SectionPose & self, const SectionPose & other, const section_math
   };
   if (onPixels && wholeGrid(selfSection) && wholeGrid(otherSection))
   {
-    // A row's decisions first (a loop without branches), then its band pixels appended
-    // without branches: each pixel is written to both lists, and a list's count advances
-    // where the pixel belongs to it (the lists have room for every pixel).
-    band.Mask.resize(size[0]);
-    std::int64_t * const __restrict mask = band.Mask.data();
-    const double                    margin = bound.Margin;
-    const double                    slack = bound.Slack;
-    for (std::size_t j = 0; j < size[1]; ++j)
+    const float * selfData = selfSection.GetBoxData();
+    const float * otherData = otherSection.GetBoxData();
+    for (std::size_t j = 0, p = 0; j < size[1]; ++j)
     {
-      const float * const __restrict selfRow = selfSection.GetBoxData() + j * size[0];
-      const float * const __restrict otherRow = otherSection.GetBoxData() + j * size[0];
-      for (std::size_t i = 0; i < size[0]; ++i)
+      for (std::size_t i = 0; i < size[0]; ++i, ++p)
       {
-        mask[i] = BandBound::CanBeInsideSelect(selfRow[i], otherRow[i], margin, slack);
-      }
-      for (std::size_t i = 0; i < size[0]; ++i)
-      {
-        const double      v = selfRow[i];
-        const std::size_t inBand = mask[i];
-        const std::size_t positive = v > 0.0;
-        bandI[count] = static_cast<double>(i);
-        bandD[count] = v;
-        count += inBand & positive;
-        outsideI[outside] = static_cast<double>(i);
-        outsideD[outside] = v;
-        outside += inBand & (positive ^ 1u);
-        rowFirst = inBand && i < rowFirst ? i : rowFirst;
-        rowLast = inBand ? i : rowLast;
+        const double v = selfData[p];
+        if (v + bound.Margin >= 0.0 || bound.CanBeInside(v, otherData[p]))
+        {
+          take(i, v);
+        }
       }
       endRow(j);
     }
