@@ -352,7 +352,10 @@ TEST(OrientedSections, MixedOrientationsOfRealMapsBeatEitherAlone)
     }
     std::cout << name << ", every " << every << "th slice: axial " << dice[0] << ", sagittal " << dice[1]
               << ", both " << dice[2] << std::endl;
-    EXPECT_GT(dice[2], std::max(dice[0], dice[1]) + 0.005) << name; // measured: +4.2 and +0.8 points
+    // Measured: +3.9 and +0.47 points. The skull's margin was +0.73 until the maximal discs'
+    // MaximumExternalRadiusRatio went from 2 to 1.5, which lifted its axial sections alone
+    // from 0.8479 to 0.8505 and left the mixed result at 0.8552: the bound went from 0.5 to 0.4.
+    EXPECT_GT(dice[2], std::max(dice[0], dice[1]) + 0.004) << name;
   }
 }
 
