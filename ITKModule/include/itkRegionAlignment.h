@@ -100,7 +100,11 @@ FindSectionRegions(const CrossSection & section)
   {
     return result;
   }
-  std::vector<std::size_t> stack;
+  // The stack and each region's pixels are gathered in per-thread buffers, and a region keeps
+  // an exactly sized copy (ours, as BandScratch: growing each region's list afresh touched new
+  // pages at every doubling).
+  thread_local std::vector<std::size_t>                stack;
+  thread_local std::vector<std::array<std::size_t, 2>> pixels;
   for (std::size_t start = 0; start < result.Label.size(); ++start)
   {
     if (result.Label[start] >= 0 || !(section.GetBoxValue(start % size[0], start / size[0]) > 0.0f))
@@ -112,6 +116,7 @@ FindSectionRegions(const CrossSection & section)
     region.Lo[0] = region.Lo[1] = std::numeric_limits<double>::max();
     region.Hi[0] = region.Hi[1] = std::numeric_limits<double>::lowest();
     stack.assign(1, start);
+    pixels.clear();
     result.Label[start] = label;
     while (!stack.empty())
     {
@@ -119,7 +124,7 @@ FindSectionRegions(const CrossSection & section)
       stack.pop_back();
       const std::size_t i = p % size[0], j = p / size[0];
       const std::size_t gi = i + result.BoxIndex[0], gj = j + result.BoxIndex[1];
-      region.Pixels.push_back({ gi, gj });
+      pixels.push_back({ gi, gj });
       region.Centroid[0] += static_cast<double>(gi);
       region.Centroid[1] += static_cast<double>(gj);
       region.Lo[0] = std::min(region.Lo[0], static_cast<double>(gi));
@@ -144,6 +149,7 @@ FindSectionRegions(const CrossSection & section)
         }
       }
     }
+    region.Pixels.assign(pixels.begin(), pixels.end());
     region.Centroid[0] /= static_cast<double>(region.Pixels.size());
     region.Centroid[1] /= static_cast<double>(region.Pixels.size());
     result.Regions.push_back(std::move(region));

@@ -268,7 +268,9 @@ public:
         [&](SizeValueType k) {
           abortCheck();
           const auto & pose = sections[k].Pose;
-          for (const auto & d : ExtractMaximalDiscs(m_Union[k], discParameters))
+          const auto   extracted = ExtractMaximalDiscs(m_Union[k], discParameters);
+          discs[k].reserve(extracted.size());
+          for (const auto & d : extracted)
           {
             CorrespondingDisc c;
             c.Disc = d;
