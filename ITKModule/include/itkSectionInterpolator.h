@@ -259,6 +259,7 @@ public:
         discParameters.External = false; // the earlier method has internal discs only
       }
       std::vector<std::vector<CorrespondingDisc>> discs(nSections);
+      std::vector<std::vector<CorrespondingDisc>> discsOfPairAfter(nSections - 1);
       const bool aligned = parameters.Method == MethodEnum::DiscGuidedAligned;
       std::vector<SectionRegions> & regions = m_Regions;
       regions.resize(aligned || parameters.KeepIntersection ? nSections : 0);
@@ -307,10 +308,18 @@ public:
               AssignDiscRegions(discs[k], regions[k], pose.Spacing);
             }
           }
+          // Section k's discs serve two pairs: a copy goes to pair k (its A) and the list
+          // itself, moved, to pair k - 1 (its B); section 0's serves pair 0 alone. One copy per
+          // section instead of two (ours: fewer first touches of new memory).
+          if (k + 1 < nSections)
+          {
+            discsOfPairAfter[k] = k == 0 ? std::move(discs[k]) : discs[k];
+          }
         },
         nullptr);
-      for (const auto & list : discs)
+      for (std::size_t k = 0; k < nSections; ++k)
       {
+        const auto &               list = k == 0 ? discsOfPairAfter[0] : discs[k];
         std::array<std::size_t, 2> count{ { 0, 0 } };
         for (const auto & d : list)
         {
@@ -327,8 +336,8 @@ public:
         nSections - 1,
         [&](SizeValueType k) {
           abortCheck();
-          std::vector<CorrespondingDisc> discsA = discs[k];
-          std::vector<CorrespondingDisc> discsB = discs[k + 1];
+          std::vector<CorrespondingDisc> discsA = std::move(discsOfPairAfter[k]);
+          std::vector<CorrespondingDisc> discsB = std::move(discs[k + 1]);
           if (!m_Bodies.empty())
           {
             m_Bodies[k] = RegionPairs(m_Union[k], regions[k], m_Union[k + 1], regions[k + 1], parameters.IntersectionOverlap);
