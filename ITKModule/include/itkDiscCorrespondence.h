@@ -291,13 +291,12 @@ public:
                       int zeroComponent = -1)
     : m_Index(index)
     , m_Size(size)
-    , m_Zero(zeroComponent >= 0 && zeroComponent < 3 ? zeroComponent : -1)
-    , m_Stride(m_Zero >= 0 ? 2 : 3)
+    , m_Stride(zeroComponent >= 0 && zeroComponent < 3 ? 2 : 3)
     , m_Data(m_Stride * size[0] * size[1], 0.0f)
   {
     for (unsigned int c = 0, k = 0; c < 3; ++c)
     {
-      if (static_cast<int>(c) != m_Zero)
+      if (m_Stride == 3 || static_cast<int>(c) != zeroComponent)
       {
         m_Stored[k++] = c;
       }
@@ -406,7 +405,6 @@ private:
 
   std::array<std::size_t, 2>  m_Index{ { 0, 0 } };
   std::array<std::size_t, 2>  m_Size{ { 0, 0 } };
-  int                         m_Zero{ -1 };
   std::size_t                 m_Stride{ 3 };
   std::array<unsigned int, 3> m_Stored{ { 0, 1, 2 } };
   std::vector<float>          m_Data;
@@ -525,14 +523,6 @@ public:
   void
   Evaluate(const double * is, double j, const double * dp, std::size_t n, section_math::Vec3 * out)
   {
-    if (!m_Fast)
-    {
-      for (std::size_t p = 0; p < n; ++p)
-      {
-        out[p] = PointCorrespondence(m_Discs, m_Metric, m_Mu, is[p], j, dp[p]);
-      }
-      return;
-    }
     // Inside pixels (d > 0) first, as EvaluatePartitioned takes them.
     m_Order.resize(n);
     std::size_t inside = 0;

@@ -50,9 +50,10 @@ struct MaximalDiscParameters
    * 1.5 (ours, measured; it was 2): on the vertebrae at every 2nd slice, the bay between the
    * two processes where a vertebral arch begins (sections z=187 and 189 of label 2) held an
    * external disc 1.5 to 2 times the section's largest internal one; its correspondence
-   * dragged the field of the whole arch, and the slice between lost the arch's middle. Over the benchmark's 236 rows of the default method
-   * (the maps and the 160^3 and 256^3 phantoms, k = 2..8), 1.5 changed 70 by at most 0.003
-   * of Dice, 47 up and 22 down, and no phantom's component count. */
+   * dragged the field of the whole arch, and the slice between lost the arch's middle. Over
+   * the benchmark's 236 rows of the default method (the maps and the 160^3 and 256^3
+   * phantoms, k = 2..8), 1.5 changed 70 by at most 0.003 of Dice, 47 up and 22 down, and no
+   * phantom's component count. */
   double MaximumExternalRadiusRatio{ 1.5 };
 };
 

@@ -260,6 +260,7 @@ public:
       }
       std::vector<std::vector<CorrespondingDisc>> discs(nSections);
       std::vector<std::vector<CorrespondingDisc>> discsOfPairAfter(nSections - 1);
+      m_DiscCounts.assign(nSections, { { 0, 0 } });
       const bool aligned = parameters.Method == MethodEnum::DiscGuidedAligned;
       std::vector<SectionRegions> & regions = m_Regions;
       regions.resize(aligned || parameters.KeepIntersection ? nSections : 0);
@@ -308,6 +309,11 @@ public:
               AssignDiscRegions(discs[k], regions[k], pose.Spacing);
             }
           }
+          auto & count = m_DiscCounts[k];
+          for (const auto & d : discs[k])
+          {
+            ++count[d.Disc.Internal ? 0 : 1];
+          }
           // Section k's discs serve two pairs: a copy goes to pair k (its A) and the list
           // itself, moved, to pair k - 1 (its B); section 0's serves pair 0 alone. One copy per
           // section instead of two (ours: fewer first touches of new memory).
@@ -317,16 +323,6 @@ public:
           }
         },
         nullptr);
-      for (std::size_t k = 0; k < nSections; ++k)
-      {
-        const auto &               list = k == 0 ? discsOfPairAfter[0] : discs[k];
-        std::array<std::size_t, 2> count{ { 0, 0 } };
-        for (const auto & d : list)
-        {
-          ++count[d.Disc.Internal ? 0 : 1];
-        }
-        m_DiscCounts.push_back(count);
-      }
       const auto kind = parameters.Method == MethodEnum::DiscGuided1999 ? CorrespondenceFieldKind::LocalCentroids
                                                                         : CorrespondenceFieldKind::PointCorrespondence;
       m_Correspondences.resize(nSections - 1);
