@@ -254,11 +254,13 @@ BlendAlongRay(const SectionSequence::Ray & ray, double dA, double dB)
   return (1.0 - ray.T) * dA + ray.T * dB;
 }
 
-/** Interpolated signed distance along a ray: (1 - t) d_A(a) + t d_B(b). */
+/** Interpolated signed distance along a ray: (1 - t) d_A(a) + t d_B(b). The samples are read
+ * directly where the ray's points fall on pixels of the sections' boxes (parallel sections on
+ * their own grid, unmoved): the same values as bilinear sampling there. */
 inline double
 InterpolateAlongRay(const SectionSequence::Ray & ray, const CrossSection & a, const CrossSection & b)
 {
-  return BlendAlongRay(ray, a.Sample(ray.A[0], ray.A[1]), b.Sample(ray.B[0], ray.B[1]));
+  return BlendAlongRay(ray, a.SampleOnPixel(ray.A[0], ray.A[1]), b.SampleOnPixel(ray.B[0], ray.B[1]));
 }
 
 /** Moves a ray's two sample points along the correspondence of its pair of sections (notes,

@@ -24,8 +24,10 @@
 //   kept         kept slices holding the label ("all": those holding any label; "mean": -)
 //   dice, hd95_mm, vol_err_pct   Dice, 95% Hausdorff distance (mm), volume error (%)
 //   components   face-connected components, truth->result
-//   seconds      wall time of the filter's Update() alone (not reading, writing or measuring)
-//   peak_mib     peak resident set size of this interpolation's own process (see below)
+//   seconds      wall time of the filter's Update() alone (not reading, writing or measuring):
+//                the median over the interpolation's runs (see --runs below)
+//   peak_mib     peak resident set size of this interpolation's own process (see below); the
+//                largest over its runs
 //   error        why a run failed or a k was skipped (the table shows it only when a row has one)
 //
 // peak_mib is the child process's peak RSS (ru_maxrss, collected with wait4) including the
@@ -41,7 +43,16 @@
 // truth and the other images the benchmark holds; and a child forked after ITK has started its
 // thread pool would have no threads behind it.
 //
-// Timings are wall clock: on a machine shared with other work they are noisy.
+// Timings are wall clock: on a machine shared with other work they are noisy. A run of a few
+// tens of milliseconds can take half as long again in one child as in the next, which makes the
+// ratio of two methods' single runs a coin toss on small maps. So an interpolation is run again,
+// each time in a fresh child (cold, as a user's first run is), while its runs so far took less
+// than --run-budget seconds in all, up to --runs runs, and `seconds` is the median of their
+// times (of an even count, the mean of the middle two). A run of a second or more runs once.
+// The methods of a case and k take turns, one run each per round, so that a slow spell of the
+// machine falls on all of them rather than on one.
+// The accuracy columns come from the last run; the filter is deterministic (DeterminismGTest),
+// and a rerun whose result differs from the first run's by a voxel fails the row.
 //
 // For label maps, labels with fewer than --min-voxels voxels (default 500; stray voxels, such
 // as labels 16-29 of the frog map) are removed from the truth first, with a note on stderr.
@@ -71,6 +82,7 @@
 #include <cctype>
 #include <cerrno>
 #include <chrono>
+#include <cmath>
 #include <csignal>
 #include <cstdio>
 #include <cstdlib>
@@ -434,6 +446,83 @@ private:
   int    m_Requests = -1;
   FILE * m_Replies = nullptr;
 };
+
+/** The whole content of a file ("" if it cannot be read). */
+std::string
+FileBytes(const std::string & path)
+{
+  std::ifstream      in(path, std::ios::binary);
+  std::ostringstream bytes;
+  bytes << in.rdbuf();
+  return bytes.str();
+}
+
+/** Runs each request of `requests` (one per method, each with its own result file) once, and
+ * then in rounds, the requests in turn, each again (in a fresh child) while its runs so far
+ * took less than `budget` seconds in all, up to `runs` runs. Taking the methods in turn spreads
+ * a slow spell of the machine over all of them, instead of over one method's runs. Each
+ * outcome has the median time and the largest peak; the last run's result is left in the
+ * request's result file. A rerun that fails, or whose result differs from the first run's,
+ * fails its outcome. */
+std::vector<RunOutcome>
+RunInRounds(Runner & runner, const std::vector<RunRequest> & requests, int runs, double budget)
+{
+  const std::size_t                n = requests.size();
+  std::vector<RunOutcome>          outcomes(n);
+  std::vector<std::string>         expected(n);
+  std::vector<std::vector<double>> times(n);
+  std::vector<double>              total(n, 0.0);
+  for (int round = 0; round < runs; ++round)
+  {
+    for (std::size_t m = 0; m < n; ++m)
+    {
+      if (round > 0 && (!outcomes[m].Ok || total[m] >= budget))
+      {
+        continue;
+      }
+      const RunOutcome outcome = runner.Run(requests[m]);
+      if (round == 0)
+      {
+        outcomes[m] = outcome;
+        if (outcome.Ok && runs > 1 && outcome.Seconds < budget)
+        {
+          expected[m] = FileBytes(requests[m].Result);
+        }
+      }
+      else if (!outcome.Ok)
+      {
+        outcomes[m] = outcome;
+        continue;
+      }
+      else if (FileBytes(requests[m].Result) != expected[m])
+      {
+        outcomes[m] = RunOutcome();
+        outcomes[m].Error = "run " + std::to_string(round + 1) + " gave another result than run 1";
+        continue;
+      }
+      else
+      {
+        outcomes[m].PeakMiB = std::max(outcomes[m].PeakMiB, outcome.PeakMiB);
+      }
+      if (outcome.Ok)
+      {
+        times[m].push_back(outcome.Seconds);
+        total[m] += outcome.Seconds;
+      }
+    }
+  }
+  for (std::size_t m = 0; m < n; ++m)
+  {
+    auto & t = times[m];
+    if (outcomes[m].Ok && !t.empty())
+    {
+      std::sort(t.begin(), t.end());
+      const std::size_t k = t.size();
+      outcomes[m].Seconds = k % 2 == 1 ? t[k / 2] : 0.5 * (t[k / 2 - 1] + t[k / 2]);
+    }
+  }
+  return outcomes;
+}
 
 /** A temporary folder, removed with everything in it when the benchmark ends. */
 class TempFolder
@@ -826,6 +915,14 @@ Run(int argc, char * argv[])
                                   "Stop an interpolation after this many seconds; its row says so (default 0: no "
                                   "limit).",
                                   false, 0, "S", cmd);
+  TCLAP::ValueArg<int>    runsArg("", "runs",
+                                  "Run an interpolation up to this many times (each in a fresh process) while its runs "
+                                  "so far took less than --run-budget seconds; seconds is their median (default 5; 1: "
+                                  "one run).",
+                                  false, 5, "N", cmd);
+  TCLAP::ValueArg<double> runBudgetArg("", "run-budget",
+                                       "Seconds of runs after which an interpolation is not run again (default 1).",
+                                       false, 1.0, "S", cmd);
   TCLAP::ValueArg<std::string> tsvArg("", "tsv", "Also write the table, tab-separated with a header line, to FILE.",
                                       false, "", "FILE", cmd);
   TCLAP::SwitchArg quickArg("", "quick",
@@ -902,6 +999,16 @@ Run(int argc, char * argv[])
   if (timeout < 0)
   {
     throw dgi::InputError("--timeout must be at least 0; got " + std::to_string(timeout));
+  }
+  const int runs = runsArg.getValue();
+  if (runs < 1)
+  {
+    throw dgi::InputError("--runs must be at least 1; got " + std::to_string(runs));
+  }
+  const double runBudget = runBudgetArg.getValue();
+  if (!(runBudget >= 0.0) || !std::isfinite(runBudget))
+  {
+    throw dgi::InputError("--run-budget must be a number of seconds, at least 0");
   }
 
   // The cases, every map's header checked before any work.
@@ -1041,10 +1148,19 @@ Run(int argc, char * argv[])
         writer->UseCompressionOff();
         writer->Update();
       }
+      std::vector<RunRequest> requests;
       for (const auto & method : methods)
       {
-        request.Method = method;
-        const RunOutcome outcome = runner.Run(request);
+        requests.push_back(request);
+        requests.back().Method = method;
+        requests.back().Result = temp.File("result-" + method + ".nrrd");
+      }
+      const std::vector<RunOutcome> outcomes = RunInRounds(runner, requests, runs, runBudget);
+      for (std::size_t m = 0; m < methods.size(); ++m)
+      {
+        const std::string & method = methods[m];
+        request = requests[m];
+        const RunOutcome & outcome = outcomes[m];
         ++done;
         std::ostringstream progress;
         progress << ToolName << ": [" << done << "/" << total << "] " << c.Name << " k=" << k << " " << method << ": ";
