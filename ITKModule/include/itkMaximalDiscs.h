@@ -85,13 +85,12 @@ ExtractMaximalDiscs(const CrossSection & section, const MaximalDiscParameters & 
   const double           minimumRadius = parameters.MinimumRadiusPixels * std::min(spacing[0], spacing[1]);
 
   // The object's bounding box (box coordinates), where external discs are gathered.
-  const float * data = section.GetBoxData(); // not empty: the whole box
-  std::size_t   lo[2] = { size[0], size[1] }, hi[2] = { 0, 0 };
-  for (std::size_t j = 0, p = 0; j < size[1]; ++j)
+  std::size_t lo[2] = { size[0], size[1] }, hi[2] = { 0, 0 };
+  for (std::size_t j = 0; j < size[1]; ++j)
   {
-    for (std::size_t i = 0; i < size[0]; ++i, ++p)
+    for (std::size_t i = 0; i < size[0]; ++i)
     {
-      if (data[p] > 0.0f)
+      if (section.GetBoxValue(i, j) > 0.0f)
       {
         lo[0] = std::min(lo[0], i);
         lo[1] = std::min(lo[1], j);
@@ -106,71 +105,38 @@ ExtractMaximalDiscs(const CrossSection & section, const MaximalDiscParameters & 
   thread_local std::array<std::vector<MaximalDisc>, 2> candidates;
   candidates[0].clear();
   candidates[1].clear();
-  // The mask's steps with their offsets in the box's data, and the tolerance of each: a
-  // neighbour q rules p out when q >= r + keep w - 1e-6 w.
-  const auto &        steps = metric.GetSteps();
-  const std::size_t   nSteps = steps.size();
-  std::vector<long>   stepOffset(nSteps);
-  std::vector<double> stepWeight(nSteps);
-  long                reachI = 0, reachJ = 0;
-  for (std::size_t s = 0; s < nSteps; ++s)
+  for (std::size_t j = 0; j < size[1]; ++j)
   {
-    stepOffset[s] = steps[s].offset[0] + steps[s].offset[1] * static_cast<long>(size[0]);
-    stepWeight[s] = steps[s].weight;
-    reachI = std::max(reachI, static_cast<long>(std::abs(steps[s].offset[0])));
-    reachJ = std::max(reachJ, static_cast<long>(std::abs(steps[s].offset[1])));
-  }
-  for (std::size_t j = 0, p = 0; j < size[1]; ++j)
-  {
-    // Rows and columns whose every neighbour lies in the box are read without bounds checks.
-    const bool innerRow = static_cast<long>(j) >= reachJ && static_cast<long>(j) + reachJ < static_cast<long>(size[1]);
-    for (std::size_t i = 0; i < size[0]; ++i, ++p)
+    for (std::size_t i = 0; i < size[0]; ++i)
     {
-      const double v = data[p];
+      const double v = section.GetBoxValue(i, j);
       const bool   internal = v > 0.0;
       if (!internal && (!parameters.External || i < lo[0] || j < lo[1] || i >= hi[0] || j >= hi[1]))
       {
         continue;
       }
       const double r = internal ? v : -v; // radius in the field of this disc's kind
-      bool         maximal = true;
-      if (innerRow && static_cast<long>(i) >= reachI && static_cast<long>(i) + reachI < static_cast<long>(size[0]))
+      bool maximal = true;
+      for (const auto & step : metric.GetSteps())
       {
-        const float * centre = data + p;
-        for (std::size_t s = 0; s < nSteps; ++s)
+        const long ni = static_cast<long>(i) + step.offset[0];
+        const long nj = static_cast<long>(j) + step.offset[1];
+        double     q;
+        if (ni < 0 || nj < 0 || ni >= static_cast<long>(size[0]) || nj >= static_cast<long>(size[1]))
         {
-          const double nv = centre[stepOffset[s]];
-          const double q = internal ? nv : -nv;
-          if (q >= r + keep * stepWeight[s] - 1e-6 * stepWeight[s])
-          {
-            maximal = false;
-            break;
-          }
+          // Far-point rule: the neighbour beyond the box is one step farther from the boundary
+          // on the outside, one step nearer on the inside.
+          q = r + (internal ? -step.weight : step.weight);
         }
-      }
-      else
-      {
-        for (std::size_t s = 0; s < nSteps; ++s)
+        else
         {
-          const long ni = static_cast<long>(i) + steps[s].offset[0];
-          const long nj = static_cast<long>(j) + steps[s].offset[1];
-          double     q;
-          if (ni < 0 || nj < 0 || ni >= static_cast<long>(size[0]) || nj >= static_cast<long>(size[1]))
-          {
-            // Far-point rule: the neighbour beyond the box is one step farther from the
-            // boundary on the outside, one step nearer on the inside.
-            q = r + (internal ? -stepWeight[s] : stepWeight[s]);
-          }
-          else
-          {
-            const double nv = data[static_cast<long>(p) + stepOffset[s]];
-            q = internal ? nv : -nv;
-          }
-          if (q >= r + keep * stepWeight[s] - 1e-6 * stepWeight[s])
-          {
-            maximal = false;
-            break;
-          }
+          const double nv = section.GetBoxValue(static_cast<std::size_t>(ni), static_cast<std::size_t>(nj));
+          q = internal ? nv : -nv;
+        }
+        if (q >= r + keep * step.weight - 1e-6 * step.weight)
+        {
+          maximal = false;
+          break;
         }
       }
       if (maximal)
