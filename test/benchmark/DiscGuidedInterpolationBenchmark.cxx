@@ -1138,7 +1138,6 @@ Run(int argc, char * argv[])
       request.Threads = threads;
       request.TimeoutSeconds = timeout;
       request.Sparse = temp.File("sparse.nrrd");
-      request.Result = temp.File("result.nrrd");
       request.Status = temp.File("status.txt");
       request.Annotated = sparse.Annotated;
       {
