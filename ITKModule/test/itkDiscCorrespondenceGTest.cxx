@@ -396,6 +396,50 @@ TEST(CrossSection, LipschitzBoundHolds)
   }
 }
 
+TEST(CrossSection, DirectReadsEqualSampleBitForBit)
+{
+  // SampleAtPixel and SampleOnPixel read the box directly where they can; everywhere they
+  // must give Sample's value, bit for bit (shape-based interpolation and the outside test
+  // rely on it): on every pixel inside, at and beyond the box's edges (far-point rule), at
+  // fractional coordinates, and on an empty section.
+  SectionPose pose = Pose(60, 50, 0.0);
+  pose.Spacing = { 0.4, 1.3 };
+  std::vector<unsigned char> mask(pose.Size[0] * pose.Size[1], 0);
+  for (std::size_t j = 0; j < pose.Size[1]; ++j)
+  {
+    for (std::size_t i = 0; i < pose.Size[0]; ++i)
+    {
+      mask[i + j * pose.Size[0]] = (std::hypot(i - 20.0, (j - 25.0) * 3.0) < 12.0 || (i > 40 && i < 44 && j > 5)) ? 1 : 0;
+    }
+  }
+  const CrossSection cropped(pose, mask, { 5, 3 }, { 45, 44 }, Chamfer34, 1000.0f);
+  const CrossSection whole(pose, mask, { 0, 0 }, pose.Size, Chamfer34, 1000.0f);
+  const CrossSection empty = CrossSection::Empty(pose, 1000.0f);
+  for (const CrossSection * s : { &cropped, &whole, &empty })
+  {
+    for (std::size_t j = 0; j < pose.Size[1]; ++j)
+    {
+      for (std::size_t i = 0; i < pose.Size[0]; ++i)
+      {
+        const double x = static_cast<double>(i), y = static_cast<double>(j);
+        const double expected = s->Sample(x, y);
+        ASSERT_EQ(s->SampleAtPixel(i, j), expected) << "at pixel " << i << ", " << j;
+        ASSERT_EQ(s->SampleOnPixel(x, y), expected) << "at pixel " << i << ", " << j;
+      }
+    }
+    std::mt19937                           rng(5);
+    std::uniform_real_distribution<double> u(-10.0, 70.0);
+    std::uniform_int_distribution<int>     n(-10, 70);
+    for (int k = 0; k < 20000; ++k)
+    {
+      // Fractional, integral and mixed coordinates, inside and outside the box and the grid.
+      const double x = k % 3 == 0 ? u(rng) : static_cast<double>(n(rng));
+      const double y = k % 3 == 1 ? u(rng) : static_cast<double>(n(rng));
+      ASSERT_EQ(s->SampleOnPixel(x, y), s->Sample(x, y)) << "at " << x << ", " << y;
+    }
+  }
+}
+
 // Two 80x40 sections 8 mm apart, each a disc (x, y, radius) and a bar (x0, y0, x1, y1), and
 // the point correspondence of the pair.
 struct DiscAndBarPair
