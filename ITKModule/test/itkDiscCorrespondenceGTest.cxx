@@ -367,12 +367,19 @@ TEST(PointCorrespondence, ZeroCorrespondenceIsShapeBasedBitForBit)
   }
 }
 
-TEST(CrossSection, LipschitzBoundHolds)
+namespace
 {
-  // |D(p) - D(q)| <= L |p - q| for points inside, between pixels and beyond the box (the
-  // far-point rule), on an anisotropic crop with two objects.
+// A 60x50 section of 0.4 x 1.3 mm pixels holding two objects: an ellipse and a bar.
+SectionPose
+AnisotropicPose()
+{
   SectionPose pose = Pose(60, 50, 0.0);
   pose.Spacing = { 0.4, 1.3 };
+  return pose;
+}
+std::vector<unsigned char>
+EllipseAndBarMask(const SectionPose & pose)
+{
   std::vector<unsigned char> mask(pose.Size[0] * pose.Size[1], 0);
   for (std::size_t j = 0; j < pose.Size[1]; ++j)
   {
@@ -381,6 +388,16 @@ TEST(CrossSection, LipschitzBoundHolds)
       mask[i + j * pose.Size[0]] = (std::hypot(i - 20.0, (j - 25.0) * 3.0) < 12.0 || (i > 40 && i < 44 && j > 5)) ? 1 : 0;
     }
   }
+  return mask;
+}
+} // namespace
+
+TEST(CrossSection, LipschitzBoundHolds)
+{
+  // |D(p) - D(q)| <= L |p - q| for points inside, between pixels and beyond the box (the
+  // far-point rule), on an anisotropic crop with two objects.
+  const SectionPose                pose = AnisotropicPose();
+  const std::vector<unsigned char> mask = EllipseAndBarMask(pose);
   const CrossSection section(pose, mask, { 5, 3 }, { 45, 44 }, Chamfer34, 1000.0f);
   const double       bound = section.GetLipschitzBound();
   EXPECT_GE(bound, 1.0);
@@ -402,16 +419,8 @@ TEST(CrossSection, DirectReadsEqualSampleBitForBit)
   // must give Sample's value, bit for bit (shape-based interpolation and the outside test
   // rely on it): on every pixel inside, at and beyond the box's edges (far-point rule), at
   // fractional coordinates, and on an empty section.
-  SectionPose pose = Pose(60, 50, 0.0);
-  pose.Spacing = { 0.4, 1.3 };
-  std::vector<unsigned char> mask(pose.Size[0] * pose.Size[1], 0);
-  for (std::size_t j = 0; j < pose.Size[1]; ++j)
-  {
-    for (std::size_t i = 0; i < pose.Size[0]; ++i)
-    {
-      mask[i + j * pose.Size[0]] = (std::hypot(i - 20.0, (j - 25.0) * 3.0) < 12.0 || (i > 40 && i < 44 && j > 5)) ? 1 : 0;
-    }
-  }
+  const SectionPose                pose = AnisotropicPose();
+  const std::vector<unsigned char> mask = EllipseAndBarMask(pose);
   const CrossSection cropped(pose, mask, { 5, 3 }, { 45, 44 }, Chamfer34, 1000.0f);
   const CrossSection whole(pose, mask, { 0, 0 }, pose.Size, Chamfer34, 1000.0f);
   const CrossSection empty = CrossSection::Empty(pose, 1000.0f);
