@@ -64,6 +64,7 @@
 #include "dgiCommandLine.h"
 #include "dgiImageIO.h"
 #include "dgiPhantoms.h"
+#include "dgiTestFiles.h"
 #include "dgiToolSupport.h"
 #include "itkDiscGuidedInterpolationImageFilter.h"
 #include "itkImageFileReader.h"
@@ -447,16 +448,6 @@ private:
   FILE * m_Replies = nullptr;
 };
 
-/** The whole content of a file ("" if it cannot be read). */
-std::string
-FileBytes(const std::string & path)
-{
-  std::ifstream      in(path, std::ios::binary);
-  std::ostringstream bytes;
-  bytes << in.rdbuf();
-  return bytes.str();
-}
-
 /** Runs each request of `requests` (one per method, each with its own result file) once, and
  * then in rounds, the requests in turn, each again (in a fresh child) while its runs so far
  * took less than `budget` seconds in all, up to `runs` runs. Taking the methods in turn spreads
@@ -481,20 +472,20 @@ RunInRounds(Runner & runner, const std::vector<RunRequest> & requests, int runs,
         continue;
       }
       const RunOutcome outcome = runner.Run(requests[m]);
-      if (round == 0)
-      {
-        outcomes[m] = outcome;
-        if (outcome.Ok && runs > 1 && outcome.Seconds < budget)
-        {
-          expected[m] = FileBytes(requests[m].Result);
-        }
-      }
-      else if (!outcome.Ok)
+      if (!outcome.Ok)
       {
         outcomes[m] = outcome;
         continue;
       }
-      else if (FileBytes(requests[m].Result) != expected[m])
+      if (round == 0)
+      {
+        outcomes[m] = outcome;
+        if (runs > 1 && outcome.Seconds < budget)
+        {
+          expected[m] = dgi::test::ReadFile(requests[m].Result);
+        }
+      }
+      else if (dgi::test::ReadFile(requests[m].Result) != expected[m])
       {
         outcomes[m] = RunOutcome();
         outcomes[m].Error = "run " + std::to_string(round + 1) + " gave another result than run 1";
@@ -504,11 +495,8 @@ RunInRounds(Runner & runner, const std::vector<RunRequest> & requests, int runs,
       {
         outcomes[m].PeakMiB = std::max(outcomes[m].PeakMiB, outcome.PeakMiB);
       }
-      if (outcome.Ok)
-      {
-        times[m].push_back(outcome.Seconds);
-        total[m] += outcome.Seconds;
-      }
+      times[m].push_back(outcome.Seconds);
+      total[m] += outcome.Seconds;
     }
   }
   for (std::size_t m = 0; m < n; ++m)
@@ -1158,8 +1146,7 @@ Run(int argc, char * argv[])
       for (std::size_t m = 0; m < methods.size(); ++m)
       {
         const std::string & method = methods[m];
-        request = requests[m];
-        const RunOutcome & outcome = outcomes[m];
+        const RunOutcome &  outcome = outcomes[m];
         ++done;
         std::ostringstream progress;
         progress << ToolName << ": [" << done << "/" << total << "] " << c.Name << " k=" << k << " " << method << ": ";
@@ -1178,7 +1165,7 @@ Run(int argc, char * argv[])
         try
         {
           auto reader = itk::ImageFileReader<ImageType>::New();
-          reader->SetFileName(request.Result);
+          reader->SetFileName(requests[m].Result);
           reader->Update();
           result = reader->GetOutput();
         }
