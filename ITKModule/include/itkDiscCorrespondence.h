@@ -488,10 +488,12 @@ PointCorrespondence(const std::vector<CorrespondingDisc> & discs, const ChamferM
 }
 
 /** \class PointCorrespondenceRows
- * \brief Equations 4-7 for many pixels of a row at once: the sums of PointCorrespondence, in
- * the same order, but looping over the pixels inside the loop over the discs, which the
- * compiler vectorises. A pair's field costs pixels x discs; on a real map with hundreds of
- * discs per section this loop was most of the disc-guided method's time. */
+ * \brief Equations 4-7 for many pixels at once: the sums of PointCorrespondence, in the same
+ * order, but looping over the pixels inside the loop over the discs, which the compiler
+ * vectorises. A pair's field costs pixels x discs; on a real map with hundreds of discs per
+ * section this loop was most of the disc-guided method's time. The pixels may come from several
+ * rows (each has its own j): a band's rows on a small section hold a few tens of pixels, and a
+ * loop that short spends much of its time in its scalar remainder. */
 class PointCorrespondenceRows
 {
 public:
@@ -523,6 +525,7 @@ public:
   void
   Evaluate(const double * is, double j, const double * dp, std::size_t n, section_math::Vec3 * out)
   {
+    m_RowJ.assign(n, j);
     // Inside pixels (d > 0) first, as EvaluatePartitioned takes them.
     m_Order.resize(n);
     std::size_t inside = 0;
@@ -542,39 +545,40 @@ public:
       m_OrderedI[q] = is[m_Order[q]];
       m_OrderedD[q] = dp[m_Order[q]];
     }
-    this->EvaluatePartitioned(m_OrderedI.data(), j, m_OrderedD.data(), inside, n, m_OrderedOut.data());
+    this->EvaluatePartitioned(m_OrderedI.data(), m_RowJ.data(), m_OrderedD.data(), inside, n, m_OrderedOut.data());
     for (std::size_t q = 0; q < n; ++q)
     {
       out[m_Order[q]] = m_OrderedOut[q];
     }
   }
 
-  /** As Evaluate, for pixels whose first `inside` have d > 0 and the others d <= 0 (as the
-   * band lists them). */
+  /** The point correspondence at pixels (is[p], js[p]), p < n, whose first `inside` have
+   * d > 0 and the others d <= 0 (as FillBandWithPointCorrespondence gathers them). */
   void
-  EvaluatePartitioned(const double * is, double j, const double * dp, std::size_t inside, std::size_t n,
+  EvaluatePartitioned(const double * is, const double * js, const double * dp, std::size_t inside, std::size_t n,
                       section_math::Vec3 * out)
   {
     if (!m_Fast)
     {
       for (std::size_t p = 0; p < n; ++p)
       {
-        out[p] = PointCorrespondence(m_Discs, m_Metric, m_Mu, is[p], j, dp[p]);
+        out[p] = PointCorrespondence(m_Discs, m_Metric, m_Mu, is[p], js[p], dp[p]);
       }
       return;
     }
     // Equation 4 needs the internal discs' mean length inside (d > 0) and the external discs'
     // outside, so each table sums lengths over one part only.
     m_Is.resize(n);
+    m_Js.resize(n);
     m_Field.resize(n);
     m_Negated.resize(n);
     for (std::size_t q = 0; q < n; ++q)
     {
       m_Is[q] = static_cast<Real>(is[q]);
+      m_Js[q] = static_cast<Real>(js[q]);
       m_Field[q] = static_cast<Real>(dp[q]);
       m_Negated[q] = -m_Field[q];
     }
-    const auto jj = static_cast<Real>(j);
     const auto wx = static_cast<Real>(m_WeightX), wy = static_cast<Real>(m_WeightY);
     const auto wd = static_cast<Real>(m_WeightDiagonal), mu = static_cast<Real>(m_Mu);
     m_Internal.Resize(n);
@@ -583,12 +587,12 @@ public:
     static const bool avx2 = __builtin_cpu_supports("avx2");
     if (avx2)
     {
-      AccumulateAllAvx2(jj, inside, n, wx, wy, wd, mu);
+      AccumulateAllAvx2(inside, n, wx, wy, wd, mu);
     }
     else
 #endif
     {
-      AccumulateAll(jj, inside, n, wx, wy, wd, mu);
+      AccumulateAll(inside, n, wx, wy, wd, mu);
     }
     // The lengths are summed where equation 4 reads them (internal inside, external outside);
     // the third sums only where a vector has a third component.
@@ -644,8 +648,8 @@ private:
      * two axes are equal. */
     template <bool VLength, bool VThird, bool VIsotropic>
     DGI_ALWAYS_INLINE void
-    Accumulate(const Real * __restrict is, Real j, const Real * __restrict field, std::size_t begin, std::size_t end,
-               Real wx, Real wy, Real wd, Real mu)
+    Accumulate(const Real * __restrict is, const Real * __restrict js, const Real * __restrict field,
+               std::size_t begin, std::size_t end, Real wx, Real wy, Real wd, Real mu)
     {
       Real * __restrict weight = Weight.data();
       Real * __restrict length = Length.data();
@@ -669,33 +673,35 @@ private:
         return;
       }
       // The first disc starts each sum (0 + its term, as when adding to zeroed sums).
-      AccumulateDisc<VLength, VThird, VIsotropic, true>(0, is, j, field, begin, end, wx, wy, wd, mu, weight, length,
+      AccumulateDisc<VLength, VThird, VIsotropic, true>(0, is, js, field, begin, end, wx, wy, wd, mu, weight, length,
                                                           sx, sy, sz);
       for (std::size_t k = 1; k < I.size(); ++k)
       {
-        AccumulateDisc<VLength, VThird, VIsotropic, false>(k, is, j, field, begin, end, wx, wy, wd, mu, weight,
+        AccumulateDisc<VLength, VThird, VIsotropic, false>(k, is, js, field, begin, end, wx, wy, wd, mu, weight,
                                                              length, sx, sy, sz);
       }
     }
 
     template <bool VLength, bool VThird, bool VIsotropic, bool VFirst>
     DGI_ALWAYS_INLINE void
-    AccumulateDisc(std::size_t k, const Real * __restrict is, Real j, const Real * __restrict field, std::size_t begin,
-                   std::size_t end, Real wx, Real wy, Real wd, Real mu, Real * __restrict weight,
-                   Real * __restrict length, Real * __restrict sx, Real * __restrict sy, Real * __restrict sz)
+    AccumulateDisc(std::size_t k, const Real * __restrict is, const Real * __restrict js,
+                   const Real * __restrict field, std::size_t begin, std::size_t end, Real wx, Real wy, Real wd,
+                   Real mu, Real * __restrict weight, Real * __restrict length, Real * __restrict sx,
+                   Real * __restrict sy, Real * __restrict sz)
     {
       const Real ci = I[k];
-      const Real ay = std::abs(j - J[k]);
+      const Real cj = J[k];
       const Real r = Radius[k];
       const Real vx = Vector[0][k], vy = Vector[1][k], vz = Vector[2][k];
       for (std::size_t p = begin; p < end; ++p)
       {
-        // ChamferMetric::Length of (is[p] - ci, j - J[k]): the longer component's excess at
+        // ChamferMetric::Length of (is[p] - ci, js[p] - cj): the longer component's excess at
         // its axis weight plus the shorter at the diagonal weight (the same operations, in the
         // same order, as ChamferMetric's two cases), then equations 6-7. Minimum, maximum and
         // a 0/1 factor (x + 0 * y is x for finite values) instead of branches: the vectoriser
         // takes them.
         const Real ax = std::abs(is[p] - ci);
+        const Real ay = std::abs(js[p] - cj);
         const Real shorter = std::min(ax, ay);
         const Real excess = std::max(ax, ay) - shorter;
         Real       axis = wx;
@@ -743,43 +749,45 @@ private:
    * pixels (the lengths where equation 4 needs them). */
   template <bool VThird, bool VIsotropic>
   DGI_ALWAYS_INLINE void
-  AccumulateAll(Real j, std::size_t inside, std::size_t n, Real wx, Real wy, Real wd, Real mu)
+  AccumulateAll(std::size_t inside, std::size_t n, Real wx, Real wy, Real wd, Real mu)
   {
-    m_Internal.Accumulate<true, VThird, VIsotropic>(m_Is.data(), j, m_Field.data(), 0, inside, wx, wy, wd, mu);
-    m_Internal.Accumulate<false, VThird, VIsotropic>(m_Is.data(), j, m_Field.data(), inside, n, wx, wy, wd, mu);
-    m_External.Accumulate<false, VThird, VIsotropic>(m_Is.data(), j, m_Negated.data(), 0, inside, wx, wy, wd, mu);
-    m_External.Accumulate<true, VThird, VIsotropic>(m_Is.data(), j, m_Negated.data(), inside, n, wx, wy, wd, mu);
+    const Real * is = m_Is.data();
+    const Real * js = m_Js.data();
+    m_Internal.Accumulate<true, VThird, VIsotropic>(is, js, m_Field.data(), 0, inside, wx, wy, wd, mu);
+    m_Internal.Accumulate<false, VThird, VIsotropic>(is, js, m_Field.data(), inside, n, wx, wy, wd, mu);
+    m_External.Accumulate<false, VThird, VIsotropic>(is, js, m_Negated.data(), 0, inside, wx, wy, wd, mu);
+    m_External.Accumulate<true, VThird, VIsotropic>(is, js, m_Negated.data(), inside, n, wx, wy, wd, mu);
   }
   DGI_ALWAYS_INLINE void
-  AccumulateAll(Real j, std::size_t inside, std::size_t n, Real wx, Real wy, Real wd, Real mu)
+  AccumulateAll(std::size_t inside, std::size_t n, Real wx, Real wy, Real wd, Real mu)
   {
     if (m_Third)
     {
       if (wx == wy)
       {
-        AccumulateAll<true, true>(j, inside, n, wx, wy, wd, mu);
+        AccumulateAll<true, true>(inside, n, wx, wy, wd, mu);
       }
       else
       {
-        AccumulateAll<true, false>(j, inside, n, wx, wy, wd, mu);
+        AccumulateAll<true, false>(inside, n, wx, wy, wd, mu);
       }
     }
     else if (wx == wy)
     {
-      AccumulateAll<false, true>(j, inside, n, wx, wy, wd, mu);
+      AccumulateAll<false, true>(inside, n, wx, wy, wd, mu);
     }
     else
     {
-      AccumulateAll<false, false>(j, inside, n, wx, wy, wd, mu);
+      AccumulateAll<false, false>(inside, n, wx, wy, wd, mu);
     }
   }
 #if DGI_DISPATCH_AVX2
   /** The same loops compiled for AVX2 (eight floats a step), chosen at run time where the
    * processor has it. Without FMA, which would round differently: both give the same bits. */
   __attribute__((target("avx2"))) void
-  AccumulateAllAvx2(Real j, std::size_t inside, std::size_t n, Real wx, Real wy, Real wd, Real mu)
+  AccumulateAllAvx2(std::size_t inside, std::size_t n, Real wx, Real wy, Real wd, Real mu)
   {
-    AccumulateAll(j, inside, n, wx, wy, wd, mu);
+    AccumulateAll(inside, n, wx, wy, wd, mu);
   }
 #endif
 
@@ -790,9 +798,9 @@ private:
   bool                                   m_Third{ true };
   double                                 m_WeightX{ 1.0 }, m_WeightY{ 1.0 }, m_WeightDiagonal{ 1.0 };
   Table                                  m_Internal, m_External;
-  std::vector<Real>                      m_Is, m_Field, m_Negated;
+  std::vector<Real>                      m_Is, m_Js, m_Field, m_Negated;
   std::vector<std::size_t>               m_Order;
-  std::vector<double>                    m_OrderedI, m_OrderedD;
+  std::vector<double>                    m_RowJ, m_OrderedI, m_OrderedD;
   std::vector<section_math::Vec3>        m_OrderedOut;
 };
 
@@ -877,6 +885,13 @@ struct BandBound
     {
       return false;
     }
+    // The maximum is at most max(a, b) + Slack / 4 (t (1 - t) <= 1/4): well below zero, the
+    // exact test, which divides, is not needed (ours, for speed; the margin is far above the
+    // rounding of the exact test, so both answer alike).
+    if (std::max(a, b) + 0.25 * Slack < 1e-9 * (a + b - Slack))
+    {
+      return false;
+    }
     const double t = std::min(1.0, std::max(0.0, 0.5 + (b - a) / (2.0 * Slack)));
     return (1.0 - t) * a + t * b + t * (1.0 - t) * Slack >= 0.0;
   }
@@ -895,6 +910,10 @@ struct BandPixels
   // The current row's pixels outside the section, appended after its inside ones.
   std::vector<double> OutsideI;
   std::vector<double> OutsideD;
+  // A run of rows gathered for PointCorrespondenceRows, inside pixels first (i, j, distance).
+  std::vector<double> ChunkI;
+  std::vector<double> ChunkJ;
+  std::vector<double> ChunkD;
 };
 
 /** The band of `self` (towards `other`): the pixels whose ray to the projected neighbour can
@@ -1049,33 +1068,57 @@ FillBand(const SectionPose & self, const SectionPose & other, const section_math
   return field;
 }
 
-/** The point correspondence of `self` (equations 4-7 from its discs) on its band, a row at a
- * time. */
+/** The point correspondence of `self` (equations 4-7 from its discs) on its band, in runs of
+ * whole rows of at least `chunkPixels` pixels (the last run may be shorter; ours, for speed: long
+ * enough for the vectorised loop, short enough for its sums to stay in the first-level cache). */
 inline CorrespondenceField
 FillBandWithPointCorrespondence(const SectionPose & self, const SectionPose & other,
                                 const section_math::Vec3 & direction, const CrossSection & selfSection,
                                 const CrossSection & otherSection, const BandBound & bound,
-                                const std::vector<CorrespondingDisc> & discs, const ChamferMetric<2> & metric, double mu)
+                                const std::vector<CorrespondingDisc> & discs, const ChamferMetric<2> & metric, double mu,
+                                std::size_t chunkPixels = 256)
 {
   BandPixels &        band = BandScratchOfThisThread();
   CorrespondenceField field = FindBand(self, other, direction, selfSection, otherSection, bound, band, true);
   PointCorrespondenceRows         rows(discs, metric, mu);
   std::vector<section_math::Vec3> values;
-  for (std::size_t j = 0; j + 1 < band.RowStart.size(); ++j)
+  const std::size_t               nRows = band.RowStart.size() - 1;
+  for (std::size_t first = 0; first < nRows;)
   {
-    const std::size_t start = band.RowStart[j];
-    const std::size_t n = band.RowStart[j + 1] - start;
-    if (n == 0)
+    // Rows [first, last) hold at least chunkPixels pixels, or are the band's last rows.
+    std::size_t last = first, inside = 0;
+    while (last < nRows && band.RowStart[last] - band.RowStart[first] < chunkPixels)
     {
-      continue;
+      inside += band.RowInside[last++];
     }
-    values.resize(n);
-    rows.EvaluatePartitioned(band.I.data() + start, static_cast<double>(j), band.D.data() + start,
-                             band.RowInside[j], n, values.data());
-    for (std::size_t q = 0; q < n; ++q)
+    const std::size_t n = band.RowStart[last] - band.RowStart[first];
+    if (n > 0)
     {
-      field.Set(static_cast<std::size_t>(band.I[start + q]), j, values[q]);
+      band.ChunkI.resize(n);
+      band.ChunkJ.resize(n);
+      band.ChunkD.resize(n);
+      // Each row's inside pixels go to the front part, its others to the back part.
+      for (std::size_t j = first, in = 0, out = inside; j < last; ++j)
+      {
+        const std::size_t start = band.RowStart[j];
+        const std::size_t split = start + band.RowInside[j];
+        for (std::size_t q = start; q < band.RowStart[j + 1]; ++q)
+        {
+          const std::size_t to = q < split ? in++ : out++;
+          band.ChunkI[to] = band.I[q];
+          band.ChunkJ[to] = static_cast<double>(j);
+          band.ChunkD[to] = band.D[q];
+        }
+      }
+      values.resize(n);
+      rows.EvaluatePartitioned(band.ChunkI.data(), band.ChunkJ.data(), band.ChunkD.data(), inside, n,
+                               values.data());
+      for (std::size_t q = 0; q < n; ++q)
+      {
+        field.Set(static_cast<std::size_t>(band.ChunkI[q]), static_cast<std::size_t>(band.ChunkJ[q]), values[q]);
+      }
     }
+    first = last;
   }
   return field;
 }

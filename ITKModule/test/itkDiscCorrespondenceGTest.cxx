@@ -340,7 +340,78 @@ TEST(PointCorrespondence, RowsAgreeWithThePixelByPixelSums)
         }
       }
     }
+    // The three rows at once (as a band's run of rows), inside pixels first: the same values
+    // as row by row, bit for bit.
+    std::vector<double> runI, runJ, runD;
+    for (const bool insidePart : { true, false })
+    {
+      for (const double j : { 0.0, 57.0, 133.0 })
+      {
+        for (std::size_t p = 0; p < is.size(); ++p)
+        {
+          if ((dp[p] > 0.0) == insidePart)
+          {
+            runI.push_back(is[p]);
+            runJ.push_back(j);
+            runD.push_back(dp[p]);
+          }
+        }
+      }
+      if (insidePart)
+      {
+        ASSERT_GT(runI.size(), 0u);
+      }
+    }
+    const auto insideCount =
+      static_cast<std::size_t>(std::count_if(runD.begin(), runD.end(), [](double d) { return d > 0.0; }));
+    ASSERT_LT(insideCount, runD.size());
+    std::vector<itk::section_math::Vec3> run(runI.size());
+    rows.EvaluatePartitioned(runI.data(), runJ.data(), runD.data(), insideCount, runI.size(), run.data());
+    for (std::size_t q = 0; q < runI.size(); ++q)
+    {
+      const double i = runI[q], d = runD[q];
+      std::vector<itk::section_math::Vec3> single(1);
+      rows.Evaluate(&i, runJ[q], &d, 1, single.data());
+      for (unsigned int c = 0; c < 3; ++c)
+      {
+        ASSERT_EQ(run[q][c], single[0][c]) << "pixel " << i << ", " << runJ[q] << " component " << c;
+      }
+    }
   }
+}
+
+TEST(PointCorrespondence, TheBandTestAgreesWithItsExactForm)
+{
+  // BandBound::CanBeInside skips the exact test (a division) far below zero: the same answers
+  // as the exact test, max over t in [0, 1] of (1 - t) a + t b + t (1 - t) Slack >= 0, with a
+  // and b the two distances raised by the margin, on random values and on values near the
+  // edge of the shortcut.
+  std::mt19937                           random(11);
+  std::uniform_real_distribution<double> value(-40.0, 5.0), slack(0.0, 30.0), unit(0.0, 1.0);
+  std::size_t                            inside = 0, outside = 0;
+  for (int n = 0; n < 200000; ++n)
+  {
+    const itk::correspondence_detail::BandBound bound{ n % 10 == 0 ? 0.0 : slack(random), n % 3 == 0 ? 0.0 : 2.0 };
+    double dSelf = value(random), dOther = value(random);
+    if (n % 2 == 0 && bound.Slack > 0.0)
+    {
+      // max(a, b) + Slack / 4 close to zero.
+      const double a = -unit(random) * bound.Slack / 4.0;
+      dSelf = a - bound.Margin - 1e-12 * unit(random);
+      dOther = a - bound.Margin - unit(random) * 1e-3;
+    }
+    const double a = dSelf + bound.Margin, b = dOther + bound.Margin;
+    bool         expected = a >= 0.0 || b >= 0.0;
+    if (!expected && bound.Slack > 0.0)
+    {
+      const double t = std::min(1.0, std::max(0.0, 0.5 + (b - a) / (2.0 * bound.Slack)));
+      expected = (1.0 - t) * a + t * b + t * (1.0 - t) * bound.Slack >= 0.0;
+    }
+    ASSERT_EQ(bound.CanBeInside(dSelf, dOther), expected) << dSelf << ", " << dOther << ", " << bound.Slack;
+    (expected ? inside : outside) += 1;
+  }
+  EXPECT_GT(inside, 10000u);
+  EXPECT_GT(outside, 10000u);
 }
 TEST(PointCorrespondence, ZeroCorrespondenceIsShapeBasedBitForBit)
 {
