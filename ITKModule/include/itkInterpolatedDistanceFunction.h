@@ -263,20 +263,21 @@ InterpolateAlongRay(const SectionSequence::Ray & ray, const CrossSection & a, co
   return BlendAlongRay(ray, a.SampleOnPixel(ray.A[0], ray.A[1]), b.SampleOnPixel(ray.B[0], ray.B[1]));
 }
 
-/** Moves a ray's two sample points along the correspondence of its pair of sections (notes,
- * "Moving along the correspondence"): the two planes' point correspondences at the ray's points
- * are averaged (B's points back to A: its sign flips), c = (c_A - c_B) / 2, and plane A is
- * sampled at a - t c, plane B at b + (1 - t) c, so the shape slides along c as t goes from 0
- * to 1. With c = 0 the ray is unchanged, bit for bit: plain shape-based interpolation.
+/** The vector that moves a ray's two sample points along the correspondence of its pair of
+ * sections (notes, "Moving along the correspondence"): the two planes' point correspondences at
+ * the ray's points are averaged (B's points back to A: its sign flips), c = (c_A - c_B) / 2, and
+ * plane A is sampled at a - t c, plane B at b + (1 - t) c (MoveRay), so the shape slides along c
+ * as t goes from 0 to 1. With c = 0 the ray is unchanged, bit for bit: plain shape-based
+ * interpolation.
  *
  * The moved direction (b - a + c) must not run nearly parallel to the planes (notes,
  * "Non-parallel sections"): where the part of c across the plain direction exceeds
  * `maximumSlope` times the gap between the planes along the ray (for a fan, the gap shrinks
  * towards its axis), c is shortened to that slope (our choice: shortened rather than dropped,
  * so the result stays continuous). */
-inline void
-ApplyCorrespondence(SectionSequence::Ray & ray, const PairCorrespondence & correspondence, const SectionPose & poseA,
-                    const SectionPose & poseB, double maximumSlope = std::numeric_limits<double>::infinity())
+inline section_math::Vec3
+MovingVector(const SectionSequence::Ray & ray, const PairCorrespondence & correspondence, const SectionPose & poseA,
+             const SectionPose & poseB, double maximumSlope = std::numeric_limits<double>::infinity())
 {
   const section_math::Vec3 ca = correspondence.OnA.Sample(ray.A[0], ray.A[1]);
   const section_math::Vec3 cb = correspondence.OnB.Sample(ray.B[0], ray.B[1]);
@@ -293,6 +294,14 @@ ApplyCorrespondence(SectionSequence::Ray & ray, const PairCorrespondence & corre
       c = section_math::Scale(c, limit / std::sqrt(across));
     }
   }
+  return c;
+}
+
+/** Moves a ray's sample points by its moving vector c (MovingVector): plane A is sampled at
+ * a - t c, plane B at b + (1 - t) c. */
+inline void
+MoveRay(SectionSequence::Ray & ray, const section_math::Vec3 & c, const SectionPose & poseA, const SectionPose & poseB)
+{
   double ai, aj, bi, bj;
   SectionPairGeometry::ToPixelVector(poseA, c, ai, aj);
   SectionPairGeometry::ToPixelVector(poseB, c, bi, bj);
@@ -309,7 +318,7 @@ struct InterpolationGuidance
 {
   const std::vector<PairCorrespondence> * Correspondence{ nullptr };
   const std::vector<CentroidGuidedPair> * Centroid{ nullptr };
-  /** Largest slope of the correspondence across the plain ray (ApplyCorrespondence). */
+  /** Largest slope of the correspondence across the plain ray (MovingVector). */
   double MaximumSlope{ std::numeric_limits<double>::infinity() };
   /** With a correspondence: a point inside both sections along the plain ray is inside (ours).
    * A convex body that moves keeps the intersection of any two of its positions in every
@@ -470,12 +479,15 @@ public:
     return m_Labels.size();
   }
 
-  /** The two sections' distances at a ray's plain points, where already read. */
+  /** What is already known along a ray: the two sections' distances at its plain points
+   * (Valid), and its moving vector (HasMoving; MovingVector). */
   struct PlainSamples
   {
-    double A{ 0.0 };
-    double B{ 0.0 };
-    bool   Valid{ false };
+    double             A{ 0.0 };
+    double             B{ 0.0 };
+    bool               Valid{ false };
+    bool               HasMoving{ false };
+    section_math::Vec3 Moving{ { 0.0, 0.0, 0.0 } };
   };
 
   /** The label at x and the union distance, from a ray already computed for x (`samples`: its
@@ -555,10 +567,12 @@ public:
 
 private:
   /** True where the ray's point is outside whatever the correspondence moves its samples to, so
-   * that the label (background) needs no correspondence (ours, for speed; the same labels). The
-   * samples move by at most t |c| on A and (1 - t) |c| on B, |c| <= the pair's reach, and a
-   * section's distance changes by at most its Lipschitz bound L per mm, so the moved value is at
-   * most the plain one plus t (1 - t) |c| (L_A + L_B). */
+   * that the label (background) needs no moved samples (ours, for speed; the same labels). The
+   * samples move by at most t |c| on A and (1 - t) |c| on B, and a section's distance changes by
+   * at most its Lipschitz bound L per mm, so the moved value is at most the plain one plus
+   * t (1 - t) |c| (L_A + L_B). Tried first with the pair's reach for |c| (no field read), then,
+   * for a point between the sections, with the ray's own c (two field reads, kept in `samples`
+   * for the moved ray). */
   bool
   SurelyOutside(const SectionSequence::Ray & ray, PlainSamples & samples) const
   {
@@ -566,13 +580,26 @@ private:
     {
       return false;
     }
-    const double reach = (*m_Guidance.Correspondence)[ray.Pair].Reach;
+    const auto & correspondence = (*m_Guidance.Correspondence)[ray.Pair];
     const auto & a = (*m_Union)[ray.Pair];
     const auto & b = (*m_Union)[ray.Pair + 1];
-    const double slack = ray.T * (1.0 - ray.T) * reach * (a.GetLipschitzBound() + b.GetLipschitzBound());
+    const double lipschitz = ray.T * (1.0 - ray.T) * (a.GetLipschitzBound() + b.GetLipschitzBound());
     samples = { a.SampleOnPixel(ray.A[0], ray.A[1]), b.SampleOnPixel(ray.B[0], ray.B[1]), true };
+    const double plain = BlendAlongRay(ray, samples.A, samples.B);
     // The margin covers the rounding of the bound's terms.
-    return BlendAlongRay(ray, samples.A, samples.B) + slack * (1.0 + 1e-6) < -1e-6;
+    auto outside = [&](double reach) { return plain + lipschitz * reach * (1.0 + 1e-6) < -1e-6; };
+    if (outside(correspondence.Reach))
+    {
+      return true;
+    }
+    if (plain >= 0.0 || ray.T == 0.0 || ray.T == 1.0)
+    {
+      return false;
+    }
+    const auto & poses = m_Sequence->GetPoses();
+    samples.Moving = MovingVector(ray, correspondence, poses[ray.Pair], poses[ray.Pair + 1], m_Guidance.MaximumSlope);
+    samples.HasMoving = true;
+    return outside(std::sqrt(section_math::Dot(samples.Moving, samples.Moving)));
   }
 
   double
@@ -596,8 +623,11 @@ private:
       return samples.Valid ? BlendAlongRay(ray, samples.A, samples.B) : InterpolateAlongRay(ray, a, b);
     }
     const SectionSequence::Ray plain = ray;
-    ApplyCorrespondence(ray, (*m_Guidance.Correspondence)[ray.Pair], poses[ray.Pair], poses[ray.Pair + 1],
-                        m_Guidance.MaximumSlope);
+    MoveRay(ray,
+            samples.HasMoving ? samples.Moving
+                              : MovingVector(ray, (*m_Guidance.Correspondence)[ray.Pair], poses[ray.Pair],
+                                             poses[ray.Pair + 1], m_Guidance.MaximumSlope),
+            poses[ray.Pair], poses[ray.Pair + 1]);
     const double moved = InterpolateAlongRay(ray, a, b);
     // The sections' intersection (see InterpolationGuidance::KeepIntersection): the value is
     // max(moved, min(d_A, d_B) on the plain ray), and where the intersection decides, the
