@@ -85,19 +85,30 @@ ExtractMaximalDiscs(const CrossSection & section, const MaximalDiscParameters & 
   const double           minimumRadius = parameters.MinimumRadiusPixels * std::min(spacing[0], spacing[1]);
 
   // The object's bounding box (box coordinates), where external discs are gathered.
-  std::size_t lo[2] = { size[0], size[1] }, hi[2] = { 0, 0 };
+  // Each row from its first and its last object pixel (ours, for speed: no test per pixel
+  // between them).
+  const float * data = section.GetBoxData();
+  std::size_t   lo[2] = { size[0], size[1] }, hi[2] = { 0, 0 };
   for (std::size_t j = 0; j < size[1]; ++j)
   {
-    for (std::size_t i = 0; i < size[0]; ++i)
+    const float * row = data + j * size[0];
+    std::size_t   first = 0, last = size[0];
+    while (first < size[0] && !(row[first] > 0.0f))
     {
-      if (section.GetBoxValue(i, j) > 0.0f)
-      {
-        lo[0] = std::min(lo[0], i);
-        lo[1] = std::min(lo[1], j);
-        hi[0] = std::max(hi[0], i + 1);
-        hi[1] = std::max(hi[1], j + 1);
-      }
+      ++first;
     }
+    if (first == size[0])
+    {
+      continue;
+    }
+    while (!(row[last - 1] > 0.0f))
+    {
+      --last;
+    }
+    lo[0] = std::min(lo[0], first);
+    lo[1] = std::min(lo[1], j);
+    hi[0] = std::max(hi[0], last);
+    hi[1] = j + 1;
   }
   const double keep = 1.0 - parameters.RidgeTolerance;
   // Candidates per kind, kept per thread from one section to the next (ours, as BandScratch:
@@ -180,7 +191,13 @@ ExtractMaximalDiscs(const CrossSection & section, const MaximalDiscParameters & 
         const double dx = (c.Centre[0] - discs[k].Centre[0]) * spacing[0];
         const double dy = (c.Centre[1] - discs[k].Centre[1]) * spacing[1];
         const double reach = parameters.CoverageFactor * discs[k].Radius + (small ? 2.0 * minimumRadius : 0.0);
-        covered = std::sqrt(dx * dx + dy * dy) < reach;
+        // The square root only near the edge of the reach (the test is sqrt < reach; ours, for
+        // speed: most candidates are far from most discs).
+        const double squared = dx * dx + dy * dy;
+        const double reach2 = reach * reach;
+        covered = squared > reach2 * (1.0 + 1e-9)   ? false
+                  : squared < reach2 * (1.0 - 1e-9) ? reach > 0.0
+                                                    : std::sqrt(squared) < reach;
       }
       if (!covered)
       {

@@ -103,11 +103,13 @@ FindSectionRegions(const CrossSection & section)
   // The stack and each region's pixels are gathered in per-thread buffers, and a region keeps
   // an exactly sized copy (ours, as BandScratch: growing each region's list afresh touched new
   // pages at every doubling).
-  thread_local std::vector<std::size_t>                stack;
+  // The stack holds box coordinates (no division per pixel).
+  thread_local std::vector<std::array<std::size_t, 2>> stack;
   thread_local std::vector<std::array<std::size_t, 2>> pixels;
+  const float *                                        data = section.GetBoxData();
   for (std::size_t start = 0; start < result.Label.size(); ++start)
   {
-    if (result.Label[start] >= 0 || !(section.GetBoxValue(start % size[0], start / size[0]) > 0.0f))
+    if (result.Label[start] >= 0 || !(data[start] > 0.0f))
     {
       continue;
     }
@@ -115,14 +117,13 @@ FindSectionRegions(const CrossSection & section)
     SectionRegion region;
     region.Lo[0] = region.Lo[1] = std::numeric_limits<double>::max();
     region.Hi[0] = region.Hi[1] = std::numeric_limits<double>::lowest();
-    stack.assign(1, start);
+    stack.assign(1, { start % size[0], start / size[0] });
     pixels.clear();
     result.Label[start] = label;
     while (!stack.empty())
     {
-      const std::size_t p = stack.back();
+      const auto [i, j] = stack.back();
       stack.pop_back();
-      const std::size_t i = p % size[0], j = p / size[0];
       const std::size_t gi = i + result.BoxIndex[0], gj = j + result.BoxIndex[1];
       pixels.push_back({ gi, gj });
       region.Centroid[0] += static_cast<double>(gi);
@@ -141,10 +142,10 @@ FindSectionRegions(const CrossSection & section)
             continue;
           }
           const std::size_t q = static_cast<std::size_t>(ni) + static_cast<std::size_t>(nj) * size[0];
-          if (result.Label[q] < 0 && section.GetBoxValue(static_cast<std::size_t>(ni), static_cast<std::size_t>(nj)) > 0.0f)
+          if (result.Label[q] < 0 && data[q] > 0.0f)
           {
             result.Label[q] = label;
-            stack.push_back(q);
+            stack.push_back({ static_cast<std::size_t>(ni), static_cast<std::size_t>(nj) });
           }
         }
       }
