@@ -204,18 +204,28 @@ ComputeDiscCorrespondences(const SectionPairGeometry &        geometry,
   std::vector<section_math::Vec3> sumB(discsB.size(), { 0.0, 0.0, 0.0 });
   std::vector<double>             weightA(discsA.size(), 0.0);
   std::vector<double>             weightB(discsB.size(), 0.0);
+  // B's internal and external discs apart, each in increasing index (the order of the sums),
+  // and which discs have no prior.
+  std::array<std::vector<std::size_t>, 2> ofKindB;
+  std::vector<char>                       noPriorB(discsB.size());
+  for (std::size_t kb = 0; kb < discsB.size(); ++kb)
+  {
+    ofKindB[discsB[kb].Disc.Internal ? 0 : 1].push_back(kb);
+    noPriorB[kb] = zero(discsB[kb].Prior);
+  }
   for (std::size_t ka = 0; ka < discsA.size(); ++ka)
   {
     const MaximalDisc & a = discsA[ka].Disc;
-    for (std::size_t kb = 0; kb < discsB.size(); ++kb)
+    const bool          noPriorA = zero(discsA[ka].Prior);
+    for (const std::size_t kb : ofKindB[a.Internal ? 0 : 1])
     {
       const MaximalDisc & b = discsB[kb].Disc;
-      if (a.Internal != b.Internal || (discsA[ka].Label && discsB[kb].Label && discsA[ka].Label != discsB[kb].Label))
+      if (discsA[ka].Label && discsB[kb].Label && discsA[ka].Label != discsB[kb].Label)
       {
         continue;
       }
       // Mean alignment prior of the pair, A -> B, in A's and B's pixel units.
-      const bool noPrior = zero(discsA[ka].Prior) && zero(discsB[kb].Prior);
+      const bool noPrior = noPriorA && noPriorB[kb];
       double     sAi = 0.0, sAj = 0.0, sBi = 0.0, sBj = 0.0;
       if (!noPrior)
       {
@@ -897,23 +907,20 @@ struct BandBound
   }
 };
 
-/** The pixels of a band, row by row: row j's are entries RowStart[j] to RowStart[j + 1] of I
- * (pixel index) and D (the section's distance there), its pixels inside the section (D > 0)
- * first, RowInside[j] of them, then the others, each part in increasing i. I and D may be
- * longer than the band (RowStart.back() entries). */
+/** The pixels of a band: entries 0 to Count - 1 of I, J (pixel indices) and D (the section's
+ * distance there), those inside the section (D > 0) first, Inside of them, then the others,
+ * each part in row order. The lists have room for every pixel of the section. */
 struct BandPixels
 {
-  std::vector<std::size_t> RowStart;
-  std::vector<std::size_t> RowInside;
-  std::vector<double>      I;
-  std::vector<double>      D;
-  // The current row's pixels outside the section, appended after its inside ones.
+  std::size_t         Count{ 0 };
+  std::size_t         Inside{ 0 };
+  std::vector<double> I;
+  std::vector<double> J;
+  std::vector<double> D;
+  // The pixels outside the section, appended after the inside ones at the end.
   std::vector<double> OutsideI;
+  std::vector<double> OutsideJ;
   std::vector<double> OutsideD;
-  // A run of rows gathered for PointCorrespondenceRows, inside pixels first (i, j, distance).
-  std::vector<double> ChunkI;
-  std::vector<double> ChunkJ;
-  std::vector<double> ChunkD;
 };
 
 /** The band of `self` (towards `other`): the pixels whose ray to the projected neighbour can
@@ -930,18 +937,19 @@ FindBand(const SectionPose & self, const SectionPose & other, const section_math
   const auto &               size = self.Size;
   std::array<std::size_t, 2> lo{ size[0], size[1] }, hi{ 0, 0 };
   // Room for every pixel (the lists are per thread and reused), written through plain
-  // pointers; RowStart.back() is the number of band pixels.
-  band.RowStart.assign(1, 0);
-  band.RowInside.clear();
-  band.I.resize(size[0] * size[1]);
-  band.D.resize(size[0] * size[1]);
-  band.OutsideI.resize(size[0]);
-  band.OutsideD.resize(size[0]);
+  // pointers.
+  const std::size_t pixels = size[0] * size[1];
+  for (auto * list : { &band.I, &band.J, &band.D, &band.OutsideI, &band.OutsideJ, &band.OutsideD })
+  {
+    list->resize(pixels);
+  }
   double *    bandI = band.I.data();
+  double *    bandJ = band.J.data();
   double *    bandD = band.D.data();
   double *    outsideI = band.OutsideI.data();
+  double *    outsideJ = band.OutsideJ.data();
   double *    outsideD = band.OutsideD.data();
-  std::size_t count = 0, outside = 0;
+  std::size_t inside = 0, outside = 0;
   const auto projection = SectionPairGeometry::ProjectionSteps(self, other, direction);
   // Parallel sections of one grid project pixel onto pixel: read the neighbour directly.
   const bool onPixels = projection.StepI[0] == 1.0 && projection.StepI[1] == 0.0 && projection.StepJ[0] == 0.0 &&
@@ -949,17 +957,19 @@ FindBand(const SectionPose & self, const SectionPose & other, const section_math
                         other.Size == size;
   // The row's first and last band pixel (pixels are taken in increasing i).
   std::size_t rowFirst = size[0], rowLast = 0;
-  auto        take = [&](std::size_t i, double v) {
+  auto        take = [&](std::size_t i, std::size_t j, double v) {
     rowFirst = std::min(rowFirst, i);
     rowLast = i;
     if (v > 0.0)
     {
-      bandI[count] = static_cast<double>(i);
-      bandD[count++] = v;
+      bandI[inside] = static_cast<double>(i);
+      bandJ[inside] = static_cast<double>(j);
+      bandD[inside++] = v;
     }
     else
     {
       outsideI[outside] = static_cast<double>(i);
+      outsideJ[outside] = static_cast<double>(j);
       outsideD[outside++] = v;
     }
   };
@@ -971,12 +981,6 @@ FindBand(const SectionPose & self, const SectionPose & other, const section_math
     }
     rowFirst = size[0];
     rowLast = 0;
-    band.RowInside.push_back(count - band.RowStart.back());
-    std::copy(outsideI, outsideI + outside, bandI + count);
-    std::copy(outsideD, outsideD + outside, bandD + count);
-    count += outside;
-    outside = 0;
-    band.RowStart.push_back(count);
   };
   // ... and where both sections' boxes are the whole grid, straight from their boxes.
   auto wholeGrid = [&size](const CrossSection & c) {
@@ -993,7 +997,7 @@ FindBand(const SectionPose & self, const SectionPose & other, const section_math
         const double v = selfData[p];
         if (v + bound.Margin >= 0.0 || bound.CanBeInside(v, otherData[p]))
         {
-          take(i, v);
+          take(i, j, v);
         }
       }
       endRow(j);
@@ -1015,12 +1019,17 @@ FindBand(const SectionPose & self, const SectionPose & other, const section_math
                                        : otherSection.Sample(rowI + static_cast<double>(i) * projection.StepI[0],
                                                              rowJ + static_cast<double>(i) * projection.StepI[1])))
         {
-          take(i, v);
+          take(i, j, v);
         }
       }
       endRow(j);
     }
   }
+  std::copy(outsideI, outsideI + outside, bandI + inside);
+  std::copy(outsideJ, outsideJ + outside, bandJ + inside);
+  std::copy(outsideD, outsideD + outside, bandD + inside);
+  band.Inside = inside;
+  band.Count = inside + outside;
   if (hi[0] <= lo[0])
   {
     return CorrespondenceField();
@@ -1057,68 +1066,41 @@ FillBand(const SectionPose & self, const SectionPose & other, const section_math
 {
   BandPixels &        band = BandScratchOfThisThread();
   CorrespondenceField field = FindBand(self, other, direction, selfSection, otherSection, bound, band, false);
-  for (std::size_t j = 0; j + 1 < band.RowStart.size(); ++j)
+  for (std::size_t q = 0; q < band.Count; ++q)
   {
-    for (std::size_t q = band.RowStart[j]; q < band.RowStart[j + 1]; ++q)
-    {
-      const auto i = static_cast<std::size_t>(band.I[q]);
-      field.Set(i, j, value(i, j));
-    }
+    const auto i = static_cast<std::size_t>(band.I[q]);
+    const auto j = static_cast<std::size_t>(band.J[q]);
+    field.Set(i, j, value(i, j));
   }
   return field;
 }
 
 /** The point correspondence of `self` (equations 4-7 from its discs) on its band, in runs of
- * whole rows of at least `chunkPixels` pixels (the last run may be shorter; ours, for speed: long
- * enough for the vectorised loop, short enough for its sums to stay in the first-level cache). */
+ * 256 band pixels (ours, for speed: long enough for the vectorised loop, which on a
+ * small section's short rows spent much of its time in its scalar remainder, and short enough for
+ * its sums to stay in the first-level cache). */
 inline CorrespondenceField
 FillBandWithPointCorrespondence(const SectionPose & self, const SectionPose & other,
                                 const section_math::Vec3 & direction, const CrossSection & selfSection,
                                 const CrossSection & otherSection, const BandBound & bound,
-                                const std::vector<CorrespondingDisc> & discs, const ChamferMetric<2> & metric, double mu,
-                                std::size_t chunkPixels = 256)
+                                const std::vector<CorrespondingDisc> & discs, const ChamferMetric<2> & metric, double mu)
 {
-  BandPixels &        band = BandScratchOfThisThread();
+  constexpr std::size_t chunkPixels = 256;
+  BandPixels &          band = BandScratchOfThisThread();
   CorrespondenceField field = FindBand(self, other, direction, selfSection, otherSection, bound, band, true);
   PointCorrespondenceRows         rows(discs, metric, mu);
   std::vector<section_math::Vec3> values;
-  const std::size_t               nRows = band.RowStart.size() - 1;
-  for (std::size_t first = 0; first < nRows;)
+  for (std::size_t start = 0; start < band.Count; start += chunkPixels)
   {
-    // Rows [first, last) hold at least chunkPixels pixels, or are the band's last rows.
-    std::size_t last = first, inside = 0;
-    while (last < nRows && band.RowStart[last] - band.RowStart[first] < chunkPixels)
+    const std::size_t n = std::min(chunkPixels, band.Count - start);
+    const std::size_t inside = band.Inside > start ? std::min(n, band.Inside - start) : 0;
+    values.resize(n);
+    rows.EvaluatePartitioned(band.I.data() + start, band.J.data() + start, band.D.data() + start, inside, n,
+                             values.data());
+    for (std::size_t q = 0; q < n; ++q)
     {
-      inside += band.RowInside[last++];
+      field.Set(static_cast<std::size_t>(band.I[start + q]), static_cast<std::size_t>(band.J[start + q]), values[q]);
     }
-    const std::size_t n = band.RowStart[last] - band.RowStart[first];
-    if (n > 0)
-    {
-      band.ChunkI.resize(n);
-      band.ChunkJ.resize(n);
-      band.ChunkD.resize(n);
-      // Each row's inside pixels go to the front part, its others to the back part.
-      for (std::size_t j = first, in = 0, out = inside; j < last; ++j)
-      {
-        const std::size_t start = band.RowStart[j];
-        const std::size_t split = start + band.RowInside[j];
-        for (std::size_t q = start; q < band.RowStart[j + 1]; ++q)
-        {
-          const std::size_t to = q < split ? in++ : out++;
-          band.ChunkI[to] = band.I[q];
-          band.ChunkJ[to] = static_cast<double>(j);
-          band.ChunkD[to] = band.D[q];
-        }
-      }
-      values.resize(n);
-      rows.EvaluatePartitioned(band.ChunkI.data(), band.ChunkJ.data(), band.ChunkD.data(), inside, n,
-                               values.data());
-      for (std::size_t q = 0; q < n; ++q)
-      {
-        field.Set(static_cast<std::size_t>(band.ChunkI[q]), static_cast<std::size_t>(band.ChunkJ[q]), values[q]);
-      }
-    }
-    first = last;
   }
   return field;
 }

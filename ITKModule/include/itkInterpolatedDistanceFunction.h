@@ -283,12 +283,13 @@ MovingVector(const SectionSequence::Ray & ray, const PairCorrespondence & corres
   const section_math::Vec3 cb = correspondence.OnB.Sample(ray.B[0], ray.B[1]);
   section_math::Vec3       c = section_math::Scale(section_math::Sub(ca, cb), 0.5);
   const double             cc = section_math::Dot(c, c);
-  if (cc > 0.0 && maximumSlope < std::numeric_limits<double>::infinity())
+  const double             limit = maximumSlope * ray.Gap;
+  // The part across is at most |c|: a vector shorter than the limit needs no more.
+  if (cc > 0.0 && maximumSlope < std::numeric_limits<double>::infinity() && cc > limit * limit)
   {
     const section_math::Vec3 d = section_math::Add(poseA.Normal, poseB.Normal);
     const double             along = section_math::Dot(c, d);
     const double             across = std::max(0.0, cc - along * along / section_math::Dot(d, d));
-    const double             limit = maximumSlope * ray.Gap;
     if (across > limit * limit)
     {
       c = section_math::Scale(c, limit / std::sqrt(across));

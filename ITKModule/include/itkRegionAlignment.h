@@ -261,23 +261,33 @@ MatchRegions(const CrossSection & sectionA, const SectionRegions & regionsA, con
   {
     return matches;
   }
-  // B's regions in A's pixel coordinates: centroids, and each pixel.
-  std::vector<std::array<double, 2>>              centroidB(nb);
-  std::vector<PixelSet>                           pixelsB(nb);
+  // B's regions in A's pixel coordinates: centroids, and each pixel (as offsets from the
+  // centroid, made for the regions that the tests below reach).
+  std::vector<std::array<double, 2>> centroidB(nb);
   for (std::size_t b = 0; b < nb; ++b)
   {
     const auto & r = regionsB.Regions[b];
     geometry.BToA(r.Centroid[0], r.Centroid[1], centroidB[b][0], centroidB[b][1]);
-    std::vector<std::array<long, 2>> offsets;
-    offsets.reserve(r.Pixels.size());
-    for (const auto & p : r.Pixels)
-    {
-      double ai, aj;
-      geometry.BToA(static_cast<double>(p[0]), static_cast<double>(p[1]), ai, aj);
-      offsets.push_back({ std::lround(ai - centroidB[b][0]), std::lround(aj - centroidB[b][1]) });
-    }
-    pixelsB[b] = PixelSet(offsets);
   }
+  std::vector<PixelSet> pixelSetsB(nb);
+  std::vector<char>     madeB(nb, 0);
+  auto                  pixelsB = [&](std::size_t b) -> const PixelSet & {
+    if (!madeB[b])
+    {
+      const auto &                     r = regionsB.Regions[b];
+      std::vector<std::array<long, 2>> offsets;
+      offsets.reserve(r.Pixels.size());
+      for (const auto & p : r.Pixels)
+      {
+        double ai, aj;
+        geometry.BToA(static_cast<double>(p[0]), static_cast<double>(p[1]), ai, aj);
+        offsets.push_back({ std::lround(ai - centroidB[b][0]), std::lround(aj - centroidB[b][1]) });
+      }
+      pixelSetsB[b] = PixelSet(offsets);
+      madeB[b] = 1;
+    }
+    return pixelSetsB[b];
+  };
   auto distance = [&](std::size_t a, std::size_t b) {
     const double dx = (centroidB[b][0] - regionsA.Regions[a].Centroid[0]) * poseA.Spacing[0];
     const double dy = (centroidB[b][1] - regionsA.Regions[a].Centroid[1]) * poseA.Spacing[1];
@@ -285,18 +295,18 @@ MatchRegions(const CrossSection & sectionA, const SectionRegions & regionsA, con
   };
   // Overlap of a region of A with a region of B as they lie (B projected onto A).
   auto overlapAsTheyLie = [&](std::size_t a, std::size_t b) {
-    const auto & ra = regionsA.Regions[a];
-    std::size_t  overlap = 0;
-    const long   ox = std::lround(centroidB[b][0]), oy = std::lround(centroidB[b][1]);
+    const auto &     ra = regionsA.Regions[a];
+    const PixelSet & setB = pixelsB(b);
+    std::size_t      overlap = 0;
+    const long       ox = std::lround(centroidB[b][0]), oy = std::lround(centroidB[b][1]);
     const double fx = centroidB[b][0] - static_cast<double>(ox), fy = centroidB[b][1] - static_cast<double>(oy);
     for (const auto & p : ra.Pixels)
     {
       const std::array<long, 2> key{ std::lround(static_cast<double>(p[0]) - static_cast<double>(ox) - fx),
                                      std::lround(static_cast<double>(p[1]) - static_cast<double>(oy) - fy) };
-      overlap += pixelsB[b].Contains(key);
+      overlap += setB.Contains(key);
     }
-    return static_cast<double>(overlap) /
-           static_cast<double>(std::max(ra.Pixels.size(), pixelsB[b].Size()));
+    return static_cast<double>(overlap) / static_cast<double>(std::max(ra.Pixels.size(), setB.Size()));
   };
   auto alike = [&](std::size_t a, std::size_t b) {
     const auto & ra = regionsA.Regions[a];
@@ -306,7 +316,8 @@ MatchRegions(const CrossSection & sectionA, const SectionRegions & regionsA, con
       return false;
     }
     const double areaA = static_cast<double>(ra.Pixels.size());
-    const double areaB = static_cast<double>(pixelsB[b].Size());
+    const PixelSet & setB = pixelsB(b);
+    const double     areaB = static_cast<double>(setB.Size());
     if (areaA > parameters.MaximumAreaRatio * areaB || areaB > parameters.MaximumAreaRatio * areaA)
     {
       return false;
@@ -316,7 +327,7 @@ MatchRegions(const CrossSection & sectionA, const SectionRegions & regionsA, con
     {
       const std::array<long, 2> key{ std::lround(static_cast<double>(p[0]) - ra.Centroid[0]),
                                      std::lround(static_cast<double>(p[1]) - ra.Centroid[1]) };
-      overlap += pixelsB[b].Contains(key);
+      overlap += setB.Contains(key);
     }
     return static_cast<double>(overlap) >= parameters.MinimumAlignedOverlap * std::min(areaA, areaB);
   };
@@ -457,11 +468,15 @@ public:
   RegionPairs(const CrossSection & sectionA, const SectionRegions & regionsA, const CrossSection & sectionB,
               const SectionRegions & regionsB, double minimumOverlap)
   {
-    const SectionPairGeometry  geometry(sectionA.GetPose(), sectionB.GetPose());
-    std::map<std::uint64_t, std::size_t> overlap;
-    const std::size_t                    nb = regionsB.Regions.size();
+    const SectionPairGeometry geometry(sectionA.GetPose(), sectionB.GetPose());
+    const std::size_t         nb = regionsB.Regions.size();
+    // Per region of A, its overlap with each region of B that it meets (counts indexed by B's
+    // region, reset where touched).
+    std::vector<std::size_t> overlap(nb, 0);
+    std::vector<std::size_t> met;
     for (std::size_t a = 0; a < regionsA.Regions.size(); ++a)
     {
+      met.clear();
       for (const auto & p : regionsA.Regions[a].Pixels)
       {
         double bi, bj;
@@ -469,19 +484,24 @@ public:
         const int b = regionsB.LabelAt(bi, bj);
         if (b >= 0)
         {
-          ++overlap[Key(a, static_cast<std::size_t>(b), nb)];
+          if (overlap[static_cast<std::size_t>(b)]++ == 0)
+          {
+            met.push_back(static_cast<std::size_t>(b));
+          }
         }
       }
-    }
-    for (const auto & o : overlap)
-    {
-      const std::size_t a = static_cast<std::size_t>(o.first / nb), b = static_cast<std::size_t>(o.first % nb);
-      const auto &      ra = regionsA.Regions[a];
-      const auto &      rb = regionsB.Regions[b];
-      const bool        alike = !(ra.StructureLabel && rb.StructureLabel && ra.StructureLabel != rb.StructureLabel);
-      if (alike && static_cast<double>(o.second) >= minimumOverlap * static_cast<double>(std::min(ra.Pixels.size(), rb.Pixels.size())))
+      std::sort(met.begin(), met.end());
+      const auto & ra = regionsA.Regions[a];
+      for (const std::size_t b : met)
       {
-        m_Keys.push_back(o.first); // in increasing order (std::map)
+        const auto & rb = regionsB.Regions[b];
+        const bool   alike = !(ra.StructureLabel && rb.StructureLabel && ra.StructureLabel != rb.StructureLabel);
+        if (alike && static_cast<double>(overlap[b]) >=
+                       minimumOverlap * static_cast<double>(std::min(ra.Pixels.size(), rb.Pixels.size())))
+        {
+          m_Keys.push_back(Key(a, b, nb)); // in increasing order (a, then b)
+        }
+        overlap[b] = 0;
       }
     }
     m_NB = nb;
