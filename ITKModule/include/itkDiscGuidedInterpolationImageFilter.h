@@ -181,7 +181,9 @@ public:
   }
 
   /** Margin in pixels of the band on which point correspondences are computed, beyond the
-   * reach of the largest correspondence. Default 2. */
+   * reach of the largest correspondence: room for the fields' bilinear cells where they are
+   * read between pixels (surfaces, oriented sections, kept intermediates). The dense map of a
+   * label map's own slices reads them on pixels only and uses no margin. Default 2. */
   itkSetMacro(BandMarginPixels, double);
   itkGetConstMacro(BandMarginPixels, double);
 

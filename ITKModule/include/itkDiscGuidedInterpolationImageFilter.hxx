@@ -708,7 +708,13 @@ DiscGuidedInterpolationImageFilter<TLabelImage>::GenerateData()
   parameters.SectionMargin = m_SectionMargin;
   parameters.Disc = m_DiscParameters;
   parameters.Alignment = m_AlignmentParameters;
-  parameters.BandMarginPixels = m_BandMarginPixels;
+  // Where only the dense map of the input's own slices is sampled (no surface, no kept
+  // intermediates), every read of a correspondence field falls on one of its pixels: parallel
+  // slices of one grid project pixel onto pixel, and the grid's voxels lie on the slices'
+  // pixels. The band's margin, which covers the bilinear cells of reads between pixels, is then
+  // not needed (ours, for speed: a smaller band, the same labels).
+  const bool readsOnPixels = input && !m_ComputeSurfaces && !m_KeepIntermediates;
+  parameters.BandMarginPixels = readsOnPixels ? 0.0 : m_BandMarginPixels;
   parameters.MaximumDirectionAngle = m_MaximumDirectionAngle;
   parameters.KeepIntersection = m_KeepIntersection;
   this->GetMultiThreader()->SetNumberOfWorkUnits(this->GetNumberOfWorkUnits());

@@ -721,6 +721,48 @@ TEST(DiscGuidedMethods, APointInsideBothSectionsStaysInside)
   }
 }
 
+TEST(DiscGuidedMethods, TheDenseMapNeedsNoBandMargin)
+{
+  // The dense map of a label map's own slices reads the correspondence fields on pixels only
+  // and computes them without the band's margin; kept intermediates (or surfaces) use the
+  // margin. Both give the same labels, voxel for voxel: on the skull at every 2nd slice and on
+  // the thin tilted tube (96^3) at every 8th, where the correspondence moves far.
+  auto reader = itk::ImageFileReader<LabelImage>::New();
+  reader->SetFileName(DGI_TEST_DATA_DIR "/headsq_bone_thr1250_lcc.nii.gz");
+  reader->Update();
+  const std::vector<std::pair<LabelImage::Pointer, unsigned int>> cases{
+    { Copy(reader->GetOutput()), 2u }, { dgi::phantom::Rasterise(Shape::ThinTiltedTube, 96), 8u }
+  };
+  for (const auto & c : cases)
+  {
+    auto sparse = Copy(c.first);
+    dgi::phantom::KeepEveryKthSlice(sparse.GetPointer(), 2, c.second);
+    std::vector<LabelImage::Pointer> outputs;
+    for (const bool keep : { false, true })
+    {
+      auto filter = Filter::New();
+      filter->SetInput(sparse);
+      filter->SetSliceAxis(2);
+      filter->SetKeepIntermediates(keep);
+      filter->Update();
+      outputs.push_back(filter->GetOutput());
+      if (keep)
+      {
+        ASSERT_FALSE(filter->GetPairCorrespondences().empty());
+      }
+    }
+    const auto    n = outputs[0]->GetLargestPossibleRegion().GetNumberOfPixels();
+    std::size_t   differ = 0, inside = 0;
+    for (std::size_t v = 0; v < n; ++v)
+    {
+      differ += outputs[0]->GetBufferPointer()[v] != outputs[1]->GetBufferPointer()[v];
+      inside += outputs[0]->GetBufferPointer()[v] != 0;
+    }
+    EXPECT_EQ(differ, 0u) << c.second;
+    EXPECT_GT(inside, 1000u) << c.second;
+  }
+}
+
 // Issue targets on phantoms at 160^3 (k = 8 unless said otherwise).
 TEST(DiscGuidedMethods, TwoLeaningTubesStayApart)
 {
