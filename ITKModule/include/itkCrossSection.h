@@ -286,6 +286,39 @@ public:
   {
     return m_Distance.data();
   }
+  /** The bounding box of the object's pixels (distance > 0), in box coordinates, `hi`
+   * exclusive; false, with lo = the box's size and hi = 0, where the section has none. Each row
+   * from its first and its last object pixel (no test per pixel between them). */
+  bool
+  GetObjectBox(std::array<std::size_t, 2> & lo, std::array<std::size_t, 2> & hi) const
+  {
+    lo = m_BoxSize;
+    hi = { 0, 0 };
+    if (m_Empty)
+    {
+      return false;
+    }
+    for (std::size_t j = 0; j < m_BoxSize[1]; ++j)
+    {
+      const float * row = m_Distance.data() + j * m_BoxSize[0];
+      std::size_t   first = 0, last = m_BoxSize[0];
+      while (first < m_BoxSize[0] && !(row[first] > 0.0f))
+      {
+        ++first;
+      }
+      if (first == m_BoxSize[0])
+      {
+        continue;
+      }
+      while (!(row[last - 1] > 0.0f))
+      {
+        --last;
+      }
+      lo = { std::min(lo[0], first), std::min(lo[1], j) };
+      hi = { std::max(hi[0], last), j + 1 };
+    }
+    return hi[0] > lo[0];
+  }
   /** Distance at a pixel of the box (box coordinates). */
   float
   GetBoxValue(std::size_t i, std::size_t j) const

@@ -85,31 +85,8 @@ ExtractMaximalDiscs(const CrossSection & section, const MaximalDiscParameters & 
   const double           minimumRadius = parameters.MinimumRadiusPixels * std::min(spacing[0], spacing[1]);
 
   // The object's bounding box (box coordinates), where external discs are gathered.
-  // Each row from its first and its last object pixel (ours, for speed: no test per pixel
-  // between them).
-  const float * data = section.GetBoxData();
-  std::size_t   lo[2] = { size[0], size[1] }, hi[2] = { 0, 0 };
-  for (std::size_t j = 0; j < size[1]; ++j)
-  {
-    const float * row = data + j * size[0];
-    std::size_t   first = 0, last = size[0];
-    while (first < size[0] && !(row[first] > 0.0f))
-    {
-      ++first;
-    }
-    if (first == size[0])
-    {
-      continue;
-    }
-    while (!(row[last - 1] > 0.0f))
-    {
-      --last;
-    }
-    lo[0] = std::min(lo[0], first);
-    lo[1] = std::min(lo[1], j);
-    hi[0] = std::max(hi[0], last);
-    hi[1] = j + 1;
-  }
+  std::array<std::size_t, 2> lo, hi;
+  section.GetObjectBox(lo, hi);
   const double keep = 1.0 - parameters.RidgeTolerance;
   // Candidates per kind, kept per thread from one section to the next (ours, as BandScratch:
   // fewer first touches of new pages).

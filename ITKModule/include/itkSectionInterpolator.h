@@ -444,27 +444,16 @@ public:
         continue;
       }
       // The object's pixel box on this section.
-      std::array<std::size_t, 4> b{ std::numeric_limits<std::size_t>::max(), std::numeric_limits<std::size_t>::max(),
-                                    0, 0 };
-      for (std::size_t j = 0; j < section.GetBoxSize()[1]; ++j)
-      {
-        for (std::size_t i = 0; i < section.GetBoxSize()[0]; ++i)
-        {
-          if (section.GetBoxValue(i, j) > 0.0f)
-          {
-            b = { std::min(b[0], i), std::min(b[1], j), std::max(b[2], i), std::max(b[3], j) };
-          }
-        }
-      }
-      if (b[0] > b[2])
+      std::array<std::size_t, 2> objectLo, objectHi;
+      if (!section.GetObjectBox(objectLo, objectHi))
       {
         continue;
       }
       any = true;
       const auto & pose = poses[k];
-      for (const std::size_t i : { b[0], b[2] })
+      for (const std::size_t i : { objectLo[0], objectHi[0] - 1 })
       {
-        for (const std::size_t j : { b[1], b[3] })
+        for (const std::size_t j : { objectLo[1], objectHi[1] - 1 })
         {
           const Vec3 x = pose.ToPhysical(static_cast<double>(i + section.GetBoxIndex()[0]),
                                          static_cast<double>(j + section.GetBoxIndex()[1]));
