@@ -283,9 +283,11 @@ MovingVector(const SectionSequence::Ray & ray, const PairCorrespondence & corres
   const section_math::Vec3 cb = correspondence.OnB.Sample(ray.B[0], ray.B[1]);
   section_math::Vec3       c = section_math::Scale(section_math::Sub(ca, cb), 0.5);
   const double             cc = section_math::Dot(c, c);
-  const double             limit = maximumSlope * ray.Gap;
-  // The part across is at most |c|: a vector shorter than the limit needs no more.
-  if (cc > 0.0 && maximumSlope < std::numeric_limits<double>::infinity() && cc > limit * limit)
+  // The part across is at most |c|: a vector no longer than the limit needs no more (and
+  // neither does a zero vector, nor any vector without a limit, whose square is infinite, or
+  // NaN on a zero gap).
+  const double limit = maximumSlope * ray.Gap;
+  if (cc > limit * limit)
   {
     const section_math::Vec3 d = section_math::Add(poseA.Normal, poseB.Normal);
     const double             along = section_math::Dot(c, d);
