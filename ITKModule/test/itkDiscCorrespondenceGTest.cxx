@@ -343,6 +343,7 @@ TEST(PointCorrespondence, RowsAgreeWithThePixelByPixelSums)
     // The three rows at once (as a band's run of rows), inside pixels first: the same values
     // as row by row, bit for bit.
     std::vector<double> runI, runJ, runD;
+    std::size_t         insideCount = 0;
     for (const bool insidePart : { true, false })
     {
       for (const double j : { 0.0, 57.0, 133.0 })
@@ -359,11 +360,10 @@ TEST(PointCorrespondence, RowsAgreeWithThePixelByPixelSums)
       }
       if (insidePart)
       {
-        ASSERT_GT(runI.size(), 0u);
+        insideCount = runI.size();
       }
     }
-    const auto insideCount =
-      static_cast<std::size_t>(std::count_if(runD.begin(), runD.end(), [](double d) { return d > 0.0; }));
+    ASSERT_GT(insideCount, 0u);
     ASSERT_LT(insideCount, runD.size());
     std::vector<itk::section_math::Vec3> run(runI.size());
     rows.EvaluatePartitioned(runI.data(), runJ.data(), runD.data(), insideCount, runI.size(), run.data());
