@@ -96,7 +96,17 @@ if(DGI_SANITIZE)
   # pass over a sanitizer report. run.sh sources sanitizer-environment.sh before it builds (the
   # GoogleTest discovery runs the tests) and tests; the fuzz tests also get it from CTest.
   set(_dgi_san ${PROJECT_SOURCE_DIR}/test/sanitizers)
+  # The sanitizers symbolize their reports with llvm-symbolizer: the suppressions match function
+  # names, which a report without a symbolizer lacks (and ASan then prints a warning on stderr,
+  # which the one-line error tests see). Debian's llvm-14 has it.
+  find_program(DGI_LLVM_SYMBOLIZER NAMES llvm-symbolizer-14 llvm-symbolizer
+               PATHS /usr/lib/llvm-14/bin)
+  if(NOT DGI_LLVM_SYMBOLIZER)
+    message(FATAL_ERROR "The sanitizer build needs llvm-symbolizer to symbolize reports and match the "
+                        "suppressions of test/sanitizers/ (Debian: apt install llvm-14)")
+  endif()
   set(DGI_SANITIZER_ENVIRONMENT
+    "ASAN_SYMBOLIZER_PATH=${DGI_LLVM_SYMBOLIZER}"
     "ASAN_OPTIONS=exitcode=86:detect_leaks=1:check_initialization_order=1:strict_init_order=1:detect_odr_violation=2"
     "LSAN_OPTIONS=exitcode=86:suppressions=${_dgi_san}/lsan.supp:print_suppressions=0"
     "UBSAN_OPTIONS=exitcode=86:halt_on_error=1:print_stacktrace=1:suppressions=${_dgi_san}/ubsan.supp")

@@ -15,8 +15,8 @@ cd "$(dirname "$0")"
 mode="${1:-demo}"
 
 packages=(cmake make g++ libinsighttoolkit5-dev libvtk9-dev libtclap-dev nlohmann-json3-dev libgtest-dev
-          libxml2-utils python3-dev python3-numpy python3-pytest pybind11-dev python3-vtk9
-          clang-14 libclang-rt-14-dev valgrind)
+          libxml2-utils clang-format-14 python3-dev python3-numpy python3-pytest pybind11-dev python3-vtk9
+          clang-14 libclang-rt-14-dev llvm-14 valgrind)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
@@ -36,7 +36,12 @@ cmake --build build -j"$jobs"
 sanitizer_stage() {
   # The sanitizer build (README.md, "Reliability"): the tests and the tools they run, and the
   # fuzz harnesses; no Python package (numpy's extension cannot load under ASan) and no
-  # benchmarks. -O1 with line tables keeps it quick and its reports readable.
+  # benchmarks. -O1 with line tables keeps it quick and its reports readable. The reports are
+  # symbolized by llvm-symbolizer (llvm-14), without which the suppressions cannot match.
+  if ! command -v llvm-symbolizer-14 >/dev/null && ! command -v llvm-symbolizer >/dev/null; then
+    echo "run.sh: the sanitizer stage needs llvm-symbolizer (Debian: apt install llvm-14)" >&2
+    exit 1
+  fi
   cmake -S . -B build-asan -DCMAKE_C_COMPILER=clang-14 -DCMAKE_CXX_COMPILER=clang++-14 \
     -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1" -DCMAKE_C_FLAGS_RELWITHDEBINFO="-O1 -g1" \
     -DDGI_SANITIZE=ON -DDGI_BUILD_FUZZERS=ON -DDGI_BUILD_PYTHON=OFF -DDGI_BUILD_BENCHMARKS=OFF
