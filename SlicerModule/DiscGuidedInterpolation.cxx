@@ -65,10 +65,10 @@ void
 WriteSurfacesAndReport(const TFilter * filter, const Options & options, double seconds)
 {
   using LabelType = typename TFilter::LabelType;
-  const auto * output = filter->GetOutput();
-  const auto & labels = filter->GetUsedLabels();
-  const auto & spacing = output->GetSpacing();
-  const double voxel = spacing[0] * spacing[1] * spacing[2];
+  const auto *                     output = filter->GetOutput();
+  const auto &                     labels = filter->GetUsedLabels();
+  const auto &                     spacing = output->GetSpacing();
+  const double                     voxel = spacing[0] * spacing[1] * spacing[2];
   std::map<LabelType, std::size_t> counts;
   {
     const LabelType * p = output->GetBufferPointer();
@@ -87,8 +87,9 @@ WriteSurfacesAndReport(const TFilter * filter, const Options & options, double s
     const auto & surfaces = filter->GetSurfaces();
     for (std::size_t l = 0; l < surfaces.size(); ++l)
     {
-      const std::string path = labels.size() == 1 ? options.surface
-                                                  : dgi::LabelSurfacePath(options.surface, static_cast<long long>(labels[l]));
+      const std::string path = labels.size() == 1
+                                 ? options.surface
+                                 : dgi::LabelSurfacePath(options.surface, static_cast<long long>(labels[l]));
       dgi::WriteSurface(surfaces[l], path);
       surfaceFiles.push_back(path);
     }
@@ -131,8 +132,9 @@ WriteSurfacesAndReport(const TFilter * filter, const Options & options, double s
                            { "surface_spacing_mm", options.surfaceSpacing },
                            { "surface_regularised", !options.plainSurface } };
   report["seconds"] = { { "total", seconds }, { "surfaces", filter->GetSurfaceSeconds() } };
-  report["memory"] = { { "estimate_bytes", static_cast<double>(filter->GetEstimatedMemory()) +
-                                             static_cast<double>(options.baseMemory) + options.heldBytes },
+  report["memory"] = { { "estimate_bytes",
+                         static_cast<double>(filter->GetEstimatedMemory()) + static_cast<double>(options.baseMemory) +
+                           options.heldBytes },
                        { "limit_bytes", options.memoryLimit } };
   nlohmann::json discs = nlohmann::json::array();
   for (const auto & c : filter->GetDiscCounts())
@@ -206,8 +208,8 @@ Interpolate(const typename itk::Image<TPixel, 3>::Pointer &              image,
 {
   using ImageType = itk::Image<TPixel, 3>;
   using Filter = itk::DiscGuidedInterpolationImageFilter<ImageType>;
-  auto                         filter = Filter::New();
-  typename Filter::MethodEnum  method;
+  auto                        filter = Filter::New();
+  typename Filter::MethodEnum method;
   Filter::MethodFromString(options.method, method);
   filter->SetMethod(method);
   filter->SetSliceAxis(options.axis);
@@ -245,7 +247,8 @@ Interpolate(const typename itk::Image<TPixel, 3>::Pointer &              image,
   // The memory budget: the limit less what the tool already holds (its libraries, the images it
   // read) besides the filter's input, which the filter counts itself.
   const double held = static_cast<double>(options.baseMemory) + options.heldBytes;
-  filter->SetMemoryBudget(static_cast<itk::SizeValueType>(std::max(1.0, static_cast<double>(options.memoryLimit) - held)));
+  filter->SetMemoryBudget(
+    static_cast<itk::SizeValueType>(std::max(1.0, static_cast<double>(options.memoryLimit) - held)));
   // Progress for long runs, in the form the Slicer execution model reads on stdout.
   auto observer = itk::CStyleCommand::New();
   if (options.progress)
@@ -300,8 +303,8 @@ Interpolate(const typename itk::Image<TPixel, 3>::Pointer &              image,
   dgi::ThrowIfInterrupted();
   if (!options.debugDir.empty())
   {
-    const auto files = dgi::WriteCorrespondencePictures(options.debugDir, filter->GetSections(),
-                                                        filter->GetPairCorrespondences());
+    const auto files =
+      dgi::WriteCorrespondencePictures(options.debugDir, filter->GetSections(), filter->GetPairCorrespondences());
     if (!filter->GetSurfaces().empty() && !filter->GetSections().empty())
     {
       // The sections and the first label's surface together (the fan of an ultrasound sweep).
@@ -322,12 +325,12 @@ Interpolate(const typename itk::Image<TPixel, 3>::Pointer &              image,
         most = std::max(most, c[0] + c[1]);
       }
       std::cout << "Maximal discs per section: " << static_cast<double>(internal) / counts.size() << " internal, "
-                << static_cast<double>(external) / counts.size() << " external on average, at most " << most
-                << " (" << counts.size() << " sections)" << std::endl;
+                << static_cast<double>(external) / counts.size() << " external on average, at most " << most << " ("
+                << counts.size() << " sections)" << std::endl;
     }
   }
-  WriteSurfacesAndReport(filter.GetPointer(), options,
-                         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+  WriteSurfacesAndReport(
+    filter.GetPointer(), options, std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
   return filter->GetOutput();
 }
 
@@ -395,12 +398,12 @@ RunSections(const Options & options)
   double                     contourSpacing = options.spacing; // contours: rasterised at the output's finest spacing
   if (!options.reference.empty())
   {
-    const dgi::ImageHeader header = dgi::ReadLabelMapHeader(options.reference, "reference");
-    auto                   grid = itk::Image<unsigned char, 3>::New(); // geometry only, no pixels
-    itk::Image<unsigned char, 3>::SizeType       size;
-    itk::Image<unsigned char, 3>::SpacingType    spacing;
-    itk::Image<unsigned char, 3>::PointType      origin;
-    itk::Image<unsigned char, 3>::DirectionType  direction;
+    const dgi::ImageHeader                      header = dgi::ReadLabelMapHeader(options.reference, "reference");
+    auto                                        grid = itk::Image<unsigned char, 3>::New(); // geometry only, no pixels
+    itk::Image<unsigned char, 3>::SizeType      size;
+    itk::Image<unsigned char, 3>::SpacingType   spacing;
+    itk::Image<unsigned char, 3>::PointType     origin;
+    itk::Image<unsigned char, 3>::DirectionType direction;
     for (unsigned int d = 0; d < 3; ++d)
     {
       size[d] = header.Size[d];
@@ -459,10 +462,11 @@ Run(const Options & options)
     {
       voxels *= static_cast<double>(n);
     }
-    const bool   real = header.ComponentType == itk::IOComponentEnum::FLOAT || header.ComponentType == itk::IOComponentEnum::DOUBLE;
+    const bool real =
+      header.ComponentType == itk::IOComponentEnum::FLOAT || header.ComponentType == itk::IOComponentEnum::DOUBLE;
     const double component = static_cast<double>(header.IO->GetComponentSize());
-    const double bytes = voxels * (real ? 2.0 * component + 2.0 * sizeof(int) : 2.0 * component) +
-                         static_cast<double>(options.baseMemory);
+    const double bytes =
+      voxels * (real ? 2.0 * component + 2.0 * sizeof(int) : 2.0 * component) + static_cast<double>(options.baseMemory);
     if (bytes > static_cast<double>(options.memoryLimit))
     {
       std::ostringstream size;
@@ -477,7 +481,7 @@ Run(const Options & options)
   {
     if (!extra.empty())
     {
-      const auto parent = std::filesystem::path(extra).parent_path();
+      const auto      parent = std::filesystem::path(extra).parent_path();
       std::error_code ec;
       if (!parent.empty() && !std::filesystem::is_directory(parent, ec))
       {
@@ -486,7 +490,8 @@ Run(const Options & options)
     }
   }
   return dgi::DispatchIntegerComponent(
-    header.ComponentType, [&](auto pixel) { RunInteger<decltype(pixel)>(header, options); },
+    header.ComponentType,
+    [&](auto pixel) { RunInteger<decltype(pixel)>(header, options); },
     [&] {
       if (header.ComponentType == itk::IOComponentEnum::FLOAT)
       {

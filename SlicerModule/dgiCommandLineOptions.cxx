@@ -23,74 +23,125 @@ ParseCommandLine(int argc, char * argv[])
 {
   TCLAP::CmdLine cmd("Dense label map from a sparsely annotated one by region-correspondence (maximal disc "
                      "guided) shape-based interpolation.",
-                     ' ', DGI_VERSION, true);
+                     ' ',
+                     DGI_VERSION,
+                     true);
   cmd.setExceptionHandling(false);
-  TCLAP::ValueArg<std::string> method("", "method",
+  TCLAP::ValueArg<std::string> method("",
+                                      "method",
                                       "Interpolation method: shape (plain shape-based), centroid (centroid-guided), "
                                       "disc-1999 (local centroids of internal discs), disc (disc correspondence, "
                                       "internal and external discs), disc-aligned (disc correspondence after a "
                                       "region-level alignment). Default: disc-aligned.",
-                                      false, "disc-aligned", "shape|centroid|disc-1999|disc|disc-aligned", cmd);
-  TCLAP::ValueArg<std::string> axis("", "axis",
+                                      false,
+                                      "disc-aligned",
+                                      "shape|centroid|disc-1999|disc|disc-aligned",
+                                      cmd);
+  TCLAP::ValueArg<std::string> axis("",
+                                    "axis",
                                     "Axis along which the annotated slices are stacked (index axis of the image), or "
                                     "auto to detect it. Default: auto.",
-                                    false, "auto", "auto|0|1|2", cmd);
-  TCLAP::ValueArg<std::string> labels("", "labels", "Labels to interpolate (default: every non-zero label). Voxels "
-                                                    "of other labels are kept as they are.",
-                                      false, "", "L,..", cmd);
-  TCLAP::ValueArg<std::string> slices("", "slices",
+                                    false,
+                                    "auto",
+                                    "auto|0|1|2",
+                                    cmd);
+  TCLAP::ValueArg<std::string> labels("",
+                                      "labels",
+                                      "Labels to interpolate (default: every non-zero label). Voxels "
+                                      "of other labels are kept as they are.",
+                                      false,
+                                      "",
+                                      "L,..",
+                                      cmd);
+  TCLAP::ValueArg<std::string> slices("",
+                                      "slices",
                                       "Annotated slice indices along the axis (default: the slices holding a label). "
                                       "A listed empty slice caps the object.",
-                                      false, "", "I,..", cmd);
-  TCLAP::ValueArg<std::string> debugDir("", "debug-dir",
+                                      false,
+                                      "",
+                                      "I,..",
+                                      cmd);
+  TCLAP::ValueArg<std::string> debugDir("",
+                                        "debug-dir",
                                         "Write PNG pictures of section pairs, their maximal discs, disc "
                                         "correspondences and point-correspondence field into this folder.",
-                                        false, "", "DIR", cmd);
+                                        false,
+                                        "",
+                                        "DIR",
+                                        cmd);
   TCLAP::ValueArg<std::string> surface(
-    "", "surface",
+    "",
+    "surface",
     "Write the closed surface (regularised marching tetrahedra on a BCC lattice) to this model file: .vtk, "
     ".vtp, .stl, .obj or .ply, LPS coordinates. With several labels, one file per label: name-label<L>.ext.",
-    false, "", "FILE", cmd);
-  TCLAP::ValueArg<double> surfaceSpacing("", "surface-spacing",
-                                         "Cell size of the surface lattice in mm (default, and 0: the finest input spacing).",
-                                         false, 0.0, "MM", cmd);
-  TCLAP::SwitchArg plainSurface("", "plain-surface",
-                                "Plain marching tetrahedra, without regularisation (for comparison).", cmd, false);
-  TCLAP::ValueArg<std::string> report("", "report",
+    false,
+    "",
+    "FILE",
+    cmd);
+  TCLAP::ValueArg<double> surfaceSpacing(
+    "",
+    "surface-spacing",
+    "Cell size of the surface lattice in mm (default, and 0: the finest input spacing).",
+    false,
+    0.0,
+    "MM",
+    cmd);
+  TCLAP::SwitchArg plainSurface(
+    "", "plain-surface", "Plain marching tetrahedra, without regularisation (for comparison).", cmd, false);
+  TCLAP::ValueArg<std::string> report("",
+                                      "report",
                                       "Write a JSON report: per label voxel volume, mesh volume, triangles; "
                                       "method, parameters and timings.",
-                                      false, "", "FILE.json", cmd);
-  TCLAP::SwitchArg progress("", "progress",
+                                      false,
+                                      "",
+                                      "FILE.json",
+                                      cmd);
+  TCLAP::SwitchArg             progress("",
+                            "progress",
                             "Print progress on stdout as <filter-progress> lines (the Slicer execution model's form).",
-                            cmd, false);
+                            cmd,
+                            false);
   TCLAP::ValueArg<int> threads("", "threads", "Number of threads (default, and 0: all cores).", false, 0, "N", cmd);
   TCLAP::ValueArg<long long> memoryLimit(
-    "", "memory-limit",
+    "",
+    "memory-limit",
     "Refuse a run whose estimated memory (input, output, sections, distance and correspondence fields, surface "
     "lattice) exceeds this many megabytes (MiB), before allocating it, with a message naming the estimate "
     "(default, and 0: 80% of the physical memory).",
-    false, 0, "MB", cmd);
+    false,
+    0,
+    "MB",
+    cmd);
   TCLAP::ValueArg<std::string> sections(
-    "", "sections",
+    "",
+    "sections",
     "Oriented cross-sections instead of a label map: a text file naming single-slice images (size 1 along one "
     "axis, any direction cosines) in sweep order, one a line, relative to the list's folder; or a tracked "
     "sequence (.seq.mha, .seq.nrrd: frames on the third axis, Seq_FrameNNNN_ImageToReferenceTransform per frame); "
     "or closed planar contours as VTK polydata polylines (.vtk, .vtp; label from the cell array Label), "
     "rasterised at the output's finest spacing. Then give OUTPUT and --reference or --spacing (a file before "
     "OUTPUT is taken as the reference).",
-    false, "", "LIST", cmd);
-  TCLAP::ValueArg<std::string> reference("", "reference",
-                                         "With --sections: the output grid is this image's (its geometry only).",
-                                         false, "", "IMAGE", cmd);
-  TCLAP::ValueArg<double> spacing("", "spacing",
+    false,
+    "",
+    "LIST",
+    cmd);
+  TCLAP::ValueArg<std::string> reference(
+    "", "reference", "With --sections: the output grid is this image's (its geometry only).", false, "", "IMAGE", cmd);
+  TCLAP::ValueArg<double>               spacing("",
+                                  "spacing",
                                   "With --sections: the output grid is the sections' bounding box (LPS axes) at "
-                                  "this isotropic spacing in mm (0: not given).",
-                                  false, 0.0, "MM", cmd);
+                                                "this isotropic spacing in mm (0: not given).",
+                                  false,
+                                  0.0,
+                                  "MM",
+                                  cmd);
   TCLAP::UnlabeledMultiArg<std::string> files(
     "files",
     "INPUT OUTPUT: the sparse label map (.nrrd, .nii, .nii.gz, .mha, .mhd) and the dense label map to write (same "
     "formats); with --sections, OUTPUT only.",
-    false, "INPUT OUTPUT", cmd);
+    false,
+    "INPUT OUTPUT",
+    cmd);
   // TCLAP would take an unknown option for a file name: name it instead.
   for (int i = 1; i < argc; ++i)
   {
@@ -115,12 +166,12 @@ ParseCommandLine(int argc, char * argv[])
   }
   cmd.parse(argc, argv);
 
-  CommandLineOptions options;
+  CommandLineOptions             options;
   const std::vector<std::string> positional = files.getValue();
   if (positional.size() > 2)
   {
     throw InputError("too many file arguments (" + std::to_string(positional.size()) +
-                          "): give INPUT OUTPUT, or OUTPUT with --sections");
+                     "): give INPUT OUTPUT, or OUTPUT with --sections");
   }
   options.input = positional.size() > 0 ? positional[0] : "";
   const std::string second = positional.size() > 1 ? positional[1] : "";
@@ -137,7 +188,7 @@ ParseCommandLine(int argc, char * argv[])
       if (reference.isSet())
       {
         throw InputError("with --sections give the output grid once: --reference " + reference.getValue() +
-                              " or the file " + options.input + ", not both");
+                         " or the file " + options.input + ", not both");
       }
       options.reference = options.input;
       options.output = second;
@@ -175,7 +226,7 @@ ParseCommandLine(int argc, char * argv[])
     if (options.input.empty() || options.output.empty())
     {
       throw InputError(options.input.empty() ? "missing INPUT and OUTPUT (see --help)"
-                                                  : "missing the output file OUTPUT, where to write the dense label map");
+                                             : "missing the output file OUTPUT, where to write the dense label map");
     }
   }
   options.method = method.getValue();
@@ -185,7 +236,7 @@ ParseCommandLine(int argc, char * argv[])
     if (!Filter::MethodFromString(options.method, m))
     {
       throw InputError("--method must be one of shape, centroid, disc-1999, disc, disc-aligned; got '" +
-                            options.method + "'");
+                       options.method + "'");
     }
   }
   const std::string a = axis.getValue();
@@ -222,22 +273,24 @@ ParseCommandLine(int argc, char * argv[])
   if (!(options.surfaceSpacing >= 0.0 && std::isfinite(options.surfaceSpacing)))
   {
     throw InputError("--surface-spacing must be a positive number of mm, or 0 for the finest input spacing; got " +
-                          std::to_string(options.surfaceSpacing));
+                     std::to_string(options.surfaceSpacing));
   }
   if (!options.surface.empty() && !IsModelFile(options.surface))
   {
-    throw InputError("--surface " + options.surface + " has an unsupported extension; use .vtk, .vtp, .stl, .obj or .ply");
+    throw InputError("--surface " + options.surface +
+                     " has an unsupported extension; use .vtk, .vtp, .stl, .obj or .ply");
   }
   options.threads = threads.getValue();
   if (options.threads < 0 || options.threads > static_cast<int>(ITK_MAX_THREADS))
   {
-    throw InputError("--threads must be between 1 and " + std::to_string(ITK_MAX_THREADS) + ", or 0 for all cores; got " +
-                          std::to_string(options.threads));
+    throw InputError("--threads must be between 1 and " + std::to_string(ITK_MAX_THREADS) +
+                     ", or 0 for all cores; got " + std::to_string(options.threads));
   }
   if (memoryLimit.getValue() < 0 || memoryLimit.getValue() > (1ll << 40))
   {
     throw InputError("--memory-limit must be a number of megabytes between 1 and 2^40, or 0 for 80% of the "
-                     "physical memory; got " + std::to_string(memoryLimit.getValue()));
+                     "physical memory; got " +
+                     std::to_string(memoryLimit.getValue()));
   }
   options.memoryLimit = memoryLimit.getValue() > 0
                           ? static_cast<unsigned long long>(memoryLimit.getValue()) << 20

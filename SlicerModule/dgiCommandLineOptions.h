@@ -26,9 +26,9 @@ struct CommandLineOptions
   bool                   plainSurface = false;
   std::string            report;
   bool                   progress = false;
-  std::string            sections;  // oriented sections: a list or a tracked sequence
-  std::string            reference; // their output grid: an image's geometry
-  double                 spacing = 0.0; // or the sections' bounding box at this spacing
+  std::string            sections;        // oriented sections: a list or a tracked sequence
+  std::string            reference;       // their output grid: an image's geometry
+  double                 spacing = 0.0;   // or the sections' bounding box at this spacing
   unsigned long long     memoryLimit = 0; // bytes (--memory-limit; default 80% of physical memory)
   unsigned long long     baseMemory = 0;  // resident memory of the tool before reading anything
   mutable double         heldBytes = 0.0; // images the tool holds besides the filter's input

@@ -48,7 +48,9 @@ Sub(const Vec3 & a, const Vec3 & b)
 
 /** Proper crossing of segments ab and cd in 2-D (touching at a shared end does not count). */
 bool
-SegmentsCross(const std::array<double, 2> & a, const std::array<double, 2> & b, const std::array<double, 2> & c,
+SegmentsCross(const std::array<double, 2> & a,
+              const std::array<double, 2> & b,
+              const std::array<double, 2> & c,
               const std::array<double, 2> & d)
 {
   auto orient = [](const std::array<double, 2> & p, const std::array<double, 2> & q, const std::array<double, 2> & r) {
@@ -239,7 +241,7 @@ IsContourFile(const std::string & path)
 std::vector<ContourSection>
 ReadContourSections(const std::string & path, double spacing)
 {
-  const double closeTolerance = 2.0 * spacing, planeTolerance = 0.5 * spacing;
+  const double    closeTolerance = 2.0 * spacing, planeTolerance = 0.5 * spacing;
   std::error_code ec;
   if (!std::filesystem::is_regular_file(path, ec))
   {
@@ -442,8 +444,8 @@ RasteriseContourSection(const ContourSection & section, double spacing)
     const double n = std::ceil((hi[d] + 2.0 * spacing - start[d]) / spacing) + 1.0;
     if (n > 65536.0)
     {
-      throw InputError("a contour section would be " + std::to_string(n) + " pixels wide at " + std::to_string(spacing) +
-                       " mm; raise the spacing");
+      throw InputError("a contour section would be " + std::to_string(n) + " pixels wide at " +
+                       std::to_string(spacing) + " mm; raise the spacing");
     }
     size[d] = static_cast<itk::SizeValueType>(n);
   }

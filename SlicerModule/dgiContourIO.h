@@ -20,10 +20,10 @@ IsContourFile(const std::string & path);
  * normal U x V) and, per contour, its label and its points in the plane's (u, v) mm. */
 struct ContourSection
 {
-  std::array<double, 3>                            Origin{};
-  std::array<double, 3>                            U{};
-  std::array<double, 3>                            V{};
-  std::vector<unsigned long>                       Labels;
+  std::array<double, 3>                           Origin{};
+  std::array<double, 3>                           U{};
+  std::array<double, 3>                           V{};
+  std::vector<unsigned long>                      Labels;
   std::vector<std::vector<std::array<double, 2>>> Contours;
 };
 

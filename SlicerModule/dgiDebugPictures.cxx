@@ -80,8 +80,10 @@ Rgb(unsigned char r, unsigned char g, unsigned char b)
 } // namespace
 
 std::vector<std::string>
-WriteCorrespondencePictures(const std::string & folder, const std::vector<itk::CrossSection> & sections,
-                            const std::vector<itk::PairCorrespondence> & pairs, std::size_t maximum)
+WriteCorrespondencePictures(const std::string &                          folder,
+                            const std::vector<itk::CrossSection> &       sections,
+                            const std::vector<itk::PairCorrespondence> & pairs,
+                            std::size_t                                  maximum)
 {
   std::vector<std::string> written;
   if (pairs.empty() || sections.size() != pairs.size() + 1)
@@ -107,8 +109,8 @@ WriteCorrespondencePictures(const std::string & folder, const std::vector<itk::C
     canvas.width = static_cast<long>(pose.Size[0] * canvas.scale);
     canvas.height = static_cast<long>(pose.Size[1] * canvas.scale);
     canvas.image = Picture::New();
-    canvas.image->SetRegions(Picture::SizeType{ { static_cast<itk::SizeValueType>(canvas.width),
-                                                  static_cast<itk::SizeValueType>(canvas.height) } });
+    canvas.image->SetRegions(Picture::SizeType{
+      { static_cast<itk::SizeValueType>(canvas.width), static_cast<itk::SizeValueType>(canvas.height) } });
     canvas.image->Allocate();
     for (long y = 0; y < canvas.height; ++y)
     {
@@ -145,19 +147,25 @@ WriteCorrespondencePictures(const std::string & folder, const std::vector<itk::C
     {
       double ci, cj;
       geometry.BToA(d.Disc.Centre[0], d.Disc.Centre[1], ci, cj);
-      canvas.Circle(ci, cj, d.Disc.Radius / pose.Spacing[0], d.Disc.Radius / pose.Spacing[1],
+      canvas.Circle(ci,
+                    cj,
+                    d.Disc.Radius / pose.Spacing[0],
+                    d.Disc.Radius / pose.Spacing[1],
                     d.Disc.Internal ? Rgb(240, 220, 40) : Rgb(245, 140, 30));
     }
     for (const auto & d : pair.DiscsA)
     {
-      canvas.Circle(d.Disc.Centre[0], d.Disc.Centre[1], d.Disc.Radius / pose.Spacing[0],
-                    d.Disc.Radius / pose.Spacing[1], d.Disc.Internal ? Rgb(60, 230, 240) : Rgb(60, 220, 80));
+      canvas.Circle(d.Disc.Centre[0],
+                    d.Disc.Centre[1],
+                    d.Disc.Radius / pose.Spacing[0],
+                    d.Disc.Radius / pose.Spacing[1],
+                    d.Disc.Internal ? Rgb(60, 230, 240) : Rgb(60, 220, 80));
       if (d.Corresponds)
       {
         double di, dj;
         itk::SectionPairGeometry::ToPixelVector(pose, d.Vector, di, dj);
-        canvas.Arrow(d.Disc.Centre[0], d.Disc.Centre[1], d.Disc.Centre[0] + di, d.Disc.Centre[1] + dj,
-                     Rgb(255, 255, 255));
+        canvas.Arrow(
+          d.Disc.Centre[0], d.Disc.Centre[1], d.Disc.Centre[0] + di, d.Disc.Centre[1] + dj, Rgb(255, 255, 255));
       }
     }
     char name[64];
@@ -175,8 +183,10 @@ WriteCorrespondencePictures(const std::string & folder, const std::vector<itk::C
 }
 
 void
-WriteSectionsAndSurfacePicture(const std::string & path, const std::vector<itk::CrossSection> & sections,
-                               const itk::TriangleMesh & surface, unsigned int size)
+WriteSectionsAndSurfacePicture(const std::string &                    path,
+                               const std::vector<itk::CrossSection> & sections,
+                               const itk::TriangleMesh &              surface,
+                               unsigned int                           size)
 {
   using Vec3 = itk::section_math::Vec3;
   using itk::section_math::Dot;
@@ -228,7 +238,8 @@ WriteSectionsAndSurfacePicture(const std::string & path, const std::vector<itk::
   normal = normalised(normal);
   const Vec3 helper = std::abs(normal[0]) < 0.9 ? Vec3{ { 1, 0, 0 } } : Vec3{ { 0, 1, 0 } };
   const Vec3 side = normalised(cross(normal, helper));
-  const Vec3 view = normalised(itk::section_math::Add(itk::section_math::Scale(normal, 0.5), side)); // towards the viewer
+  const Vec3 view =
+    normalised(itk::section_math::Add(itk::section_math::Scale(normal, 0.5), side)); // towards the viewer
   const Vec3 right = normalised(cross(normal, view));
   const Vec3 up = cross(view, right);
   // Screen extent from the surface and the outlines.
@@ -274,8 +285,8 @@ WriteSectionsAndSurfacePicture(const std::string & path, const std::vector<itk::
   background.Set(255, 255, 255);
   picture->FillBuffer(background);
   // The surface: flat-shaded triangles, a light from the viewer's upper left.
-  const Vec3 light = normalised(itk::section_math::Add(view, itk::section_math::Add(itk::section_math::Scale(up, 0.5),
-                                                                                     itk::section_math::Scale(right, -0.3))));
+  const Vec3 light = normalised(itk::section_math::Add(
+    view, itk::section_math::Add(itk::section_math::Scale(up, 0.5), itk::section_math::Scale(right, -0.3))));
   for (const auto & t : surface.Triangles)
   {
     const Vec3 & a = surface.Points[t[0]];
@@ -318,7 +329,7 @@ WriteSectionsAndSurfacePicture(const std::string & path, const std::vector<itk::
         if (depth > zb)
         {
           zb = depth;
-          Pixel p;
+          Pixel      p;
           const auto g = static_cast<unsigned char>(std::lround(255.0 * shade));
           p.Set(g, g, g);
           picture->SetPixel({ { px, py } }, p);
@@ -348,7 +359,7 @@ WriteSectionsAndSurfacePicture(const std::string & path, const std::vector<itk::
       {
         continue;
       }
-      const bool front = depth >= zbuffer[static_cast<std::size_t>(ix + iy * width)] - pixelDepth;
+      const bool   front = depth >= zbuffer[static_cast<std::size_t>(ix + iy * width)] - pixelDepth;
       const double strength = front ? 1.0 : 0.35;
       Pixel        under = picture->GetPixel({ { ix, iy } });
       Pixel        p;

@@ -19,8 +19,10 @@ namespace dgi
  * internal discs yellow, external orange; disc correspondences of A white (centre -> centre +
  * vector); the point-correspondence field of A magenta arrows on a coarse grid. */
 std::vector<std::string>
-WriteCorrespondencePictures(const std::string & folder, const std::vector<itk::CrossSection> & sections,
-                            const std::vector<itk::PairCorrespondence> & pairs, std::size_t maximum = 12);
+WriteCorrespondencePictures(const std::string &                          folder,
+                            const std::vector<itk::CrossSection> &       sections,
+                            const std::vector<itk::PairCorrespondence> & pairs,
+                            std::size_t                                  maximum = 12);
 
 /** Writes a picture of the sections and the reconstructed surface seen together from an oblique
  * direction (orthographic, `size` pixels wide): the surface in grey, shaded by its normals with
@@ -29,8 +31,10 @@ WriteCorrespondencePictures(const std::string & folder, const std::vector<itk::C
  * within a pixel of it, and dimmed behind it. VTK's renderers need a display, which a build
  * machine lacks: this small rasteriser needs none. */
 void
-WriteSectionsAndSurfacePicture(const std::string & path, const std::vector<itk::CrossSection> & sections,
-                               const itk::TriangleMesh & surface, unsigned int size = 800);
+WriteSectionsAndSurfacePicture(const std::string &                    path,
+                               const std::vector<itk::CrossSection> & sections,
+                               const itk::TriangleMesh &              surface,
+                               unsigned int                           size = 800);
 
 } // namespace dgi
 

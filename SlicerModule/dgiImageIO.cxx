@@ -44,8 +44,9 @@ EndsWithIgnoringCase(const std::string & text, const std::string & suffix)
   {
     return false;
   }
-  return std::equal(suffix.rbegin(), suffix.rend(), text.rbegin(),
-                    [](char a, char b) { return std::tolower(static_cast<unsigned char>(a)) == b; });
+  return std::equal(suffix.rbegin(), suffix.rend(), text.rbegin(), [](char a, char b) {
+    return std::tolower(static_cast<unsigned char>(a)) == b;
+  });
 }
 
 namespace
@@ -151,8 +152,8 @@ OneLine(const std::string & message)
       // the message itself may hold "): ").
       const auto p = s.find("): ");
       const auto q = s.find('(', prefix.size());
-      const bool named = p != std::string::npos && q < p && s.compare(q, 3, "(0x") == 0 &&
-                         s.find(' ', prefix.size()) > q;
+      const bool named =
+        p != std::string::npos && q < p && s.compare(q, 3, "(0x") == 0 && s.find(' ', prefix.size()) > q;
       s = named ? s.substr(p + 3) : s.substr(prefix.size());
     }
   }
@@ -177,7 +178,7 @@ CaptureConsole::~CaptureConsole()
 std::string
 CaptureConsole::FirstLine() const
 {
-  std::string line;
+  std::string        line;
   std::istringstream in(m_Buffer.str());
   std::getline(in, line);
   return line;
@@ -308,8 +309,9 @@ ReadLabelMapHeader(const std::string & path, const std::string & role, bool chec
       }
       if (!std::isfinite(dot) || std::abs(dot - (a == b ? 1.0 : 0.0)) > 1e-4)
       {
-        throw InputError(role + " " + path +
-                         " has a degenerate or non-orthonormal direction matrix; its axes must be perpendicular unit vectors");
+        throw InputError(
+          role + " " + path +
+          " has a degenerate or non-orthonormal direction matrix; its axes must be perpendicular unit vectors");
       }
     }
   }
@@ -412,7 +414,7 @@ CheckVoxelCount(const ImageHeader & header, const std::string & role)
 void
 CheckOutputPath(const std::string & output, const std::vector<std::string> & inputs)
 {
-  const std::string lower = Lower(output);
+  const std::string   lower = Lower(output);
   static const char * extensions[] = { ".nrrd", ".nhdr", ".nii", ".nii.gz", ".mha", ".mhd" };
   bool                known = false;
   for (const char * e : extensions)
@@ -421,7 +423,8 @@ CheckOutputPath(const std::string & output, const std::vector<std::string> & inp
   }
   if (!known)
   {
-    throw InputError("output " + output + " has an unsupported extension; use .nrrd, .nhdr, .nii, .nii.gz, .mha or .mhd");
+    throw InputError("output " + output +
+                     " has an unsupported extension; use .nrrd, .nhdr, .nii, .nii.gz, .mha or .mhd");
   }
   fs::path        parent = fs::path(output).parent_path();
   std::error_code ec;
@@ -456,7 +459,7 @@ WriteAtomically(const std::string & output, const std::function<void(const std::
   static std::atomic<unsigned> counter{ 0 };
   fs::path                     target(output);
   fs::path                     parent = target.parent_path().empty() ? fs::path(".") : target.parent_path();
-  const fs::path tmp = parent / (".dgi-tmp-" + std::to_string(getpid()) + "-" + std::to_string(counter++));
+  const fs::path  tmp = parent / (".dgi-tmp-" + std::to_string(getpid()) + "-" + std::to_string(counter++));
   std::error_code ec;
   fs::remove_all(tmp, ec);
   if (!fs::create_directory(tmp, ec))
@@ -513,7 +516,7 @@ ParseIntegerList(const std::string & text, const std::string & option)
       throw InputError(option + " needs a comma-separated list of integers; got '" + text + "'");
     }
     item = item.substr(first, last - first + 1);
-    char *          end = nullptr;
+    char * end = nullptr;
     errno = 0;
     const long long v = std::strtoll(item.c_str(), &end, 10);
     if (end == item.c_str() || *end != '\0' || errno == ERANGE)

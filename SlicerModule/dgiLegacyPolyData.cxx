@@ -157,8 +157,9 @@ public:
                                      : std::to_string(n) + " x 3 numbers";
         CheckFits(3, n, type, "a POINTS block", what);
         data.Points.resize(n);
-        ReadValues(3 * n, type, "a POINTS block", what,
-                   [&](std::uint64_t k, double v, std::int64_t) { data.Points[k / 3][k % 3] = v; });
+        ReadValues(3 * n, type, "a POINTS block", what, [&](std::uint64_t k, double v, std::int64_t) {
+          data.Points[k / 3][k % 3] = v;
+        });
         SkipMetadata();
       }
       else if (key == "vertices" || key == "lines" || key == "polygons" || key == "triangle_strips")
@@ -300,7 +301,8 @@ private:
     const std::string t = Token();
     if (Lower(t) != keyword)
     {
-      Fail(where + " expects " + Upper(keyword) + (t.empty() ? " but the file ends" : ", not \"" + Printable(t) + "\""));
+      Fail(where + " expects " + Upper(keyword) +
+           (t.empty() ? " but the file ends" : ", not \"" + Printable(t) + "\""));
     }
   }
 
@@ -349,7 +351,8 @@ private:
     std::int64_t      v = 0;
     if (!ParseInteger(t, v) || v < 0)
     {
-      Fail(what + (t.empty() ? " is missing (the file ends)" : " is not a non-negative integer: \"" + Printable(t) + "\""));
+      Fail(what +
+           (t.empty() ? " is missing (the file ends)" : " is not a non-negative integer: \"" + Printable(t) + "\""));
     }
     return static_cast<std::uint64_t>(v);
   }
@@ -371,7 +374,10 @@ private:
   /** Refuses `count` values of `type` (times `factor`) that the rest of the file cannot hold: at
    * least two characters a number in ASCII (a digit and a separator), Bytes each in BINARY. */
   void
-  CheckFits(std::uint64_t factor, std::uint64_t count, const ValueType & type, const std::string & block,
+  CheckFits(std::uint64_t       factor,
+            std::uint64_t       count,
+            const ValueType &   type,
+            const std::string & block,
             const std::string & what) const
   {
     const std::uint64_t left = Remaining();
@@ -382,8 +388,8 @@ private:
     const std::uint64_t values = factor * count;
     // A string is a line, at least its end of line.
     const bool fits = type.Of == Kind::String ? values <= left + 1
-                      : m_Binary              ? (type.Of == Kind::Bit ? values / 8 <= left : values <= left / type.Bytes)
-                                              : values <= left / 2 + 1;
+                      : m_Binary ? (type.Of == Kind::Bit ? values / 8 <= left : values <= left / type.Bytes)
+                                 : values <= left / 2 + 1;
     if (!fits)
     {
       Short(block, what, true);
@@ -398,15 +404,20 @@ private:
       Fail(block + " is shorter than its " + what);
     }
     Fail(block + " holds fewer than its " + what +
-         (early ? " (the file ends first)" : ", or one that is not " + std::string(what.find("integer") != std::string::npos ? "an integer" : "a number")));
+         (early ? " (the file ends first)"
+                : ", or one that is not " +
+                    std::string(what.find("integer") != std::string::npos ? "an integer" : "a number")));
   }
 
   /** Reads `count` values of `type` (CheckFits first), calling sink(index, value, integer value);
    * in BINARY the values start after the current line. */
   template <typename Sink>
   void
-  ReadValues(std::uint64_t count, const ValueType & type, const std::string & block, const std::string & what,
-             Sink && sink)
+  ReadValues(std::uint64_t       count,
+             const ValueType &   type,
+             const std::string & block,
+             const std::string & what,
+             Sink &&             sink)
   {
     if (type.Of == Kind::String)
     {
@@ -465,15 +476,16 @@ private:
         }
         else if (type.Of == Kind::Unsigned)
         {
-          sink(k, static_cast<double>(raw),
+          sink(k,
+               static_cast<double>(raw),
                raw > static_cast<std::uint64_t>(std::numeric_limits<std::int64_t>::max())
                  ? std::numeric_limits<std::int64_t>::max()
                  : static_cast<std::int64_t>(raw));
         }
         else
         {
-          const unsigned      shift = static_cast<unsigned>(64 - 8 * type.Bytes);
-          const std::int64_t  v = static_cast<std::int64_t>(raw << shift) >> shift; // sign-extended
+          const unsigned     shift = static_cast<unsigned>(64 - 8 * type.Bytes);
+          const std::int64_t v = static_cast<std::int64_t>(raw << shift) >> shift; // sign-extended
           sink(k, static_cast<double>(v), v);
         }
       }
@@ -516,8 +528,7 @@ private:
     Token();
     Line();
     while (m_Pos < m_Text.size() && !Line().empty())
-    {
-    }
+    {}
   }
 
   void
@@ -558,14 +569,20 @@ private:
       const ValueType offsetType = Type(Upper(key) + " OFFSETS", true);
       CheckFits(1, a, offsetType, block + "'s OFFSETS", std::to_string(a) + " integers");
       cells.Offsets.resize(a);
-      ReadValues(a, offsetType, block + "'s OFFSETS", std::to_string(a) + " integers",
+      ReadValues(a,
+                 offsetType,
+                 block + "'s OFFSETS",
+                 std::to_string(a) + " integers",
                  [&](std::uint64_t k, double, std::int64_t v) { cells.Offsets[k] = v; });
       SkipMetadata();
       Expect("connectivity", block);
       const ValueType idType = Type(Upper(key) + " CONNECTIVITY", true);
       CheckFits(1, b, idType, block + "'s CONNECTIVITY", std::to_string(b) + " integers");
       cells.Connectivity.resize(b);
-      ReadValues(b, idType, block + "'s CONNECTIVITY", std::to_string(b) + " integers",
+      ReadValues(b,
+                 idType,
+                 block + "'s CONNECTIVITY",
+                 std::to_string(b) + " integers",
                  [&](std::uint64_t k, double, std::int64_t v) { cells.Connectivity[k] = v; });
       SkipMetadata();
       if (a == 0 && b != 0)
@@ -649,8 +666,13 @@ private:
 
   /** Reads tuples x components values into an array (component 0 kept) and adds it to `store`. */
   void
-  ReadArray(const std::string & name, std::uint64_t tuples, std::uint64_t components, const ValueType & type,
-            const std::string & block, std::vector<LegacyArray> * store, bool colours = false)
+  ReadArray(const std::string &        name,
+            std::uint64_t              tuples,
+            std::uint64_t              components,
+            const ValueType &          type,
+            const std::string &        block,
+            std::vector<LegacyArray> * store,
+            bool                       colours = false)
   {
     if (components == 0)
     {
@@ -671,7 +693,8 @@ private:
       if (store && k % components == 0)
       {
         // COLOR_SCALARS: ASCII values are 0..1, kept as VTK does, bytes.
-        array.Values[k / components] = colours && !m_Binary ? std::floor(std::min(std::max(v, 0.0), 1.0) * 255.0 + 0.5) : v;
+        array.Values[k / components] =
+          colours && !m_Binary ? std::floor(std::min(std::max(v, 0.0), 1.0) * 255.0 + 0.5) : v;
       }
     });
     SkipMetadata();
@@ -767,8 +790,13 @@ private:
       {
         const std::string   name = Token();
         const std::uint64_t components = Count(block + "'s value count");
-        ReadArray(name, n, components, m_Binary ? ValueType{ Kind::Unsigned, 1 } : ValueType{ Kind::Float, 8 }, block,
-                  first(0), true);
+        ReadArray(name,
+                  n,
+                  components,
+                  m_Binary ? ValueType{ Kind::Unsigned, 1 } : ValueType{ Kind::Float, 8 },
+                  block,
+                  first(0),
+                  true);
       }
       else if (key == "lookup_table")
       {
@@ -781,8 +809,16 @@ private:
       {
         const std::string   name = Token();
         const ValueType     type = Type(Upper(key), false);
-        const std::uint64_t components = key == "vectors" || key == "normals" ? 3 : key == "tensors" ? 9 : key == "tensors6" ? 6 : 1;
-        const int           kind = key == "vectors" ? 1 : key == "normals" ? 2 : key == "tensors" || key == "tensors6" ? 3 : key == "global_ids" ? 5 : key == "pedigree_ids" ? 6 : 7;
+        const std::uint64_t components = key == "vectors" || key == "normals" ? 3
+                                         : key == "tensors"                   ? 9
+                                         : key == "tensors6"                  ? 6
+                                                                              : 1;
+        const int           kind = key == "vectors"                        ? 1
+                                   : key == "normals"                      ? 2
+                                   : key == "tensors" || key == "tensors6" ? 3
+                                   : key == "global_ids"                   ? 5
+                                   : key == "pedigree_ids"                 ? 6
+                                                                           : 7;
         ReadArray(name, n, components, type, block, first(kind));
       }
       else if (key == "texture_coordinates")

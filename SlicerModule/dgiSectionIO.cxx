@@ -32,7 +32,8 @@ Trim(const std::string & s)
 bool
 IsTrackedSequenceFile(const std::string & path)
 {
-  return EndsWithIgnoringCase(path, ".seq.mha") || EndsWithIgnoringCase(path, ".seq.mhd") || EndsWithIgnoringCase(path, ".seq.nrrd");
+  return EndsWithIgnoringCase(path, ".seq.mha") || EndsWithIgnoringCase(path, ".seq.mhd") ||
+         EndsWithIgnoringCase(path, ".seq.nrrd");
 }
 
 std::vector<TrackedFrame>
@@ -76,7 +77,7 @@ ReadTrackedFrames(const std::string & path, std::size_t frames)
   // Keys Seq_Frame<digits>_<name>Transform. Parsed by hand: std::regex recurses per character
   // and overflows the stack on a long key (a 30 kB header line crashed it).
   std::map<std::string, std::set<std::size_t>> byName;
-  const std::string                             head = "Seq_Frame", tail = "Transform";
+  const std::string                            head = "Seq_Frame", tail = "Transform";
   for (const auto & f : fields)
   {
     const std::string & key = f.first;

@@ -19,7 +19,7 @@ namespace dgi
  * (row-major 4x4; pixel indices (i, j, 0, 1) to millimetres). */
 struct TrackedFrame
 {
-  std::size_t           Index = 0;
+  std::size_t            Index = 0;
   std::array<double, 16> Matrix{};
 };
 

@@ -27,7 +27,8 @@ ReadSections(const std::string & source, std::vector<std::string> & names, doubl
       section->CopyInformation(raster);
       section->SetRegions(raster->GetLargestPossibleRegion());
       section->Allocate();
-      std::copy(raster->GetBufferPointer(), raster->GetBufferPointer() + raster->GetBufferedRegion().GetNumberOfPixels(),
+      std::copy(raster->GetBufferPointer(),
+                raster->GetBufferPointer() + raster->GetBufferedRegion().GetNumberOfPixels(),
                 section->GetBufferPointer());
       sections.push_back(section);
       names.push_back(source + " section " + std::to_string(k));
@@ -62,15 +63,15 @@ ReadSections(const std::string & source, std::vector<std::string> & names, doubl
       }
       length[c] = std::sqrt(length[c]);
     }
-    const double cosine =
-      (column[0][0] * column[1][0] + column[0][1] * column[1][1] + column[0][2] * column[1][2]) / (length[0] * length[1]);
+    const double cosine = (column[0][0] * column[1][0] + column[0][1] * column[1][1] + column[0][2] * column[1][2]) /
+                          (length[0] * length[1]);
     if (!(length[0] > 0.0) || !(length[1] > 0.0) || !std::isfinite(cosine) || std::abs(cosine) > 1e-3)
     {
       throw InputError(source + ": the transform of frame " + std::to_string(frame.Index) +
                        " is degenerate or shears the image (its pixel axes must be orthogonal)");
     }
-    auto                       section = TImage::New();
-    typename TImage::SizeType  sectionSize{ { size[0], size[1], 1 } };
+    auto                      section = TImage::New();
+    typename TImage::SizeType sectionSize{ { size[0], size[1], 1 } };
     section->SetRegions(typename TImage::RegionType(sectionSize));
     typename TImage::SpacingType   spacing;
     typename TImage::DirectionType direction;

@@ -106,7 +106,7 @@ SlicerCommandLine::SlicerCommandLine(int argc, char * argv[])
   }
   if (!m_ReturnParameterFile.empty())
   {
-    const auto parent = std::filesystem::path(m_ReturnParameterFile).parent_path();
+    const auto      parent = std::filesystem::path(m_ReturnParameterFile).parent_path();
     std::error_code ec; // a name the system refuses is the same error, not a filesystem_error
     if (!parent.empty() && !std::filesystem::is_directory(parent, ec))
     {

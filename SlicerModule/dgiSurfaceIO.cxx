@@ -26,7 +26,8 @@ std::string
 Extension(const std::string & path)
 {
   std::string ext = std::filesystem::path(path).extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  std::transform(
+    ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
   return ext;
 }
 } // namespace
@@ -42,7 +43,8 @@ ToPolyData(const itk::TriangleMesh & mesh)
     points->SetPoint(static_cast<vtkIdType>(i), mesh.Points[i].data());
   }
   auto polys = vtkSmartPointer<vtkCellArray>::New();
-  polys->AllocateExact(static_cast<vtkIdType>(mesh.Triangles.size()), static_cast<vtkIdType>(3 * mesh.Triangles.size()));
+  polys->AllocateExact(static_cast<vtkIdType>(mesh.Triangles.size()),
+                       static_cast<vtkIdType>(3 * mesh.Triangles.size()));
   for (const auto & t : mesh.Triangles)
   {
     const vtkIdType ids[3] = { t[0], t[1], t[2] };

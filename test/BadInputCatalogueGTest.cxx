@@ -153,7 +153,7 @@ template <typename TImage>
 std::map<long long, std::size_t>
 Histogram(const TImage * image)
 {
-  std::map<long long, std::size_t>            counts;
+  std::map<long long, std::size_t>      counts;
   itk::ImageRegionConstIterator<TImage> it(image, image->GetLargestPossibleRegion());
   for (; !it.IsAtEnd(); ++it)
   {
@@ -212,8 +212,8 @@ std::vector<dgi::sections::PlaneGrid>
 TwoPlanes(double degrees)
 {
   const double half = 0.5 * degrees * Pi / 180.0;
-  return dgi::sections::Fan({ { 19.5, 19.5, 19.5 } }, { { 0, 1, 0 } }, { { 1, 0, 0 } }, -half, half, 2, 22.0, -22.0,
-                            22.0, 1.0);
+  return dgi::sections::Fan(
+    { { 19.5, 19.5, 19.5 } }, { { 0, 1, 0 } }, { { 1, 0, 0 } }, -half, half, 2, 22.0, -22.0, 22.0, 1.0);
 }
 
 void
@@ -238,12 +238,12 @@ WriteContour(const fs::path & path, const std::vector<std::array<double, 3>> & p
 
 struct CliCase
 {
-  std::string                               Name;
-  std::function<void(const fs::path &)>     Setup;   // writes the inputs into the folder
-  std::string                               Arguments;
-  int                                       Status;  // expected exit status
-  std::string                               Message; // a fragment of the one line on stderr (failures)
-  std::function<void(const fs::path &)>     Check;   // checks the result (successes)
+  std::string                           Name;
+  std::function<void(const fs::path &)> Setup; // writes the inputs into the folder
+  std::string                           Arguments;
+  int                                   Status;  // expected exit status
+  std::string                           Message; // a fragment of the one line on stderr (failures)
+  std::function<void(const fs::path &)> Check;   // checks the result (successes)
 };
 
 std::ostream &
@@ -261,137 +261,188 @@ WriteSparse(const fs::path & dir)
 std::vector<CliCase>
 CliCases()
 {
-  const auto sparse = [](const fs::path & dir) { WriteSparse(dir); };
-  const auto noCheck = [](const fs::path &) {};
+  const auto           sparse = [](const fs::path & dir) { WriteSparse(dir); };
+  const auto           noCheck = [](const fs::path &) {};
   std::vector<CliCase> cases = {
     // Files: garbage, truncated, missing pixel data, folders.
-    { "GarbageNifti", [](const fs::path & d) { WriteText(d / "g.nii", std::string(2000, '\x7f')); }, "g.nii out.nrrd", 1,
-      "g.nii", noCheck },
-    { "GarbageGzippedNifti", [](const fs::path & d) { WriteText(d / "g.nii.gz", "not gzip at all\n"); },
-      "g.nii.gz out.nrrd", 1, "g.nii.gz", noCheck },
+    { "GarbageNifti",
+      [](const fs::path & d) { WriteText(d / "g.nii", std::string(2000, '\x7f')); },
+      "g.nii out.nrrd",
+      1,
+      "g.nii",
+      noCheck },
+    { "GarbageGzippedNifti",
+      [](const fs::path & d) { WriteText(d / "g.nii.gz", "not gzip at all\n"); },
+      "g.nii.gz out.nrrd",
+      1,
+      "g.nii.gz",
+      noCheck },
     { "TruncatedMetaImage",
       [](const fs::path & d) {
         Write(SparseSphere().GetPointer(), d / "full.mha");
         fs::resize_file(d / "full.mha", fs::file_size(d / "full.mha") / 2);
         fs::rename(d / "full.mha", d / "t.mha");
       },
-      "t.mha out.nrrd", 1, "t.mha", noCheck },
+      "t.mha out.nrrd",
+      1,
+      "t.mha",
+      noCheck },
     { "DetachedHeaderWithoutItsData",
       [](const fs::path & d) {
-        WriteText(d / "h.nhdr", "NRRD0004\ntype: uchar\ndimension: 3\nsizes: 8 8 8\nencoding: raw\ndata file: gone.raw\n\n");
+        WriteText(d / "h.nhdr",
+                  "NRRD0004\ntype: uchar\ndimension: 3\nsizes: 8 8 8\nencoding: raw\ndata file: gone.raw\n\n");
       },
-      "h.nhdr out.nrrd", 1, "h.nhdr", noCheck },
-    { "InputIsAFolder", [](const fs::path & d) { fs::create_directory(d / "in.nrrd"); }, "in.nrrd out.nrrd", 1,
-      "is a folder", noCheck },
+      "h.nhdr out.nrrd",
+      1,
+      "h.nhdr",
+      noCheck },
+    { "InputIsAFolder",
+      [](const fs::path & d) { fs::create_directory(d / "in.nrrd"); },
+      "in.nrrd out.nrrd",
+      1,
+      "is a folder",
+      noCheck },
     // Dimensions.
     { "FourDImage",
       [](const fs::path & d) { WriteNrrd(d / "4d.nrrd", "type: uchar\ndimension: 4\nsizes: 4 4 4 2\n", 128); },
-      "4d.nrrd out.nrrd", 1, "is a 4-D image; a 3-D label map is needed", noCheck },
+      "4d.nrrd out.nrrd",
+      1,
+      "is a 4-D image; a 3-D label map is needed",
+      noCheck },
     { "FourDWithOneVolumeIsThreeD",
       [](const fs::path & d) {
         // The sparse sphere's pixels under a 4-D header whose last axis has size 1.
-        const auto s = SparseSphere();
-        const auto n = s->GetLargestPossibleRegion().GetNumberOfPixels();
-        WriteText(d / "4d.nrrd", "NRRD0004\ntype: uchar\ndimension: 4\nsizes: 40 36 30 1\nspacings: 0.9 0.9 1.5 1\n"
-                                 "encoding: raw\n\n" +
-                                   std::string(reinterpret_cast<const char *>(s->GetBufferPointer()), n));
+        const auto     s = SparseSphere();
+        const auto     n = s->GetLargestPossibleRegion().GetNumberOfPixels();
+        WriteText(d / "4d.nrrd",
+                  "NRRD0004\ntype: uchar\ndimension: 4\nsizes: 40 36 30 1\nspacings: 0.9 0.9 1.5 1\n"
+                  "encoding: raw\n\n" +
+                    std::string(reinterpret_cast<const char *>(s->GetBufferPointer()), n));
         Write(s.GetPointer(), d / "sparse.nrrd");
       },
-      "4d.nrrd out.nrrd", 0, "",
+      "4d.nrrd out.nrrd",
+      0,
+      "",
       [](const fs::path & d) {
         ASSERT_EQ(std::system(("'" + std::string(DGI_CLI) + "' '" + (d / "sparse.nrrd").string() + "' '" +
                                (d / "ref.nrrd").string() + "'")
                                 .c_str()),
                   0);
-        EXPECT_TRUE(SamePixels(Read<LabelImage>(d / "out.nrrd").GetPointer(), Read<LabelImage>(d / "ref.nrrd").GetPointer()));
+        EXPECT_TRUE(
+          SamePixels(Read<LabelImage>(d / "out.nrrd").GetPointer(), Read<LabelImage>(d / "ref.nrrd").GetPointer()));
       } },
     // Pixel values.
     { "FloatNaNPixel",
       [](const fs::path & d) {
-        auto f = itk::Image<float, 3>::New();
+        auto           f = itk::Image<float, 3>::New();
         f->SetRegions(itk::Image<float, 3>::SizeType{ { 8, 8, 8 } });
         f->Allocate(true);
         f->SetPixel({ { 1, 2, 3 } }, std::numeric_limits<float>::quiet_NaN());
         Write(f.GetPointer(), d / "nan.nrrd");
       },
-      "nan.nrrd out.nrrd", 1, "pixels with value nan at [1, 2, 3]; a label map needs integer values", noCheck },
+      "nan.nrrd out.nrrd",
+      1,
+      "pixels with value nan at [1, 2, 3]; a label map needs integer values",
+      noCheck },
     { "FloatInfinitePixel",
       [](const fs::path & d) {
-        auto f = itk::Image<double, 3>::New();
+        auto           f = itk::Image<double, 3>::New();
         f->SetRegions(itk::Image<double, 3>::SizeType{ { 8, 8, 8 } });
         f->Allocate(true);
         f->SetPixel({ { 0, 0, 7 } }, -std::numeric_limits<double>::infinity());
         Write(f.GetPointer(), d / "inf.nrrd");
       },
-      "inf.nrrd out.nrrd", 1, "pixels with value -inf at [0, 0, 7]", noCheck },
+      "inf.nrrd out.nrrd",
+      1,
+      "pixels with value -inf at [0, 0, 7]",
+      noCheck },
     { "FloatIntegerValuesAreLabels",
       [](const fs::path & d) {
-        const auto s = SparseSphere();
-        auto       f = itk::Image<float, 3>::New();
+        const auto     s = SparseSphere();
+        auto           f = itk::Image<float, 3>::New();
         f->CopyInformation(s);
         f->SetRegions(s->GetLargestPossibleRegion());
         f->Allocate();
-        std::transform(s->GetBufferPointer(), s->GetBufferPointer() + s->GetLargestPossibleRegion().GetNumberOfPixels(),
-                       f->GetBufferPointer(), [](unsigned char v) { return 3.0f * v; });
+        std::transform(s->GetBufferPointer(),
+                       s->GetBufferPointer() + s->GetLargestPossibleRegion().GetNumberOfPixels(),
+                       f->GetBufferPointer(),
+                       [](unsigned char v) { return 3.0f * v; });
         Write(f.GetPointer(), d / "f.nrrd");
         Write(s.GetPointer(), d / "sparse.nrrd");
       },
-      "f.nrrd out.nrrd", 0, "",
+      "f.nrrd out.nrrd",
+      0,
+      "",
       [](const fs::path & d) {
-        const auto out = Read<itk::Image<float, 3>>(d / "out.nrrd");
-        const auto counts = Histogram(out.GetPointer());
+        const auto     out = Read<itk::Image<float, 3>>(d / "out.nrrd");
+        const auto     counts = Histogram(out.GetPointer());
         ASSERT_EQ(counts.size(), 2u);
         EXPECT_EQ(counts.begin()->first, 0);
         EXPECT_EQ(counts.rbegin()->first, 3);
         EXPECT_GT(SliceCount(out.GetPointer(), 14), 100u); // between annotated slices
       } },
-    { "Label255InUnsignedChar", [](const fs::path & d) { Write(SphereOfLabel<unsigned char>(255, 254).GetPointer(), d / "l.nrrd"); },
-      "l.nrrd out.nrrd", 0, "",
+    { "Label255InUnsignedChar",
+      [](const fs::path & d) { Write(SphereOfLabel<unsigned char>(255, 254).GetPointer(), d / "l.nrrd"); },
+      "l.nrrd out.nrrd",
+      0,
+      "",
       [](const fs::path & d) {
-        const auto counts = Histogram(Read<itk::Image<unsigned char, 3>>(d / "out.nrrd").GetPointer());
+        const auto     counts = Histogram(Read<itk::Image<unsigned char, 3>>(d / "out.nrrd").GetPointer());
         EXPECT_EQ(counts.size(), 3u);
         EXPECT_GT(counts.count(255) ? counts.at(255) : 0, 2000u);
         EXPECT_GT(counts.count(254) ? counts.at(254) : 0, 2000u);
       } },
-    { "Label65535InUnsignedShort", [](const fs::path & d) { Write(SphereOfLabel<unsigned short>(65535).GetPointer(), d / "l.nrrd"); },
-      "l.nrrd out.nrrd", 0, "",
+    { "Label65535InUnsignedShort",
+      [](const fs::path & d) { Write(SphereOfLabel<unsigned short>(65535).GetPointer(), d / "l.nrrd"); },
+      "l.nrrd out.nrrd",
+      0,
+      "",
       [](const fs::path & d) {
-        const auto counts = Histogram(Read<itk::Image<unsigned short, 3>>(d / "out.nrrd").GetPointer());
+        const auto     counts = Histogram(Read<itk::Image<unsigned short, 3>>(d / "out.nrrd").GetPointer());
         ASSERT_EQ(counts.size(), 2u);
         EXPECT_GT(counts.at(65535), 4000u);
       } },
     { "LabelMinus128InSignedChar",
-      [](const fs::path & d) { Write(SphereOfLabel<signed char>(-128, 127).GetPointer(), d / "l.nrrd"); }, "l.nrrd out.nrrd",
-      0, "",
+      [](const fs::path & d) { Write(SphereOfLabel<signed char>(-128, 127).GetPointer(), d / "l.nrrd"); },
+      "l.nrrd out.nrrd",
+      0,
+      "",
       [](const fs::path & d) {
-        const auto counts = Histogram(Read<itk::Image<signed char, 3>>(d / "out.nrrd").GetPointer());
+        const auto     counts = Histogram(Read<itk::Image<signed char, 3>>(d / "out.nrrd").GetPointer());
         EXPECT_EQ(counts.size(), 3u);
         EXPECT_GT(counts.count(-128) ? counts.at(-128) : 0, 2000u);
         EXPECT_GT(counts.count(127) ? counts.at(127) : 0, 2000u);
       } },
     { "NegativeLabelOfShortSelected",
-      [](const fs::path & d) { Write(SphereOfLabel<short>(-7, 9).GetPointer(), d / "l.nrrd"); }, "--labels -7 l.nrrd out.nrrd",
-      0, "",
+      [](const fs::path & d) { Write(SphereOfLabel<short>(-7, 9).GetPointer(), d / "l.nrrd"); },
+      "--labels -7 l.nrrd out.nrrd",
+      0,
+      "",
       [](const fs::path & d) {
-        const auto out = Read<itk::Image<short, 3>>(d / "out.nrrd");
-        const auto counts = Histogram(out.GetPointer());
+        const auto     out = Read<itk::Image<short, 3>>(d / "out.nrrd");
+        const auto     counts = Histogram(out.GetPointer());
         EXPECT_GT(counts.count(-7) ? counts.at(-7) : 0, 2000u);
         // Label 9 is not interpolated: only its annotated voxels remain.
-        const auto in = Histogram(Read<itk::Image<short, 3>>(d / "l.nrrd").GetPointer());
+        const auto     in = Histogram(Read<itk::Image<short, 3>>(d / "l.nrrd").GetPointer());
         EXPECT_EQ(counts.count(9) ? counts.at(9) : 0, in.at(9));
       } },
     // Slices.
     { "EverySliceAnnotatedIsReturnedUnchanged",
-      [](const fs::path & d) { Write(dgi::phantom::Rasterise(Shape::TwoBodiesTwoLabels, 32).GetPointer(), d / "full.nrrd"); },
-      "full.nrrd out.nrrd --axis 2", 0, "",
       [](const fs::path & d) {
-        EXPECT_TRUE(SamePixels(Read<LabelImage>(d / "out.nrrd").GetPointer(), Read<LabelImage>(d / "full.nrrd").GetPointer()));
+        Write(dgi::phantom::Rasterise(Shape::TwoBodiesTwoLabels, 32).GetPointer(), d / "full.nrrd");
+      },
+      "full.nrrd out.nrrd --axis 2",
+      0,
+      "",
+      [](const fs::path & d) {
+        EXPECT_TRUE(
+          SamePixels(Read<LabelImage>(d / "out.nrrd").GetPointer(), Read<LabelImage>(d / "full.nrrd").GetPointer()));
       } },
     { "ExtremeAnisotropy",
       [](const fs::path & d) {
         // A cylinder of radius 3 mm, 0.1 x 0.1 mm pixels, slices 20 mm apart, every 2nd annotated,
         // its radius growing from 2 to 4 mm between the annotated slices 0 and 4.
-        auto image = LabelImage::New();
+        auto           image = LabelImage::New();
         image->SetRegions(LabelImage::SizeType{ { 100, 100, 5 } });
         image->SetSpacing(itk::Vector<double, 3>(std::array<double, 3>{ { 0.1, 0.1, 20.0 } }.data()));
         image->Allocate(true);
@@ -411,11 +462,13 @@ CliCases()
         }
         Write(image.GetPointer(), d / "a.nrrd");
       },
-      "a.nrrd out.nrrd --surface s.vtk --surface-spacing 0.5", 0, "",
+      "a.nrrd out.nrrd --surface s.vtk --surface-spacing 0.5",
+      0,
+      "",
       [](const fs::path & d) {
-        const auto out = Read<LabelImage>(d / "out.nrrd");
+        const auto     out = Read<LabelImage>(d / "out.nrrd");
         // The middle slice's disc has a radius near 3 mm: about pi 9 mm^2 / 0.01 mm^2 pixels.
-        const double middle = static_cast<double>(SliceCount(out.GetPointer(), 2));
+        const double   middle = static_cast<double>(SliceCount(out.GetPointer(), 2));
         EXPECT_NEAR(middle, Pi * 900.0, 0.1 * Pi * 900.0);
         EXPECT_LT(SliceCount(out.GetPointer(), 1), SliceCount(out.GetPointer(), 2));
         EXPECT_LT(SliceCount(out.GetPointer(), 2), SliceCount(out.GetPointer(), 3));
@@ -423,55 +476,99 @@ CliCases()
       } },
     // Headers announcing enormous images, and the memory limit.
     { "EnormousNrrdHeader",
-      [](const fs::path & d) { WriteNrrd(d / "huge.nrrd", "type: uchar\ndimension: 3\nsizes: 100000 100000 100000\n", 16); },
-      "huge.nrrd out.nrrd", 1, "announces 100000 x 100000 x 100000 voxels of unsigned_char: this run needs about", noCheck },
+      [](const fs::path & d) {
+        WriteNrrd(d / "huge.nrrd", "type: uchar\ndimension: 3\nsizes: 100000 100000 100000\n", 16);
+      },
+      "huge.nrrd out.nrrd",
+      1,
+      "announces 100000 x 100000 x 100000 voxels of unsigned_char: this run needs about",
+      noCheck },
     { "HeaderAboveTheMemoryLimit",
       [](const fs::path & d) { WriteNrrd(d / "big.nrrd", "type: ushort\ndimension: 3\nsizes: 1024 1024 512\n", 16); },
-      "big.nrrd out.nrrd --memory-limit 1000", 1,
+      "big.nrrd out.nrrd --memory-limit 1000",
+      1,
       "announces 1024 x 1024 x 512 voxels of unsigned_short: this run needs about 2.0 GB, above the memory limit of "
       "1000 MB (--memory-limit MB)",
       noCheck },
     { "RunAboveTheMemoryLimit",
       [](const fs::path & d) {
         // 16 annotated slices of 256 x 256: about 25 MB of correspondence fields.
-        auto image = dgi::phantom::Rasterise(Shape::Sphere, { 256, 256, 32 }, { 0.25, 0.25, 2.0 });
+        auto           image = dgi::phantom::Rasterise(Shape::Sphere, { 256, 256, 32 }, { 0.25, 0.25, 2.0 });
         dgi::phantom::KeepEveryKthSlice(image.GetPointer(), 2, 2);
         Write(image.GetPointer(), d / "s.nrrd");
       },
-      "s.nrrd out.nrrd --memory-limit 50", 1, "correspondence fields", noCheck },
+      "s.nrrd out.nrrd --memory-limit 50",
+      1,
+      "correspondence fields",
+      noCheck },
     { "SurfaceLatticeAboveTheMemoryLimit",
       [](const fs::path & d) {
-        auto image = dgi::phantom::Rasterise(Shape::Sphere, 128);
+        auto           image = dgi::phantom::Rasterise(Shape::Sphere, 128);
         dgi::phantom::KeepEveryKthSlice(image.GetPointer(), 2, 8);
         Write(image.GetPointer(), d / "s.nrrd");
       },
       // Refused for memory; which estimate crosses the limit depends on the program's own resident
       // memory (about 44 MB more under AddressSanitizer, where the run itself is refused first);
       // the filter case MemoryBudgetBelowTheSurfaceLattice checks the lattice's own refusal.
-      "s.nrrd out.nrrd --surface s.vtk --memory-limit 60", 1, "above the memory limit of 60.0 MB (--memory-limit MB)",
+      "s.nrrd out.nrrd --surface s.vtk --memory-limit 60",
+      1,
+      "above the memory limit of 60.0 MB (--memory-limit MB)",
       noCheck },
     // Options: every option's out-of-range values.
     { "MemoryLimitNegative", sparse, "sparse.nrrd out.nrrd --memory-limit -5", 1, "--memory-limit must be", noCheck },
-    { "MemoryLimitTooLarge", sparse, "sparse.nrrd out.nrrd --memory-limit 2000000000000", 1, "--memory-limit must be",
+    { "MemoryLimitTooLarge",
+      sparse,
+      "sparse.nrrd out.nrrd --memory-limit 2000000000000",
+      1,
+      "--memory-limit must be",
       noCheck },
     { "MemoryLimitNotANumber", sparse, "sparse.nrrd out.nrrd --memory-limit lots", 1, "memory-limit", noCheck },
-    { "SurfaceSpacingNaN", sparse, "sparse.nrrd out.nrrd --surface-spacing nan", 1,
-      "Couldn't read argument value from string 'nan' (Argument: (--surface-spacing))", noCheck },
-    { "SurfaceSpacingInfinite", sparse, "sparse.nrrd out.nrrd --surface-spacing inf", 1,
-      "(Argument: (--surface-spacing))", noCheck },
-    { "ThreadsAboveTheMaximum", sparse, "sparse.nrrd out.nrrd --threads 100000", 1, "--threads must be between 1 and",
+    { "SurfaceSpacingNaN",
+      sparse,
+      "sparse.nrrd out.nrrd --surface-spacing nan",
+      1,
+      "Couldn't read argument value from string 'nan' (Argument: (--surface-spacing))",
       noCheck },
-    { "AxisMinusOne", sparse, "sparse.nrrd out.nrrd --axis -1", 1, "--axis must be auto, 0, 1 or 2; got '-1'", noCheck },
+    { "SurfaceSpacingInfinite",
+      sparse,
+      "sparse.nrrd out.nrrd --surface-spacing inf",
+      1,
+      "(Argument: (--surface-spacing))",
+      noCheck },
+    { "ThreadsAboveTheMaximum",
+      sparse,
+      "sparse.nrrd out.nrrd --threads 100000",
+      1,
+      "--threads must be between 1 and",
+      noCheck },
+    { "AxisMinusOne",
+      sparse,
+      "sparse.nrrd out.nrrd --axis -1",
+      1,
+      "--axis must be auto, 0, 1 or 2; got '-1'",
+      noCheck },
     { "MethodEmpty", sparse, "sparse.nrrd out.nrrd --method ''", 1, "--method must be one of", noCheck },
     { "MethodWithoutAValue", sparse, "sparse.nrrd out.nrrd --method", 1, "method", noCheck },
     { "LabelZero", sparse, "sparse.nrrd out.nrrd --labels 0", 1, "label 0 is the background", noCheck },
-    { "LabelNegativeInUnsignedChar", sparse, "sparse.nrrd out.nrrd --labels -1", 1,
-      "label -1 cannot occur in this image's pixel type", noCheck },
-    { "LabelsWithAnEmptyItem", sparse, "sparse.nrrd out.nrrd --labels 1,,2", 1,
-      "--labels needs a comma-separated list of integers", noCheck },
+    { "LabelNegativeInUnsignedChar",
+      sparse,
+      "sparse.nrrd out.nrrd --labels -1",
+      1,
+      "label -1 cannot occur in this image's pixel type",
+      noCheck },
+    { "LabelsWithAnEmptyItem",
+      sparse,
+      "sparse.nrrd out.nrrd --labels 1,,2",
+      1,
+      "--labels needs a comma-separated list of integers",
+      noCheck },
     { "SliceNegative", sparse, "sparse.nrrd out.nrrd --axis 2 --slices -3,4", 1, "outside the image", noCheck },
-    { "SlicesAlongAnAxisWithoutLabels", sparse, "sparse.nrrd out.nrrd --axis 2 --slices 0,29", 1,
-      "is absent from every annotated slice", noCheck },
+    { "SlicesAlongAnAxisWithoutLabels",
+      sparse,
+      "sparse.nrrd out.nrrd --axis 2 --slices 0,29",
+      1,
+      "is absent from every annotated slice",
+      noCheck },
     { "UnknownOptionWithAValue", sparse, "sparse.nrrd out.nrrd --frob=3", 1, "unknown option --frob", noCheck },
     { "UnknownShortOption", sparse, "sparse.nrrd out.nrrd -x", 1, "unknown option -x", noCheck },
     { "TooManyFiles", sparse, "sparse.nrrd out.nrrd more.nrrd", 1, "too many file arguments (3)", noCheck },
@@ -481,29 +578,45 @@ CliCases()
         WriteSparse(d);
         fs::create_directory(d / "sub");
       },
-      "sparse.nrrd ./sub/../sparse.nrrd", 1, "is the input file", noCheck },
+      "sparse.nrrd ./sub/../sparse.nrrd",
+      1,
+      "is the input file",
+      noCheck },
     { "OutputIsALinkToTheInput",
       [](const fs::path & d) {
         WriteSparse(d);
         fs::create_symlink("sparse.nrrd", d / "link.nrrd");
       },
-      "sparse.nrrd link.nrrd", 1, "is the input file", noCheck },
+      "sparse.nrrd link.nrrd",
+      1,
+      "is the input file",
+      noCheck },
     { "OutputIsAFolder",
       [](const fs::path & d) {
         WriteSparse(d);
         fs::create_directory(d / "out.nrrd");
       },
-      "sparse.nrrd out.nrrd", 1, "is a folder", noCheck },
-    { "ReportInAMissingFolder", sparse, "sparse.nrrd out.nrrd --report none/r.json", 1,
-      "output folder does not exist: none", noCheck },
+      "sparse.nrrd out.nrrd",
+      1,
+      "is a folder",
+      noCheck },
+    { "ReportInAMissingFolder",
+      sparse,
+      "sparse.nrrd out.nrrd --report none/r.json",
+      1,
+      "output folder does not exist: none",
+      noCheck },
     // Oriented sections.
-    { "SectionsCrossingAt70Degrees", [](const fs::path & d) { WriteSections(d, TwoPlanes(70.0)); },
-      "--sections sections.txt --spacing 1 out.nrrd", 1,
-      "degrees apart; neighbouring oriented sections must be within 60 degrees", noCheck },
+    { "SectionsCrossingAt70Degrees",
+      [](const fs::path & d) { WriteSections(d, TwoPlanes(70.0)); },
+      "--sections sections.txt --spacing 1 out.nrrd",
+      1,
+      "degrees apart; neighbouring oriented sections must be within 60 degrees",
+      noCheck },
     { "SectionsNearlyParallel",
       [](const fs::path & d) {
         // Five planes 5 mm apart, each tilted 0.01 degrees more than the last.
-        auto planes = dgi::sections::ParallelStack({ { 20, 20, 20 } }, { { 0, 0, 1 } }, 5.0, 5, 44.0, 1.0);
+        auto           planes = dgi::sections::ParallelStack({ { 20, 20, 20 } }, { { 0, 0, 1 } }, 5.0, 5, 44.0, 1.0);
         for (std::size_t k = 0; k < planes.size(); ++k)
         {
           const double a = 0.01 * Pi / 180.0 * static_cast<double>(k);
@@ -511,9 +624,11 @@ CliCases()
         }
         WriteSections(d, planes);
       },
-      "--sections sections.txt --spacing 1 out.nrrd", 0, "",
+      "--sections sections.txt --spacing 1 out.nrrd",
+      0,
+      "",
       [](const fs::path & d) {
-        const auto counts = Histogram(Read<LabelImage>(d / "out.nrrd").GetPointer());
+        const auto     counts = Histogram(Read<LabelImage>(d / "out.nrrd").GetPointer());
         // The phantom's sphere (radius 15 mm) between heights -10 and 10 mm: the frustums between
         // its circles hold 11730 mm^3, the voxels half a slice more at either end (measured 12236).
         ASSERT_EQ(counts.size(), 2u);
@@ -522,16 +637,19 @@ CliCases()
     { "SectionsOutsideTheReferenceGrid",
       [](const fs::path & d) {
         WriteSections(d, TwoPlanes(20.0));
-        auto far = LabelImage::New();
+        auto           far = LabelImage::New();
         far->SetRegions(LabelImage::SizeType{ { 10, 10, 10 } });
         far->SetOrigin(itk::Point<double, 3>(std::array<double, 3>{ { 500.0, 500.0, 500.0 } }.data()));
         far->Allocate(true);
         Write(far.GetPointer(), d / "far.nrrd");
       },
-      "--sections sections.txt --reference far.nrrd out.nrrd", 1, "do not overlap the output grid", noCheck },
+      "--sections sections.txt --reference far.nrrd out.nrrd",
+      1,
+      "do not overlap the output grid",
+      noCheck },
     { "TruncatedSequence",
       [](const fs::path & d) {
-        std::vector<LabelImage::Pointer> frames;
+        std::vector<LabelImage::Pointer>frames;
         for (const auto & p : TwoPlanes(20.0))
         {
           frames.push_back(dgi::sections::CutPhantom(Shape::Sphere, 40, 1.0, p));
@@ -540,21 +658,37 @@ CliCases()
         fs::resize_file(d / "full.seq.mha", fs::file_size(d / "full.seq.mha") - 500);
         fs::rename(d / "full.seq.mha", d / "t.seq.mha");
       },
-      "--sections t.seq.mha --spacing 1 out.nrrd", 1, "t.seq.mha", noCheck },
+      "--sections t.seq.mha --spacing 1 out.nrrd",
+      1,
+      "t.seq.mha",
+      noCheck },
     { "SequenceWithoutFrames",
       [](const fs::path & d) {
-        WriteText(d / "e.seq.mha", "ObjectType = Image\nNDims = 3\nDimSize = 4 4 0\nElementType = MET_UCHAR\n"
-                                   "ElementDataFile = LOCAL\n");
+        WriteText(d / "e.seq.mha",
+                  "ObjectType = Image\nNDims = 3\nDimSize = 4 4 0\nElementType = MET_UCHAR\n"
+                  "ElementDataFile = LOCAL\n");
       },
-      "--sections e.seq.mha --spacing 1 out.nrrd", 1, "e.seq.mha", noCheck },
+      "--sections e.seq.mha --spacing 1 out.nrrd",
+      1,
+      "e.seq.mha",
+      noCheck },
     { "ContourOfTwoPoints",
-      [](const fs::path & d) { WriteContour(d / "c.vtk", { { { 0, 0, 0 } }, { { 10, 0, 0 } } }, 1); },
-      "--sections c.vtk --spacing 1 out.nrrd", 1, "contour 0", noCheck },
+      [](const fs::path & d) {
+        WriteContour(d / "c.vtk", { { { 0, 0, 0 } }, { { 10, 0, 0 } } }, 1);
+      },
+      "--sections c.vtk --spacing 1 out.nrrd",
+      1,
+      "contour 0",
+      noCheck },
     { "ContourWithANaNPoint",
       [](const fs::path & d) {
-        WriteContour(d / "c.vtk", { { { 0, 0, 0 } }, { { 10, 0, 0 } }, { { 10, std::nan(""), 0 } }, { { 0, 10, 0 } } }, 1);
+        WriteContour(
+          d / "c.vtk", { { { 0, 0, 0 } }, { { 10, 0, 0 } }, { { 10, std::nan(""), 0 } }, { { 0, 10, 0 } } }, 1);
       },
-      "--sections c.vtk --spacing 1 out.nrrd", 1, "or one that is not a number", noCheck },
+      "--sections c.vtk --spacing 1 out.nrrd",
+      1,
+      "or one that is not a number",
+      noCheck },
   };
   return cases;
 }
@@ -587,7 +721,7 @@ struct CliRun
 CliRun
 RunCli(const fs::path & dir, const std::string & args)
 {
-  const fs::path err = fs::temp_directory_path() / ("dgi-catalogue-stderr-" + std::to_string(getpid()));
+  const fs::path    err = fs::temp_directory_path() / ("dgi-catalogue-stderr-" + std::to_string(getpid()));
   const std::string command =
     "cd '" + dir.string() + "' && '" + DGI_CLI + "' " + args + " 2> '" + err.string() + "' > /dev/null";
   const int raw = std::system(command.c_str());
@@ -600,7 +734,7 @@ TEST_P(BadInputCli, ExpectedOutcome)
 {
   const CliCase & c = GetParam();
   c.Setup(dir);
-  const auto before = Snapshot(dir);
+  const auto   before = Snapshot(dir);
   const CliRun r = RunCli(dir, c.Arguments);
   EXPECT_EQ(r.Status, c.Status) << c.Arguments << "\nstderr: " << r.Err;
   auto after = Snapshot(dir);
@@ -623,7 +757,9 @@ TEST_P(BadInputCli, ExpectedOutcome)
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(Catalogue, BadInputCli, ::testing::ValuesIn(CliCases()),
+INSTANTIATE_TEST_SUITE_P(Catalogue,
+                         BadInputCli,
+                         ::testing::ValuesIn(CliCases()),
                          [](const ::testing::TestParamInfo<CliCase> & info) { return info.param.Name; });
 
 TEST(BadInputCliPermissions, OutputInAReadOnlyFolder)
@@ -632,15 +768,16 @@ TEST(BadInputCliPermissions, OutputInAReadOnlyFolder)
   fs::remove_all(dir);
   fs::create_directories(dir / "ro");
   WriteSparse(dir);
-  fs::permissions(dir / "ro", fs::perms::owner_read | fs::perms::owner_exec | fs::perms::group_read |
-                                fs::perms::group_exec | fs::perms::others_read | fs::perms::others_exec);
+  fs::permissions(dir / "ro",
+                  fs::perms::owner_read | fs::perms::owner_exec | fs::perms::group_read | fs::perms::group_exec |
+                    fs::perms::others_read | fs::perms::others_exec);
   if (geteuid() == 0)
   {
     fs::permissions(dir / "ro", fs::perms::all);
     fs::remove_all(dir);
     GTEST_SKIP() << "running as root: a read-only folder is writable for root, so this case cannot be checked";
   }
-  const auto before = Snapshot(dir);
+  const auto   before = Snapshot(dir);
   const CliRun r = RunCli(dir, "sparse.nrrd ro/out.nrrd --report ro/r.json");
   EXPECT_EQ(r.Status, 1);
   EXPECT_NE(r.Err.find("output folder is not writable: ro"), std::string::npos) << r.Err;
@@ -651,8 +788,8 @@ TEST(BadInputCliPermissions, OutputInAReadOnlyFolder)
 
 // --- Interruption --------------------------------------------------------------------------
 
-/** SIGINT or SIGTERM 0.3 s into a run (after the tool has installed its handler) with a surface and a report: exit status 128 + signal,
- * the one line "interrupted", and no new file (no output, no temporary folder). */
+/** SIGINT or SIGTERM 0.3 s into a run (after the tool has installed its handler) with a surface and a report: exit
+ * status 128 + signal, the one line "interrupted", and no new file (no output, no temporary folder). */
 void
 ExpectInterrupted(int signal)
 {
@@ -662,7 +799,7 @@ ExpectInterrupted(int signal)
   auto image = dgi::phantom::Rasterise(Shape::Sphere, 160);
   dgi::phantom::KeepEveryKthSlice(image.GetPointer(), 2, 8);
   Write(image.GetPointer(), dir / "s.nrrd");
-  const auto before = Snapshot(dir);
+  const auto     before = Snapshot(dir);
   const fs::path err = dir / ".." / ("dgi-catalogue-signal-err-" + std::to_string(getpid()));
   const pid_t    child = fork();
   ASSERT_GE(child, 0);
@@ -672,7 +809,8 @@ ExpectInterrupted(int signal)
     {
       _exit(99);
     }
-    execl(DGI_CLI, DGI_CLI, "s.nrrd", "d.nrrd", "--surface", "s.vtk", "--report", "r.json", static_cast<char *>(nullptr));
+    execl(
+      DGI_CLI, DGI_CLI, "s.nrrd", "d.nrrd", "--surface", "s.vtk", "--report", "r.json", static_cast<char *>(nullptr));
     _exit(98);
   }
   // Wait until the tool catches the signal (its handler is installed once its libraries have
@@ -771,7 +909,9 @@ Sections(const std::vector<dgi::sections::PlaneGrid> & planes)
 }
 
 LabelImage::Pointer
-InterpolateSections(const std::vector<LabelImage::Pointer> & sections, const LabelImage * reference, double spacing = 0.0)
+InterpolateSections(const std::vector<LabelImage::Pointer> & sections,
+                    const LabelImage *                       reference,
+                    double                                   spacing = 0.0)
 {
   auto filter = Filter::New();
   for (const auto & s : sections)
@@ -806,7 +946,7 @@ FilterCases()
     // building the image (test_bad_input_catalogue.py, test_discinterp.py).
     { "ShearedDirection",
       [] {
-        auto              image = SparseSphere();
+        auto                      image = SparseSphere();
         LabelImage::DirectionType direction;
         direction.SetIdentity();
         direction[0][1] = 0.5; // axis 1 leans towards x: sheared (ITK itself refuses a singular matrix)
@@ -817,8 +957,10 @@ FilterCases()
     { "EverySliceAnnotatedIsReturnedUnchangedByEveryMethod",
       [] {
         const auto full = dgi::phantom::Rasterise(Shape::TwoBodiesTwoLabels, 32);
-        for (const auto method : { Filter::MethodEnum::ShapeBased, Filter::MethodEnum::CentroidGuided,
-                                   Filter::MethodEnum::DiscGuided1999, Filter::MethodEnum::DiscGuided,
+        for (const auto method : { Filter::MethodEnum::ShapeBased,
+                                   Filter::MethodEnum::CentroidGuided,
+                                   Filter::MethodEnum::DiscGuided1999,
+                                   Filter::MethodEnum::DiscGuided,
                                    Filter::MethodEnum::DiscGuidedAligned })
         {
           const auto out = Interpolate<LabelImage>(full, [method](Filter * f) {
@@ -861,7 +1003,8 @@ FilterCases()
     { "MemoryBudgetRefusalIsAMemoryAllocationError",
       [] {
         const auto sparse = SparseSphere();
-        EXPECT_THROW(Interpolate<LabelImage>(sparse, [](Filter * f) { f->SetMemoryBudget(1); }), itk::MemoryAllocationError);
+        EXPECT_THROW(Interpolate<LabelImage>(sparse, [](Filter * f) { f->SetMemoryBudget(1); }),
+                     itk::MemoryAllocationError);
       },
       "" },
     { "SectionsOutsideTheReferenceGrid",
@@ -872,7 +1015,8 @@ FilterCases()
         InterpolateSections(Sections(TwoPlanes(20.0)), far);
       },
       "the oriented sections do not overlap the output grid" },
-    { "SectionsCrossingAt65Degrees", [] { InterpolateSections(Sections(TwoPlanes(65.0)), nullptr, 1.0); },
+    { "SectionsCrossingAt65Degrees",
+      [] { InterpolateSections(Sections(TwoPlanes(65.0)), nullptr, 1.0); },
       "degrees apart" },
     { "SectionsNearlyParallel",
       [] {
@@ -907,6 +1051,8 @@ TEST_P(BadInputFilter, ExpectedOutcome)
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(Catalogue, BadInputFilter, ::testing::ValuesIn(FilterCases()),
+INSTANTIATE_TEST_SUITE_P(Catalogue,
+                         BadInputFilter,
+                         ::testing::ValuesIn(FilterCases()),
                          [](const ::testing::TestParamInfo<FilterCase> & info) { return info.param.Name; });
 } // namespace

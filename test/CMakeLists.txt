@@ -116,6 +116,23 @@ add_dependencies(SlicerModuleGTest DiscGuidedInterpolation)
 set_target_properties(SlicerModuleGTest PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
 gtest_discover_tests(SlicerModuleGTest DISCOVERY_TIMEOUT 60)
 
+# ITK's code style (.clang-format, taken from ITK's repository): every C++ file of the project
+# must be formatted as clang-format 14 formats it (Debian's clang-format-14; run
+# `clang-format-14 -i FILE` to fix one).
+find_program(DGI_CLANG_FORMAT NAMES clang-format-14)
+if(NOT DGI_CLANG_FORMAT)
+  message(FATAL_ERROR "clang-format-14 not found (the style test needs it); install clang-format-14")
+endif()
+file(GLOB_RECURSE _dgi_cxx_files CONFIGURE_DEPENDS
+  LIST_DIRECTORIES false RELATIVE ${PROJECT_SOURCE_DIR}
+  ${PROJECT_SOURCE_DIR}/ITKModule/*.h ${PROJECT_SOURCE_DIR}/ITKModule/*.hxx ${PROJECT_SOURCE_DIR}/ITKModule/*.cxx
+  ${PROJECT_SOURCE_DIR}/IO/*.h ${PROJECT_SOURCE_DIR}/IO/*.hxx ${PROJECT_SOURCE_DIR}/IO/*.cxx
+  ${PROJECT_SOURCE_DIR}/SlicerModule/*.h ${PROJECT_SOURCE_DIR}/SlicerModule/*.cxx
+  ${PROJECT_SOURCE_DIR}/wrapping/*.h ${PROJECT_SOURCE_DIR}/wrapping/*.cxx
+  ${PROJECT_SOURCE_DIR}/test/*.h ${PROJECT_SOURCE_DIR}/test/*.cxx)
+add_test(NAME Style.ClangFormat COMMAND ${DGI_CLANG_FORMAT} --dry-run --Werror --style=file ${_dgi_cxx_files}
+         WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+
 # The description validates against the execution model's schema (test/data/ModuleDescription.xsd,
 # with the corrections described in test/data/README.md); xmllint comes from libxml2-utils.
 find_program(XMLLINT_EXECUTABLE xmllint)

@@ -38,9 +38,8 @@ protected:
   void
   SetUp() override
   {
-    dir = fs::temp_directory_path() /
-          ("dgi-cli-" + std::to_string(getpid()) + "-" +
-           ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    dir = fs::temp_directory_path() / ("dgi-cli-" + std::to_string(getpid()) + "-" +
+                                       ::testing::UnitTest::GetInstance()->current_test_info()->name());
     fs::remove_all(dir);
     fs::create_directories(dir);
   }
@@ -54,10 +53,11 @@ protected:
   Run(const std::string & args) const
   {
     const std::string errFile = (dir / "stderr.txt").string();
-    const std::string command = std::string("cd '") + dir.string() + "' && '" + DGI_CLI + "' " + args + " 2> '" + errFile + "' > /dev/null";
-    const int   raw = std::system(command.c_str());
-    Result      r{ WIFEXITED(raw) ? WEXITSTATUS(raw) : -1, "" };
-    std::ifstream in(errFile);
+    const std::string command =
+      std::string("cd '") + dir.string() + "' && '" + DGI_CLI + "' " + args + " 2> '" + errFile + "' > /dev/null";
+    const int         raw = std::system(command.c_str());
+    Result            r{ WIFEXITED(raw) ? WEXITSTATUS(raw) : -1, "" };
+    std::ifstream     in(errFile);
     std::stringstream ss;
     ss << in.rdbuf();
     r.err = ss.str();
@@ -170,8 +170,9 @@ TEST_F(CommandLine, InterpolatesAndKeepsGeometryInEveryFormat)
     EXPECT_GE(dgi::evaluation::Dice(a, b), 0.95) << ext; // measured 0.956 (6 mm between slices)
   }
   // Nothing but the outputs was left in the folder.
-  EXPECT_EQ(Files(), (std::set<std::string>{ "sparse.nrrd", "dense.nrrd", "dense.nii", "dense.nii.gz", "dense.mha",
-                                             "dense.mhd", "dense.zraw" }));
+  EXPECT_EQ(Files(),
+            (std::set<std::string>{
+              "sparse.nrrd", "dense.nrrd", "dense.nii", "dense.nii.gz", "dense.mha", "dense.mhd", "dense.zraw" }));
 }
 
 TEST_F(CommandLine, KeepsThePixelType)
@@ -196,8 +197,8 @@ TEST_F(CommandLine, KeepsThePixelType)
   };
   EXPECT_EQ(io("out-short.nrrd"), itk::IOComponentEnum::SHORT);
   EXPECT_EQ(io("out-float.nii.gz"), itk::IOComponentEnum::FLOAT);
-  auto a = Read<itk::Image<float, 3>>("out-float.nii.gz");
-  auto b = Read<itk::Image<float, 3>>("out-short.nrrd");
+  auto                                                a = Read<itk::Image<float, 3>>("out-float.nii.gz");
+  auto                                                b = Read<itk::Image<float, 3>>("out-short.nrrd");
   itk::ImageRegionConstIterator<itk::Image<float, 3>> ia(a, a->GetLargestPossibleRegion());
   itk::ImageRegionConstIterator<itk::Image<float, 3>> ib(b, b->GetLargestPossibleRegion());
   for (; !ia.IsAtEnd(); ++ia, ++ib)
@@ -311,7 +312,8 @@ TEST_F(CommandLine, HeaderWithInvalidSpacingIsRefusedBeforeReading)
   {
     std::ofstream out(dir / "bad.mha", std::ios::binary);
     out << "ObjectType = Image\nNDims = 3\nDimSize = 4 4 4\nElementSpacing = " << spacing
-        << "\nElementType = MET_UCHAR\nElementDataFile = LOCAL\n" << std::string(64, '\1');
+        << "\nElementType = MET_UCHAR\nElementDataFile = LOCAL\n"
+        << std::string(64, '\1');
     out.close();
     ExpectFailure("bad.mha out.nrrd", spacing == "0 1 1" ? "spacing" : "bad.mha");
   }
@@ -319,7 +321,8 @@ TEST_F(CommandLine, HeaderWithInvalidSpacingIsRefusedBeforeReading)
   {
     std::ofstream out(dir / "degenerate.mha", std::ios::binary);
     out << "ObjectType = Image\nNDims = 3\nDimSize = 4 4 4\nTransformMatrix = 1 0 0 1 0 0 0 0 1"
-        << "\nElementType = MET_UCHAR\nElementDataFile = LOCAL\n" << std::string(64, '\1');
+        << "\nElementType = MET_UCHAR\nElementDataFile = LOCAL\n"
+        << std::string(64, '\1');
     out.close();
     ExpectFailure("degenerate.mha out.nrrd", "direction");
   }
@@ -363,8 +366,8 @@ TEST_F(CommandLine, SurfacesInEveryFormatAndAReport)
     const std::string command = std::string("cd '") + dir.string() + "' && '" + DGI_CLI +
                                 "' --progress sparse.nrrd p.nrrd --surface p.vtk > '" + out + "'";
     ASSERT_EQ(std::system(command.c_str()), 0);
-    std::ifstream           lines(out);
-    std::string             text((std::istreambuf_iterator<char>(lines)), std::istreambuf_iterator<char>());
+    std::ifstream lines(out);
+    std::string   text((std::istreambuf_iterator<char>(lines)), std::istreambuf_iterator<char>());
     EXPECT_NE(text.find("<filter-start>"), std::string::npos);
     EXPECT_NE(text.find("<filter-progress>1</filter-progress>"), std::string::npos) << text;
     EXPECT_NE(text.find("<filter-end>"), std::string::npos);
@@ -383,9 +386,17 @@ namespace
 std::vector<LabelImage::Pointer>
 WriteFan(const fs::path & dir, unsigned int count)
 {
-  const double pi = 3.14159265358979323846;
-  const auto   planes = dgi::sections::Fan({ { -14.0, 20.0, 20.0 } }, { { 0, 1, 0 } }, { { 1, 0, 0 } }, -18.0 * pi / 180.0,
-                                         18.0 * pi / 180.0, count, 22.0, 16.0, 60.0, 1.0);
+  const double                     pi = 3.14159265358979323846;
+  const auto                       planes = dgi::sections::Fan({ { -14.0, 20.0, 20.0 } },
+                                         { { 0, 1, 0 } },
+                                         { { 1, 0, 0 } },
+                                         -18.0 * pi / 180.0,
+                                         18.0 * pi / 180.0,
+                                         count,
+                                         22.0,
+                                         16.0,
+                                         60.0,
+                                         1.0);
   std::vector<LabelImage::Pointer> sections;
   std::ofstream                    list(dir / "sections.txt");
   list << "# a fan of planes, in sweep order\n";
@@ -436,7 +447,8 @@ TEST_F(CommandLine, BadOrientedSectionsGiveOneLineAndNoOutput)
   ExpectFailure("--sections sections.txt --reference reference.nrrd s0.nrrd", "is the input file");
   ExpectFailure("--sections sections.txt --axis 2 --spacing 1 out.nrrd", "apply to a label map");
   ExpectFailure("reference.nrrd --spacing 1 out.nrrd", "apply to --sections");
-  ExpectFailure("--sections sections.txt --reference reference.nrrd reference.nrrd out.nrrd", "give the output grid once");
+  ExpectFailure("--sections sections.txt --reference reference.nrrd reference.nrrd out.nrrd",
+                "give the output grid once");
   ExpectFailure("--sections sections.txt --spacing 2 reference.nrrd out.nrrd", "one of them");
   {
     std::ofstream list(dir / "bad.txt");
@@ -471,7 +483,8 @@ TEST_F(CommandLine, BadOrientedSectionsGiveOneLineAndNoOutput)
     std::string   text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
     const auto    at = text.find(field + " =");
     const auto    end = text.find('\n', at);
-    text = text.substr(0, at) + (value.empty() ? "" : field + " = " + value) + text.substr(end + (value.empty() ? 1 : 0));
+    text =
+      text.substr(0, at) + (value.empty() ? "" : field + " = " + value) + text.substr(end + (value.empty() ? 1 : 0));
     std::ofstream out(dir / name, std::ios::binary);
     out << text;
   };
@@ -487,7 +500,8 @@ TEST_F(CommandLine, BadOrientedSectionsGiveOneLineAndNoOutput)
   // name that overflowed std::regex's stack in test/fuzz/regressions/FuzzTrackedSequence, which
   // MetaIO's header reader refuses before ours sees it).
   const std::string identity = "1 0 0 0 0 1 0 0 0 0 1 0 0 0 0 1";
-  writeSequence("huge.seq.mha", "Seq_Frame0001_ImageToReferenceTransform",
+  writeSequence("huge.seq.mha",
+                "Seq_Frame0001_ImageToReferenceTransform",
                 identity + "\nSeq_Frame123456789012345678901234567890_ImageToReferenceTransform = " + identity);
   ExpectFailure("--sections huge.seq.mha --spacing 1 out.nrrd", "is out of range");
   // A frame the tracker lost is left out.
@@ -502,8 +516,10 @@ namespace
 /** A legacy VTK polydata file of closed polylines: each contour a list of points (the file
  * repeats the first point to close it unless `open`), with a cell array Label. */
 void
-WriteContours(const fs::path & path, const std::vector<std::vector<std::array<double, 3>>> & contours,
-              const std::vector<int> & labels, bool open = false)
+WriteContours(const fs::path &                                        path,
+              const std::vector<std::vector<std::array<double, 3>>> & contours,
+              const std::vector<int> &                                labels,
+              bool                                                    open = false)
 {
   std::ofstream out(path);
   std::size_t   points = 0, size = 0;
@@ -552,7 +568,7 @@ SphereContours()
   std::vector<std::vector<std::array<double, 3>>> contours;
   for (int k = -2; k <= 2; ++k)
   {
-    const double h = 5.0 * k, r = std::sqrt(144.0 - h * h);
+    const double                       h = 5.0 * k, r = std::sqrt(144.0 - h * h);
     std::vector<std::array<double, 3>> contour;
     for (int a = 0; a < 72; ++a)
     {
@@ -607,7 +623,7 @@ TEST_F(CommandLine, MalformedContourFilesAreRefused)
 {
   const std::string header = "# vtk DataFile Version 3.0\nc\nASCII\nDATASET POLYDATA\nPOINTS 4 double\n"
                              "0 0 0 10 0 0 10 10 0 0 10 0\n";
-  auto write = [&](const std::string & name, const std::string & text) {
+  auto              write = [&](const std::string & name, const std::string & text) {
     std::ofstream out(dir / name, std::ios::binary);
     out << text;
   };
@@ -615,8 +631,9 @@ TEST_F(CommandLine, MalformedContourFilesAreRefused)
   ExpectFailure("--sections short.vtk --spacing 1 o.nrrd", "the lines block holds fewer than its size of 7 integers");
   write("token.vtk", header + "LINES 1 6\n5 0 1 2 3 x\nCELL_DATA 1\n");
   ExpectFailure("--sections token.vtk --spacing 1 o.nrrd", "the lines block holds fewer than its size");
-  write("points.vtk", "# vtk DataFile Version 3.0\nc\nASCII\nDATASET POLYDATA\nPOINTS 4 double\n"
-                      "0 0 0 10 0 0 10 10 0 0 10\nLINES 1 6\n5 0 1 2 3 0\n");
+  write("points.vtk",
+        "# vtk DataFile Version 3.0\nc\nASCII\nDATASET POLYDATA\nPOINTS 4 double\n"
+        "0 0 0 10 0 0 10 10 0 0 10\nLINES 1 6\n5 0 1 2 3 0\n");
   ExpectFailure("--sections points.vtk --spacing 1 o.nrrd", "a POINTS block holds fewer than its 12 numbers");
   write("cells.vtk", header + "LINES 1 6\n9 0 1 2 3 0\n");
   ExpectFailure("--sections cells.vtk --spacing 1 o.nrrd", "has more points than the block holds");
@@ -626,7 +643,8 @@ TEST_F(CommandLine, MalformedContourFilesAreRefused)
     write("binary.vtk", binary);
   }
   ExpectFailure("--sections binary.vtk --spacing 1 o.nrrd", "the lines block is shorter than its size of 6 integers");
-  write("v51.vtk", "# vtk DataFile Version 5.1\nc\nASCII\nDATASET POLYDATA\nPOINTS 4 float\n"
-                   "0 0 0 10 0 0 10 10 0 0 10 0\nLINES 2 4\nOFFSETS vtktypeint64\n0 4\nCONNECTIVITY vtktypeint64\n0 1 2 7\n");
+  write("v51.vtk",
+        "# vtk DataFile Version 5.1\nc\nASCII\nDATASET POLYDATA\nPOINTS 4 float\n"
+        "0 0 0 10 0 0 10 10 0 0 10 0\nLINES 2 4\nOFFSETS vtktypeint64\n0 4\nCONNECTIVITY vtktypeint64\n0 1 2 7\n");
   ExpectFailure("--sections v51.vtk --spacing 1 o.nrrd", "contour 0 refers to point 7 of 4");
 }

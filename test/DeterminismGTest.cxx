@@ -70,14 +70,17 @@ RunWithThreads(const std::function<void(Filter *)> & setInputs, Filter::MethodEn
 void
 ExpectDeterministic(const std::function<void(Filter *)> & setInputs)
 {
-  for (const auto method : { Filter::MethodEnum::ShapeBased, Filter::MethodEnum::CentroidGuided,
-                             Filter::MethodEnum::DiscGuided1999, Filter::MethodEnum::DiscGuided,
+  for (const auto method : { Filter::MethodEnum::ShapeBased,
+                             Filter::MethodEnum::CentroidGuided,
+                             Filter::MethodEnum::DiscGuided1999,
+                             Filter::MethodEnum::DiscGuided,
                              Filter::MethodEnum::DiscGuidedAligned })
   {
     const std::string one = RunWithThreads(setInputs, method, 1);
     EXPECT_EQ(RunWithThreads(setInputs, method, 2), one) << Filter::MethodToString(method) << ": 2 threads differ";
     EXPECT_EQ(RunWithThreads(setInputs, method, 8), one) << Filter::MethodToString(method) << ": 8 threads differ";
-    EXPECT_EQ(RunWithThreads(setInputs, method, 8), one) << Filter::MethodToString(method) << ": a repeated run differs";
+    EXPECT_EQ(RunWithThreads(setInputs, method, 8), one)
+      << Filter::MethodToString(method) << ": a repeated run differs";
   }
 }
 
@@ -103,8 +106,16 @@ TEST(Determinism, TwoLabelsEveryMethodAndThreadCount)
 
 TEST(Determinism, FanOfOrientedSectionsEveryMethodAndThreadCount)
 {
-  const auto planes = dgi::sections::Fan({ { -14.0, 20.0, 20.0 } }, { { 0, 1, 0 } }, { { 1, 0, 0 } }, -18.0 * Pi / 180.0,
-                                         18.0 * Pi / 180.0, 6, 22.0, 16.0, 60.0, 1.0);
+  const auto                       planes = dgi::sections::Fan({ { -14.0, 20.0, 20.0 } },
+                                         { { 0, 1, 0 } },
+                                         { { 1, 0, 0 } },
+                                         -18.0 * Pi / 180.0,
+                                         18.0 * Pi / 180.0,
+                                         6,
+                                         22.0,
+                                         16.0,
+                                         60.0,
+                                         1.0);
   std::vector<LabelImage::Pointer> sections;
   for (const auto & p : planes)
   {

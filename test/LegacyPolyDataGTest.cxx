@@ -105,7 +105,8 @@ TEST_F(LegacyPolyData, AsciiOldLayout)
 {
   // Point data (skipped): two-component scalars with a named table, the table, 2-D texture
   // coordinates.
-  const std::string good = std::string("# vtk DataFile Version 3.0\ncontours\nASCII\nDATASET POLYDATA\n") + asciiPoints +
+  const std::string good = std::string("# vtk DataFile Version 3.0\ncontours\nASCII\nDATASET POLYDATA\n") +
+                           asciiPoints +
                            "VERTICES 1 2\n1 0\nLINES 2 12\n5 0 1 2 3 0\n5 4 5 6 7 4\n"
                            "POLYGONS 1 4\n3 0 1 2\nCELL_DATA 4\nSCALARS Label int 1\nLOOKUP_TABLE default\n9 3 5 9\n"
                            "POINT_DATA 8\nSCALARS s double 2\nLOOKUP_TABLE t\n1 2 1 2 1 2 1 2 1 2 1 2 1 2 1 2\n"
@@ -160,7 +161,8 @@ TEST_F(LegacyPolyData, BinaryOldLayout)
 TEST_F(LegacyPolyData, NewLayoutAsciiAndBinary)
 {
   // 5.1: OFFSETS and CONNECTIVITY, METADATA after an array, the label in a FIELD of the cell data.
-  const std::string ascii = std::string("# vtk DataFile Version 5.1\ncontours\nASCII\nDATASET POLYDATA\n") + asciiPoints +
+  const std::string ascii = std::string("# vtk DataFile Version 5.1\ncontours\nASCII\nDATASET POLYDATA\n") +
+                            asciiPoints +
                             "METADATA\nINFORMATION 0\n\n"
                             "LINES 3 10\nOFFSETS vtktypeint64\n0 5 10\nCONNECTIVITY vtktypeint64\n0 1 2 3 0 4 5 6 7 4\n"
                             "CELL_DATA 2\nFIELD FieldData 2\nnames 1 2 string\nfirst\nsecond\n"
@@ -325,14 +327,18 @@ TEST_F(LegacyPolyData, MalformedFieldBlock)
   ExpectRefused(head + "CELL_DATA 2\nFIELD FieldData 1\nLabel 1 40 int\n1 2\n",
                 "a FIELD block's array 0 (\"Label\") holds fewer than its 40 x 1 integers");
   ExpectRefused(head + "CELL_DATA 2\nFIELD FieldData 1\nLabel 1 4000000000 int\n1 2\n", "(the file ends first)");
-  ExpectRefused(head + "CELL_DATA 2\nFIELD FieldData 3\nLabel 1 2 int\n1 2\n", "declares 3 arrays but the file ends after 1");
+  ExpectRefused(head + "CELL_DATA 2\nFIELD FieldData 3\nLabel 1 2 int\n1 2\n",
+                "declares 3 arrays but the file ends after 1");
   ExpectRefused(head + "CELL_DATA 2\nFIELD FieldData 1\nLabel 1 2 int\n1 x\n", "or one that is not an integer");
-  ExpectRefused(head + "CELL_DATA 2\nFIELD FieldData 1\nLabel -1 2 int\n1 2\n", "component count is not a non-negative");
-  ExpectRefused(head + "CELL_DATA 2\nFIELD FieldData 1\nLabel 1 2 quaternion\n1 2\n", "is not a type this reader takes");
+  ExpectRefused(head + "CELL_DATA 2\nFIELD FieldData 1\nLabel -1 2 int\n1 2\n",
+                "component count is not a non-negative");
+  ExpectRefused(head + "CELL_DATA 2\nFIELD FieldData 1\nLabel 1 2 quaternion\n1 2\n",
+                "is not a type this reader takes");
   ExpectRefused(head + "FIELD FieldData x\n", "the FIELD block's array count is not a non-negative integer");
   // BINARY: the array's bytes run past the end.
-  std::string binary = "# vtk DataFile Version 6.0\nc\nBINARY\nDATASET POLYDATA\nPOINTS 1 float\n" + Float(0) + Float(0) +
-                       Float(0) + "\nCELL_DATA 1\nFIELD FieldData 1\nLabel 1 3 double\n" + std::string(16, '\0');
+  std::string binary = "# vtk DataFile Version 6.0\nc\nBINARY\nDATASET POLYDATA\nPOINTS 1 float\n" + Float(0) +
+                       Float(0) + Float(0) + "\nCELL_DATA 1\nFIELD FieldData 1\nLabel 1 3 double\n" +
+                       std::string(16, '\0');
   ExpectRefused(binary, "a FIELD block's array 0 (\"Label\") is shorter than its 3 x 1 values");
   std::string second = "# vtk DataFile Version 6.0\nc\nBINARY\nDATASET POLYDATA\nPOINTS 1 float\n" + Float(0) +
                        Float(0) + Float(0) + "\nCELL_DATA 1\nFIELD FieldData 2\nLabel 1 1 int\n" + Int32(1) +
@@ -343,18 +349,23 @@ TEST_F(LegacyPolyData, MalformedFieldBlock)
 TEST_F(LegacyPolyData, CountsLargerThanTheFile)
 {
   const std::string ascii = "# vtk DataFile Version 3.0\nc\nASCII\nDATASET POLYDATA\n";
-  ExpectRefused(ascii + "POINTS 4000000000000 float\n0 0 0\n", "a POINTS block holds fewer than its 12000000000000 numbers (the file ends first)");
+  ExpectRefused(ascii + "POINTS 4000000000000 float\n0 0 0\n",
+                "a POINTS block holds fewer than its 12000000000000 numbers (the file ends first)");
   ExpectRefused(ascii + "POINTS 9223372036854775807 double\n0 0 0\n", "(the file ends first)");
-  ExpectRefused(ascii + "POINTS 99999999999999999999 double\n", "the POINTS block's point count is not a non-negative integer");
-  ExpectRefused(ascii + "LINES 1 5000000000\n5 0 1 2 3 0\n", "the lines block holds fewer than its size of 5000000000 integers");
+  ExpectRefused(ascii + "POINTS 99999999999999999999 double\n",
+                "the POINTS block's point count is not a non-negative integer");
+  ExpectRefused(ascii + "LINES 1 5000000000\n5 0 1 2 3 0\n",
+                "the lines block holds fewer than its size of 5000000000 integers");
   ExpectRefused(ascii + "LINES 3000000000 5\n", "(the file ends first)");
   ExpectRefused(ascii + "LINES 2 3000000000\nOFFSETS vtktypeint64\n0 3000000000\nCONNECTIVITY vtktypeint64\n0 1\n",
                 "the lines block's CONNECTIVITY holds fewer than its 3000000000 integers (the file ends first)");
   ExpectRefused(ascii + "POINT_DATA 1000000000\nSCALARS s float\nLOOKUP_TABLE default\n1 2\n", "(the file ends first)");
   ExpectRefused(ascii + "CELL_DATA 3\nLOOKUP_TABLE t 1000000000000000000\n", "(the file ends first)");
   const std::string binary = "# vtk DataFile Version 3.0\nc\nBINARY\nDATASET POLYDATA\n";
-  ExpectRefused(binary + "POINTS 1000 float\n" + std::string(100, '\0'), "a POINTS block is shorter than its 3000 numbers");
-  ExpectRefused(binary + "POLYGONS 1 1000\n" + Int32(3), "the polygons block is shorter than its size of 1000 integers");
+  ExpectRefused(binary + "POINTS 1000 float\n" + std::string(100, '\0'),
+                "a POINTS block is shorter than its 3000 numbers");
+  ExpectRefused(binary + "POLYGONS 1 1000\n" + Int32(3),
+                "the polygons block is shorter than its size of 1000 integers");
 }
 
 TEST_F(LegacyPolyData, TruncatedFilesAreRefused)
@@ -413,17 +424,21 @@ TEST_F(LegacyPolyData, MalformedFilesAreRefused)
   ExpectRefused("# vtk DataFile Version 3.0\nc\nTEXT\n", "the third line must be ASCII or BINARY");
   ExpectRefused("# vtk DataFile Version 3.0\nc\nASCII\nDATASET UNSTRUCTURED_GRID\n", "not POLYDATA");
   ExpectRefused(ascii + "POINTSX 1 float\n0 0 0\n", "unknown keyword \"POINTSX\"");
-  ExpectRefused(ascii + "POINTS 1 floaty\n0 0 0\n", "the POINTS block's type \"floaty\" is not a type this reader takes");
-  ExpectRefused(ascii + "POINTS 1 float\n0 nan 0\n", "a POINTS block holds fewer than its 3 numbers, or one that is not a number");
+  ExpectRefused(ascii + "POINTS 1 floaty\n0 0 0\n",
+                "the POINTS block's type \"floaty\" is not a type this reader takes");
+  ExpectRefused(ascii + "POINTS 1 float\n0 nan 0\n",
+                "a POINTS block holds fewer than its 3 numbers, or one that is not a number");
   ExpectRefused(ascii + "POINTS 1 float\n0 0 0\nPOINTS 1 float\n0 0 0\n", "a second POINTS block");
   ExpectRefused(ascii + "LINES 1 3\n5 0 1\n", "cell 0 has more points than the block holds");
   ExpectRefused(ascii + "LINES 1 6\n2 0 1 2 0 1\n", "declares 1 cells but holds more");
   ExpectRefused(ascii + "LINES 3 6\n2 0 1 2 0 1\n", "declares 3 cells but holds 2");
   ExpectRefused(ascii + "LINES 2 2\nOFFSETS float\n0 2\n", "is not an integer type");
   ExpectRefused(ascii + "LINES 2 2\nOFFSETS vtktypeint64\n0 2\nCONNECT vtktypeint64\n0 1\n", "expects CONNECTIVITY");
-  ExpectRefused(ascii + "LINES 3 2\nOFFSETS vtktypeint64\n0 3 2\nCONNECTIVITY vtktypeint64\n0 1\n", "not decrease (offset 2 is 2)");
+  ExpectRefused(ascii + "LINES 3 2\nOFFSETS vtktypeint64\n0 3 2\nCONNECTIVITY vtktypeint64\n0 1\n",
+                "not decrease (offset 2 is 2)");
   ExpectRefused(ascii + "LINES 2 2\nOFFSETS vtktypeint64\n1 2\nCONNECTIVITY vtktypeint64\n0 1\n", "must start at 0");
-  ExpectRefused(ascii + "LINES 2 3\nOFFSETS vtktypeint64\n0 2\nCONNECTIVITY vtktypeint64\n0 1 2\n", "last offset is 2, not its 3");
+  ExpectRefused(ascii + "LINES 2 3\nOFFSETS vtktypeint64\n0 2\nCONNECTIVITY vtktypeint64\n0 1 2\n",
+                "last offset is 2, not its 3");
   ExpectRefused(ascii + "CELL_DATA 1\nSCALARS Label int 7\nLOOKUP_TABLE default\n1\n", "not 1 to 4");
   ExpectRefused(ascii + "CELL_DATA 1\nSCALARS Label int\n1\n", "expects LOOKUP_TABLE");
   ExpectRefused(ascii + "CELL_DATA 1\nSCALARS Label\n", "needs a name and a type");
@@ -448,17 +463,17 @@ TEST_F(LegacyPolyData, AttributesAsVTKKeepsThem)
 {
   // The first SCALARS is kept, a second is not; FIELD arrays are all kept, and one of an
   // existing name replaces it; point data and the dataset's FIELD are left out; CRLF line ends.
-  const std::string text = "# vtk DataFile Version 3.0\r\nc\r\nASCII\r\nDATASET POLYDATA\r\n"
-                           "FIELD FieldData 1\r\nTIME 1 1 double\r\n3.5\r\n"
-                           "POINTS 1 float\r\n0 0 0\r\nVERTICES 1 2\r\n1 0\r\n"
-                           "POINT_DATA 1\r\nVECTORS v double\r\n1 2 3\r\n"
-                           "CELL_DATA 1\r\nSCALARS first float\r\nLOOKUP_TABLE default\r\n1.5\r\n"
-                           "SCALARS second float\r\nLOOKUP_TABLE default\r\n2.5\r\n"
-                           "COLOR_SCALARS rgb 3\r\n1 0 0.5\r\n"
-                           "NORMALS n float\r\n0 0 1\r\nTENSORS t float\r\n1 0 0 0 1 0 0 0 1\r\n"
-                           "GLOBAL_IDS g vtkIdType\r\n17\r\nPEDIGREE_IDS p string\r\nname\r\n"
-                           "FIELD FieldData 3\r\nx 1 1 bit\r\n1\r\nNULL_ARRAY\r\nfirst 2 1 int\r\n9 8\r\n";
-  const auto d = dgi::ParseLegacyPolyData(text, "mem.vtk");
+  const std::string        text = "# vtk DataFile Version 3.0\r\nc\r\nASCII\r\nDATASET POLYDATA\r\n"
+                                  "FIELD FieldData 1\r\nTIME 1 1 double\r\n3.5\r\n"
+                                  "POINTS 1 float\r\n0 0 0\r\nVERTICES 1 2\r\n1 0\r\n"
+                                  "POINT_DATA 1\r\nVECTORS v double\r\n1 2 3\r\n"
+                                  "CELL_DATA 1\r\nSCALARS first float\r\nLOOKUP_TABLE default\r\n1.5\r\n"
+                                  "SCALARS second float\r\nLOOKUP_TABLE default\r\n2.5\r\n"
+                                  "COLOR_SCALARS rgb 3\r\n1 0 0.5\r\n"
+                                  "NORMALS n float\r\n0 0 1\r\nTENSORS t float\r\n1 0 0 0 1 0 0 0 1\r\n"
+                                  "GLOBAL_IDS g vtkIdType\r\n17\r\nPEDIGREE_IDS p string\r\nname\r\n"
+                                  "FIELD FieldData 3\r\nx 1 1 bit\r\n1\r\nNULL_ARRAY\r\nfirst 2 1 int\r\n9 8\r\n";
+  const auto               d = dgi::ParseLegacyPolyData(text, "mem.vtk");
   std::vector<std::string> names;
   for (const auto & a : d.CellData)
   {
@@ -477,15 +492,19 @@ TEST_F(LegacyPolyData, AttributesAsVTKKeepsThem)
 // name in a piece's CellData or cell block: refused first.
 TEST_F(LegacyPolyData, XMLArraysOfOneNameAreRefused)
 {
-  const std::string head = "<?xml version=\"1.0\"?>\n<VTKFile type=\"PolyData\" version=\"0.1\" byte_order=\"LittleEndian\">\n"
-                           "<PolyData><Piece NumberOfPoints=\"4\" NumberOfVerts=\"0\" NumberOfLines=\"1\" NumberOfStrips=\"0\" "
-                           "NumberOfPolys=\"0\">\n<Points><DataArray type=\"Float64\" NumberOfComponents=\"3\" "
-                           "format=\"ascii\">0 0 1 5 0 1 5 5 1 0 5 1</DataArray></Points>\n";
-  const std::string connectivity = "<DataArray type=\"Int64\" Name=\"connectivity\" format=\"ascii\">0 1 2 3 0</DataArray>\n";
-  const std::string lines = "<Lines>" + connectivity + "<DataArray type=\"Int64\" Name=\"offsets\" format=\"ascii\">5</DataArray></Lines>\n";
+  const std::string head =
+    "<?xml version=\"1.0\"?>\n<VTKFile type=\"PolyData\" version=\"0.1\" byte_order=\"LittleEndian\">\n"
+    "<PolyData><Piece NumberOfPoints=\"4\" NumberOfVerts=\"0\" NumberOfLines=\"1\" NumberOfStrips=\"0\" "
+    "NumberOfPolys=\"0\">\n<Points><DataArray type=\"Float64\" NumberOfComponents=\"3\" "
+    "format=\"ascii\">0 0 1 5 0 1 5 5 1 0 5 1</DataArray></Points>\n";
+  const std::string connectivity =
+    "<DataArray type=\"Int64\" Name=\"connectivity\" format=\"ascii\">0 1 2 3 0</DataArray>\n";
+  const std::string lines =
+    "<Lines>" + connectivity + "<DataArray type=\"Int64\" Name=\"offsets\" format=\"ascii\">5</DataArray></Lines>\n";
   const std::string label = "<DataArray type=\"Int32\" Name=\"Label\" format=\"ascii\">3</DataArray>\n";
   const std::string tail = "</Piece></PolyData></VTKFile>\n";
-  const auto sections = dgi::ReadContourSections(Write("good.vtp", head + lines + "<CellData>" + label + "</CellData>" + tail), 1.0);
+  const auto        sections =
+    dgi::ReadContourSections(Write("good.vtp", head + lines + "<CellData>" + label + "</CellData>" + tail), 1.0);
   ASSERT_EQ(sections.size(), 1u);
   EXPECT_EQ(sections[0].Labels, (std::vector<unsigned long>{ 3 }));
   const std::string twoLabels = Write("labels.vtp", head + lines + "<CellData>" + label + label + "</CellData>" + tail);
@@ -503,7 +522,8 @@ TEST_F(LegacyPolyData, XMLArraysOfOneNameAreRefused)
     },
     dgi::InputError);
   const std::string twoConnectivity =
-    Write("lines.vtp", head + "<Lines>" + connectivity + connectivity +
-                         "<DataArray type=\"Int64\" Name=\"offsets\" format=\"ascii\">5</DataArray></Lines>\n" + tail);
+    Write("lines.vtp",
+          head + "<Lines>" + connectivity + connectivity +
+            "<DataArray type=\"Int64\" Name=\"offsets\" format=\"ascii\">5</DataArray></Lines>\n" + tail);
   EXPECT_THROW(dgi::ReadContourSections(twoConnectivity, 1.0), dgi::InputError);
 }

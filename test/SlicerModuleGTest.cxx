@@ -148,9 +148,10 @@ protected:
   static void
   SetUpTestSuite()
   {
-    const fs::path out = fs::temp_directory_path() / ("dgi-slicer-xml-" + std::to_string(getpid()) + ".xml");
-    const std::string command = dgi::test::ShellQuote(DGI_CLI) + " --xml > " + dgi::test::ShellQuote(out.string()) + " 2>/dev/null";
-    const int         raw = std::system(command.c_str());
+    const fs::path    out = fs::temp_directory_path() / ("dgi-slicer-xml-" + std::to_string(getpid()) + ".xml");
+    const std::string command =
+      dgi::test::ShellQuote(DGI_CLI) + " --xml > " + dgi::test::ShellQuote(out.string()) + " 2>/dev/null";
+    const int raw = std::system(command.c_str());
     s_XmlStatus = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
     s_Xml = new std::string(dgi::test::ReadFile(out));
     fs::remove(out);
@@ -188,8 +189,9 @@ protected:
   Run(const std::string & args) const
   {
     const fs::path    outFile = dir / "stdout.txt", errFile = dir / "stderr.txt";
-    const std::string command = "cd " + dgi::test::ShellQuote(dir.string()) + " && " + dgi::test::ShellQuote(DGI_CLI) + " " + args + " > " +
-                                dgi::test::ShellQuote(outFile.string()) + " 2> " + dgi::test::ShellQuote(errFile.string());
+    const std::string command = "cd " + dgi::test::ShellQuote(dir.string()) + " && " + dgi::test::ShellQuote(DGI_CLI) +
+                                " " + args + " > " + dgi::test::ShellQuote(outFile.string()) + " 2> " +
+                                dgi::test::ShellQuote(errFile.string());
     const int raw = std::system(command.c_str());
     Result    r{ WIFEXITED(raw) ? WEXITSTATUS(raw) : -1, dgi::test::ReadFile(outFile), dgi::test::ReadFile(errFile) };
     fs::remove(outFile);
@@ -199,7 +201,8 @@ protected:
 
   /** Writes a small sparse label map (a sphere kept on every 4th axial slice) and returns its path. */
   std::string
-  WriteSparse(const std::string & name, dgi::phantom::Shape shape = dgi::phantom::Shape::Sphere,
+  WriteSparse(const std::string &                name,
+              dgi::phantom::Shape                shape = dgi::phantom::Shape::Sphere,
               std::vector<itk::IndexValueType> * kept = nullptr) const
   {
     auto       image = dgi::phantom::Rasterise(shape, { 28, 26, 24 }, { 1.0, 1.0, 1.5 });
@@ -232,12 +235,12 @@ protected:
   static std::vector<std::string>
   SlicerArguments(vtkXMLDataElement * root, const std::map<std::string, std::string> & values)
   {
-    std::vector<std::string>                         args;
-    std::map<long long, std::string>                 indexed;
-    static const std::set<std::string>               nonEmptyOnly = { "file",           "directory",     "string",
-                                                        "integer-vector", "float-vector",  "double-vector",
+    std::vector<std::string>           args;
+    std::map<long long, std::string>   indexed;
+    static const std::set<std::string> nonEmptyOnly = { "file",           "directory",    "string",
+                                                        "integer-vector", "float-vector", "double-vector",
                                                         "string-vector" };
-    static const std::set<std::string>               nodes = { "image", "geometry", "transform", "table", "measurement" };
+    static const std::set<std::string> nodes = { "image", "geometry", "transform", "table", "measurement" };
     for (vtkXMLDataElement * p : Parameters(root))
     {
       const std::string tag = p->GetName();
@@ -313,7 +316,8 @@ protected:
     const std::regex start("<filter-start><filter-name>[^<]+</filter-name>(<filter-comment>[^<]*</filter-comment>)?"
                            "</filter-start>");
     const std::regex progress("<filter-progress>([^<]*)</filter-progress>");
-    const std::regex end("<filter-end><filter-name>[^<]+</filter-name>(<filter-time>[^<]*</filter-time>)?</filter-end>");
+    const std::regex end(
+      "<filter-end><filter-name>[^<]+</filter-name>(<filter-time>[^<]*</filter-time>)?</filter-end>");
     std::istringstream lines(out);
     std::string        line;
     int                starts = 0, ends = 0, count = 0;
@@ -403,8 +407,8 @@ TEST_F(SlicerModule, XmlIsPrintedOnStdoutWithStatus0)
   EXPECT_EQ(s_Xml->rfind("<?xml version=\"1.0\" encoding=\"utf-8\"?>\n", 0), 0u) << s_Xml->substr(0, 80);
   EXPECT_STREQ(s_Root->GetName(), "executable");
   // The execution model's order: the module's text, then the parameter groups.
-  const std::vector<std::string> head = { "category", "title",   "description", "version",         "documentation-url",
-                                          "license",  "contributor", "acknowledgements" };
+  const std::vector<std::string> head = { "category",          "title",   "description", "version",
+                                          "documentation-url", "license", "contributor", "acknowledgements" };
   ASSERT_GT(s_Root->GetNumberOfNestedElements(), static_cast<int>(head.size()));
   for (std::size_t i = 0; i < head.size(); ++i)
   {
@@ -478,15 +482,8 @@ TEST_F(SlicerModule, EveryParameterHasAFlagOrAnIndex)
 
 TEST_F(SlicerModule, TypesAndDefaultsAreValid)
 {
-  const std::set<std::string> known = { "integer",
-                                        "integer-vector",
-                                        "boolean",
-                                        "double",
-                                        "string-enumeration",
-                                        "file",
-                                        "directory",
-                                        "image",
-                                        "geometry" };
+  const std::set<std::string> known = { "integer", "integer-vector", "boolean", "double",  "string-enumeration",
+                                        "file",    "directory",      "image",   "geometry" };
   for (vtkXMLDataElement * p : Parameters(s_Root))
   {
     const std::string tag = p->GetName();
@@ -598,7 +595,7 @@ TEST_F(SlicerModule, EnumerationsAreExactlyTheValuesTheToolAccepts)
     vtkXMLDataElement * p = ParameterNamed(s_Root, name);
     ASSERT_NE(p, nullptr) << name;
     ASSERT_STREQ(p->GetName(), "string-enumeration");
-    const std::string flag = "--" + ChildText(p, "longflag");
+    const std::string     flag = "--" + ChildText(p, "longflag");
     std::set<std::string> elements;
     for (const auto & e : ChildTexts(p, "element"))
     {
@@ -624,7 +621,8 @@ TEST_F(SlicerModule, IntegerVectorsInSlicersCommaForm)
   {
     list += (list.empty() ? "" : ",") + std::to_string(k);
   }
-  for (const std::string & args : std::vector<std::string>{ "--labels 1,2", "--labels '1, 2'", "--labels 1", "--axis 2 --slices " + list })
+  for (const std::string & args :
+       std::vector<std::string>{ "--labels 1,2", "--labels '1, 2'", "--labels 1", "--axis 2 --slices " + list })
   {
     const auto r = Run(args + " two.nrrd out.nrrd");
     EXPECT_EQ(r.status, 0) << args << ": " << r.err;
@@ -648,8 +646,8 @@ TEST_F(SlicerModule, RunsAsSlicerRunsIt)
   // What Slicer passes for this description: every simple parameter with its value, the
   // hidden progress switch, and the files, images last.
   const std::string joined = Joined(args);
-  for (const char * expected : { "'--method' 'disc-aligned'", "'--axis' 'auto'", "'--surface_spacing' '0'",
-                                 "'--threads' '0'", "'--progress'" })
+  for (const char * expected :
+       { "'--method' 'disc-aligned'", "'--axis' 'auto'", "'--surface_spacing' '0'", "'--threads' '0'", "'--progress'" })
   {
     EXPECT_NE(joined.find(expected), std::string::npos) << joined;
   }
@@ -662,8 +660,8 @@ TEST_F(SlicerModule, RunsAsSlicerRunsIt)
   // And with the arguments Slicer adds in front for modules with return parameters and for
   // shared-library modules (this one declares no return parameters: the file is created empty).
   const std::string params = (dir / "12345_abcdefghij.params").string();
-  const auto        r = Run("--returnparameterfile " + dgi::test::ShellQuote(params) + " --processinformationaddress 0x55d0c0ffee00 " +
-                     joined);
+  const auto        r = Run("--returnparameterfile " + dgi::test::ShellQuote(params) +
+                     " --processinformationaddress 0x55d0c0ffee00 " + joined);
   ASSERT_EQ(r.status, 0) << joined << "\n" << r.err;
   EXPECT_TRUE(r.err.empty()) << r.err;
   ASSERT_TRUE(fs::exists(params));

@@ -51,8 +51,10 @@ ReadTsv(const fs::path & path)
 
 /** The cell of column `column` in the row of `label` and `method`; empty if none. */
 std::string
-Cell(const std::vector<std::vector<std::string>> & table, const std::string & label, const std::string & method,
-     const std::string & column)
+Cell(const std::vector<std::vector<std::string>> & table,
+     const std::string &                           label,
+     const std::string &                           method,
+     const std::string &                           column)
 {
   if (table.empty())
   {
@@ -104,9 +106,10 @@ protected:
   Outcome
   Run(const std::string & tool, const std::string & arguments) const
   {
-    const fs::path out = Path("stdout.txt");
-    const fs::path err = Path("stderr.txt");
-    const std::string command = "cd " + dgi::test::ShellQuote(m_Folder.string()) + " && " + dgi::test::ShellQuote(tool) + " " + arguments + " >" +
+    const fs::path    out = Path("stdout.txt");
+    const fs::path    err = Path("stderr.txt");
+    const std::string command = "cd " + dgi::test::ShellQuote(m_Folder.string()) + " && " +
+                                dgi::test::ShellQuote(tool) + " " + arguments + " >" +
                                 dgi::test::ShellQuote(out.string()) + " 2>" + dgi::test::ShellQuote(err.string());
     const int status = std::system(command.c_str());
     Outcome   o;
@@ -169,8 +172,8 @@ TEST_F(Tools, PhantomWritesTruthAndSparse)
   const auto sparse = dgi::ReadImage<LabelImage>(sparseHeader);
 
   // The sparse map is the truth on every 4th slice along x from the first labelled one, empty elsewhere.
-  itk::IndexValueType first = 32;
-  std::size_t         truthCount = 0, sparseCount = 0;
+  itk::IndexValueType                                first = 32;
+  std::size_t                                        truthCount = 0, sparseCount = 0;
   itk::ImageRegionConstIteratorWithIndex<LabelImage> it(truth, truth->GetLargestPossibleRegion());
   for (; !it.IsAtEnd(); ++it)
   {
@@ -244,15 +247,16 @@ TEST_F(Tools, EvaluateSphere)
 
   const auto table = ReadTsv(Path("table.tsv"));
   ASSERT_EQ(table.size(), 3u); // header, label 1, all (one label: no mean)
-  EXPECT_EQ(table[0], (std::vector<std::string>{ "label", "method", "kept", "dice", "hd95_mm", "vol_err_pct",
-                                                  "components", "seconds" }));
+  EXPECT_EQ(
+    table[0],
+    (std::vector<std::string>{ "label", "method", "kept", "dice", "hd95_mm", "vol_err_pct", "components", "seconds" }));
   const std::string dice = Cell(table, "1", "shape", "dice");
   ASSERT_FALSE(dice.empty());
   EXPECT_GE(std::stod(dice), 0.98);
   EXPECT_EQ(Cell(table, "1", "shape", "components"), "1->1");
   EXPECT_EQ(Cell(table, "all", "shape", "dice"), dice);
   EXPECT_EQ(Cell(table, "1", "shape", "dice").find('.'), 1u);
-  EXPECT_EQ(dice.size(), 6u); // 4 decimals
+  EXPECT_EQ(dice.size(), 6u);                                  // 4 decimals
   EXPECT_EQ(std::stoi(Cell(table, "1", "shape", "kept")), 12); // the sphere spans 48 slices of 64
 }
 
@@ -307,7 +311,8 @@ TEST_F(Tools, EvaluateFailsCleanlyOnMethodsNotImplemented)
   WriteSphere("sphere.nrrd", 32);
   for (const std::string method : { "centroid", "disc-1999", "disc" })
   {
-    const Outcome o = Run(DGI_EVALUATE_TOOL, "--truth sphere.nrrd --every 4 --methods shape," + method + " --tsv table.tsv");
+    const Outcome o =
+      Run(DGI_EVALUATE_TOOL, "--truth sphere.nrrd --every 4 --methods shape," + method + " --tsv table.tsv");
     if (o.Status == 0)
     {
       continue; // implemented by now

@@ -35,19 +35,21 @@ public:
 
   CentroidGuidedPair() = default;
 
-  CentroidGuidedPair(const CrossSection & sectionA, const CrossSection & sectionB,
-                     SignedChamferDistanceImageFilterEnums::Mask mask, unsigned int marginPixels = 2)
+  CentroidGuidedPair(const CrossSection &                        sectionA,
+                     const CrossSection &                        sectionB,
+                     SignedChamferDistanceImageFilterEnums::Mask mask,
+                     unsigned int                                marginPixels = 2)
     : m_FarValue(sectionA.GetFarValue())
   {
-    const auto & poseA = sectionA.GetPose();
-    const auto & poseB = sectionB.GetPose();
+    const auto &              poseA = sectionA.GetPose();
+    const auto &              poseB = sectionB.GetPose();
     const SectionPairGeometry geometry(poseA, poseB);
     const SectionRegions      ra = FindSectionRegions(sectionA);
     const SectionRegions      rb = FindSectionRegions(sectionB);
     auto contour = [&](const CrossSection & section, const SectionRegions & regions, std::size_t r) {
-      Contour c;
-      const auto & region = regions.Regions[r];
-      const auto & pose = section.GetPose();
+      Contour                    c;
+      const auto &               region = regions.Regions[r];
+      const auto &               pose = section.GetPose();
       std::vector<unsigned char> mask2(pose.Size[0] * pose.Size[1], 0);
       for (const auto & p : region.Pixels)
       {
@@ -56,7 +58,9 @@ public:
       std::array<std::size_t, 2> lo, hi;
       for (unsigned int d = 0; d < 2; ++d)
       {
-        lo[d] = static_cast<std::size_t>(region.Lo[d]) > marginPixels ? static_cast<std::size_t>(region.Lo[d]) - marginPixels : 0;
+        lo[d] = static_cast<std::size_t>(region.Lo[d]) > marginPixels
+                  ? static_cast<std::size_t>(region.Lo[d]) - marginPixels
+                  : 0;
         hi[d] = std::min<std::size_t>(pose.Size[d], static_cast<std::size_t>(region.Hi[d]) + 1 + marginPixels);
       }
       c.Field = CrossSection(pose, mask2, lo, { hi[0] - lo[0], hi[1] - lo[1] }, mask, section.GetFarValue());
@@ -164,8 +168,9 @@ public:
       // The moving frame: centroid and extent go linearly from A's contour to B's.
       const Vec3 qa = poseA.ToPhysical(A[0], A[1]);
       const Vec3 qb = poseB.ToPhysical(B[0], B[1]);
-      const Vec3 centre = section_math::Add(section_math::Scale(p.A.Centroid, 1.0 - t), section_math::Scale(p.B.Centroid, t));
-      double     uA[2], uB[2];
+      const Vec3 centre =
+        section_math::Add(section_math::Scale(p.A.Centroid, 1.0 - t), section_math::Scale(p.B.Centroid, t));
+      double uA[2], uB[2];
       // Offsets of the point from the moving centroid, in each plane's own axes.
       const Vec3 ra = section_math::Sub(qa, ProjectOnto(poseA, centre));
       const Vec3 rb = section_math::Sub(qb, ProjectOnto(poseB, centre));
@@ -176,12 +181,16 @@ public:
         uB[d] = section_math::Dot(poseB.Axis[d], rb) / extent;
       }
       double ai, aj, bi, bj;
-      poseA.ToPixel(section_math::Add(p.A.Centroid, section_math::Add(section_math::Scale(poseA.Axis[0], uA[0] * p.A.Extent[0]),
-                                                                        section_math::Scale(poseA.Axis[1], uA[1] * p.A.Extent[1]))),
-                    ai, aj);
-      poseB.ToPixel(section_math::Add(p.B.Centroid, section_math::Add(section_math::Scale(poseB.Axis[0], uB[0] * p.B.Extent[0]),
-                                                                        section_math::Scale(poseB.Axis[1], uB[1] * p.B.Extent[1]))),
-                    bi, bj);
+      poseA.ToPixel(section_math::Add(p.A.Centroid,
+                                      section_math::Add(section_math::Scale(poseA.Axis[0], uA[0] * p.A.Extent[0]),
+                                                        section_math::Scale(poseA.Axis[1], uA[1] * p.A.Extent[1]))),
+                    ai,
+                    aj);
+      poseB.ToPixel(section_math::Add(p.B.Centroid,
+                                      section_math::Add(section_math::Scale(poseB.Axis[0], uB[0] * p.B.Extent[0]),
+                                                        section_math::Scale(poseB.Axis[1], uB[1] * p.B.Extent[1]))),
+                    bi,
+                    bj);
       best = std::max(best, (1.0 - t) * p.A.Field.Sample(ai, aj) + t * p.B.Field.Sample(bi, bj));
     }
     for (const auto & c : m_AloneA)
@@ -198,8 +207,8 @@ public:
 private:
   struct Contour
   {
-    CrossSection Field;    // the contour's own signed distance
-    Vec3         Centroid; // physical
+    CrossSection Field;                 // the contour's own signed distance
+    Vec3         Centroid;              // physical
     double       Extent[2]{ 0.0, 0.0 }; // bounding box, mm along the plane's axes
   };
   struct Pair

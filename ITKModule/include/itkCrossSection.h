@@ -80,9 +80,9 @@ struct SectionPose
   Vec3
   ToPhysical(double i, double j) const
   {
-    return section_math::Add(Origin,
-                             section_math::Add(section_math::Scale(Axis[0], i * Spacing[0]),
-                                               section_math::Scale(Axis[1], j * Spacing[1])));
+    return section_math::Add(
+      Origin,
+      section_math::Add(section_math::Scale(Axis[0], i * Spacing[0]), section_math::Scale(Axis[1], j * Spacing[1])));
   }
 };
 
@@ -93,9 +93,9 @@ SectionPose
 MakeSlicePose(const TImage * image, unsigned int axis, IndexValueType slice)
 {
   static_assert(TImage::ImageDimension == 3, "slices are taken from 3-D images");
-  const auto & region = image->GetLargestPossibleRegion();
-  const auto & direction = image->GetDirection();
-  const auto & spacing = image->GetSpacing();
+  const auto &               region = image->GetLargestPossibleRegion();
+  const auto &               direction = image->GetDirection();
+  const auto &               spacing = image->GetSpacing();
   typename TImage::IndexType index = region.GetIndex();
   index[axis] = slice;
   typename TImage::PointType origin;
@@ -161,8 +161,8 @@ template <typename TImage, typename TPredicate>
 std::vector<unsigned char>
 ExtractSliceMask(const TImage * image, unsigned int axis, IndexValueType slice, TPredicate inside)
 {
-  return ExtractSlice(image, axis, slice,
-                      [&inside](typename TImage::PixelType v) -> unsigned char { return inside(v) ? 1 : 0; });
+  return ExtractSlice(
+    image, axis, slice, [&inside](typename TImage::PixelType v) -> unsigned char { return inside(v) ? 1 : 0; });
 }
 
 /** \class CrossSection
@@ -183,12 +183,12 @@ public:
 
   /** Signed chamfer distance of `mask` (the section grid of `pose`) on the box
    * [boxIndex, boxIndex + boxSize). */
-  CrossSection(const SectionPose &                 pose,
-               const std::vector<unsigned char> &   mask,
+  CrossSection(const SectionPose &                pose,
+               const std::vector<unsigned char> & mask,
                const std::array<std::size_t, 2> & boxIndex,
                const std::array<std::size_t, 2> & boxSize,
-               MaskEnum                             chamferMask,
-               float                                farValue)
+               MaskEnum                           chamferMask,
+               float                              farValue)
     : m_Pose(pose)
     , m_BoxIndex(boxIndex)
     , m_BoxSize(boxSize)
@@ -211,8 +211,8 @@ public:
       return;
     }
     m_Distance.resize(box.size());
-    SignedChamferTransform<2>(box.data(), boxSize, ChamferMetric<2>(chamferMask, pose.Spacing), farValue,
-                              m_Distance.data());
+    SignedChamferTransform<2>(
+      box.data(), boxSize, ChamferMetric<2>(chamferMask, pose.Spacing), farValue, m_Distance.data());
     // Bilinear interpolation's slope along i (j) is a blend of the differences between
     // neighbours along i (j); the far-point rule adds a slope of 1 across the box's border.
     double gi = 0.0, gj = 0.0;

@@ -55,8 +55,13 @@ public:
 
   /** Pixel coordinates on `to` of the projection of pixel (i, j) of `from`. */
   static void
-  Project(const SectionPose & from, const SectionPose & to, const Vec3 & direction, double i, double j, double & ti,
-          double & tj)
+  Project(const SectionPose & from,
+          const SectionPose & to,
+          const Vec3 &        direction,
+          double              i,
+          double              j,
+          double &            ti,
+          double &            tj)
   {
     const Vec3   x = from.ToPhysical(i, j);
     const double c = section_math::Dot(to.Normal, direction);
@@ -164,11 +169,11 @@ FieldForKind(const CrossSection & section, bool internal, double i, double j)
  * vector of equation 1 stays the true l_ab = b - a. Far but aligned regions then correspond,
  * and a disc whose errors still cut every pair off keeps its prior as its correspondence. */
 inline void
-ComputeDiscCorrespondences(const SectionPairGeometry &        geometry,
-                           const CrossSection &               sectionA,
-                           const CrossSection &               sectionB,
-                           std::vector<CorrespondingDisc> &   discsA,
-                           std::vector<CorrespondingDisc> &   discsB)
+ComputeDiscCorrespondences(const SectionPairGeometry &      geometry,
+                           const CrossSection &             sectionA,
+                           const CrossSection &             sectionB,
+                           std::vector<CorrespondingDisc> & discsA,
+                           std::vector<CorrespondingDisc> & discsB)
 {
   const SectionPose &    poseA = geometry.GetA();
   const SectionPose &    poseB = geometry.GetB();
@@ -189,7 +194,7 @@ ComputeDiscCorrespondences(const SectionPairGeometry &        geometry,
   }
   // Where both discs of a pair have no prior, d_b depends on b alone and d_a on a alone: each
   // disc's distance on the other section, sampled once.
-  auto zero = [](const section_math::Vec3 & v) { return v[0] == 0.0 && v[1] == 0.0 && v[2] == 0.0; };
+  auto                zero = [](const section_math::Vec3 & v) { return v[0] == 0.0 && v[1] == 0.0 && v[2] == 0.0; };
   std::vector<double> plainDb(discsB.size());
   for (std::size_t k = 0; k < discsB.size(); ++k)
   {
@@ -229,8 +234,7 @@ ComputeDiscCorrespondences(const SectionPairGeometry &        geometry,
       double     sAi = 0.0, sAj = 0.0, sBi = 0.0, sBj = 0.0;
       if (!noPrior)
       {
-        const section_math::Vec3 s =
-          section_math::Scale(section_math::Sub(discsA[ka].Prior, discsB[kb].Prior), 0.5);
+        const section_math::Vec3 s = section_math::Scale(section_math::Sub(discsA[ka].Prior, discsB[kb].Prior), 0.5);
         SectionPairGeometry::ToPixelVector(poseA, s, sAi, sAj);
         SectionPairGeometry::ToPixelVector(poseB, s, sBi, sBj);
       }
@@ -263,8 +267,9 @@ ComputeDiscCorrespondences(const SectionPairGeometry &        geometry,
       weightB[kb] += w;
     }
   }
-  auto finish = [](std::vector<CorrespondingDisc> & discs, const std::vector<section_math::Vec3> & sums,
-                   const std::vector<double> & weights) {
+  auto finish = [](std::vector<CorrespondingDisc> &        discs,
+                   const std::vector<section_math::Vec3> & sums,
+                   const std::vector<double> &             weights) {
     for (std::size_t k = 0; k < discs.size(); ++k)
     {
       discs[k].WeightSum = weights[k];
@@ -297,8 +302,9 @@ public:
   using Vec3 = section_math::Vec3;
 
   CorrespondenceField() = default;
-  CorrespondenceField(const std::array<std::size_t, 2> & index, const std::array<std::size_t, 2> & size,
-                      int zeroComponent = -1)
+  CorrespondenceField(const std::array<std::size_t, 2> & index,
+                      const std::array<std::size_t, 2> & size,
+                      int                                zeroComponent = -1)
     : m_Index(index)
     , m_Size(size)
     , m_Stride(zeroComponent >= 0 && zeroComponent < 3 ? 2 : 3)
@@ -395,8 +401,7 @@ public:
     const float * d11 = &m_Data[m_Stride * (i1 + j1 * w)];
     for (std::size_t c = 0; c < m_Stride; ++c)
     {
-      v[m_Stored[c]] =
-        (1.0 - fy) * ((1.0 - fx) * d00[c] + fx * d10[c]) + fy * ((1.0 - fx) * d01[c] + fx * d11[c]);
+      v[m_Stored[c]] = (1.0 - fy) * ((1.0 - fx) * d00[c] + fx * d10[c]) + fy * ((1.0 - fx) * d01[c] + fx * d11[c]);
     }
     return v;
   }
@@ -425,8 +430,13 @@ namespace correspondence_detail
 /** The end of equations 4-5 at a pixel with distance dp, from the sums over the internal
  * discs (weights, weighted lengths, weighted vectors) and over the external ones. */
 inline section_math::Vec3
-CombinePointCorrespondence(double wInt, double lInt, section_math::Vec3 cInt, double wExt, double lExt,
-                           section_math::Vec3 cExt, double dp)
+CombinePointCorrespondence(double             wInt,
+                           double             lInt,
+                           section_math::Vec3 cInt,
+                           double             wExt,
+                           double             lExt,
+                           section_math::Vec3 cExt,
+                           double             dp)
 {
   if (wExt == 0.0)
   {
@@ -466,8 +476,12 @@ CombinePointCorrespondence(double wInt, double lInt, section_math::Vec3 cInt, do
  * the discs' centres (equation 5). On the contour both weigh 1/2. Where only external discs
  * correspond, C_int is taken as zero (our choice). */
 inline section_math::Vec3
-PointCorrespondence(const std::vector<CorrespondingDisc> & discs, const ChamferMetric<2> & metric, double mu, double i,
-                    double j, double dp)
+PointCorrespondence(const std::vector<CorrespondingDisc> & discs,
+                    const ChamferMetric<2> &               metric,
+                    double                                 mu,
+                    double                                 i,
+                    double                                 j,
+                    double                                 dp)
 {
   double             wInt = 0.0, wExt = 0.0, lInt = 0.0, lExt = 0.0;
   section_math::Vec3 cInt{ 0.0, 0.0, 0.0 }, cExt{ 0.0, 0.0, 0.0 };
@@ -565,7 +579,11 @@ public:
   /** The point correspondence at pixels (is[p], js[p]), p < n, whose first `inside` have
    * d > 0 and the others d <= 0 (as FillBandWithPointCorrespondence gathers them). */
   void
-  EvaluatePartitioned(const double * is, const double * js, const double * dp, std::size_t inside, std::size_t n,
+  EvaluatePartitioned(const double *       is,
+                      const double *       js,
+                      const double *       dp,
+                      std::size_t          inside,
+                      std::size_t          n,
                       section_math::Vec3 * out)
   {
     if (!m_Fast)
@@ -612,9 +630,12 @@ public:
     {
       const bool positive = q < inside;
       out[q] = correspondence_detail::CombinePointCorrespondence(
-        in.Weight[q], positive ? in.Length[q] : Real{ 0 },
-        { in.Sum[0][q], in.Sum[1][q], m_Third ? in.Sum[2][q] : Real{ 0 } }, ex.Weight[q],
-        positive ? Real{ 0 } : ex.Length[q], { ex.Sum[0][q], ex.Sum[1][q], m_Third ? ex.Sum[2][q] : Real{ 0 } },
+        in.Weight[q],
+        positive ? in.Length[q] : Real{ 0 },
+        { in.Sum[0][q], in.Sum[1][q], m_Third ? in.Sum[2][q] : Real{ 0 } },
+        ex.Weight[q],
+        positive ? Real{ 0 } : ex.Length[q],
+        { ex.Sum[0][q], ex.Sum[1][q], m_Third ? ex.Sum[2][q] : Real{ 0 } },
         dp[q]);
     }
   }
@@ -658,8 +679,15 @@ private:
      * two axes are equal. */
     template <bool VLength, bool VThird, bool VIsotropic>
     DGI_ALWAYS_INLINE void
-    Accumulate(const Real * __restrict is, const Real * __restrict js, const Real * __restrict field,
-               std::size_t begin, std::size_t end, Real wx, Real wy, Real wd, Real mu)
+    Accumulate(const Real * __restrict is,
+               const Real * __restrict js,
+               const Real * __restrict field,
+               std::size_t begin,
+               std::size_t end,
+               Real        wx,
+               Real        wy,
+               Real        wd,
+               Real        mu)
     {
       Real * __restrict weight = Weight.data();
       Real * __restrict length = Length.data();
@@ -683,21 +711,32 @@ private:
         return;
       }
       // The first disc starts each sum (0 + its term, as when adding to zeroed sums).
-      AccumulateDisc<VLength, VThird, VIsotropic, true>(0, is, js, field, begin, end, wx, wy, wd, mu, weight, length,
-                                                          sx, sy, sz);
+      AccumulateDisc<VLength, VThird, VIsotropic, true>(
+        0, is, js, field, begin, end, wx, wy, wd, mu, weight, length, sx, sy, sz);
       for (std::size_t k = 1; k < I.size(); ++k)
       {
-        AccumulateDisc<VLength, VThird, VIsotropic, false>(k, is, js, field, begin, end, wx, wy, wd, mu, weight,
-                                                             length, sx, sy, sz);
+        AccumulateDisc<VLength, VThird, VIsotropic, false>(
+          k, is, js, field, begin, end, wx, wy, wd, mu, weight, length, sx, sy, sz);
       }
     }
 
     template <bool VLength, bool VThird, bool VIsotropic, bool VFirst>
     DGI_ALWAYS_INLINE void
-    AccumulateDisc(std::size_t k, const Real * __restrict is, const Real * __restrict js,
-                   const Real * __restrict field, std::size_t begin, std::size_t end, Real wx, Real wy, Real wd,
-                   Real mu, Real * __restrict weight, Real * __restrict length, Real * __restrict sx,
-                   Real * __restrict sy, Real * __restrict sz)
+    AccumulateDisc(std::size_t k,
+                   const Real * __restrict is,
+                   const Real * __restrict js,
+                   const Real * __restrict field,
+                   std::size_t begin,
+                   std::size_t end,
+                   Real        wx,
+                   Real        wy,
+                   Real        wd,
+                   Real        mu,
+                   Real * __restrict weight,
+                   Real * __restrict length,
+                   Real * __restrict sx,
+                   Real * __restrict sy,
+                   Real * __restrict sz)
     {
       const Real ci = I[k];
       const Real cj = J[k];
@@ -818,8 +857,14 @@ private:
  * disc-guided method, paper figure 4a): the mean of the disc centres (physical) with the
  * weights of equations 6-7. False where the section has no internal disc. */
 inline bool
-LocalCentroid(const std::vector<CorrespondingDisc> & discs, const SectionPose & pose, const ChamferMetric<2> & metric,
-              double mu, double i, double j, double dp, section_math::Vec3 & centroid)
+LocalCentroid(const std::vector<CorrespondingDisc> & discs,
+              const SectionPose &                    pose,
+              const ChamferMetric<2> &               metric,
+              double                                 mu,
+              double                                 i,
+              double                                 j,
+              double                                 dp,
+              section_math::Vec3 &                   centroid)
 {
   double sum = 0.0;
   double ci = 0.0, cj = 0.0;
@@ -849,8 +894,8 @@ LocalCentroid(const std::vector<CorrespondingDisc> & discs, const SectionPose & 
  * and the discs behind them. */
 struct PairCorrespondence
 {
-  CorrespondenceField            OnA;
-  CorrespondenceField            OnB;
+  CorrespondenceField OnA;
+  CorrespondenceField OnB;
   /** A bound on the length of the moving vector of any ray of the pair, (c_A - c_B) / 2: the
    * mean of the two fields' longest vectors. */
   double                         Reach{ 0.0 };
@@ -930,9 +975,14 @@ struct BandPixels
  * along the two planes' axes, so a physical component that both planes lack is not stored
  * (CorrespondenceField). */
 inline CorrespondenceField
-FindBand(const SectionPose & self, const SectionPose & other, const section_math::Vec3 & direction,
-         const CrossSection & selfSection, const CrossSection & otherSection, const BandBound & bound,
-         BandPixels & band, bool inPlaneValues)
+FindBand(const SectionPose &        self,
+         const SectionPose &        other,
+         const section_math::Vec3 & direction,
+         const CrossSection &       selfSection,
+         const CrossSection &       otherSection,
+         const BandBound &          bound,
+         BandPixels &               band,
+         bool                       inPlaneValues)
 {
   const auto &               size = self.Size;
   std::array<std::size_t, 2> lo{ size[0], size[1] }, hi{ 0, 0 };
@@ -950,7 +1000,7 @@ FindBand(const SectionPose & self, const SectionPose & other, const section_math
   double *    outsideJ = band.OutsideJ.data();
   double *    outsideD = band.OutsideD.data();
   std::size_t inside = 0, outside = 0;
-  const auto projection = SectionPairGeometry::ProjectionSteps(self, other, direction);
+  const auto  projection = SectionPairGeometry::ProjectionSteps(self, other, direction);
   // Parallel sections of one grid project pixel onto pixel: read the neighbour directly.
   const bool onPixels = projection.StepI[0] == 1.0 && projection.StepI[1] == 0.0 && projection.StepJ[0] == 0.0 &&
                         projection.StepJ[1] == 1.0 && projection.Origin[0] == 0.0 && projection.Origin[1] == 0.0 &&
@@ -1061,8 +1111,13 @@ BandScratchOfThisThread()
 /** The field of `self` on its band, value(i, j) at each band pixel. */
 template <typename TValue>
 CorrespondenceField
-FillBand(const SectionPose & self, const SectionPose & other, const section_math::Vec3 & direction,
-         const CrossSection & selfSection, const CrossSection & otherSection, const BandBound & bound, TValue value)
+FillBand(const SectionPose &        self,
+         const SectionPose &        other,
+         const section_math::Vec3 & direction,
+         const CrossSection &       selfSection,
+         const CrossSection &       otherSection,
+         const BandBound &          bound,
+         TValue                     value)
 {
   BandPixels &        band = BandScratchOfThisThread();
   CorrespondenceField field = FindBand(self, other, direction, selfSection, otherSection, bound, band, false);
@@ -1080,23 +1135,28 @@ FillBand(const SectionPose & self, const SectionPose & other, const section_math
  * small section's short rows spent much of its time in its scalar remainder, and short enough for
  * its sums to stay in the first-level cache). */
 inline CorrespondenceField
-FillBandWithPointCorrespondence(const SectionPose & self, const SectionPose & other,
-                                const section_math::Vec3 & direction, const CrossSection & selfSection,
-                                const CrossSection & otherSection, const BandBound & bound,
-                                const std::vector<CorrespondingDisc> & discs, const ChamferMetric<2> & metric, double mu)
+FillBandWithPointCorrespondence(const SectionPose &                    self,
+                                const SectionPose &                    other,
+                                const section_math::Vec3 &             direction,
+                                const CrossSection &                   selfSection,
+                                const CrossSection &                   otherSection,
+                                const BandBound &                      bound,
+                                const std::vector<CorrespondingDisc> & discs,
+                                const ChamferMetric<2> &               metric,
+                                double                                 mu)
 {
-  constexpr std::size_t chunkPixels = 256;
-  BandPixels &          band = BandScratchOfThisThread();
-  CorrespondenceField field = FindBand(self, other, direction, selfSection, otherSection, bound, band, true);
-  PointCorrespondenceRows         rows(discs, metric, mu);
+  constexpr std::size_t   chunkPixels = 256;
+  BandPixels &            band = BandScratchOfThisThread();
+  CorrespondenceField     field = FindBand(self, other, direction, selfSection, otherSection, bound, band, true);
+  PointCorrespondenceRows rows(discs, metric, mu);
   std::vector<section_math::Vec3> values;
   for (std::size_t start = 0; start < band.Count; start += chunkPixels)
   {
     const std::size_t n = std::min(chunkPixels, band.Count - start);
     const std::size_t inside = band.Inside > start ? std::min(n, band.Inside - start) : 0;
     values.resize(n);
-    rows.EvaluatePartitioned(band.I.data() + start, band.J.data() + start, band.D.data() + start, inside, n,
-                             values.data());
+    rows.EvaluatePartitioned(
+      band.I.data() + start, band.J.data() + start, band.D.data() + start, inside, n, values.data());
     for (std::size_t q = 0; q < n; ++q)
     {
       field.Set(static_cast<std::size_t>(band.I[start + q]), static_cast<std::size_t>(band.J[start + q]), values[q]);
@@ -1110,9 +1170,12 @@ FillBandWithPointCorrespondence(const SectionPose & self, const SectionPose & ot
  * disc correspondences (equations 1-3) first, then the point correspondence on each
  * section's band (equations 4-7), or the local-centroid vectors of the earlier method. */
 inline PairCorrespondence
-BuildPairCorrespondence(const CrossSection & sectionA, const CrossSection & sectionB,
-                        std::vector<CorrespondingDisc> discsA, std::vector<CorrespondingDisc> discsB,
-                        CorrespondenceFieldKind kind, double bandMarginPixels = 2.0)
+BuildPairCorrespondence(const CrossSection &           sectionA,
+                        const CrossSection &           sectionB,
+                        std::vector<CorrespondingDisc> discsA,
+                        std::vector<CorrespondingDisc> discsB,
+                        CorrespondenceFieldKind        kind,
+                        double                         bandMarginPixels = 2.0)
 {
   PairCorrespondence        result;
   const SectionPose &       poseA = sectionA.GetPose();
@@ -1123,8 +1186,8 @@ BuildPairCorrespondence(const CrossSection & sectionA, const CrossSection & sect
   const ChamferMetric<2>    metricB(SignedChamferDistanceImageFilterEnums::Mask::Chamfer34, poseB.Spacing);
   const double              muA = std::pow(std::min(poseA.Spacing[0], poseA.Spacing[1]), 2);
   const double              muB = std::pow(std::min(poseB.Spacing[0], poseB.Spacing[1]), 2);
-  const double              margin = bandMarginPixels * std::max({ poseA.Spacing[0], poseA.Spacing[1],
-                                                                    poseB.Spacing[0], poseB.Spacing[1] });
+  const double              margin =
+    bandMarginPixels * std::max({ poseA.Spacing[0], poseA.Spacing[1], poseB.Spacing[0], poseB.Spacing[1] });
 
   const double lipschitz = sectionA.GetLipschitzBound() + sectionB.GetLipschitzBound();
   auto         bandBound = [&](double reach) {
@@ -1149,19 +1212,27 @@ BuildPairCorrespondence(const CrossSection & sectionA, const CrossSection & sect
     if (reach > 0.0)
     {
       const auto band = bandBound(reach);
-      result.OnA = correspondence_detail::FillBandWithPointCorrespondence(poseA, poseB, direction, sectionA,
-                                                                          sectionB, band, discsA, metricA, muA);
-      result.OnB = correspondence_detail::FillBandWithPointCorrespondence(poseB, poseA, direction, sectionB,
-                                                                          sectionA, band, discsB, metricB, muB);
+      result.OnA = correspondence_detail::FillBandWithPointCorrespondence(
+        poseA, poseB, direction, sectionA, sectionB, band, discsA, metricA, muA);
+      result.OnB = correspondence_detail::FillBandWithPointCorrespondence(
+        poseB, poseA, direction, sectionB, sectionA, band, discsB, metricB, muB);
     }
   }
   else
   {
     // c(p) = LC_B(p_B) - LC_A(p), in-plane part, on A; the opposite on B.
-    auto vector = [&](const SectionPose & self, const SectionPose & other, const CrossSection & selfSection,
-                      const CrossSection & otherSection, const std::vector<CorrespondingDisc> & selfDiscs,
-                      const std::vector<CorrespondingDisc> & otherDiscs, const ChamferMetric<2> & selfMetric,
-                      const ChamferMetric<2> & otherMetric, double selfMu, double otherMu, double i, double j) {
+    auto vector = [&](const SectionPose &                    self,
+                      const SectionPose &                    other,
+                      const CrossSection &                   selfSection,
+                      const CrossSection &                   otherSection,
+                      const std::vector<CorrespondingDisc> & selfDiscs,
+                      const std::vector<CorrespondingDisc> & otherDiscs,
+                      const ChamferMetric<2> &               selfMetric,
+                      const ChamferMetric<2> &               otherMetric,
+                      double                                 selfMu,
+                      double                                 otherMu,
+                      double                                 i,
+                      double                                 j) {
       double oi, oj;
       SectionPairGeometry::Project(self, other, direction, i, j, oi, oj);
       section_math::Vec3 own, theirs;
@@ -1176,27 +1247,67 @@ BuildPairCorrespondence(const CrossSection & sectionA, const CrossSection & sect
     double reach = 0.0;
     for (const auto & d : discsA)
     {
-      const auto v = vector(poseA, poseB, sectionA, sectionB, discsA, discsB, metricA, metricB, muA, muB,
-                            d.Disc.Centre[0], d.Disc.Centre[1]);
+      const auto v = vector(poseA,
+                            poseB,
+                            sectionA,
+                            sectionB,
+                            discsA,
+                            discsB,
+                            metricA,
+                            metricB,
+                            muA,
+                            muB,
+                            d.Disc.Centre[0],
+                            d.Disc.Centre[1]);
       reach = std::max(reach, std::sqrt(section_math::Dot(v, v)) + d.Disc.Radius);
     }
     for (const auto & d : discsB)
     {
-      const auto v = vector(poseB, poseA, sectionB, sectionA, discsB, discsA, metricB, metricA, muB, muA,
-                            d.Disc.Centre[0], d.Disc.Centre[1]);
+      const auto v = vector(poseB,
+                            poseA,
+                            sectionB,
+                            sectionA,
+                            discsB,
+                            discsA,
+                            metricB,
+                            metricA,
+                            muB,
+                            muA,
+                            d.Disc.Centre[0],
+                            d.Disc.Centre[1]);
       reach = std::max(reach, std::sqrt(section_math::Dot(v, v)) + d.Disc.Radius);
     }
     if (reach > 0.0)
     {
       result.OnA = correspondence_detail::FillBand(
         poseA, poseB, direction, sectionA, sectionB, bandBound(reach), [&](std::size_t i, std::size_t j) {
-          return vector(poseA, poseB, sectionA, sectionB, discsA, discsB, metricA, metricB, muA, muB,
-                        static_cast<double>(i), static_cast<double>(j));
+          return vector(poseA,
+                        poseB,
+                        sectionA,
+                        sectionB,
+                        discsA,
+                        discsB,
+                        metricA,
+                        metricB,
+                        muA,
+                        muB,
+                        static_cast<double>(i),
+                        static_cast<double>(j));
         });
       result.OnB = correspondence_detail::FillBand(
         poseB, poseA, direction, sectionB, sectionA, bandBound(reach), [&](std::size_t i, std::size_t j) {
-          return vector(poseB, poseA, sectionB, sectionA, discsB, discsA, metricB, metricA, muB, muA,
-                        static_cast<double>(i), static_cast<double>(j));
+          return vector(poseB,
+                        poseA,
+                        sectionB,
+                        sectionA,
+                        discsB,
+                        discsA,
+                        metricB,
+                        metricA,
+                        muB,
+                        muA,
+                        static_cast<double>(i),
+                        static_cast<double>(j));
         });
     }
   }

@@ -280,7 +280,8 @@ public:
   void
   AddSection(const LabelImageType * section)
   {
-    this->SetNthInput(static_cast<ProcessObject::DataObjectPointerArraySizeType>(1 + m_NumberOfSections), const_cast<LabelImageType *>(section));
+    this->SetNthInput(static_cast<ProcessObject::DataObjectPointerArraySizeType>(1 + m_NumberOfSections),
+                      const_cast<LabelImageType *>(section));
     ++m_NumberOfSections;
     this->Modified();
   }
@@ -314,7 +315,8 @@ public:
   const ImageBase<ImageDimension> *
   GetReferenceImage() const
   {
-    return itkDynamicCastInDebugMode<const ImageBase<ImageDimension> *>(this->ProcessObject::GetInput("ReferenceImage"));
+    return itkDynamicCastInDebugMode<const ImageBase<ImageDimension> *>(
+      this->ProcessObject::GetInput("ReferenceImage"));
   }
 
   /** Output grid of oriented sections without a reference image: isotropic voxels of this size
@@ -416,40 +418,40 @@ private:
   void
   ExtractSurfaces(const std::vector<const SectionInterpolator<LabelType> *> & interpolators);
 
-  MethodEnum                            m_Method{ MethodEnum::DiscGuidedAligned };
-  MaximalDiscParameters                 m_DiscParameters;
-  RegionAlignmentParameters             m_AlignmentParameters;
-  double                                m_BandMarginPixels{ 2.0 };
-  bool                                  m_KeepIntermediates{ false };
-  std::vector<CrossSection>             m_KeptSections;
-  std::vector<PairCorrespondence>       m_KeptCorrespondences;
+  MethodEnum                              m_Method{ MethodEnum::DiscGuidedAligned };
+  MaximalDiscParameters                   m_DiscParameters;
+  RegionAlignmentParameters               m_AlignmentParameters;
+  double                                  m_BandMarginPixels{ 2.0 };
+  bool                                    m_KeepIntermediates{ false };
+  std::vector<CrossSection>               m_KeptSections;
+  std::vector<PairCorrespondence>         m_KeptCorrespondences;
   std::vector<std::array<std::size_t, 2>> m_DiscCounts;
-  bool                                  m_ComputeSurfaces{ false };
-  double                                m_SurfaceSpacing{ 0.0 };
-  MarchingTetrahedraParameters          m_SurfaceParameters;
-  std::vector<TriangleMesh>             m_Surfaces;
-  double                                m_SurfaceSeconds{ 0.0 };
-  bool                                  m_SparseSurfaceSampling{ true };
-  SizeValueType                         m_SurfaceLatticePoints{ 0 };
-  SizeValueType                         m_SurfaceEvaluatedPoints{ 0 };
-  int                                   m_SliceAxis{ -1 };
-  int                                   m_UsedSliceAxis{ -1 };
-  LabelListType                         m_Labels;
-  SliceListType                         m_AnnotatedSlices;
-  std::map<LabelType, SliceListType>    m_LabelAnnotatedSlices;
-  ChamferMaskEnum                       m_ChamferMask{ ChamferMaskEnum::Chamfer34 };
-  unsigned int                          m_SectionMargin{ 16 };
-  SliceListType                         m_UsedSlices;
-  LabelListType                         m_UsedLabels;
-  unsigned int                          m_NumberOfSections{ 0 };
-  double                                m_OutputSpacing{ 0.0 };
-  double                                m_MaximumDirectionAngle{ 80.0 };
-  bool                                  m_KeepIntersection{ true };
-  std::array<SliceListType, 3>          m_UsedAxisSlices;
-  SliceListType                         m_UsedSectionOrder;
-  SizeValueType                         m_MemoryBudget{ 0 };
-  SizeValueType                         m_EstimatedMemory{ 0 };
-  double                                m_RunMemory{ 0.0 }; // the estimate without surfaces
+  bool                                    m_ComputeSurfaces{ false };
+  double                                  m_SurfaceSpacing{ 0.0 };
+  MarchingTetrahedraParameters            m_SurfaceParameters;
+  std::vector<TriangleMesh>               m_Surfaces;
+  double                                  m_SurfaceSeconds{ 0.0 };
+  bool                                    m_SparseSurfaceSampling{ true };
+  SizeValueType                           m_SurfaceLatticePoints{ 0 };
+  SizeValueType                           m_SurfaceEvaluatedPoints{ 0 };
+  int                                     m_SliceAxis{ -1 };
+  int                                     m_UsedSliceAxis{ -1 };
+  LabelListType                           m_Labels;
+  SliceListType                           m_AnnotatedSlices;
+  std::map<LabelType, SliceListType>      m_LabelAnnotatedSlices;
+  ChamferMaskEnum                         m_ChamferMask{ ChamferMaskEnum::Chamfer34 };
+  unsigned int                            m_SectionMargin{ 16 };
+  SliceListType                           m_UsedSlices;
+  LabelListType                           m_UsedLabels;
+  unsigned int                            m_NumberOfSections{ 0 };
+  double                                  m_OutputSpacing{ 0.0 };
+  double                                  m_MaximumDirectionAngle{ 80.0 };
+  bool                                    m_KeepIntersection{ true };
+  std::array<SliceListType, 3>            m_UsedAxisSlices;
+  SliceListType                           m_UsedSectionOrder;
+  SizeValueType                           m_MemoryBudget{ 0 };
+  SizeValueType                           m_EstimatedMemory{ 0 };
+  double                                  m_RunMemory{ 0.0 }; // the estimate without surfaces
 };
 
 } // namespace itk

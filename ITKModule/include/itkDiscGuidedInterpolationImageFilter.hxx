@@ -45,8 +45,8 @@ struct LabelOccupancy
 
   explicit LabelOccupancy(const TImage * image)
   {
-    const auto &      size = image->GetBufferedRegion().GetSize();
-    const LabelType * p = image->GetBufferPointer();
+    const auto &                     size = image->GetBufferedRegion().GetSize();
+    const LabelType *                p = image->GetBufferPointer();
     std::map<LabelType, std::size_t> index;
     LabelType                        last{};
     std::size_t                      lastIndex = 0;
@@ -68,8 +68,8 @@ struct LabelOccupancy
             if (it == index.end())
             {
               it = index.emplace(v, Occupied.size()).first;
-              Occupied.push_back({ std::vector<char>(size[0], 0), std::vector<char>(size[1], 0),
-                                   std::vector<char>(size[2], 0) });
+              Occupied.push_back(
+                { std::vector<char>(size[0], 0), std::vector<char>(size[1], 0), std::vector<char>(size[2], 0) });
             }
             last = v;
             lastIndex = it->second;
@@ -180,8 +180,9 @@ SectionThinAxis(const TImage * image, unsigned int k)
  * have no labelled voxel on the neighbouring slices along a (our rule). */
 template <typename TImage>
 std::array<std::vector<IndexValueType>, 3>
-DetectSlicesPerAxis(const TImage * image, const std::vector<typename TImage::PixelType> & labels,
-                    std::size_t minimumVoxels = 4)
+DetectSlicesPerAxis(const TImage *                                  image,
+                    const std::vector<typename TImage::PixelType> & labels,
+                    std::size_t                                     minimumVoxels = 4)
 {
   using LabelType = typename TImage::PixelType;
   const auto &      region = image->GetBufferedRegion();
@@ -315,7 +316,7 @@ DiscGuidedInterpolationImageFilter<TLabelImage>::VerifyPreconditions() ITKv5_CON
   if (m_ChamferMask != ChamferMaskEnum::Chamfer34 && m_ChamferMask != ChamferMaskEnum::Chamfer5711)
   {
     itkExceptionMacro("Section distances need a 2-D chamfer mask (Chamfer34 or Chamfer5711); got " << m_ChamferMask
-                                                                                                  << ".");
+                                                                                                   << ".");
   }
   const LabelImageType * input = this->GetInput();
   if (m_NumberOfSections > 0)
@@ -370,7 +371,8 @@ namespace interpolation_detail
 {
 template <typename TImage>
 unsigned int
-DetectSliceAxis(const TImage * image, const LabelOccupancy<TImage> & occupancy,
+DetectSliceAxis(const TImage *                                  image,
+                const LabelOccupancy<TImage> &                  occupancy,
                 const std::vector<typename TImage::PixelType> & labels)
 {
   // Our choice: the axis whose occupied slices fill the smallest fraction of their span
@@ -390,8 +392,8 @@ DetectSliceAxis(const TImage * image, const LabelOccupancy<TImage> & occupancy,
         any[s] = any[s] || o[s];
       }
     }
-    const auto first = std::find(any.begin(), any.end(), 1);
-    const auto last = std::find(any.rbegin(), any.rend(), 1);
+    const auto   first = std::find(any.begin(), any.end(), 1);
+    const auto   last = std::find(any.rbegin(), any.rend(), 1);
     const double span = static_cast<double>((any.rend() - last) - (first - any.begin()));
     const double fraction = std::count(any.begin(), any.end(), 1) / span;
     if (fraction < bestFraction - 1e-12 ||
@@ -408,11 +410,11 @@ DetectSliceAxis(const TImage * image, const LabelOccupancy<TImage> & occupancy,
  * labels, else the slices that hold the label. */
 template <typename TImage>
 std::vector<std::vector<IndexValueType>>
-AnnotatedSlicesPerLabel(const TImage *                                                 image,
-                        const LabelOccupancy<TImage> &                                 occupancy,
-                        const std::vector<typename TImage::PixelType> &                labels,
-                        unsigned int                                                   axis,
-                        const std::vector<IndexValueType> &                            allLabels,
+AnnotatedSlicesPerLabel(const TImage *                                                            image,
+                        const LabelOccupancy<TImage> &                                            occupancy,
+                        const std::vector<typename TImage::PixelType> &                           labels,
+                        unsigned int                                                              axis,
+                        const std::vector<IndexValueType> &                                       allLabels,
                         const std::map<typename TImage::PixelType, std::vector<IndexValueType>> & perLabel)
 {
   using SliceListType = std::vector<IndexValueType>;
@@ -428,7 +430,7 @@ AnnotatedSlicesPerLabel(const TImage *                                          
       if (s < begin || s >= end)
       {
         itkGenericExceptionMacro("Annotated slice " << s << whose << " is outside the image: slices along axis " << axis
-                                             << " run from " << begin << " to " << end - 1 << ".");
+                                                    << " run from " << begin << " to " << end - 1 << ".");
       }
     }
     return sorted;
@@ -496,9 +498,11 @@ DiscGuidedInterpolationImageFilter<TLabelImage>::GenerateOutputInformation()
   }
   // The sections' bounding box in LPS: every pixel's extent in its plane and half the
   // section's thickness across it.
-  section_math::Vec3 lo{ { std::numeric_limits<double>::max(), std::numeric_limits<double>::max(),
-                           std::numeric_limits<double>::max() } };
-  section_math::Vec3 hi{ { std::numeric_limits<double>::lowest(), std::numeric_limits<double>::lowest(),
+  section_math::Vec3 lo{
+    { std::numeric_limits<double>::max(), std::numeric_limits<double>::max(), std::numeric_limits<double>::max() }
+  };
+  section_math::Vec3 hi{ { std::numeric_limits<double>::lowest(),
+                           std::numeric_limits<double>::lowest(),
                            std::numeric_limits<double>::lowest() } };
   for (unsigned int k = 0; k < m_NumberOfSections; ++k)
   {
@@ -642,8 +646,8 @@ DiscGuidedInterpolationImageFilter<TLabelImage>::GenerateData()
       {
         const auto & o = occupancy.Occupied[occupancy.Find(labels[l])][axis];
         const auto   begin = input->GetLargestPossibleRegion().GetIndex()[axis];
-        if (std::none_of(labelSlices[l].begin(), labelSlices[l].end(),
-                         [&](IndexValueType s) { return o[s - begin] != 0; }))
+        if (std::none_of(
+              labelSlices[l].begin(), labelSlices[l].end(), [&](IndexValueType s) { return o[s - begin] != 0; }))
         {
           itkExceptionMacro("Label " << interpolation_detail::Print(labels[l])
                                      << " is absent from every annotated slice along axis " << axis << ".");
@@ -722,9 +726,8 @@ DiscGuidedInterpolationImageFilter<TLabelImage>::GenerateData()
   for (std::size_t q = 0; q < sequences.size(); ++q)
   {
     const float share = 0.4f / static_cast<float>(sequences.size());
-    interpolators.push_back(std::make_unique<Interpolator>(sequences[q], labels, parameters, this,
-                                                           share * static_cast<float>(q),
-                                                           share * static_cast<float>(q + 1)));
+    interpolators.push_back(std::make_unique<Interpolator>(
+      sequences[q], labels, parameters, this, share * static_cast<float>(q), share * static_cast<float>(q + 1)));
     sequences[q] = {}; // the sections' pixels are no longer needed
   }
   m_DiscCounts = interpolators[0]->GetDiscCounts();
@@ -774,7 +777,8 @@ DiscGuidedInterpolationImageFilter<TLabelImage>::GenerateData()
           if (!keep(s))
           {
             double d;
-            out[s] = EvaluateSequences(sequenceList, section_math::Add(x0, section_math::Scale(dx, static_cast<double>(s))), d);
+            out[s] = EvaluateSequences(
+              sequenceList, section_math::Add(x0, section_math::Scale(dx, static_cast<double>(s))), d);
           }
         }
       },
@@ -864,7 +868,8 @@ DiscGuidedInterpolationImageFilter<TLabelImage>::OrientedSections(LabelListType 
     const unsigned int thin = interpolation_detail::SectionThinAxis(image, k);
     Section            section;
     section.Pose = MakeSlicePose(image, thin, image->GetLargestPossibleRegion().GetIndex()[thin]);
-    section.Pixels = interpolation_detail::ExtractSliceValues(image, thin, image->GetLargestPossibleRegion().GetIndex()[thin]);
+    section.Pixels =
+      interpolation_detail::ExtractSliceValues(image, thin, image->GetLargestPossibleRegion().GetIndex()[thin]);
     section.Thickness = image->GetSpacing()[thin];
     for (const LabelType v : section.Pixels)
     {
@@ -910,7 +915,8 @@ DiscGuidedInterpolationImageFilter<TLabelImage>::OrientedSections(LabelListType 
     order[k] = k;
   }
   auto centre = [](const SectionPose & pose) {
-    return pose.ToPhysical(0.5 * (static_cast<double>(pose.Size[0]) - 1.0), 0.5 * (static_cast<double>(pose.Size[1]) - 1.0));
+    return pose.ToPhysical(0.5 * (static_cast<double>(pose.Size[0]) - 1.0),
+                           0.5 * (static_cast<double>(pose.Size[1]) - 1.0));
   };
   if (parallel)
   {
@@ -984,14 +990,14 @@ DiscGuidedInterpolationImageFilter<TLabelImage>::ExtractSurfaces(
   // The interpolated signed distance sampled on a BCC lattice aligned with the output grid's
   // axes, over each label's sections and their neighbours grown by the largest correspondence,
   // within the output grid's box.
-  const LabelImageType * output = this->GetOutput();
-  const auto &           spacing = output->GetSpacing();
-  const auto &           size = output->GetLargestPossibleRegion().GetSize();
-  const auto &           direction = output->GetDirection();
+  const LabelImageType *             output = this->GetOutput();
+  const auto &                       spacing = output->GetSpacing();
+  const auto &                       size = output->GetLargestPossibleRegion().GetSize();
+  const auto &                       direction = output->GetDirection();
   typename LabelImageType::PointType origin;
   output->TransformIndexToPhysicalPoint(output->GetLargestPossibleRegion().GetIndex(), origin);
-  const double h = m_SurfaceSpacing > 0.0 ? m_SurfaceSpacing : std::min({ spacing[0], spacing[1], spacing[2] });
-  section_math::Vec3             frameOrigin;
+  const double       h = m_SurfaceSpacing > 0.0 ? m_SurfaceSpacing : std::min({ spacing[0], spacing[1], spacing[2] });
+  section_math::Vec3 frameOrigin;
   std::array<section_math::Vec3, 3> axes;
   for (unsigned int r = 0; r < 3; ++r)
   {
@@ -1014,11 +1020,13 @@ DiscGuidedInterpolationImageFilter<TLabelImage>::ExtractSurfaces(
   const std::size_t nLabels = m_UsedLabels.size();
   for (std::size_t l = 0; l < nLabels; ++l)
   {
-    section_math::Vec3 lo{ { std::numeric_limits<double>::max(), std::numeric_limits<double>::max(),
-                             std::numeric_limits<double>::max() } };
-    section_math::Vec3 hi{ { std::numeric_limits<double>::lowest(), std::numeric_limits<double>::lowest(),
+    section_math::Vec3 lo{
+      { std::numeric_limits<double>::max(), std::numeric_limits<double>::max(), std::numeric_limits<double>::max() }
+    };
+    section_math::Vec3 hi{ { std::numeric_limits<double>::lowest(),
+                             std::numeric_limits<double>::lowest(),
                              std::numeric_limits<double>::lowest() } };
-    bool any = false;
+    bool               any = false;
     for (const auto * interpolator : interpolators)
     {
       any = interpolator->GrowLabelBox(l, frameOrigin, axes, lo, hi) || any;
@@ -1067,7 +1075,8 @@ DiscGuidedInterpolationImageFilter<TLabelImage>::ExtractSurfaces(
       double       held = 0.0;
       for (const auto & mesh : m_Surfaces)
       {
-        held += 24.0 * static_cast<double>(mesh.Points.capacity()) + 12.0 * static_cast<double>(mesh.Triangles.capacity());
+        held +=
+          24.0 * static_cast<double>(mesh.Points.capacity()) + 12.0 * static_cast<double>(mesh.Triangles.capacity());
       }
       std::ostringstream detail;
       detail << "the interpolation " << FormatBytes(m_RunMemory) << ", the surface lattice of label "
@@ -1076,8 +1085,8 @@ DiscGuidedInterpolationImageFilter<TLabelImage>::ExtractSurfaces(
              << " mm) and its mesh " << FormatBytes(mesh_bytes + held) << ", 10% for the allocator";
       this->CheckMemory(m_RunMemory + 1.1 * (lattice_bytes + mesh_bytes + held), detail.str());
     }
-    LargeArray<float>  values(lattice.NumberOfCorners() + lattice.NumberOfCentres()); // every point written below
-    const auto &       n = lattice.Size;
+    LargeArray<float> values(lattice.NumberOfCorners() + lattice.NumberOfCentres()); // every point written below
+    const auto &      n = lattice.Size;
     // Ours (speed; SparseSurfaceSampling): the surface of a label lies where its dense label
     // map has a boundary. The output grid is cut into blocks of `block` voxels; blocks holding
     // or touching a boundary of the label, and their neighbours, are "evaluated"; a lattice
@@ -1131,33 +1140,34 @@ DiscGuidedInterpolationImageFilter<TLabelImage>::ExtractSurfaces(
       // Near: a block with both sides, or next to a block in another state (26 neighbours:
       // the smallest and largest state over them differ); evaluated: near or next to a near
       // block. 3 x 3 x 3 minima and maxima, axis by axis.
-      auto pass = [&](const std::vector<std::uint8_t> & from, std::vector<std::uint8_t> & to, unsigned int axis, bool max) {
-        const std::size_t stride = axis == 0 ? 1 : axis == 1 ? blocks[0] : blocks[0] * blocks[1];
-        this->GetMultiThreader()->ParallelizeArray(
-          0,
-          blocks[2],
-          [&](SizeValueType z) {
-            for (std::size_t y = 0; y < blocks[1]; ++y)
-            {
-              for (std::size_t x = 0; x < blocks[0]; ++x)
+      auto pass =
+        [&](const std::vector<std::uint8_t> & from, std::vector<std::uint8_t> & to, unsigned int axis, bool max) {
+          const std::size_t stride = axis == 0 ? 1 : axis == 1 ? blocks[0] : blocks[0] * blocks[1];
+          this->GetMultiThreader()->ParallelizeArray(
+            0,
+            blocks[2],
+            [&](SizeValueType z) {
+              for (std::size_t y = 0; y < blocks[1]; ++y)
               {
-                const std::size_t at[3] = { x, y, static_cast<std::size_t>(z) };
-                const std::size_t b = x + blocks[0] * (y + blocks[1] * at[2]);
-                std::uint8_t      v = from[b];
-                if (at[axis] > 0)
+                for (std::size_t x = 0; x < blocks[0]; ++x)
                 {
-                  v = max ? std::max(v, from[b - stride]) : std::min(v, from[b - stride]);
+                  const std::size_t at[3] = { x, y, static_cast<std::size_t>(z) };
+                  const std::size_t b = x + blocks[0] * (y + blocks[1] * at[2]);
+                  std::uint8_t      v = from[b];
+                  if (at[axis] > 0)
+                  {
+                    v = max ? std::max(v, from[b - stride]) : std::min(v, from[b - stride]);
+                  }
+                  if (at[axis] + 1 < blocks[axis])
+                  {
+                    v = max ? std::max(v, from[b + stride]) : std::min(v, from[b + stride]);
+                  }
+                  to[b] = v;
                 }
-                if (at[axis] + 1 < blocks[axis])
-                {
-                  v = max ? std::max(v, from[b + stride]) : std::min(v, from[b + stride]);
-                }
-                to[b] = v;
               }
-            }
-          },
-          nullptr);
-      };
+            },
+            nullptr);
+        };
       auto filter3 = [&](const std::vector<std::uint8_t> & from, bool max) {
         std::vector<std::uint8_t> a(from.size()), b(from.size());
         pass(from, a, 0, max);
@@ -1179,7 +1189,8 @@ DiscGuidedInterpolationImageFilter<TLabelImage>::ExtractSurfaces(
       }
     }
     // The side of a skipped point, as a distance no larger than its distance to the boundary.
-    const float         far = static_cast<float>(std::min({ block[0] * spacing[0], block[1] * spacing[1], block[2] * spacing[2] }));
+    const float far =
+      static_cast<float>(std::min({ block[0] * spacing[0], block[1] * spacing[1], block[2] * spacing[2] }));
     std::atomic<bool>   disagreed{ false };
     std::atomic<size_t> evaluatedPoints{ 0 };
     // Corners and centres, one lattice slice per job; the lattice's outer layer is forced
@@ -1235,8 +1246,8 @@ DiscGuidedInterpolationImageFilter<TLabelImage>::ExtractSurfaces(
               const section_math::Vec3 xs = section_math::Add(x0, section_math::Scale(dx, static_cast<double>(first)));
               if (interpolators.size() == 1)
               {
-                interpolators[0]->GetFunction().SurfaceDistanceRow(xs, dx, last - first, l, interpolators[0]->GetCap(),
-                                                                   row.data() + first);
+                interpolators[0]->GetFunction().SurfaceDistanceRow(
+                  xs, dx, last - first, l, interpolators[0]->GetCap(), row.data() + first);
               }
               else
               {
@@ -1267,7 +1278,8 @@ DiscGuidedInterpolationImageFilter<TLabelImage>::ExtractSurfaces(
               double       box = std::numeric_limits<double>::max();
               for (unsigned int d = 0; d < 3; ++d)
               {
-                box = std::min({ box, u[d] + 0.5 * spacing[d], (static_cast<double>(size[d]) - 0.5) * spacing[d] - u[d] });
+                box =
+                  std::min({ box, u[d] + 0.5 * spacing[d], (static_cast<double>(size[d]) - 0.5) * spacing[d] - u[d] });
               }
               v = std::min(v, static_cast<float>(box));
               // Two layers of corners and of centres: the tetrahedra end at the outer cells'
@@ -1298,9 +1310,9 @@ DiscGuidedInterpolationImageFilter<TLabelImage>::ExtractSurfaces(
     // The function the lattice samples, for the crossings' refinement: the label's distance
     // capped by the signed distance to the grid's box (as above).
     const auto function = [&](const section_math::Vec3 & x) {
-      double v = interpolators.size() == 1
-                   ? interpolators[0]->GetFunction().SurfaceDistance(x, l, interpolators[0]->GetCap())
-                   : SurfaceDistanceOfSequences(interpolators, x, l);
+      double                   v = interpolators.size() == 1
+                                     ? interpolators[0]->GetFunction().SurfaceDistance(x, l, interpolators[0]->GetCap())
+                                     : SurfaceDistanceOfSequences(interpolators, x, l);
       const section_math::Vec3 r = section_math::Sub(x, frameOrigin);
       for (unsigned int d = 0; d < 3; ++d)
       {
@@ -1368,8 +1380,8 @@ DiscGuidedInterpolationImageFilter<TLabelImage>::CheckMemoryOfRun(
   const double output = label * static_cast<double>(this->GetOutput()->GetRequestedRegion().GetNumberOfPixels());
   // The sections: their pixels, the union's distance field (a float per pixel), each label's
   // distance field over its box (with several labels), the temporary masks of each worker.
-  const bool   disc = m_Method != MethodEnum::ShapeBased && m_Method != MethodEnum::CentroidGuided;
-  double       sectionBytes = 0.0, fieldBytes = 0.0, largest = 0.0;
+  const bool disc = m_Method != MethodEnum::ShapeBased && m_Method != MethodEnum::CentroidGuided;
+  double     sectionBytes = 0.0, fieldBytes = 0.0, largest = 0.0;
   for (const auto & sequence : sequences)
   {
     std::map<std::array<std::size_t, 2>, std::vector<std::array<std::size_t, 4>>> boxes; // per grid size, per label
@@ -1383,9 +1395,11 @@ DiscGuidedInterpolationImageFilter<TLabelImage>::CheckMemoryOfRun(
       fieldBytes += disc ? 2.0 * 12.0 * pixels : 0.0;
       if (labels.size() > 1)
       {
-        auto & b = boxes.emplace(s.Pose.Size, std::vector<std::array<std::size_t, 4>>(
-                                                labels.size(), { s.Pose.Size[0], s.Pose.Size[1], 0, 0 }))
-                     .first->second;
+        auto & b =
+          boxes
+            .emplace(s.Pose.Size,
+                     std::vector<std::array<std::size_t, 4>>(labels.size(), { s.Pose.Size[0], s.Pose.Size[1], 0, 0 }))
+            .first->second;
         for (std::size_t j = 0, p = 0; j < s.Pose.Size[1]; ++j)
         {
           for (std::size_t i = 0; i < s.Pose.Size[0]; ++i, ++p)

@@ -33,8 +33,10 @@ ThrowIfAborted(const ProcessObject * filter)
  * progress observer. */
 template <typename TImage, typename TRowFunction>
 void
-SampleRowsOnImageGrid(TImage * image, const typename TImage::RegionType & region, TRowFunction fn,
-                      const ProcessObject * filter)
+SampleRowsOnImageGrid(TImage *                            image,
+                      const typename TImage::RegionType & region,
+                      TRowFunction                        fn,
+                      const ProcessObject *               filter)
 {
   static_assert(TImage::ImageDimension == 3, "the grid sampler works on 3-D images");
   using IndexType = typename TImage::IndexType;

@@ -109,8 +109,8 @@ public:
     if (m_Parallel)
     {
       // The bracketing pair is unique up to points on a plane: test it and its neighbours.
-      const double s = section_math::Dot(m_Poses[0].Normal, x);
-      const auto   it = std::upper_bound(m_Heights.begin(), m_Heights.end(), s);
+      const double      s = section_math::Dot(m_Poses[0].Normal, x);
+      const auto        it = std::upper_bound(m_Heights.begin(), m_Heights.end(), s);
       const std::size_t k = static_cast<std::size_t>(it - m_Heights.begin());
       first = k >= 2 ? k - 2 : 0;
       last = std::min(n - 1, k + 1);
@@ -276,8 +276,11 @@ InterpolateAlongRay(const SectionSequence::Ray & ray, const CrossSection & a, co
  * towards its axis), c is shortened to that slope (our choice: shortened rather than dropped,
  * so the result stays continuous). */
 inline section_math::Vec3
-MovingVector(const SectionSequence::Ray & ray, const PairCorrespondence & correspondence, const SectionPose & poseA,
-             const SectionPose & poseB, double maximumSlope = std::numeric_limits<double>::infinity())
+MovingVector(const SectionSequence::Ray & ray,
+             const PairCorrespondence &   correspondence,
+             const SectionPose &          poseA,
+             const SectionPose &          poseB,
+             double                       maximumSlope = std::numeric_limits<double>::infinity())
 {
   const section_math::Vec3 ca = correspondence.OnA.Sample(ray.A[0], ray.A[1]);
   const section_math::Vec3 cb = correspondence.OnB.Sample(ray.B[0], ray.B[1]);
@@ -425,10 +428,10 @@ public:
     {
       return -std::numeric_limits<double>::infinity();
     }
-    const double before = -poses.front().Height(x);
-    const double after = poses.back().Height(x);
-    const std::size_t end = (before > 0.0 && (after <= 0.0 || before <= after)) ? 0 : poses.size() - 1;
-    const double      beyond = std::max(0.0, end == 0 ? before : after);
+    const double         before = -poses.front().Height(x);
+    const double         after = poses.back().Height(x);
+    const std::size_t    end = (before > 0.0 && (after <= 0.0 || before <= after)) ? 0 : poses.size() - 1;
+    const double         beyond = std::max(0.0, end == 0 ? before : after);
     SectionSequence::Ray flat;
     flat.Pair = static_cast<unsigned int>(end == 0 ? 0 : end - 1);
     flat.T = end == 0 ? 0.0 : 1.0;
@@ -455,8 +458,8 @@ public:
   /** SurfaceDistance along a row of points x0 + s dx, s = 0 .. n-1; rows parallel to the
    * planes of a parallel sequence reuse one pair of sections (as EvaluateRow). */
   void
-  SurfaceDistanceRow(const Vec3 & x0, const Vec3 & dx, std::size_t n, std::size_t labelIndex, double cap,
-                     float * out) const
+  SurfaceDistanceRow(const Vec3 & x0, const Vec3 & dx, std::size_t n, std::size_t labelIndex, double cap, float * out)
+    const
   {
     SectionSequence::Ray row;
     double               stepA[2], stepB[2];
@@ -464,7 +467,7 @@ public:
     {
       for (std::size_t s = 0; s < n; ++s)
       {
-        SectionSequence::Ray       ray = SectionSequence::RayAt(row, stepA, stepB, static_cast<double>(s));
+        SectionSequence::Ray ray = SectionSequence::RayAt(row, stepA, stepB, static_cast<double>(s));
         out[s] = static_cast<float>(this->SurfaceDistanceOnRay(ray, labelIndex));
       }
       return;
@@ -626,11 +629,14 @@ private:
       return samples.Valid ? BlendAlongRay(ray, samples.A, samples.B) : InterpolateAlongRay(ray, a, b);
     }
     const SectionSequence::Ray plain = ray;
-    MoveRay(ray,
-            samples.HasMoving ? samples.Moving
-                              : MovingVector(ray, (*m_Guidance.Correspondence)[ray.Pair], poses[ray.Pair],
-                                             poses[ray.Pair + 1], m_Guidance.MaximumSlope),
-            poses[ray.Pair], poses[ray.Pair + 1]);
+    MoveRay(
+      ray,
+      samples.HasMoving
+        ? samples.Moving
+        : MovingVector(
+            ray, (*m_Guidance.Correspondence)[ray.Pair], poses[ray.Pair], poses[ray.Pair + 1], m_Guidance.MaximumSlope),
+      poses[ray.Pair],
+      poses[ray.Pair + 1]);
     const double moved = InterpolateAlongRay(ray, a, b);
     // The sections' intersection (see InterpolationGuidance::KeepIntersection): the value is
     // max(moved, min(d_A, d_B) on the plain ray), and where the intersection decides, the
@@ -647,9 +653,9 @@ private:
       return moved;
     }
     const double both = std::min(da, samples.Valid ? samples.B : b.Sample(plain.B[0], plain.B[1]));
-    if (both > moved && (*m_Guidance.Bodies)[ray.Pair].Contains(
-                          (*m_Guidance.Regions)[ray.Pair].LabelAt(plain.A[0], plain.A[1]),
-                          (*m_Guidance.Regions)[ray.Pair + 1].LabelAt(plain.B[0], plain.B[1])))
+    if (both > moved &&
+        (*m_Guidance.Bodies)[ray.Pair].Contains((*m_Guidance.Regions)[ray.Pair].LabelAt(plain.A[0], plain.A[1]),
+                                                (*m_Guidance.Regions)[ray.Pair + 1].LabelAt(plain.B[0], plain.B[1])))
     {
       ray = plain;
       return both;

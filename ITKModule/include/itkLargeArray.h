@@ -82,7 +82,7 @@ public:
     {
       return;
     }
-    const std::size_t bytes = n * sizeof(T);
+    const std::size_t     bytes = n * sizeof(T);
     constexpr std::size_t huge = std::size_t{ 1 } << 21;
     void *                p = nullptr;
     if (bytes >= huge)

@@ -63,9 +63,9 @@ struct TriangleMesh
   Topology
   ComputeTopology(double minimumArea = 1e-12) const
   {
-    Topology                                                         topology;
+    Topology                                                              topology;
     std::map<std::pair<std::uint32_t, std::uint32_t>, std::array<int, 2>> edges; // count, orientation sum
-    std::vector<char>                                                used(Points.size(), 0);
+    std::vector<char>                                                     used(Points.size(), 0);
     for (const auto & t : Triangles)
     {
       for (int e = 0; e < 3; ++e)
@@ -88,8 +88,7 @@ struct TriangleMesh
       topology.MisorientedEdges += e.second[0] == 2 && e.second[1] != 0;
     }
     const long vertices = static_cast<long>(std::count(used.begin(), used.end(), 1));
-    topology.EulerCharacteristic =
-      vertices - static_cast<long>(topology.Edges) + static_cast<long>(Triangles.size());
+    topology.EulerCharacteristic = vertices - static_cast<long>(topology.Edges) + static_cast<long>(Triangles.size());
     return topology;
   }
 
@@ -277,8 +276,12 @@ class Regulariser
 public:
   static constexpr std::size_t SlabLayers = 8;
 
-  Regulariser(TriangleMesh & mesh, const std::vector<std::uint32_t> & owner, const BCCLattice & lattice,
-              double maximumNormalChangeDegrees, double minimumArea, MultiThreaderBase * threader)
+  Regulariser(TriangleMesh &                     mesh,
+              const std::vector<std::uint32_t> & owner,
+              const BCCLattice &                 lattice,
+              double                             maximumNormalChangeDegrees,
+              double                             minimumArea,
+              MultiThreaderBase *                threader)
     : m_Mesh(mesh)
     , m_Owner(owner)
     , m_Lattice(lattice)
@@ -327,8 +330,8 @@ public:
   {
     // Crossings grouped by slab, then by the lattice point they were assigned to (in lattice
     // order), ties in crossing order.
-    const std::size_t layers = m_Lattice.Size[2];
-    const std::size_t nSlabs = (layers + SlabLayers - 1) / SlabLayers;
+    const std::size_t                       layers = m_Lattice.Size[2];
+    const std::size_t                       nSlabs = (layers + SlabLayers - 1) / SlabLayers;
     std::vector<std::vector<std::uint32_t>> slabs(nSlabs);
     for (std::uint32_t v = 0; v < m_Owner.size(); ++v)
     {
@@ -338,8 +341,8 @@ public:
     {
       ForEachJob(m_Threader, (nSlabs + 1 - parity) / 2, [&](std::size_t job) {
         auto & slab = slabs[2 * job + parity];
-        std::stable_sort(slab.begin(), slab.end(),
-                         [this](std::uint32_t a, std::uint32_t b) { return m_Owner[a] < m_Owner[b]; });
+        std::stable_sort(
+          slab.begin(), slab.end(), [this](std::uint32_t a, std::uint32_t b) { return m_Owner[a] < m_Owner[b]; });
         this->MergeClusters(slab);
       });
     }
@@ -378,7 +381,8 @@ public:
           {
             const auto & p = m_Mesh.Points[tri[e]];
             const auto & q = m_Mesh.Points[tri[(e + 1) % 3]];
-            const double d = (p[0] - q[0]) * (p[0] - q[0]) + (p[1] - q[1]) * (p[1] - q[1]) + (p[2] - q[2]) * (p[2] - q[2]);
+            const double d =
+              (p[0] - q[0]) * (p[0] - q[0]) + (p[1] - q[1]) * (p[1] - q[1]) + (p[2] - q[2]) * (p[2] - q[2]);
             if (d < best)
             {
               best = d;
@@ -418,7 +422,8 @@ private:
       {
         ++last;
       }
-      members.assign(order.begin() + static_cast<std::ptrdiff_t>(first), order.begin() + static_cast<std::ptrdiff_t>(last));
+      members.assign(order.begin() + static_cast<std::ptrdiff_t>(first),
+                     order.begin() + static_cast<std::ptrdiff_t>(last));
       first = last;
       if (members.size() < 2)
       {
@@ -535,7 +540,8 @@ private:
     const double                cf = m_Count[from], ci = m_Count[into];
     const auto &                pf = m_Mesh.Points[from];
     const auto &                pi = m_Mesh.Points[into];
-    const std::array<double, 3> position{ (cf * pf[0] + ci * pi[0]) / (cf + ci), (cf * pf[1] + ci * pi[1]) / (cf + ci),
+    const std::array<double, 3> position{ (cf * pf[0] + ci * pi[0]) / (cf + ci),
+                                          (cf * pf[1] + ci * pi[1]) / (cf + ci),
                                           (cf * pf[2] + ci * pi[2]) / (cf + ci) };
     bool                        allowed = true;
     for (const std::uint32_t v : { from, into })
@@ -635,18 +641,18 @@ private:
     m_Mesh = std::move(out);
   }
 
-  TriangleMesh &                          m_Mesh;
-  const std::vector<std::uint32_t> &      m_Owner;
-  const BCCLattice &                      m_Lattice;
-  double                                  m_CosLimit;
-  double                                  m_MinimumArea;
-  MultiThreaderBase *                     m_Threader;
-  LargeArray<std::uint32_t>               m_Start; // each vertex's own triangles: m_Flat[m_Start[v] ..]
-  LargeArray<std::uint32_t>               m_Flat;
-  LargeArray<std::uint32_t>               m_Next; // the vertex whose list follows v's in its chain
-  LargeArray<std::uint32_t>               m_Tail; // the last vertex of v's chain
-  LargeArray<char>                        m_Alive;
-  LargeArray<std::uint32_t>               m_Count; // crossings merged into each vertex
+  TriangleMesh &                     m_Mesh;
+  const std::vector<std::uint32_t> & m_Owner;
+  const BCCLattice &                 m_Lattice;
+  double                             m_CosLimit;
+  double                             m_MinimumArea;
+  MultiThreaderBase *                m_Threader;
+  LargeArray<std::uint32_t>          m_Start; // each vertex's own triangles: m_Flat[m_Start[v] ..]
+  LargeArray<std::uint32_t>          m_Flat;
+  LargeArray<std::uint32_t>          m_Next; // the vertex whose list follows v's in its chain
+  LargeArray<std::uint32_t>          m_Tail; // the last vertex of v's chain
+  LargeArray<char>                   m_Alive;
+  LargeArray<std::uint32_t>          m_Count; // crossings merged into each vertex
 };
 } // namespace marching_detail
 
@@ -669,13 +675,14 @@ private:
  * layer after layer; the tetrahedra of each layer of faces make their triangles, which are
  * concatenated in layer order. The mesh does not depend on the number of threads. */
 inline TriangleMesh
-MarchingTetrahedra(const BCCLattice & lattice, const float * values,
+MarchingTetrahedra(const BCCLattice &                   lattice,
+                   const float *                        values,
                    const MarchingTetrahedraParameters & parameters = MarchingTetrahedraParameters(),
                    MultiThreaderBase *                  threader = nullptr,
                    const std::function<double(const section_math::Vec3 &)> & function = {})
 {
   using marching_detail::CrossingLayer;
-  const bool refine = parameters.RefineCrossings && static_cast<bool>(function);
+  const bool   refine = parameters.RefineCrossings && static_cast<bool>(function);
   TriangleMesh mesh;
   const auto & size = lattice.Size;
   if (size[0] < 2 || size[1] < 2 || size[2] < 2)
@@ -688,7 +695,7 @@ MarchingTetrahedra(const BCCLattice & lattice, const float * values,
   const std::size_t corners = lattice.NumberOfCorners();
   // A value of exactly 0 counts as (just) inside: a tiny positive value keeps every crossing
   // strictly inside its edge, so no two crossings coincide.
-  const double zero = 1e-4 * lattice.Spacing;
+  const double  zero = 1e-4 * lattice.Spacing;
   const float * v = values;
   auto          value = [v, zero](std::size_t id) {
     const double x = static_cast<double>(v[id]);
@@ -698,16 +705,16 @@ MarchingTetrahedra(const BCCLattice & lattice, const float * values,
   // Pass 0: the side of every lattice point as one bit, row by row (bit i of row (j, k): point
   // (i, j, k) is inside), so that the passes below find the few points and faces that the
   // surface crosses 64 at a time.
-  const std::size_t          wc = (n0 + 63) / 64, wz = (n0 - 1 + 63) / 64; // words per row
-  LargeArray<std::uint64_t>  cornerBits(wc * n1 * n2), centreBits(wz * (n1 - 1) * (n2 - 1));
+  const std::size_t         wc = (n0 + 63) / 64, wz = (n0 - 1 + 63) / 64; // words per row
+  LargeArray<std::uint64_t> cornerBits(wc * n1 * n2), centreBits(wz * (n1 - 1) * (n2 - 1));
   marching_detail::ForEachJob(threader, 2 * n2 - 1, [&](std::size_t job) {
     const bool        centre = job >= n2;
     const std::size_t k = centre ? job - n2 : job;
     const std::size_t ni = centre ? n0 - 1 : n0, nj = centre ? n1 - 1 : n1, words = centre ? wz : wc;
     for (std::size_t j = 0; j < nj; ++j)
     {
-      const float *   row = v + (centre ? corners + centreStride[1] * j + centreStride[2] * k
-                                        : cornerStride[1] * j + cornerStride[2] * k);
+      const float * row =
+        v + (centre ? corners + centreStride[1] * j + centreStride[2] * k : cornerStride[1] * j + cornerStride[2] * k);
       std::uint64_t * bits = (centre ? centreBits.data() : cornerBits.data()) + words * (j + nj * k);
       for (std::size_t w = 0; w < words; ++w)
       {
@@ -758,7 +765,8 @@ MarchingTetrahedra(const BCCLattice & lattice, const float * values,
       {
         // One step of regula falsi: the function at the linear crossing decides which part of
         // the edge holds the zero, and the crossing of that part's chord replaces it.
-        const double f = function({ xi[0] + t * (xo[0] - xi[0]), xi[1] + t * (xo[1] - xi[1]), xi[2] + t * (xo[2] - xi[2]) });
+        const double f =
+          function({ xi[0] + t * (xo[0] - xi[0]), xi[1] + t * (xo[1] - xi[1]), xi[2] + t * (xo[2] - xi[2]) });
         if (f > 0.0)
         {
           t += (1.0 - t) * f / (f - vo);
@@ -811,14 +819,17 @@ MarchingTetrahedra(const BCCLattice & lattice, const float * values,
           }
           const std::size_t p = centre ? corners + i + centreStride[1] * j + centreStride[2] * k
                                        : i + cornerStride[1] * j + cornerStride[2] * k;
-          layer.Entries.push_back({ static_cast<std::uint32_t>(i), mask, static_cast<std::uint32_t>(layer.Points.size()) });
+          layer.Entries.push_back(
+            { static_cast<std::uint32_t>(i), mask, static_cast<std::uint32_t>(layer.Points.size()) });
           const auto xp = lattice.Position(i + off, j + off, k + off);
           for (unsigned int d = 0; d < 3; ++d)
           {
             if (mask & (1u << d))
             {
               const std::size_t step[3] = { d == 0, d == 1, d == 2 };
-              place(p, xp, p + (centre ? centreStride[d] : cornerStride[d]),
+              place(p,
+                    xp,
+                    p + (centre ? centreStride[d] : cornerStride[d]),
                     lattice.Position(i + step[0] + off, j + step[1] + off, k + step[2] + off));
             }
           }
@@ -830,8 +841,11 @@ MarchingTetrahedra(const BCCLattice & lattice, const float * values,
               if (mask & (1u << (3 + e)))
               {
                 const std::size_t a = e & 1u, b = (e >> 1) & 1u, cc = (e >> 2) & 1u;
-                place(p, xp, c + a * cornerStride[0] + b * cornerStride[1] + cc * cornerStride[2],
-                      lattice.Position(static_cast<double>(i + a), static_cast<double>(j + b), static_cast<double>(k + cc)));
+                place(p,
+                      xp,
+                      c + a * cornerStride[0] + b * cornerStride[1] + cc * cornerStride[2],
+                      lattice.Position(
+                        static_cast<double>(i + a), static_cast<double>(j + b), static_cast<double>(k + cc)));
               }
             }
           }
@@ -851,7 +865,8 @@ MarchingTetrahedra(const BCCLattice & lattice, const float * values,
   }
   if (total >= std::numeric_limits<std::uint32_t>::max())
   {
-    itkGenericExceptionMacro("The surface has " << total << " vertices, more than a mesh can index; raise the surface spacing.");
+    itkGenericExceptionMacro("The surface has " << total
+                                                << " vertices, more than a mesh can index; raise the surface spacing.");
   }
   mesh.Points.resize(total);
   std::vector<std::uint32_t> owner(total);
@@ -875,7 +890,8 @@ MarchingTetrahedra(const BCCLattice & lattice, const float * values,
     const auto u = section_math::Sub(lattice.PointPosition(b), pa);
     const auto w1 = section_math::Sub(lattice.PointPosition(c), pa);
     const auto w = section_math::Sub(lattice.PointPosition(d), pa);
-    return u[0] * (w1[1] * w[2] - w1[2] * w[1]) - u[1] * (w1[0] * w[2] - w1[2] * w[0]) + u[2] * (w1[0] * w[1] - w1[1] * w[0]);
+    return u[0] * (w1[1] * w[2] - w1[2] * w[1]) - u[1] * (w1[0] * w[2] - w1[2] * w[0]) +
+           u[2] * (w1[0] * w[1] - w1[1] * w[0]);
   };
 
   // Pass 3: every face shared by two cells, along each axis, layer of cells by layer: cell
@@ -887,7 +903,7 @@ MarchingTetrahedra(const BCCLattice & lattice, const float * values,
     std::uint8_t Point; // which of the tetrahedron's four points owns the edge
     std::uint8_t Edge;  // the edge's number at that point
   };
-  const std::size_t                          nLayersOfFaces = n2 - 1;
+  const std::size_t                                      nLayersOfFaces = n2 - 1;
   std::vector<std::vector<std::array<std::uint32_t, 3>>> triangles(3 * nLayersOfFaces);
   for (unsigned int axis = 0; axis < 3; ++axis)
   {
@@ -898,17 +914,19 @@ MarchingTetrahedra(const BCCLattice & lattice, const float * values,
     offset[2][b] = 1;
     offset[2][c] = 1;
     offset[3][c] = 1;
-    auto bits = [](const std::array<std::size_t, 3> & o) { return static_cast<std::uint8_t>(o[0] + 2 * o[1] + 4 * o[2]); };
+    auto bits = [](const std::array<std::size_t, 3> & o) {
+      return static_cast<std::uint8_t>(o[0] + 2 * o[1] + 4 * o[2]);
+    };
     EdgeRef edge[4][4][4]; // [m][p][q], p < q
     bool    sign[4];
     {
-      const auto          c0 = lattice.CentreId(0, 0, 0);
+      const auto                 c0 = lattice.CentreId(0, 0, 0);
       std::array<std::size_t, 3> next{ { 0, 0, 0 } };
       next[axis] = 1;
       const auto c1 = lattice.CentreId(next[0], next[1], next[2]);
       for (int m = 0; m < 4; ++m)
       {
-        const int mm = (m + 1) % 4;
+        const int                  mm = (m + 1) % 4;
         std::array<std::size_t, 3> fromC0m = offset[m], fromC0mm = offset[mm];
         fromC0m[axis] += 1;
         fromC0mm[axis] += 1;
@@ -934,9 +952,9 @@ MarchingTetrahedra(const BCCLattice & lattice, const float * values,
       {
         // The bits of the six points of the row's faces: c0, c1 and the four corners, each
         // row taken at i or at i + 1. Only faces whose points are not all on one side count.
-        const std::uint64_t *             rows[6];
-        bool                              plus[6];
-        const CrossingLayer::Entry *      cursor[6];
+        const std::uint64_t *        rows[6];
+        bool                         plus[6];
+        const CrossingLayer::Entry * cursor[6];
         rows[0] = centreRow(j, k);
         plus[0] = false;
         rows[1] = centreRow(j + (axis == 1), k + (axis == 2));
@@ -968,95 +986,96 @@ MarchingTetrahedra(const BCCLattice & lattice, const float * values,
           mixed &= below(w, limit[0]);
           while (mixed)
           {
-          const std::size_t i = 64 * w + static_cast<std::size_t>(__builtin_ctzll(mixed));
-          mixed &= mixed - 1;
-          // The crossing table entry of face point q, whose edge crosses (so it has one):
-          // faces advance along i, so each row's cursor only moves on.
-          auto entryOf = [&](int q) -> const CrossingLayer::Entry & {
-            const std::size_t target = i + plus[q];
-            while (cursor[q]->I < target)
-            {
-              ++cursor[q];
-            }
-            return *cursor[q];
-          };
-          // Sides of the face's six points (mixed: not all on one side).
-          bool side[6];
-          for (int q = 0; q < 6; ++q)
-          {
-            const std::size_t at = i + plus[q];
-            side[q] = (rows[q][at >> 6] >> (at & 63)) & 1u;
-          }
-          for (int m = 0; m < 4; ++m)
-          {
-            const int  mm = (m + 1) % 4;
-            const bool isIn[4] = { side[0], side[1], side[2 + m], side[2 + mm] };
-            // The face's point (0, 1: the centres; 2 + m: corner m) of each tetrahedron point.
-            const int point[4] = { 0, 1, 2 + m, 2 + mm };
-            auto      crossing = [&](int p, int q) -> std::uint32_t {
-              const EdgeRef & ref = p < q ? edge[m][p][q] : edge[m][q][p];
-              const auto &    e = entryOf(point[ref.Point]);
-              return e.First + static_cast<std::uint32_t>(__builtin_popcount(e.Mask & ((1u << ref.Edge) - 1u)));
-            };
-            int inPos[4], outPos[4], ni = 0, no = 0;
-            for (int q = 0; q < 4; ++q)
-            {
-              if (isIn[q])
+            const std::size_t i = 64 * w + static_cast<std::size_t>(__builtin_ctzll(mixed));
+            mixed &= mixed - 1;
+            // The crossing table entry of face point q, whose edge crosses (so it has one):
+            // faces advance along i, so each row's cursor only moves on.
+            auto entryOf = [&](int q) -> const CrossingLayer::Entry & {
+              const std::size_t target = i + plus[q];
+              while (cursor[q]->I < target)
               {
-                inPos[ni++] = q;
+                ++cursor[q];
+              }
+              return *cursor[q];
+            };
+            // Sides of the face's six points (mixed: not all on one side).
+            bool side[6];
+            for (int q = 0; q < 6; ++q)
+            {
+              const std::size_t at = i + plus[q];
+              side[q] = (rows[q][at >> 6] >> (at & 63)) & 1u;
+            }
+            for (int m = 0; m < 4; ++m)
+            {
+              const int  mm = (m + 1) % 4;
+              const bool isIn[4] = { side[0], side[1], side[2 + m], side[2 + mm] };
+              // The face's point (0, 1: the centres; 2 + m: corner m) of each tetrahedron point.
+              const int point[4] = { 0, 1, 2 + m, 2 + mm };
+              auto      crossing = [&](int p, int q) -> std::uint32_t {
+                const EdgeRef & ref = p < q ? edge[m][p][q] : edge[m][q][p];
+                const auto &    e = entryOf(point[ref.Point]);
+                return e.First + static_cast<std::uint32_t>(__builtin_popcount(e.Mask & ((1u << ref.Edge) - 1u)));
+              };
+              int inPos[4], outPos[4], ni = 0, no = 0;
+              for (int q = 0; q < 4; ++q)
+              {
+                if (isIn[q])
+                {
+                  inPos[ni++] = q;
+                }
+                else
+                {
+                  outPos[no++] = q;
+                }
+              }
+              if (ni == 0 || no == 0)
+              {
+                continue;
+              }
+              // `sign` is the orientation of the tetrahedron in the order given; the order
+              // (inside points, then outside points) is a permutation of it, whose parity flips
+              // that sign.
+              int perm[4];
+              for (int q = 0; q < ni; ++q)
+              {
+                perm[q] = inPos[q];
+              }
+              for (int q = 0; q < no; ++q)
+              {
+                perm[ni + q] = outPos[q];
+              }
+              int inversions = 0;
+              for (int a = 0; a < 4; ++a)
+              {
+                for (int bb = a + 1; bb < 4; ++bb)
+                {
+                  inversions += perm[a] > perm[bb];
+                }
+              }
+              const bool positive = (inversions % 2 == 0) == sign[m];
+              auto       add = [&](std::uint32_t x, std::uint32_t y, std::uint32_t z) {
+                out.push_back(positive ? std::array<std::uint32_t, 3>{ { x, y, z } }
+                                       : std::array<std::uint32_t, 3>{ { x, z, y } });
+              };
+              if (ni == 1)
+              {
+                // Normal away from the inside point, through the opposite face.
+                add(crossing(inPos[0], outPos[0]), crossing(inPos[0], outPos[1]), crossing(inPos[0], outPos[2]));
+              }
+              else if (ni == 3)
+              {
+                // Normal towards the outside point.
+                add(crossing(inPos[0], outPos[0]), crossing(inPos[1], outPos[0]), crossing(inPos[2], outPos[0]));
               }
               else
               {
-                outPos[no++] = q;
+                // Inside a, b; outside c, d: the quadrilateral ac, ad, bd, bc.
+                const auto ac = crossing(inPos[0], outPos[0]), ad = crossing(inPos[0], outPos[1]);
+                const auto bd = crossing(inPos[1], outPos[1]), bc = crossing(inPos[1], outPos[0]);
+                add(ac, ad, bd);
+                add(ac, bd, bc);
               }
             }
-            if (ni == 0 || no == 0)
-            {
-              continue;
-            }
-            // `sign` is the orientation of the tetrahedron in the order given; the order
-            // (inside points, then outside points) is a permutation of it, whose parity flips
-            // that sign.
-            int perm[4];
-            for (int q = 0; q < ni; ++q)
-            {
-              perm[q] = inPos[q];
-            }
-            for (int q = 0; q < no; ++q)
-            {
-              perm[ni + q] = outPos[q];
-            }
-            int inversions = 0;
-            for (int a = 0; a < 4; ++a)
-            {
-              for (int bb = a + 1; bb < 4; ++bb)
-              {
-                inversions += perm[a] > perm[bb];
-              }
-            }
-            const bool positive = (inversions % 2 == 0) == sign[m];
-            auto       add = [&](std::uint32_t x, std::uint32_t y, std::uint32_t z) {
-              out.push_back(positive ? std::array<std::uint32_t, 3>{ { x, y, z } } : std::array<std::uint32_t, 3>{ { x, z, y } });
-            };
-            if (ni == 1)
-            {
-              // Normal away from the inside point, through the opposite face.
-              add(crossing(inPos[0], outPos[0]), crossing(inPos[0], outPos[1]), crossing(inPos[0], outPos[2]));
-            }
-            else if (ni == 3)
-            {
-              // Normal towards the outside point.
-              add(crossing(inPos[0], outPos[0]), crossing(inPos[1], outPos[0]), crossing(inPos[2], outPos[0]));
-            }
-            else
-            {
-              // Inside a, b; outside c, d: the quadrilateral ac, ad, bd, bc.
-              const auto ac = crossing(inPos[0], outPos[0]), ad = crossing(inPos[0], outPos[1]);
-              const auto bd = crossing(inPos[1], outPos[1]), bc = crossing(inPos[1], outPos[0]);
-              add(ac, ad, bd);
-              add(ac, bd, bc);
-            }
-          }
           }
         }
       }
@@ -1076,8 +1095,8 @@ MarchingTetrahedra(const BCCLattice & lattice, const float * values,
   if (parameters.Regularise)
   {
     // Triangles below a millionth of a lattice cell's face are slivers.
-    marching_detail::Regulariser(mesh, owner, lattice, parameters.MaximumNormalChangeDegrees,
-                                 1e-6 * lattice.Spacing * lattice.Spacing, threader)
+    marching_detail::Regulariser(
+      mesh, owner, lattice, parameters.MaximumNormalChangeDegrees, 1e-6 * lattice.Spacing * lattice.Spacing, threader)
       .Run();
   }
   return mesh;
@@ -1085,7 +1104,8 @@ MarchingTetrahedra(const BCCLattice & lattice, const float * values,
 
 /** The same, from values held in a vector (one per lattice point, corners then centres). */
 inline TriangleMesh
-MarchingTetrahedra(const BCCLattice & lattice, const std::vector<float> & values,
+MarchingTetrahedra(const BCCLattice &                   lattice,
+                   const std::vector<float> &           values,
                    const MarchingTetrahedraParameters & parameters = MarchingTetrahedraParameters(),
                    MultiThreaderBase *                  threader = nullptr,
                    const std::function<double(const section_math::Vec3 &)> & function = {})
@@ -1093,7 +1113,8 @@ MarchingTetrahedra(const BCCLattice & lattice, const std::vector<float> & values
   if (values.size() != static_cast<std::size_t>(lattice.NumberOfCorners()) + lattice.NumberOfCentres())
   {
     itkGenericExceptionMacro("MarchingTetrahedra: " << values.size() << " values for a lattice of "
-                                                    << lattice.NumberOfCorners() + lattice.NumberOfCentres() << " points");
+                                                    << lattice.NumberOfCorners() + lattice.NumberOfCentres()
+                                                    << " points");
   }
   return MarchingTetrahedra(lattice, values.data(), parameters, threader, function);
 }

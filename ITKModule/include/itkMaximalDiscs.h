@@ -104,7 +104,7 @@ ExtractMaximalDiscs(const CrossSection & section, const MaximalDiscParameters & 
         continue;
       }
       const double r = internal ? v : -v; // radius in the field of this disc's kind
-      bool maximal = true;
+      bool         maximal = true;
       for (const auto & step : metric.GetSteps())
       {
         const long ni = static_cast<long>(i) + step.offset[0];
@@ -147,14 +147,14 @@ ExtractMaximalDiscs(const CrossSection & section, const MaximalDiscParameters & 
     }
     const double limit = parameters.MaximumExternalRadiusRatio * largest;
     auto &       external = candidates[1];
-    external.erase(std::remove_if(external.begin(), external.end(),
-                                  [limit](const MaximalDisc & d) { return d.Radius > limit; }),
-                   external.end());
+    external.erase(
+      std::remove_if(external.begin(), external.end(), [limit](const MaximalDisc & d) { return d.Radius > limit; }),
+      external.end());
   }
   for (auto & list : candidates)
   {
-    std::stable_sort(list.begin(), list.end(),
-                     [](const MaximalDisc & a, const MaximalDisc & b) { return a.Radius > b.Radius; });
+    std::stable_sort(
+      list.begin(), list.end(), [](const MaximalDisc & a, const MaximalDisc & b) { return a.Radius > b.Radius; });
     const std::size_t first = discs.size();
     // Discs below the minimum radius are kept only where no kept disc is near (within its
     // coverage plus twice the minimum radius): a region too small for any larger disc, such as

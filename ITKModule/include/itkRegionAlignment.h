@@ -243,20 +243,22 @@ struct RegionMatch
 
 /** Region-level alignment of two neighbouring sections (our extension beyond the paper): each
  * region of A is matched with the region of B that has a compatible area and shape (the smaller
- * mostly inside the larger once their centroids are aligned), is the nearest such region, is unambiguously nearer than any other
- * region of B, and reciprocally, and does not already overlap it much. The translation that
- * best aligns the pair's distance maps (from the centroids' translation) is the prior that the
- * disc correspondences then refine locally; it is dropped unless it aligns them clearly better
- * than no translation. */
+ * mostly inside the larger once their centroids are aligned), is the nearest such region, is unambiguously nearer than
+ * any other region of B, and reciprocally, and does not already overlap it much. The translation that best aligns the
+ * pair's distance maps (from the centroids' translation) is the prior that the disc correspondences then refine
+ * locally; it is dropped unless it aligns them clearly better than no translation. */
 inline std::vector<RegionMatch>
-MatchRegions(const CrossSection & sectionA, const SectionRegions & regionsA, const CrossSection & sectionB,
-             const SectionRegions & regionsB, const RegionAlignmentParameters & parameters = RegionAlignmentParameters())
+MatchRegions(const CrossSection &              sectionA,
+             const SectionRegions &            regionsA,
+             const CrossSection &              sectionB,
+             const SectionRegions &            regionsB,
+             const RegionAlignmentParameters & parameters = RegionAlignmentParameters())
 {
-  std::vector<RegionMatch> matches;
-  const auto &             poseA = sectionA.GetPose();
-  const auto &             poseB = sectionB.GetPose();
+  std::vector<RegionMatch>  matches;
+  const auto &              poseA = sectionA.GetPose();
+  const auto &              poseB = sectionB.GetPose();
   const SectionPairGeometry geometry(poseA, poseB);
-  const std::size_t        na = regionsA.Regions.size(), nb = regionsB.Regions.size();
+  const std::size_t         na = regionsA.Regions.size(), nb = regionsB.Regions.size();
   if (na == 0 || nb == 0)
   {
     return matches;
@@ -299,7 +301,7 @@ MatchRegions(const CrossSection & sectionA, const SectionRegions & regionsA, con
     const PixelSet & setB = pixelsB(b);
     std::size_t      overlap = 0;
     const long       ox = std::lround(centroidB[b][0]), oy = std::lround(centroidB[b][1]);
-    const double fx = centroidB[b][0] - static_cast<double>(ox), fy = centroidB[b][1] - static_cast<double>(oy);
+    const double     fx = centroidB[b][0] - static_cast<double>(ox), fy = centroidB[b][1] - static_cast<double>(oy);
     for (const auto & p : ra.Pixels)
     {
       const std::array<long, 2> key{ std::lround(static_cast<double>(p[0]) - static_cast<double>(ox) - fx),
@@ -315,7 +317,7 @@ MatchRegions(const CrossSection & sectionA, const SectionRegions & regionsA, con
     {
       return false;
     }
-    const double areaA = static_cast<double>(ra.Pixels.size());
+    const double     areaA = static_cast<double>(ra.Pixels.size());
     const PixelSet & setB = pixelsB(b);
     const double     areaB = static_cast<double>(setB.Size());
     if (areaA > parameters.MaximumAreaRatio * areaB || areaB > parameters.MaximumAreaRatio * areaA)
@@ -407,10 +409,10 @@ MatchRegions(const CrossSection & sectionA, const SectionRegions & regionsA, con
     };
     // Local search from the centroids' translation on a quarter-pixel lattice, by steps of 1,
     // 1/2 and 1/4 pixel; each lattice point's cost is computed once.
-    const double                                    ti0 = centroidB[b][0] - ra.Centroid[0];
-    const double                                    tj0 = centroidB[b][1] - ra.Centroid[1];
-    std::map<std::pair<long, long>, double>         costs;
-    auto costAt = [&](long qi, long qj) {
+    const double                            ti0 = centroidB[b][0] - ra.Centroid[0];
+    const double                            tj0 = centroidB[b][1] - ra.Centroid[1];
+    std::map<std::pair<long, long>, double> costs;
+    auto                                    costAt = [&](long qi, long qj) {
       const auto it = costs.find({ qi, qj });
       if (it != costs.end())
       {
@@ -427,8 +429,10 @@ MatchRegions(const CrossSection & sectionA, const SectionRegions & regionsA, con
       for (bool moved = true; moved;)
       {
         moved = false;
-        for (const auto & d : { std::array<long, 2>{ 1, 0 }, std::array<long, 2>{ -1, 0 },
-                                std::array<long, 2>{ 0, 1 }, std::array<long, 2>{ 0, -1 } })
+        for (const auto & d : { std::array<long, 2>{ 1, 0 },
+                                std::array<long, 2>{ -1, 0 },
+                                std::array<long, 2>{ 0, 1 },
+                                std::array<long, 2>{ 0, -1 } })
         {
           const double c = costAt(qi + step * d[0], qj + step * d[1]);
           if (c < best - 1e-9)
@@ -465,8 +469,11 @@ class RegionPairs
 {
 public:
   RegionPairs() = default;
-  RegionPairs(const CrossSection & sectionA, const SectionRegions & regionsA, const CrossSection & sectionB,
-              const SectionRegions & regionsB, double minimumOverlap)
+  RegionPairs(const CrossSection &   sectionA,
+              const SectionRegions & regionsA,
+              const CrossSection &   sectionB,
+              const SectionRegions & regionsB,
+              double                 minimumOverlap)
   {
     const SectionPairGeometry geometry(sectionA.GetPose(), sectionB.GetPose());
     const std::size_t         nb = regionsB.Regions.size();
@@ -511,7 +518,8 @@ public:
   Contains(int a, int b) const
   {
     return a >= 0 && b >= 0 && static_cast<std::size_t>(b) < m_NB &&
-           std::binary_search(m_Keys.begin(), m_Keys.end(), Key(static_cast<std::size_t>(a), static_cast<std::size_t>(b), m_NB));
+           std::binary_search(
+             m_Keys.begin(), m_Keys.end(), Key(static_cast<std::size_t>(a), static_cast<std::size_t>(b), m_NB));
   }
   std::size_t
   Size() const
@@ -532,8 +540,9 @@ private:
 /** The region of every disc of a section, once per section (the same for both of its
  * pairs): the region it lies in (internal discs) or is nearest to (external discs). */
 inline void
-AssignDiscRegions(std::vector<CorrespondingDisc> & discs, const SectionRegions & regions,
-                  const std::array<double, 2> & spacing)
+AssignDiscRegions(std::vector<CorrespondingDisc> & discs,
+                  const SectionRegions &           regions,
+                  const std::array<double, 2> &    spacing)
 {
   for (auto & d : discs)
   {

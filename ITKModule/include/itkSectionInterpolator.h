@@ -140,8 +140,9 @@ public:
     for (const auto & s : sections)
     {
       poses.push_back(s.Pose);
-      farValue = std::max(farValue, static_cast<float>(std::hypot(s.Pose.Size[0] * s.Pose.Spacing[0],
-                                                                  s.Pose.Size[1] * s.Pose.Spacing[1])));
+      farValue = std::max(
+        farValue,
+        static_cast<float>(std::hypot(s.Pose.Size[0] * s.Pose.Spacing[0], s.Pose.Size[1] * s.Pose.Spacing[1])));
     }
     m_Sequence = SectionSequence(poses);
     m_Cap = 0.5 * std::max(sections.front().Thickness, sections.back().Thickness);
@@ -153,7 +154,7 @@ public:
     auto annotated = [&](std::size_t k, std::size_t l) {
       return sections[k].AnnotatedFor.empty() || sections[k].AnnotatedFor[l] != 0;
     };
-    auto abortCheck = [filter]() { ThrowIfAborted(filter); };
+    auto                abortCheck = [filter]() { ThrowIfAborted(filter); };
     MultiThreaderBase * threader = filter->GetMultiThreader();
     const float         span = progressEnd - progressBegin;
 
@@ -221,10 +222,9 @@ public:
             m_LabelSections[l][k] = CrossSection::Empty(s.Pose, farValue);
             return;
           }
-          const auto &               b = it->second;
-          const Size2                lo{ b[0] > margin ? b[0] - margin : 0, b[1] > margin ? b[1] - margin : 0 };
-          const Size2                hi{ std::min(s.Pose.Size[0], b[2] + 1 + margin),
-                          std::min(s.Pose.Size[1], b[3] + 1 + margin) };
+          const auto & b = it->second;
+          const Size2  lo{ b[0] > margin ? b[0] - margin : 0, b[1] > margin ? b[1] - margin : 0 };
+          const Size2  hi{ std::min(s.Pose.Size[0], b[2] + 1 + margin), std::min(s.Pose.Size[1], b[3] + 1 + margin) };
           std::vector<unsigned char> mask(s.Pixels.size());
           for (std::size_t p = 0; p < mask.size(); ++p)
           {
@@ -261,7 +261,7 @@ public:
       std::vector<std::vector<CorrespondingDisc>> discs(nSections);
       std::vector<std::vector<CorrespondingDisc>> discsOfPairAfter(nSections - 1);
       m_DiscCounts.assign(nSections, { { 0, 0 } });
-      const bool aligned = parameters.Method == MethodEnum::DiscGuidedAligned;
+      const bool                    aligned = parameters.Method == MethodEnum::DiscGuidedAligned;
       std::vector<SectionRegions> & regions = m_Regions;
       regions.resize(aligned || parameters.KeepIntersection ? nSections : 0);
       threader->ParallelizeArray(
@@ -299,8 +299,8 @@ public:
                 {
                   ++votes[labelIndex(sections[k].Pixels[p[0] + p[1] * pose.Size[0]])];
                 }
-                const auto most = std::max_element(votes.begin(), votes.end(),
-                                                   [](const auto & x, const auto & y) { return x.second < y.second; });
+                const auto most = std::max_element(
+                  votes.begin(), votes.end(), [](const auto & x, const auto & y) { return x.second < y.second; });
                 region.StructureLabel = most != votes.end() ? static_cast<unsigned int>(most->first + 1) : 0u;
               }
             }
@@ -327,27 +327,25 @@ public:
                                                                         : CorrespondenceFieldKind::PointCorrespondence;
       m_Correspondences.resize(nSections - 1);
       m_Bodies.resize(parameters.KeepIntersection ? nSections - 1 : 0);
-      ParallelizeInterleaved(
-        threader,
-        nSections - 1,
-        [&](SizeValueType k) {
-          abortCheck();
-          std::vector<CorrespondingDisc> discsA = std::move(discsOfPairAfter[k]);
-          std::vector<CorrespondingDisc> discsB = std::move(discs[k + 1]);
-          if (!m_Bodies.empty())
-          {
-            m_Bodies[k] = RegionPairs(m_Union[k], regions[k], m_Union[k + 1], regions[k + 1], parameters.IntersectionOverlap);
-          }
-          if (aligned)
-          {
-            const auto matches =
-              MatchRegions(m_Union[k], regions[k], m_Union[k + 1], regions[k + 1], parameters.Alignment);
-            SetAlignmentPriors(discsA, matches, true);
-            SetAlignmentPriors(discsB, matches, false);
-          }
-          m_Correspondences[k] = BuildPairCorrespondence(m_Union[k], m_Union[k + 1], std::move(discsA),
-                                                         std::move(discsB), kind, parameters.BandMarginPixels);
-        });
+      ParallelizeInterleaved(threader, nSections - 1, [&](SizeValueType k) {
+        abortCheck();
+        std::vector<CorrespondingDisc> discsA = std::move(discsOfPairAfter[k]);
+        std::vector<CorrespondingDisc> discsB = std::move(discs[k + 1]);
+        if (!m_Bodies.empty())
+        {
+          m_Bodies[k] =
+            RegionPairs(m_Union[k], regions[k], m_Union[k + 1], regions[k + 1], parameters.IntersectionOverlap);
+        }
+        if (aligned)
+        {
+          const auto matches =
+            MatchRegions(m_Union[k], regions[k], m_Union[k + 1], regions[k + 1], parameters.Alignment);
+          SetAlignmentPriors(discsA, matches, true);
+          SetAlignmentPriors(discsB, matches, false);
+        }
+        m_Correspondences[k] = BuildPairCorrespondence(
+          m_Union[k], m_Union[k + 1], std::move(discsA), std::move(discsB), kind, parameters.BandMarginPixels);
+      });
       m_Guidance.Correspondence = &m_Correspondences;
       if (!m_Bodies.empty())
       {
@@ -367,8 +365,8 @@ public:
     }
     m_Guidance.MaximumSlope = std::tan(parameters.MaximumDirectionAngle * 3.14159265358979323846 / 180.0);
     m_Guidance.KeepIntersection = parameters.KeepIntersection;
-    m_Function = std::make_unique<InterpolatedLabelFunction<TLabel>>(&m_Sequence, &m_Union, m_Labels,
-                                                                       &m_LabelSections, m_Guidance);
+    m_Function = std::make_unique<InterpolatedLabelFunction<TLabel>>(
+      &m_Sequence, &m_Union, m_Labels, &m_LabelSections, m_Guidance);
     filter->UpdateProgress(progressEnd);
   }
 
@@ -421,8 +419,8 @@ public:
    * object pixels of label `labelIndex` on its sections and their projections onto the
    * neighbouring planes (where the label fades out); false if no section holds the label. */
   bool
-  GrowLabelBox(std::size_t labelIndex, const Vec3 & origin, const std::array<Vec3, 3> & axes, Vec3 & lo,
-               Vec3 & hi) const
+  GrowLabelBox(std::size_t labelIndex, const Vec3 & origin, const std::array<Vec3, 3> & axes, Vec3 & lo, Vec3 & hi)
+    const
   {
     const std::vector<CrossSection> & own = m_Labels.size() > 1 ? m_LabelSections[labelIndex] : m_Union;
     const auto &                      poses = m_Sequence.GetPoses();
@@ -512,14 +510,15 @@ private:
  * each sequence whose sections span x gives its interpolated distance d_q, weighted by the
  * inverse square of x's distance to the nearer of its two sections (our rule: an orientation is
  * trusted the more, the nearer its nearest section; measured on real maps, it beats the
- * notes' maximum, which is the union of the reconstructions, and the inverse distance; on a section of one sequence, that
- * section alone decides, so every annotated slice is reproduced). The label inside comes from
- * the nearest sequence that puts x inside. Returns the label; `distance` receives the combined
- * distance (-infinity where no sequence spans x). */
+ * notes' maximum, which is the union of the reconstructions, and the inverse distance; on a section of one sequence,
+ * that section alone decides, so every annotated slice is reproduced). The label inside comes from the nearest sequence
+ * that puts x inside. Returns the label; `distance` receives the combined distance (-infinity where no sequence spans
+ * x). */
 template <typename TLabel>
 TLabel
-EvaluateSequences(const std::vector<const SectionInterpolator<TLabel> *> & sequences, const section_math::Vec3 & x,
-                  double & distance)
+EvaluateSequences(const std::vector<const SectionInterpolator<TLabel> *> & sequences,
+                  const section_math::Vec3 &                               x,
+                  double &                                                 distance)
 {
   double sum = 0.0, weights = 0.0, nearestInside = std::numeric_limits<double>::max();
   TLabel label{};
@@ -560,7 +559,8 @@ EvaluateSequences(const std::vector<const SectionInterpolator<TLabel> *> & seque
 template <typename TLabel>
 double
 SurfaceDistanceOfSequences(const std::vector<const SectionInterpolator<TLabel> *> & sequences,
-                           const section_math::Vec3 & x, std::size_t labelIndex)
+                           const section_math::Vec3 &                               x,
+                           std::size_t                                              labelIndex)
 {
   double sum = 0.0, weights = 0.0, outside = -std::numeric_limits<double>::infinity();
   for (const auto * q : sequences)

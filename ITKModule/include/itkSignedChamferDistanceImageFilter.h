@@ -128,11 +128,11 @@ private:
   std::vector<Step> m_Steps;
   double            m_MinimumWeight{ 1.0 };
   // 2-D 3-4 fast path: weights of the x step, the y step and the diagonal step.
-  bool   m_Fast34{ false };
-  double m_WeightX{ 1.0 };
-  double m_WeightY{ 1.0 };
-  double m_WeightDiagonal{ 1.0 };
-  MaskEnum          m_Mask{ MaskEnum::Chamfer34 };
+  bool                           m_Fast34{ false };
+  double                         m_WeightX{ 1.0 };
+  double                         m_WeightY{ 1.0 };
+  double                         m_WeightDiagonal{ 1.0 };
+  MaskEnum                       m_Mask{ MaskEnum::Chamfer34 };
   std::array<double, VDimension> m_Spacing{};
 };
 
@@ -144,11 +144,11 @@ private:
  * image or on each slice. */
 template <unsigned int VDimension>
 void
-SignedChamferTransform(const unsigned char *                     inside,
+SignedChamferTransform(const unsigned char *                       inside,
                        const std::array<std::size_t, VDimension> & size,
-                       const ChamferMetric<VDimension> &         metric,
-                       float                                     farValue,
-                       float *                                   out);
+                       const ChamferMetric<VDimension> &           metric,
+                       float                                       farValue,
+                       float *                                     out);
 
 /** \class SignedChamferDistanceImageFilter
  * \brief Signed Borgefors chamfer distance in physical units, positive inside.

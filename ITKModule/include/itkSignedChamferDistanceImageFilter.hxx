@@ -67,7 +67,7 @@ ChamferMetric<VDimension>::ChamferMetric(MaskEnum mask, const std::array<double,
   : m_Mask(mask)
   , m_Spacing(spacing)
 {
-  const int reach = mask == MaskEnum::Chamfer5711 ? 2 : 1;
+  const int   reach = mask == MaskEnum::Chamfer5711 ? 2 : 1;
   OffsetType  offset;
   std::size_t count = 1;
   for (unsigned int d = 0; d < VDimension; ++d)
@@ -151,8 +151,9 @@ ChamferMetric<VDimension>::GeneralLength(const std::array<double, VDimension> & 
   {
     order[d] = d;
   }
-  std::sort(order.begin(), order.end(),
-            [&pixels](unsigned int a, unsigned int b) { return std::abs(pixels[a]) > std::abs(pixels[b]); });
+  std::sort(order.begin(), order.end(), [&pixels](unsigned int a, unsigned int b) {
+    return std::abs(pixels[a]) > std::abs(pixels[b]);
+  });
   auto stepLength = [this](const std::array<double, VDimension> & step) {
     double mm2 = 0.0;
     double px2 = 0.0;
@@ -194,7 +195,8 @@ ChamferMetric<VDimension>::GeneralLength(const std::array<double, VDimension> & 
     {
       if (2.0 * a[1] <= a[0])
       {
-        return (a[0] - 2.0 * a[1]) * stepLength(make({ { 0, 1.0 } })) + a[1] * stepLength(make({ { 0, 2.0 }, { 1, 1.0 } }));
+        return (a[0] - 2.0 * a[1]) * stepLength(make({ { 0, 1.0 } })) +
+               a[1] * stepLength(make({ { 0, 2.0 }, { 1, 1.0 } }));
       }
       return (a[0] - a[1]) * stepLength(make({ { 0, 2.0 }, { 1, 1.0 } })) +
              (2.0 * a[1] - a[0]) * stepLength(make({ { 0, 1.0 }, { 1, 1.0 } }));
@@ -216,13 +218,13 @@ ChamferMetric<VDimension>::GeneralLength(const std::array<double, VDimension> & 
 
 template <unsigned int VDimension>
 void
-SignedChamferTransform(const unsigned char *                     inside,
+SignedChamferTransform(const unsigned char *                       inside,
                        const std::array<std::size_t, VDimension> & size,
-                       const ChamferMetric<VDimension> &         metric,
-                       float                                     farValue,
-                       float *                                   out)
+                       const ChamferMetric<VDimension> &           metric,
+                       float                                       farValue,
+                       float *                                     out)
 {
-  std::size_t                          n = 1;
+  std::size_t                            n = 1;
   std::array<std::ptrdiff_t, VDimension> stride;
   for (unsigned int d = 0; d < VDimension; ++d)
   {
@@ -289,8 +291,8 @@ SignedChamferTransform(const unsigned char *                     inside,
   // Two distances: to the nearest boundary crossing, seeded on inside pixels (din) and on
   // outside pixels (dout). A pixel next to a pixel of the other class is seeded with half the
   // step between them: the zero level lies halfway.
-  std::vector<float> din(n, inf);
-  std::vector<float> dout(n, inf);
+  std::vector<float>                  din(n, inf);
+  std::vector<float>                  dout(n, inf);
   std::array<std::size_t, VDimension> c{};
   for (std::size_t p = 0; p < n; ++p, advance(c))
   {
@@ -375,7 +377,8 @@ SignedChamferDistanceImageFilter<TInputImage, TOutputImage>::VerifyPreconditions
     }
     if (!ChamferMetric<2>::IsValidFor(m_Mask))
     {
-      itkExceptionMacro("Chamfer mask " << m_Mask << " is not a 2-D mask; slice-wise mode takes Chamfer34 or Chamfer5711.");
+      itkExceptionMacro("Chamfer mask " << m_Mask
+                                        << " is not a 2-D mask; slice-wise mode takes Chamfer34 or Chamfer5711.");
     }
   }
   else if (!ChamferMetric<ImageDimension>::IsValidFor(m_Mask))
@@ -422,11 +425,11 @@ SignedChamferDistanceImageFilter<TInputImage, TOutputImage>::GenerateData()
   output->SetBufferedRegion(output->GetRequestedRegion());
   output->Allocate();
 
-  const auto   region = input->GetLargestPossibleRegion();
-  const auto   spacing = input->GetSpacing();
-  const auto   size = region.GetSize();
-  std::size_t  n = region.GetNumberOfPixels();
-  double       diagonal2 = 0.0;
+  const auto  region = input->GetLargestPossibleRegion();
+  const auto  spacing = input->GetSpacing();
+  const auto  size = region.GetSize();
+  std::size_t n = region.GetNumberOfPixels();
+  double      diagonal2 = 0.0;
   for (unsigned int d = 0; d < ImageDimension; ++d)
   {
     diagonal2 += (size[d] * spacing[d]) * (size[d] * spacing[d]);
@@ -453,8 +456,8 @@ SignedChamferDistanceImageFilter<TInputImage, TOutputImage>::GenerateData()
       sp[d] = spacing[d];
     }
     ProgressTransformer progress(0.0f, 1.0f, this);
-    SignedChamferTransform<ImageDimension>(mask.data(), sz, ChamferMetric<ImageDimension>(m_Mask, sp), farValue,
-                                           result.data());
+    SignedChamferTransform<ImageDimension>(
+      mask.data(), sz, ChamferMetric<ImageDimension>(m_Mask, sp), farValue, result.data());
   }
   else
   {
@@ -474,11 +477,12 @@ SignedChamferDistanceImageFilter<TInputImage, TOutputImage>::GenerateData()
       stride[d] = s;
       s *= size[d];
     }
-    const std::array<std::size_t, 2> sz2{ static_cast<std::size_t>(size[in[0]]), static_cast<std::size_t>(size[in[1]]) };
+    const std::array<std::size_t, 2> sz2{ static_cast<std::size_t>(size[in[0]]),
+                                          static_cast<std::size_t>(size[in[1]]) };
     const ChamferMetric<2>           metric(m_Mask, { spacing[in[0]], spacing[in[1]] });
-    const float farValue2 = static_cast<float>(
+    const float                      farValue2 = static_cast<float>(
       m_FarValue > 0.0 ? m_FarValue
-                       : std::sqrt(std::pow(sz2[0] * spacing[in[0]], 2) + std::pow(sz2[1] * spacing[in[1]], 2)));
+                                            : std::sqrt(std::pow(sz2[0] * spacing[in[0]], 2) + std::pow(sz2[1] * spacing[in[1]], 2)));
     ProgressTransformer progress(0.0f, 1.0f, this);
     this->GetMultiThreader()->ParallelizeArray(
       0,
@@ -518,7 +522,8 @@ void
 SignedChamferDistanceImageFilter<TInputImage, TOutputImage>::PrintSelf(std::ostream & os, Indent indent) const
 {
   Superclass::PrintSelf(os, indent);
-  os << indent << "BackgroundValue: " << static_cast<typename NumericTraits<InputPixelType>::PrintType>(m_BackgroundValue)
+  os << indent
+     << "BackgroundValue: " << static_cast<typename NumericTraits<InputPixelType>::PrintType>(m_BackgroundValue)
      << std::endl;
   os << indent << "Mask: " << m_Mask << std::endl;
   os << indent << "SliceWise: " << m_SliceWise << std::endl;

@@ -38,7 +38,8 @@ Pose(std::size_t nx, std::size_t ny, double z, double spacing = 1.0)
 
 // A section holding discs (centre x, centre y, radius in pixels) and rectangles.
 CrossSection
-Section(const SectionPose & pose, const std::vector<std::array<double, 3>> & discs,
+Section(const SectionPose &                        pose,
+        const std::vector<std::array<double, 3>> & discs,
         const std::vector<std::array<double, 4>> & boxes = {})
 {
   std::vector<unsigned char> mask(pose.Size[0] * pose.Size[1], 0);
@@ -131,7 +132,7 @@ TEST(MaximalDiscs, OneDiscForADisc)
 TEST(MaximalDiscs, ChainAlongABarAndExternalDiscsInAGap)
 {
   // A bar 40 x 8: a chain of discs of radius about 4 along its axis.
-  const auto bar = itk::ExtractMaximalDiscs(Section(Pose(64, 32, 0), {}, { { 10, 12, 50, 20 } }));
+  const auto  bar = itk::ExtractMaximalDiscs(Section(Pose(64, 32, 0), {}, { { 10, 12, 50, 20 } }));
   std::size_t internal = 0;
   for (const auto & d : bar)
   {
@@ -189,11 +190,11 @@ TEST(DiscCorrespondence, TranslatedDiscGivesTheTranslation)
 {
   // Equations 1-3 on one disc per plane: e_a = chamfer(l) - |r_a - d_b| = 0, so the disc
   // corresponds, and c_a is l_ab itself; c_b is its opposite.
-  const auto a = Section(Pose(64, 64, 0.0, 0.5), { { 30, 32, 10 } });
-  const auto b = Section(Pose(64, 64, 4.0, 0.5), { { 34, 32, 10 } });
+  const auto                     a = Section(Pose(64, 64, 0.0, 0.5), { { 30, 32, 10 } });
+  const auto                     b = Section(Pose(64, 64, 4.0, 0.5), { { 34, 32, 10 } });
   const itk::SectionPairGeometry geometry(a.GetPose(), b.GetPose());
-  auto da = Discs(a);
-  auto db = Discs(b);
+  auto                           da = Discs(a);
+  auto                           db = Discs(b);
   itk::ComputeDiscCorrespondences(geometry, a, b, da, db);
   ASSERT_TRUE(da[0].Corresponds);
   EXPECT_NEAR(da[0].Vector[0], 2.0, 1e-9); // 4 pixels of 0.5 mm
@@ -207,12 +208,13 @@ TEST(DiscCorrespondence, IdenticalSectionsGiveZeroCorrespondence)
   const auto shape = std::vector<std::array<double, 3>>{ { 20, 20, 8 }, { 40, 26, 6 } };
   const auto a = Section(Pose(64, 48, 0.0), shape, { { 14, 30, 46, 36 } });
   const auto b = Section(Pose(64, 48, 3.0), shape, { { 14, 30, 46, 36 } });
-  auto       pair = itk::BuildPairCorrespondence(a, b, Discs(a), Discs(b), itk::CorrespondenceFieldKind::PointCorrespondence);
+  auto pair = itk::BuildPairCorrespondence(a, b, Discs(a), Discs(b), itk::CorrespondenceFieldKind::PointCorrespondence);
   for (const auto & d : pair.DiscsA)
   {
     if (d.Corresponds)
     {
-      EXPECT_LT(std::sqrt(itk::section_math::Dot(d.Vector, d.Vector)), 0.5) << d.Disc.Centre[0] << "," << d.Disc.Centre[1];
+      EXPECT_LT(std::sqrt(itk::section_math::Dot(d.Vector, d.Vector)), 0.5)
+        << d.Disc.Centre[0] << "," << d.Disc.Centre[1];
     }
   }
   // Where the point field matters (inside and on the contour) it is (nearly) zero.
@@ -235,9 +237,9 @@ TEST(DiscCorrespondence, ConverseErrorCutsOffACoveredPair)
   // corresponds with it (e_a = e_b = 0). A second contour b2 near a's centre changes d_a, the
   // field of B at a's projected centre: e_b = chamfer(l) - |r_b - d_a| = 7 - |3 - 2| = 6 > r_b,
   // so a and b1 no longer correspond, while e_a is unchanged.
-  const auto a = Section(Pose(80, 40, 0.0), { { 40, 20, 10 } });
-  const auto b1 = Section(Pose(80, 40, 3.0), { { 33, 20, 2.5 } });
-  const auto b12 = Section(Pose(80, 40, 3.0), { { 33, 20, 2.5 }, { 41, 20, 2.5 } });
+  const auto                     a = Section(Pose(80, 40, 0.0), { { 40, 20, 10 } });
+  const auto                     b1 = Section(Pose(80, 40, 3.0), { { 33, 20, 2.5 } });
+  const auto                     b12 = Section(Pose(80, 40, 3.0), { { 33, 20, 2.5 }, { 41, 20, 2.5 } });
   const itk::SectionPairGeometry g(a.GetPose(), b1.GetPose());
   itk::MaximalDiscParameters     internalOnly;
   internalOnly.External = false;
@@ -369,7 +371,7 @@ TEST(PointCorrespondence, RowsAgreeWithThePixelByPixelSums)
     rows.EvaluatePartitioned(runI.data(), runJ.data(), runD.data(), insideCount, runI.size(), run.data());
     for (std::size_t q = 0; q < runI.size(); ++q)
     {
-      const double i = runI[q], d = runD[q];
+      const double                         i = runI[q], d = runD[q];
       std::vector<itk::section_math::Vec3> single(1);
       rows.Evaluate(&i, runJ[q], &d, 1, single.data());
       for (unsigned int c = 0; c < 3; ++c)
@@ -392,7 +394,7 @@ TEST(PointCorrespondence, TheBandTestAgreesWithItsExactForm)
   for (int n = 0; n < 200000; ++n)
   {
     const itk::correspondence_detail::BandBound bound{ n % 10 == 0 ? 0.0 : slack(random), n % 3 == 0 ? 0.0 : 2.0 };
-    double dSelf = value(random), dOther = value(random);
+    double                                      dSelf = value(random), dOther = value(random);
     if (n % 2 == 0 && bound.Slack > 0.0)
     {
       // max(a, b) + Slack / 4 close to zero.
@@ -416,9 +418,9 @@ TEST(PointCorrespondence, TheBandTestAgreesWithItsExactForm)
 TEST(PointCorrespondence, ZeroCorrespondenceIsShapeBasedBitForBit)
 {
   // The same sections with and without an all-zero correspondence field: identical distances.
-  std::vector<SectionPose> poses{ Pose(40, 40, 0.0), Pose(40, 40, 5.0) };
-  std::vector<CrossSection> sections{ Section(poses[0], { { 15, 20, 7 } }), Section(poses[1], { { 24, 18, 9 } }) };
-  const itk::SectionSequence      sequence(poses);
+  std::vector<SectionPose>   poses{ Pose(40, 40, 0.0), Pose(40, 40, 5.0) };
+  std::vector<CrossSection>  sections{ Section(poses[0], { { 15, 20, 7 } }), Section(poses[1], { { 24, 18, 9 } }) };
+  const itk::SectionSequence sequence(poses);
   std::vector<itk::PairCorrespondence> zero(1);
   zero[0].OnA = itk::CorrespondenceField({ 0, 0 }, { 40, 40 });
   zero[0].OnB = itk::CorrespondenceField({ 0, 0 }, { 40, 40 });
@@ -426,8 +428,8 @@ TEST(PointCorrespondence, ZeroCorrespondenceIsShapeBasedBitForBit)
   guidance.Correspondence = &zero;
   const itk::InterpolatedLabelFunction<unsigned char> plain(&sequence, &sections, { 1 }, nullptr);
   const itk::InterpolatedLabelFunction<unsigned char> guided(&sequence, &sections, { 1 }, nullptr, guidance);
-  std::mt19937                                      rng(1);
-  std::uniform_real_distribution<double>            u(0.0, 40.0), z(0.0, 5.0);
+  std::mt19937                                        rng(1);
+  std::uniform_real_distribution<double>              u(0.0, 40.0), z(0.0, 5.0);
   for (int n = 0; n < 20000; ++n)
   {
     const itk::section_math::Vec3 x{ u(rng), u(rng), z(rng) };
@@ -456,7 +458,8 @@ EllipseAndBarMask(const SectionPose & pose)
   {
     for (std::size_t i = 0; i < pose.Size[0]; ++i)
     {
-      mask[i + j * pose.Size[0]] = (std::hypot(i - 20.0, (j - 25.0) * 3.0) < 12.0 || (i > 40 && i < 44 && j > 5)) ? 1 : 0;
+      mask[i + j * pose.Size[0]] =
+        (std::hypot(i - 20.0, (j - 25.0) * 3.0) < 12.0 || (i > 40 && i < 44 && j > 5)) ? 1 : 0;
     }
   }
   return mask;
@@ -469,8 +472,8 @@ TEST(CrossSection, LipschitzBoundHolds)
   // far-point rule), on an anisotropic crop with two objects.
   const SectionPose                pose = AnisotropicPose();
   const std::vector<unsigned char> mask = EllipseAndBarMask(pose);
-  const CrossSection section(pose, mask, { 5, 3 }, { 45, 44 }, Chamfer34, 1000.0f);
-  const double       bound = section.GetLipschitzBound();
+  const CrossSection               section(pose, mask, { 5, 3 }, { 45, 44 }, Chamfer34, 1000.0f);
+  const double                     bound = section.GetLipschitzBound();
   EXPECT_GE(bound, 1.0);
   EXPECT_LT(bound, 2.5);
   std::mt19937                           rng(3);
@@ -492,9 +495,9 @@ TEST(CrossSection, DirectReadsEqualSampleBitForBit)
   // fractional coordinates, and on an empty section.
   const SectionPose                pose = AnisotropicPose();
   const std::vector<unsigned char> mask = EllipseAndBarMask(pose);
-  const CrossSection cropped(pose, mask, { 5, 3 }, { 45, 44 }, Chamfer34, 1000.0f);
-  const CrossSection whole(pose, mask, { 0, 0 }, pose.Size, Chamfer34, 1000.0f);
-  const CrossSection empty = CrossSection::Empty(pose, 1000.0f);
+  const CrossSection               cropped(pose, mask, { 5, 3 }, { 45, 44 }, Chamfer34, 1000.0f);
+  const CrossSection               whole(pose, mask, { 0, 0 }, pose.Size, Chamfer34, 1000.0f);
+  const CrossSection               empty = CrossSection::Empty(pose, 1000.0f);
   for (const CrossSection * s : { &cropped, &whole, &empty })
   {
     for (std::size_t j = 0; j < pose.Size[1]; ++j)
@@ -524,14 +527,19 @@ TEST(CrossSection, DirectReadsEqualSampleBitForBit)
 // the point correspondence of the pair.
 struct DiscAndBarPair
 {
-  DiscAndBarPair(const std::array<double, 3> & discA, const std::array<double, 4> & barA,
-                 const std::array<double, 3> & discB, const std::array<double, 4> & barB)
+  DiscAndBarPair(const std::array<double, 3> & discA,
+                 const std::array<double, 4> & barA,
+                 const std::array<double, 3> & discB,
+                 const std::array<double, 4> & barB)
     : Poses{ Pose(80, 40, 0.0), Pose(80, 40, 8.0) }
     , Sections{ Section(Poses[0], { discA }, { barA }), Section(Poses[1], { discB }, { barB }) }
     , Sequence(Poses)
     , Pairs(1)
   {
-    Pairs[0] = itk::BuildPairCorrespondence(Sections[0], Sections[1], Discs(Sections[0]), Discs(Sections[1]),
+    Pairs[0] = itk::BuildPairCorrespondence(Sections[0],
+                                            Sections[1],
+                                            Discs(Sections[0]),
+                                            Discs(Sections[1]),
                                             itk::CorrespondenceFieldKind::PointCorrespondence);
   }
 
@@ -550,8 +558,8 @@ TEST(PointCorrespondence, RowsSkipOnlyWhatIsOutside)
   ASSERT_GT(pair.Pairs[0].Reach, 3.0);
   itk::InterpolationGuidance guidance;
   guidance.Correspondence = &pair.Pairs;
-  const itk::InterpolatedLabelFunction<unsigned char> function(&pair.Sequence, &pair.Sections, { 1 }, nullptr,
-                                                               guidance);
+  const itk::InterpolatedLabelFunction<unsigned char> function(
+    &pair.Sequence, &pair.Sections, { 1 }, nullptr, guidance);
   std::size_t inside = 0;
   for (double z = 0.5; z < 8.0; z += 0.5)
   {
@@ -575,15 +583,15 @@ TEST(PointCorrespondence, TheBandHoldsEveryPointThatCanBeInside)
   // The fields are filled only on the band, where a ray can be inside at some t; filled over
   // the whole of both sections instead, every point of the pair keeps its label and the sign
   // of its distance. A disc that moves 12 pixels and shrinks, and a bar that grows.
-  DiscAndBarPair pair({ 18, 20, 8 }, { 50, 5, 70, 12 }, { 30, 21, 5 }, { 46, 4, 76, 18 });
-  const auto &   poses = pair.Poses;
-  const auto &   sections = pair.Sections;
-  const auto &   sequence = pair.Sequence;
+  DiscAndBarPair                       pair({ 18, 20, 8 }, { 50, 5, 70, 12 }, { 30, 21, 5 }, { 46, 4, 76, 18 });
+  const auto &                         poses = pair.Poses;
+  const auto &                         sections = pair.Sections;
+  const auto &                         sequence = pair.Sequence;
   std::vector<itk::PairCorrespondence> banded = pair.Pairs;
   ASSERT_GT(banded[0].Reach, 3.0);
-  std::vector<itk::PairCorrespondence> whole = banded;
-  const itk::section_math::Vec3        direction = itk::section_math::Add(poses[0].Normal, poses[1].Normal);
-  const itk::ChamferMetric<2>          metric(Chamfer34, poses[0].Spacing);
+  std::vector<itk::PairCorrespondence>        whole = banded;
+  const itk::section_math::Vec3               direction = itk::section_math::Add(poses[0].Normal, poses[1].Normal);
+  const itk::ChamferMetric<2>                 metric(Chamfer34, poses[0].Spacing);
   const itk::correspondence_detail::BandBound everywhere{ 0.0, 1.0e9 };
   whole[0].OnA = itk::correspondence_detail::FillBandWithPointCorrespondence(
     poses[0], poses[1], direction, sections[0], sections[1], everywhere, banded[0].DiscsA, metric, 1.0);
@@ -613,10 +621,10 @@ TEST(PointCorrespondence, TheBandHoldsEveryPointThatCanBeInside)
   itk::InterpolationGuidance bandedGuidance, wholeGuidance;
   bandedGuidance.Correspondence = &banded;
   wholeGuidance.Correspondence = &whole;
-  const itk::InterpolatedLabelFunction<unsigned char> bandedFunction(&sequence, &sections, { 1 }, nullptr,
-                                                                     bandedGuidance);
-  const itk::InterpolatedLabelFunction<unsigned char> wholeFunction(&sequence, &sections, { 1 }, nullptr,
-                                                                    wholeGuidance);
+  const itk::InterpolatedLabelFunction<unsigned char> bandedFunction(
+    &sequence, &sections, { 1 }, nullptr, bandedGuidance);
+  const itk::InterpolatedLabelFunction<unsigned char> wholeFunction(
+    &sequence, &sections, { 1 }, nullptr, wholeGuidance);
   std::size_t inside = 0;
   for (double z = 0.25; z < 8.0; z += 0.25)
   {
@@ -639,7 +647,7 @@ TEST(PointCorrespondence, TheBandHoldsEveryPointThatCanBeInside)
 TEST(RegionAlignment, MatchesShiftedTubeSectionsButNotABranching)
 {
   // An ellipse moved by 22 pixels (a thin tube at 70 degrees): matched, translation 22.
-  const SectionPose pa = Pose(96, 40, 0.0), pb = Pose(96, 40, 8.0);
+  const SectionPose          pa = Pose(96, 40, 0.0), pb = Pose(96, 40, 8.0);
   std::vector<unsigned char> ma(96 * 40, 0), mb(96 * 40, 0), mc(96 * 40, 0);
   for (std::size_t j = 0; j < 40; ++j)
   {
@@ -713,8 +721,8 @@ TEST(DiscGuidedMethods, APointInsideBothSectionsStaysInside)
     std::size_t  lostWithout = 0, lostWith = 0;
     const double without = run(m, false, lostWithout);
     const double with = run(m, true, lostWith);
-    std::cout << m << ": Dice " << without << " -> " << with << " (shape-based " << shape << "), voxels inside both sections lost "
-              << lostWithout << " -> " << lostWith << std::endl;
+    std::cout << m << ": Dice " << without << " -> " << with << " (shape-based " << shape
+              << "), voxels inside both sections lost " << lostWithout << " -> " << lostWith << std::endl;
     EXPECT_GT(lostWithout, 500u) << m; // the failure the rule mends
     EXPECT_EQ(lostWith, 0u) << m;
     EXPECT_GT(with, without + 0.05) << m;
@@ -751,8 +759,8 @@ TEST(DiscGuidedMethods, TheDenseMapNeedsNoBandMargin)
         ASSERT_FALSE(filter->GetPairCorrespondences().empty());
       }
     }
-    const auto    n = outputs[0]->GetLargestPossibleRegion().GetNumberOfPixels();
-    std::size_t   differ = 0, inside = 0;
+    const auto  n = outputs[0]->GetLargestPossibleRegion().GetNumberOfPixels();
+    std::size_t differ = 0, inside = 0;
     for (std::size_t v = 0; v < n; ++v)
     {
       differ += outputs[0]->GetBufferPointer()[v] != outputs[1]->GetBufferPointer()[v];

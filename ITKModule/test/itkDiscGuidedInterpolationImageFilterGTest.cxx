@@ -51,8 +51,8 @@ ReferenceShapeBased(const LabelImage * sparse, const std::vector<itk::IndexValue
 {
   using Slice = itk::Image<unsigned char, 2>;
   using FloatSlice = itk::Image<float, 2>;
-  const auto size = sparse->GetLargestPossibleRegion().GetSize();
-  const auto sp = sparse->GetSpacing();
+  const auto                       size = sparse->GetLargestPossibleRegion().GetSize();
+  const auto                       sp = sparse->GetSpacing();
   std::vector<FloatSlice::Pointer> fields;
   for (const auto z : kept)
   {
@@ -95,7 +95,7 @@ ReferenceShapeBased(const LabelImage * sparse, const std::vector<itk::IndexValue
     {
       for (itk::IndexValueType i = 0; i < static_cast<itk::IndexValueType>(size[0]); ++i)
       {
-        const bool v = in->GetPixel({ { i, j } }) != 0;
+        const bool   v = in->GetPixel({ { i, j } }) != 0;
         const double d = v ? toOutside->GetOutput()->GetPixel({ { i, j } }) - half
                            : -(toInside->GetOutput()->GetPixel({ { i, j } }) - half);
         field->SetPixel({ { i, j } }, static_cast<float>(d));
@@ -144,7 +144,9 @@ MakeSparse(Shape shape, unsigned int n, unsigned int k, unsigned int axis = 2, d
 }
 
 void
-ExpectAnnotatedSlicesReproduced(const LabelImage * sparse, const LabelImage * result, unsigned int axis,
+ExpectAnnotatedSlicesReproduced(const LabelImage *                       sparse,
+                                const LabelImage *                       result,
+                                unsigned int                             axis,
                                 const std::vector<itk::IndexValueType> & kept)
 {
   itk::ImageRegionConstIteratorWithIndex<LabelImage> it(sparse, sparse->GetLargestPossibleRegion());
@@ -203,8 +205,10 @@ TEST(DiscGuidedInterpolationShapeBased, PhantomAccuracyAtEveryEighthSlice)
     double        dice;
     unsigned long components;
   };
-  for (const Case c : { Case{ Shape::Sphere, 0.985, 1 }, Case{ Shape::Ellipsoid, 0.95, 1 },
-                        Case{ Shape::YBranch, 0.93, 1 }, Case{ Shape::TorusStanding, 0.93, 1 } })
+  for (const Case c : { Case{ Shape::Sphere, 0.985, 1 },
+                        Case{ Shape::Ellipsoid, 0.95, 1 },
+                        Case{ Shape::YBranch, 0.93, 1 },
+                        Case{ Shape::TorusStanding, 0.93, 1 } })
   {
     const auto s = MakeSparse(c.shape, 96, 8);
     auto       result = Interpolate(s.sparse);
@@ -222,7 +226,7 @@ TEST(DiscGuidedInterpolationShapeBased, DetectsTheSliceAxis)
     const auto s = MakeSparse(Shape::Ellipsoid, 48, 4, axis);
     auto       filter = Filter::New();
     filter->SetMethod(Filter::MethodEnum::ShapeBased);
-    auto       result = Interpolate(s.sparse, -1, 0, filter);
+    auto result = Interpolate(s.sparse, -1, 0, filter);
     EXPECT_EQ(filter->GetUsedSliceAxis(), static_cast<int>(axis));
     EXPECT_EQ(filter->GetUsedSlices(), s.kept);
     const auto slab = dgi::evaluation::Slab(s.truth.GetPointer(), axis, s.kept.front(), s.kept.back());
@@ -240,7 +244,7 @@ TEST(DiscGuidedInterpolationShapeBased, MultiLabelFillsTheUnionWithoutGaps)
   {
     it.Set(it.Get() ? 1 : 0);
   }
-  auto unionResult = Interpolate(binary);
+  auto                                      unionResult = Interpolate(binary);
   itk::ImageRegionConstIterator<LabelImage> a(result, result->GetLargestPossibleRegion());
   itk::ImageRegionConstIterator<LabelImage> b(unionResult, unionResult->GetLargestPossibleRegion());
   for (; !a.IsAtEnd(); ++a, ++b)
@@ -320,7 +324,7 @@ TEST(DiscGuidedInterpolationShapeBased, UnselectedLabelsAreLeftUntouched)
   auto filter = Filter::New();
   filter->SetMethod(Filter::MethodEnum::ShapeBased);
   filter->SetLabels({ 2 });
-  auto result = Interpolate(input, 2, 0, filter);
+  auto                                      result = Interpolate(input, 2, 0, filter);
   itk::ImageRegionConstIterator<LabelImage> in(input, input->GetLargestPossibleRegion());
   itk::ImageRegionConstIterator<LabelImage> out(result, result->GetLargestPossibleRegion());
   for (; !in.IsAtEnd(); ++in, ++out)
@@ -344,7 +348,7 @@ TEST(DiscGuidedInterpolationShapeBased, SpacingAndDirectionAreHonoured)
   // 7.5 mm between annotated slices on a sphere of radius 19 mm: measured Dice 0.963.
   EXPECT_GE(dgi::evaluation::Compare(result.GetPointer(), truth.GetPointer(), 1, slab).Dice, 0.955);
   // A rotated direction matrix and a shifted origin change nothing in index space.
-  auto rotated = Copy(sparse);
+  auto                      rotated = Copy(sparse);
   LabelImage::DirectionType dir;
   const double              c = std::cos(0.4), sn = std::sin(0.4);
   dir[0][0] = c, dir[0][1] = -sn, dir[0][2] = 0;
@@ -354,7 +358,7 @@ TEST(DiscGuidedInterpolationShapeBased, SpacingAndDirectionAreHonoured)
   LabelImage::PointType origin;
   origin[0] = -12.5, origin[1] = 40.25, origin[2] = 3.0;
   rotated->SetOrigin(origin);
-  auto r2 = Interpolate(rotated);
+  auto                                      r2 = Interpolate(rotated);
   itk::ImageRegionConstIterator<LabelImage> a(result, result->GetLargestPossibleRegion());
   itk::ImageRegionConstIterator<LabelImage> b(r2, r2->GetLargestPossibleRegion());
   std::size_t                               differ = 0;
@@ -367,9 +371,9 @@ TEST(DiscGuidedInterpolationShapeBased, SpacingAndDirectionAreHonoured)
 
 TEST(DiscGuidedInterpolationShapeBased, DeterministicAcrossThreads)
 {
-  const auto s = MakeSparse(Shape::TwoBodiesTwoLabels, 48, 5);
-  auto       one = Interpolate(s.sparse, -1, 1);
-  auto       four = Interpolate(s.sparse, -1, 4);
+  const auto                                s = MakeSparse(Shape::TwoBodiesTwoLabels, 48, 5);
+  auto                                      one = Interpolate(s.sparse, -1, 1);
+  auto                                      four = Interpolate(s.sparse, -1, 4);
   itk::ImageRegionConstIterator<LabelImage> a(one, one->GetLargestPossibleRegion());
   itk::ImageRegionConstIterator<LabelImage> b(four, four->GetLargestPossibleRegion());
   for (; !a.IsAtEnd(); ++a, ++b)

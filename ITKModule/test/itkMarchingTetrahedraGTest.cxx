@@ -53,7 +53,7 @@ Extract(const LabelImage * truth, unsigned int k, bool regularise = true, double
   r.voxelVolume = sp[0] * sp[1] * sp[2];
   for (const auto l : labels)
   {
-    std::size_t n = 0;
+    std::size_t  n = 0;
     const auto * p = out->GetBufferPointer();
     for (std::size_t i = 0; i < out->GetBufferedRegion().GetNumberOfPixels(); ++i)
     {
@@ -153,9 +153,9 @@ TEST(Surfaces, RefinedCrossingsBringTheMeshVolumeNearerTheVoxels)
 
 TEST(Surfaces, RegularisationHalvesTrianglesAndImprovesAngles)
 {
-  const auto truth = dgi::phantom::Rasterise(Shape::YBranch, 96);
-  const auto regular = Extract(truth, 6, true);
-  const auto plain = Extract(truth, 6, false);
+  const auto   truth = dgi::phantom::Rasterise(Shape::YBranch, 96);
+  const auto   regular = Extract(truth, 6, true);
+  const auto   plain = Extract(truth, 6, false);
   const auto & a = regular.surfaces[0];
   const auto & b = plain.surfaces[0];
   ExpectClosedManifold(a, 2);
@@ -225,7 +225,8 @@ TEST(Surfaces, DeterministicAcrossThreadsWithTheDefaultMethod)
     images[run] = filter->GetOutput();
   }
   const std::size_t n = images[0]->GetBufferedRegion().GetNumberOfPixels();
-  EXPECT_TRUE(std::equal(images[0]->GetBufferPointer(), images[0]->GetBufferPointer() + n, images[1]->GetBufferPointer()));
+  EXPECT_TRUE(
+    std::equal(images[0]->GetBufferPointer(), images[0]->GetBufferPointer() + n, images[1]->GetBufferPointer()));
   ASSERT_EQ(meshes[0].size(), meshes[1].size());
   for (std::size_t l = 0; l < meshes[0].size(); ++l)
   {
@@ -245,9 +246,12 @@ TEST(Surfaces, SparseSamplingGivesTheMeshesOfSamplingEverywhere)
     unsigned int size, every;
     double       spacing;
   };
-  const Case cases[] = { { Shape::Sphere, 56, 6, 0.0 },         { Shape::TorusStanding, 56, 4, 0.0 },
-                         { Shape::TwoBodiesTwoLabels, 48, 4, 0.0 }, { Shape::ThinShell, 56, 4, 0.0 },
-                         { Shape::YBranch, 56, 8, 0.0 },        { Shape::Sphere, 56, 6, 2.5 },
+  const Case cases[] = { { Shape::Sphere, 56, 6, 0.0 },
+                         { Shape::TorusStanding, 56, 4, 0.0 },
+                         { Shape::TwoBodiesTwoLabels, 48, 4, 0.0 },
+                         { Shape::ThinShell, 56, 4, 0.0 },
+                         { Shape::YBranch, 56, 8, 0.0 },
+                         { Shape::Sphere, 56, 6, 2.5 },
                          { Shape::TwoLeaningTubes, 48, 8, 0.7 } };
   for (const auto & c : cases)
   {
@@ -269,8 +273,8 @@ TEST(Surfaces, SparseSamplingGivesTheMeshesOfSamplingEverywhere)
       evaluated[run] = filter->GetSurfaceEvaluatedPoints();
       points[run] = filter->GetSurfaceLatticePoints();
     }
-    SCOPED_TRACE("shape " + std::to_string(static_cast<int>(c.shape)) + " every " + std::to_string(c.every) + ", lattice " +
-                 std::to_string(c.spacing));
+    SCOPED_TRACE("shape " + std::to_string(static_cast<int>(c.shape)) + " every " + std::to_string(c.every) +
+                 ", lattice " + std::to_string(c.spacing));
     EXPECT_EQ(points[0], points[1]);
     EXPECT_EQ(evaluated[1], points[1]) << "sampling everywhere evaluates every point";
     // Blocks grow with the lattice cell (at least one cell and a voxel): on a 56-voxel grid a
@@ -336,8 +340,9 @@ TEST(Surfaces, RealMapsGiveClosedManifoldMeshes)
       EXPECT_EQ(t.MisorientedEdges, 0u);
       EXPECT_EQ(t.DegenerateTriangles, 0u);
       EXPECT_GT(mesh.Volume(), 0.0);
-      const auto   n = out->GetBufferedRegion().GetNumberOfPixels();
-      const auto   voxels = static_cast<double>(std::count(out->GetBufferPointer(), out->GetBufferPointer() + n, labels[l]));
+      const auto n = out->GetBufferedRegion().GetNumberOfPixels();
+      const auto voxels =
+        static_cast<double>(std::count(out->GetBufferPointer(), out->GetBufferPointer() + n, labels[l]));
       const double voxelVolume = voxels * sp[0] * sp[1] * sp[2];
       std::cout << c.file << " label " << static_cast<int>(labels[l]) << ": " << mesh.Triangles.size()
                 << " triangles, Euler " << t.EulerCharacteristic << ", mesh " << mesh.Volume() << " mm3, voxels "

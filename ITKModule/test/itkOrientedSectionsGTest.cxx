@@ -28,10 +28,12 @@ constexpr double Pi = 3.14159265358979323846;
 
 /** Dice of `label` between result and truth over the voxels where `inSpan` holds. */
 double
-DiceWhere(const LabelImage * result, const LabelImage * truth, unsigned char label,
+DiceWhere(const LabelImage *                        result,
+          const LabelImage *                        truth,
+          unsigned char                             label,
           const std::function<bool(const Vec3 &)> & inSpan)
 {
-  std::size_t both = 0, a = 0, b = 0;
+  std::size_t                                        both = 0, a = 0, b = 0;
   itk::ImageRegionConstIteratorWithIndex<LabelImage> it(truth, truth->GetLargestPossibleRegion());
   for (; !it.IsAtEnd(); ++it)
   {
@@ -51,8 +53,10 @@ DiceWhere(const LabelImage * result, const LabelImage * truth, unsigned char lab
 }
 
 LabelImage::Pointer
-InterpolateSections(const std::vector<LabelImage::Pointer> & sections, const LabelImage * reference,
-                    Filter::MethodEnum method = Filter::MethodEnum::DiscGuidedAligned, Filter * use = nullptr)
+InterpolateSections(const std::vector<LabelImage::Pointer> & sections,
+                    const LabelImage *                       reference,
+                    Filter::MethodEnum                       method = Filter::MethodEnum::DiscGuidedAligned,
+                    Filter *                                 use = nullptr)
 {
   Filter::Pointer filter = use ? Filter::Pointer(use) : Filter::New();
   filter->SetMethod(method);
@@ -84,8 +88,8 @@ struct FanCase
   bool
   InSpan(const Vec3 & x) const
   {
-    const Vec3 r{ { x[0] - AxisPoint[0], x[1] - AxisPoint[1], x[2] - AxisPoint[2] } };
-    const Vec3 w = dgi::sections::Cross(Axis, Zero);
+    const Vec3   r{ { x[0] - AxisPoint[0], x[1] - AxisPoint[1], x[2] - AxisPoint[2] } };
+    const Vec3   w = dgi::sections::Cross(Axis, Zero);
     const double along = r[0] * Zero[0] + r[1] * Zero[1] + r[2] * Zero[2];
     const double across = -(r[0] * w[0] + r[1] * w[1] + r[2] * w[2]);
     const double angle = std::atan2(across, along);
@@ -123,7 +127,8 @@ TEST(OrientedSections, FanOfTenPlanes)
       std::cout << "fan of 10, shape " << static_cast<int>(shape) << " method " << Filter::MethodToString(method)
                 << ": Dice " << dice << std::endl;
       // Plain shape-based may sit half a point lower.
-      EXPECT_GE(dice, method == Filter::MethodEnum::ShapeBased ? minimum - 0.005 : minimum) << "shape " << static_cast<int>(shape) << " " << Filter::MethodToString(method);
+      EXPECT_GE(dice, method == Filter::MethodEnum::ShapeBased ? minimum - 0.005 : minimum)
+        << "shape " << static_cast<int>(shape) << " " << Filter::MethodToString(method);
     }
   }
 }
@@ -133,7 +138,7 @@ Rotated30About_xThen_y(const Vec3 & v)
 {
   const double c = std::cos(Pi / 6.0), s = std::sin(Pi / 6.0);
   const Vec3   a{ { v[0], c * v[1] - s * v[2], s * v[1] + c * v[2] } }; // about x
-  return { c * a[0] + s * a[2], a[1], -s * a[0] + c * a[2] };          // about y
+  return { c * a[0] + s * a[2], a[1], -s * a[0] + c * a[2] };           // about y
 }
 
 // Parallel planes tilted 30 degrees about x and then about y (oblique to every image axis):
@@ -147,12 +152,13 @@ TEST(OrientedSections, TiltedParallelStackMatchesAxisAligned)
     double     dice[2];
     for (int tilted = 0; tilted < 2; ++tilted)
     {
-      const Vec3 normal = tilted ? Rotated30About_xThen_y({ { 0, 0, 1 } }) : Vec3{ { 0, 0, 1 } };
-      const auto planes = dgi::sections::ParallelStack(centre, normal, 6.0, 13, 130.0, 1.0);
-      const auto result = InterpolateSections(Cut(shape, 96, planes), truth);
+      const Vec3   normal = tilted ? Rotated30About_xThen_y({ { 0, 0, 1 } }) : Vec3{ { 0, 0, 1 } };
+      const auto   planes = dgi::sections::ParallelStack(centre, normal, 6.0, 13, 130.0, 1.0);
+      const auto   result = InterpolateSections(Cut(shape, 96, planes), truth);
       const double first = -36.0, last = 36.0; // heights of the outermost planes about the centre
       dice[tilted] = DiceWhere(result, truth, 1, [&](const Vec3 & x) {
-        const double h = (x[0] - centre[0]) * normal[0] + (x[1] - centre[1]) * normal[1] + (x[2] - centre[2]) * normal[2];
+        const double h =
+          (x[0] - centre[0]) * normal[0] + (x[1] - centre[1]) * normal[1] + (x[2] - centre[2]) * normal[2];
         return h >= first && h <= last;
       });
     }
@@ -188,14 +194,16 @@ TEST(OrientedSections, ParallelSectionsBitIdenticalToLabelMapPath)
 {
   for (const Shape shape : { Shape::YBranch, Shape::TwoBodiesTwoLabels, Shape::TwoLeaningTubes })
   {
-    const auto truth = dgi::phantom::Rasterise(shape, 64);
-    auto       sparse = dgi::phantom::DeepCopy(truth.GetPointer());
-    const auto slices = dgi::phantom::KeepEveryKthSlice(sparse.GetPointer(), 2, 6);
-    auto       sections = SlicesAsSections(sparse, 2, slices);
+    const auto   truth = dgi::phantom::Rasterise(shape, 64);
+    auto         sparse = dgi::phantom::DeepCopy(truth.GetPointer());
+    const auto   slices = dgi::phantom::KeepEveryKthSlice(sparse.GetPointer(), 2, 6);
+    auto         sections = SlicesAsSections(sparse, 2, slices);
     std::mt19937 random(7);
     std::shuffle(sections.begin(), sections.end(), random);
-    for (const auto method : { Filter::MethodEnum::ShapeBased, Filter::MethodEnum::CentroidGuided,
-                               Filter::MethodEnum::DiscGuided1999, Filter::MethodEnum::DiscGuided,
+    for (const auto method : { Filter::MethodEnum::ShapeBased,
+                               Filter::MethodEnum::CentroidGuided,
+                               Filter::MethodEnum::DiscGuided1999,
+                               Filter::MethodEnum::DiscGuided,
                                Filter::MethodEnum::DiscGuidedAligned })
     {
       auto map = Filter::New();
@@ -205,7 +213,8 @@ TEST(OrientedSections, ParallelSectionsBitIdenticalToLabelMapPath)
       map->Update();
       const auto fromSections = InterpolateSections(sections, sparse, method);
       const auto n = sparse->GetLargestPossibleRegion().GetNumberOfPixels();
-      EXPECT_TRUE(std::equal(map->GetOutput()->GetBufferPointer(), map->GetOutput()->GetBufferPointer() + n,
+      EXPECT_TRUE(std::equal(map->GetOutput()->GetBufferPointer(),
+                             map->GetOutput()->GetBufferPointer() + n,
                              fromSections->GetBufferPointer()))
         << "shape " << static_cast<int>(shape) << " method " << Filter::MethodToString(method);
     }
@@ -220,11 +229,11 @@ TEST(OrientedSections, MixedAxialAndSagittalSlicesOfOneMap)
   // 0.98 for its axial slices alone: a poor orientation still costs.)
   for (const Shape shape : { Shape::Ellipsoid })
   {
-    const auto truth = dgi::phantom::Rasterise(shape, 96);
+    const auto                             truth = dgi::phantom::Rasterise(shape, 96);
     const std::vector<itk::IndexValueType> axial{ 20, 32, 44, 56, 68, 80 };
     const std::vector<itk::IndexValueType> sagittal{ 24, 40, 56, 72 };
-    auto keep = [&](bool useAxial, bool useSagittal) {
-      auto sparse = dgi::phantom::DeepCopy(truth.GetPointer());
+    auto                                   keep = [&](bool useAxial, bool useSagittal) {
+      auto                                          sparse = dgi::phantom::DeepCopy(truth.GetPointer());
       itk::ImageRegionIteratorWithIndex<LabelImage> it(sparse, sparse->GetLargestPossibleRegion());
       for (; !it.IsAtEnd(); ++it)
       {
@@ -239,7 +248,7 @@ TEST(OrientedSections, MixedAxialAndSagittalSlicesOfOneMap)
       return sparse;
     };
     // Dice over the box that both orientations span.
-    auto inBox = [&](const Vec3 & x) { return x[2] >= 20 && x[2] <= 80 && x[0] >= 24 && x[0] <= 72; };
+    auto   inBox = [&](const Vec3 & x) { return x[2] >= 20 && x[2] <= 80 && x[0] >= 24 && x[0] <= 72; };
     double dice[3];
     for (int mode = 0; mode < 3; ++mode)
     {
@@ -272,7 +281,7 @@ TEST(OrientedSections, MixedAxialAndSagittalSlicesOfOneMap)
         EXPECT_TRUE(filter->GetUsedAxisSlices()[1].empty());
         // Every annotated voxel is reproduced.
         itk::ImageRegionConstIteratorWithIndex<LabelImage> it(sparse, sparse->GetLargestPossibleRegion());
-        std::size_t                                         wrong = 0;
+        std::size_t                                        wrong = 0;
         for (; !it.IsAtEnd(); ++it)
         {
           const auto & i = it.GetIndex();
@@ -289,8 +298,8 @@ TEST(OrientedSections, MixedAxialAndSagittalSlicesOfOneMap)
       }
       dice[mode] = DiceWhere(filter->GetOutput(), truth, 1, inBox);
     }
-    std::cout << "shape " << static_cast<int>(shape) << ": axial " << dice[0] << ", sagittal " << dice[1]
-              << ", both " << dice[2] << std::endl;
+    std::cout << "shape " << static_cast<int>(shape) << ": axial " << dice[0] << ", sagittal " << dice[1] << ", both "
+              << dice[2] << std::endl;
     EXPECT_GT(dice[2], dice[0]);
     EXPECT_GT(dice[2], dice[1]);
   }
@@ -309,7 +318,7 @@ TEST(OrientedSections, MixedOrientationsOfRealMapsBeatEitherAlone)
     double     dice[3];
     for (int mode = 0; mode < 3; ++mode)
     {
-      auto sparse = dgi::phantom::DeepCopy(truth.GetPointer());
+      auto                                          sparse = dgi::phantom::DeepCopy(truth.GetPointer());
       itk::ImageRegionIteratorWithIndex<LabelImage> it(sparse, sparse->GetLargestPossibleRegion());
       for (; !it.IsAtEnd(); ++it)
       {
@@ -323,7 +332,7 @@ TEST(OrientedSections, MixedOrientationsOfRealMapsBeatEitherAlone)
       filter->SetInput(sparse);
       filter->Update();
       EXPECT_EQ(filter->GetUsedSliceAxis(), mode == 0 ? 2 : mode == 1 ? 0 : -2) << name;
-      std::map<int, std::array<std::size_t, 3>> counts;
+      std::map<int, std::array<std::size_t, 3>>          counts;
       itk::ImageRegionConstIteratorWithIndex<LabelImage> t(truth, truth->GetLargestPossibleRegion());
       for (; !t.IsAtEnd(); ++t)
       {
@@ -338,7 +347,7 @@ TEST(OrientedSections, MixedOrientationsOfRealMapsBeatEitherAlone)
         counts[r][2] += r != 0;
         counts[a][0] += a != 0 && a == r;
       }
-      double sum = 0.0;
+      double      sum = 0.0;
       std::size_t labels = 0;
       for (const auto & c : counts)
       {
@@ -350,8 +359,8 @@ TEST(OrientedSections, MixedOrientationsOfRealMapsBeatEitherAlone)
       }
       dice[mode] = sum / labels;
     }
-    std::cout << name << ", every " << every << "th slice: axial " << dice[0] << ", sagittal " << dice[1]
-              << ", both " << dice[2] << std::endl;
+    std::cout << name << ", every " << every << "th slice: axial " << dice[0] << ", sagittal " << dice[1] << ", both "
+              << dice[2] << std::endl;
     // Measured: +3.9 and +0.47 points. The skull's margin was +0.73 until the maximal discs'
     // MaximumExternalRadiusRatio went from 2 to 1.5, which lifted its axial sections alone
     // from 0.8479 to 0.8505 and left the mixed result at 0.8552: the bound went from 0.5 to 0.4.
@@ -381,8 +390,8 @@ TEST(OrientedSections, SurfaceOfAFanIsClosedWithTheVoxelVolume)
   EXPECT_EQ(topology.DegenerateTriangles, 0u);
   EXPECT_EQ(topology.EulerCharacteristic, 2);
   const auto * out = filter->GetOutput();
-  const auto   voxels = std::count(out->GetBufferPointer(),
-                                 out->GetBufferPointer() + out->GetBufferedRegion().GetNumberOfPixels(), 1);
+  const auto   voxels =
+    std::count(out->GetBufferPointer(), out->GetBufferPointer() + out->GetBufferedRegion().GetNumberOfPixels(), 1);
   // The mesh also closes half a section beyond the outermost planes (the voxel map ends at them).
   EXPECT_NEAR(mesh.Volume(), static_cast<double>(voxels), 0.03 * voxels);
   std::cout << "fan surface: " << mesh.Triangles.size() << " triangles, volume " << mesh.Volume() << " mm^3 against "
@@ -396,8 +405,10 @@ TEST(OrientedSections, ClearErrors)
   const Vec3 centre{ { 23.5, 23.5, 23.5 } };
   const auto planes = dgi::sections::ParallelStack(centre, { { 0, 0, 1 } }, 6.0, 5, 60.0, 1.0);
   auto       sections = Cut(Shape::Sphere, 48, planes);
-  auto       expectError = [&](const std::vector<LabelImage::Pointer> & list, const LabelImage * reference,
-                         double spacing, const std::string & expected) {
+  auto       expectError = [&](const std::vector<LabelImage::Pointer> & list,
+                         const LabelImage *                       reference,
+                         double                                   spacing,
+                         const std::string &                      expected) {
     auto filter = Filter::New();
     for (const auto & s : list)
     {

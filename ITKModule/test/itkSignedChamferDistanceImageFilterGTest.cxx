@@ -114,7 +114,7 @@ RandomBlobs(unsigned int seed, const Image2::SizeType & size, const Image2::Spac
   std::uniform_real_distribution<double> u(0.0, 1.0);
   for (int b = 0; b < 4; ++b)
   {
-    const double cx = u(rng) * size[0], cy = u(rng) * size[1], r = 3.0 + u(rng) * 10.0;
+    const double                              cx = u(rng) * size[0], cy = u(rng) * size[1], r = 3.0 + u(rng) * 10.0;
     itk::ImageRegionIteratorWithIndex<Image2> it(image, image->GetLargestPossibleRegion());
     for (; !it.IsAtEnd(); ++it)
     {
@@ -153,7 +153,7 @@ TEST(SignedChamferDistance, ZeroLevelHalfwayBetweenPixels)
 {
   // A half-plane x >= 10 with spacing (0.5, 2): the nearest pixels on either side of the
   // boundary are half an x-step from it; three steps in: 2.5 steps.
-  auto image = MakeImage<Image2>({ { 20, 7 } }, Spacing(0.5, 2.0));
+  auto                                      image = MakeImage<Image2>({ { 20, 7 } }, Spacing(0.5, 2.0));
   itk::ImageRegionIteratorWithIndex<Image2> it(image, image->GetLargestPossibleRegion());
   for (; !it.IsAtEnd(); ++it)
   {
@@ -178,9 +178,9 @@ TEST(SignedChamferDistance, ExactSignRoundTrip)
   for (unsigned int seed = 0; seed < 5; ++seed)
   {
     // Random noise masks: every pixel's sign must come back, in 2-D and 3-D.
-    auto image2 = MakeImage<Image2>({ { 31, 17 } }, Spacing(0.7, 1.9));
-    auto image3 = MakeImage<Image3>({ { 13, 11, 9 } }, Spacing(1.0, 0.4, 3.0));
-    std::bernoulli_distribution coin(0.3 + 0.1 * seed);
+    auto                             image2 = MakeImage<Image2>({ { 31, 17 } }, Spacing(0.7, 1.9));
+    auto                             image3 = MakeImage<Image3>({ { 13, 11, 9 } }, Spacing(1.0, 0.4, 3.0));
+    std::bernoulli_distribution      coin(0.3 + 0.1 * seed);
     itk::ImageRegionIterator<Image2> i2(image2, image2->GetLargestPossibleRegion());
     for (; !i2.IsAtEnd(); ++i2)
     {
@@ -237,8 +237,8 @@ TEST(SignedChamferDistance, AnisotropicSpacingInPhysicalUnits)
 
 TEST(SignedChamferDistance, AnalyticDisc)
 {
-  const double R = 17.3;
-  auto         image = MakeImage<Image2>({ { 64, 64 } }, Spacing(0.5, 0.5));
+  const double                              R = 17.3;
+  auto                                      image = MakeImage<Image2>({ { 64, 64 } }, Spacing(0.5, 0.5));
   itk::ImageRegionIteratorWithIndex<Image2> it(image, image->GetLargestPossibleRegion());
   for (; !it.IsAtEnd(); ++it)
   {
@@ -264,8 +264,8 @@ TEST(SignedChamferDistance, AnalyticDisc)
 
 TEST(SignedChamferDistance, AnalyticSphereAndMaurer3D)
 {
-  const double R = 11.0;
-  auto         image = MakeImage<Image3>({ { 32, 30, 28 } }, Spacing(1.0, 1.0, 1.0));
+  const double                              R = 11.0;
+  auto                                      image = MakeImage<Image3>({ { 32, 30, 28 } }, Spacing(1.0, 1.0, 1.0));
   itk::ImageRegionIteratorWithIndex<Image3> it(image, image->GetLargestPossibleRegion());
   for (; !it.IsAtEnd(); ++it)
   {
@@ -284,8 +284,7 @@ TEST(SignedChamferDistance, AnalyticSphereAndMaurer3D)
   for (it.GoToBegin(); !it.IsAtEnd(); ++it)
   {
     const auto   i = it.GetIndex();
-    const double exact =
-      R - std::sqrt(std::pow(i[0] - 15.4, 2) + std::pow(i[1] - 14.6, 2) + std::pow(i[2] - 13.8, 2));
+    const double exact = R - std::sqrt(std::pow(i[0] - 15.4, 2) + std::pow(i[1] - 14.6, 2) + std::pow(i[2] - 13.8, 2));
     const double v = d->GetPixel(i);
     ASSERT_EQ(v > 0, it.Get() != 0);
     ASSERT_GE(std::abs(v), std::abs(exact) * (1 + bound345.low) - tol) << i;
@@ -299,7 +298,7 @@ TEST(SignedChamferDistance, AnalyticSphereAndMaurer3D)
 
 TEST(SignedChamferDistance, SliceWiseEqualsEach2DSlice)
 {
-  auto image = MakeImage<Image3>({ { 21, 19, 6 } }, Spacing(0.9, 1.1, 4.0));
+  auto                             image = MakeImage<Image3>({ { 21, 19, 6 } }, Spacing(0.9, 1.1, 4.0));
   std::mt19937                     rng(3);
   std::bernoulli_distribution      coin(0.4);
   itk::ImageRegionIterator<Image3> it(image, image->GetLargestPossibleRegion());
@@ -321,8 +320,7 @@ TEST(SignedChamferDistance, SliceWiseEqualsEach2DSlice)
     const unsigned a = axis == 0 ? 1 : 0, b = axis == 2 ? 1 : 2;
     for (itk::IndexValueType s = 0; s < static_cast<itk::IndexValueType>(size[axis]); ++s)
     {
-      auto slice = MakeImage<Image2>({ { size[a], size[b] } },
-                                     Spacing(image->GetSpacing()[a], image->GetSpacing()[b]));
+      auto slice = MakeImage<Image2>({ { size[a], size[b] } }, Spacing(image->GetSpacing()[a], image->GetSpacing()[b]));
       for (itk::IndexValueType j = 0; j < static_cast<itk::IndexValueType>(size[b]); ++j)
       {
         for (itk::IndexValueType i = 0; i < static_cast<itk::IndexValueType>(size[a]); ++i)

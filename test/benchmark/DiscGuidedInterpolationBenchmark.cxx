@@ -140,8 +140,14 @@ struct RunRequest
     {
       slices.push_back(std::to_string(s));
     }
-    return Join({ Method, std::to_string(Axis), std::to_string(Threads), std::to_string(TimeoutSeconds), Sparse,
-                  Result, Status, Join(slices, ",") },
+    return Join({ Method,
+                  std::to_string(Axis),
+                  std::to_string(Threads),
+                  std::to_string(TimeoutSeconds),
+                  Sparse,
+                  Result,
+                  Status,
+                  Join(slices, ",") },
                 "\t");
   }
 
@@ -273,10 +279,10 @@ WriteAll(int fd, const std::string & text)
 [[noreturn]] void
 Serve(int requests, int replies)
 {
-  FILE *   in = fdopen(requests, "r");
-  char *   line = nullptr;
-  size_t   capacity = 0;
-  ssize_t  length = 0;
+  FILE *  in = fdopen(requests, "r");
+  char *  line = nullptr;
+  size_t  capacity = 0;
+  ssize_t length = 0;
   while (in && (length = getline(&line, &capacity, in)) > 0)
   {
     std::string text(line, static_cast<std::size_t>(length));
@@ -303,8 +309,7 @@ Serve(int requests, int replies)
       struct rusage usage;
       std::memset(&usage, 0, sizeof(usage));
       while (wait4(pid, &wstatus, 0, &usage) < 0 && errno == EINTR)
-      {
-      }
+      {}
       if (WIFSIGNALED(wstatus))
       {
         reply << "signal " << WTERMSIG(wstatus) << ' ' << usage.ru_maxrss << '\n';
@@ -375,8 +380,7 @@ public:
     }
     int wstatus = 0;
     while (waitpid(m_Pid, &wstatus, 0) < 0 && errno == EINTR)
-    {
-    }
+    {}
   }
 
   Runner(const Runner &) = delete;
@@ -548,11 +552,11 @@ private:
 
 struct Case
 {
-  std::string           Name;
-  bool                  IsPhantom = false;
-  dgi::phantom::Shape   Shape = dgi::phantom::Shape::Sphere;
-  unsigned int          Size = 0;
-  dgi::ImageHeader      Header; // maps
+  std::string         Name;
+  bool                IsPhantom = false;
+  dgi::phantom::Shape Shape = dgi::phantom::Shape::Sphere;
+  unsigned int        Size = 0;
+  dgi::ImageHeader    Header; // maps
 };
 
 /** The truth of a case as int labels, with the labels of a map below `minVoxels` removed. */
@@ -574,9 +578,9 @@ LoadTruth(const Case & c, long long minVoxels, std::vector<int> & labels)
   {
     truth = dgi::tools::ReadTruth(c.Header);
   }
-  const std::size_t         n = truth->GetBufferedRegion().GetNumberOfPixels();
-  int *                     t = truth->GetBufferPointer();
-  std::map<int, long long>  counts;
+  const std::size_t        n = truth->GetBufferedRegion().GetNumberOfPixels();
+  int *                    t = truth->GetBufferPointer();
+  std::map<int, long long> counts;
   for (std::size_t i = 0; i < n; ++i)
   {
     if (t[i] != 0)
@@ -713,13 +717,15 @@ Crop(const std::map<int, Box> & truthBoxes, const std::map<int, Box> & resultBox
 const std::vector<std::string> &
 Header()
 {
-  static const std::vector<std::string> header = { "case",   "k",           "method",     "label",   "kept",
-                                                   "dice",   "hd95_mm",     "vol_err_pct", "components",
-                                                   "seconds", "peak_mib", "error" };
+  static const std::vector<std::string> header = { "case",       "k",       "method",   "label",
+                                                   "kept",       "dice",    "hd95_mm",  "vol_err_pct",
+                                                   "components", "seconds", "peak_mib", "error" };
   return header;
 }
 
-const std::vector<bool> LeftAligned = { true, false, true, true, false, false, false, false, false, false, false, true };
+const std::vector<bool> LeftAligned = {
+  true, false, true, true, false, false, false, false, false, false, false, true
+};
 
 struct Table
 {
@@ -756,8 +762,8 @@ ParsePositiveList(const std::string & text, const std::string & option, long lon
   {
     if (v < minimum || v > 100000)
     {
-      throw dgi::InputError(option + ": each value must be between " + std::to_string(minimum) +
-                            " and 100000; got " + std::to_string(v));
+      throw dgi::InputError(option + ": each value must be between " + std::to_string(minimum) + " and 100000; got " +
+                            std::to_string(v));
     }
     if (std::find(values.begin(), values.end(), static_cast<int>(v)) == values.end())
     {
@@ -873,47 +879,85 @@ Run(int argc, char * argv[])
     ' ',
     "0.1.0");
   cmd.setExceptionHandling(false);
-  TCLAP::ValueArg<std::string> phantomsArg("", "phantoms",
-                                           "Comma-separated phantoms, or none (default: all: " +
-                                             std::string(DefaultPhantoms) + ").",
-                                           false, DefaultPhantoms, "p,..", cmd);
-  TCLAP::ValueArg<std::string> sizesArg(
-    "", "sizes", "Comma-separated phantom sizes in voxels along each axis (default 160,256).", false, "160,256", "N,..",
+  TCLAP::ValueArg<std::string> phantomsArg(
+    "",
+    "phantoms",
+    "Comma-separated phantoms, or none (default: all: " + std::string(DefaultPhantoms) + ").",
+    false,
+    DefaultPhantoms,
+    "p,..",
     cmd);
-  TCLAP::ValueArg<std::string> mapsArg("", "maps",
+  TCLAP::ValueArg<std::string> sizesArg("",
+                                        "sizes",
+                                        "Comma-separated phantom sizes in voxels along each axis (default 160,256).",
+                                        false,
+                                        "160,256",
+                                        "N,..",
+                                        cmd);
+  TCLAP::ValueArg<std::string> mapsArg("",
+                                       "maps",
                                        "Comma-separated label maps (NRRD, NIfTI, MetaImage); a folder means every "
                                        ".nii.gz, .nrrd, .nii and .mha file in it, recursively (default none).",
-                                       false, "none", "FILE|DIR,..", cmd);
-  TCLAP::ValueArg<std::string> ksArg("", "ks", "Comma-separated k: keep every k-th slice (k >= 2; default 2,3,4,5,6,7,8).",
-                                     false, "2,3,4,5,6,7,8", "k,..", cmd);
-  TCLAP::ValueArg<std::string> methodsArg("", "methods",
-                                          "Comma-separated methods (default all: " +
-                                            Join(dgi::tools::MethodNames(), ",") + ").",
-                                          false, Join(dgi::tools::MethodNames(), ","), "m,..", cmd);
+                                       false,
+                                       "none",
+                                       "FILE|DIR,..",
+                                       cmd);
+  TCLAP::ValueArg<std::string> ksArg("",
+                                     "ks",
+                                     "Comma-separated k: keep every k-th slice (k >= 2; default 2,3,4,5,6,7,8).",
+                                     false,
+                                     "2,3,4,5,6,7,8",
+                                     "k,..",
+                                     cmd);
+  TCLAP::ValueArg<std::string> methodsArg(
+    "",
+    "methods",
+    "Comma-separated methods (default all: " + Join(dgi::tools::MethodNames(), ",") + ").",
+    false,
+    Join(dgi::tools::MethodNames(), ","),
+    "m,..",
+    cmd);
   TCLAP::ValueArg<int> axisArg("", "axis", "Axis of the kept slices: 0, 1 or 2 (default 2).", false, 2, "A", cmd);
-  TCLAP::ValueArg<int> threadsArg("", "threads", "Threads of the filter and of the measures (default 2).", false, 2,
-                                  "N", cmd);
-  TCLAP::SwitchArg     perLabelArg("", "per-label", "Also print one row per label of multi-label cases.", cmd);
+  TCLAP::ValueArg<int> threadsArg(
+    "", "threads", "Threads of the filter and of the measures (default 2).", false, 2, "N", cmd);
+  TCLAP::SwitchArg           perLabelArg("", "per-label", "Also print one row per label of multi-label cases.", cmd);
   TCLAP::ValueArg<long long> minVoxelsArg(
-    "", "min-voxels",
+    "",
+    "min-voxels",
     "Remove the labels of a label map with fewer voxels than this from its truth first (stray voxels; default 500, 0 "
     "keeps all). Phantoms are kept whole.",
-    false, 500, "N", cmd);
-  TCLAP::ValueArg<int> timeoutArg("", "timeout",
+    false,
+    500,
+    "N",
+    cmd);
+  TCLAP::ValueArg<int>         timeoutArg("",
+                                  "timeout",
                                   "Stop an interpolation after this many seconds; its row says so (default 0: no "
-                                  "limit).",
-                                  false, 0, "S", cmd);
-  TCLAP::ValueArg<int>    runsArg("", "runs",
-                                  "Run an interpolation up to this many times (each in a fresh process) while its runs "
-                                  "so far took less than --run-budget seconds; seconds is their median (default 5; 1: "
-                                  "one run).",
-                                  false, 5, "N", cmd);
-  TCLAP::ValueArg<double> runBudgetArg("", "run-budget",
+                                          "limit).",
+                                  false,
+                                  0,
+                                  "S",
+                                  cmd);
+  TCLAP::ValueArg<int>         runsArg("",
+                               "runs",
+                               "Run an interpolation up to this many times (each in a fresh process) while its runs "
+                                       "so far took less than --run-budget seconds; seconds is their median (default 5; 1: "
+                                       "one run).",
+                               false,
+                               5,
+                               "N",
+                               cmd);
+  TCLAP::ValueArg<double>      runBudgetArg("",
+                                       "run-budget",
                                        "Seconds of runs after which an interpolation is not run again (default 1).",
-                                       false, 1.0, "S", cmd);
-  TCLAP::ValueArg<std::string> tsvArg("", "tsv", "Also write the table, tab-separated with a header line, to FILE.",
-                                      false, "", "FILE", cmd);
-  TCLAP::SwitchArg quickArg("", "quick",
+                                       false,
+                                       1.0,
+                                       "S",
+                                       cmd);
+  TCLAP::ValueArg<std::string> tsvArg(
+    "", "tsv", "Also write the table, tab-separated with a header line, to FILE.", false, "", "FILE", cmd);
+  TCLAP::SwitchArg quickArg("",
+                            "quick",
                             "Smoke run: phantoms " + std::string(QuickPhantoms) +
                               " at size 64 and k = 4 (options given explicitly still apply).",
                             cmd);
@@ -948,7 +992,8 @@ Run(int argc, char * argv[])
       }
     }
   }
-  const auto sizes = ParsePositiveList(sizesArg.isSet() ? sizesArg.getValue() : (quick ? "64" : "160,256"), "--sizes", 8);
+  const auto sizes =
+    ParsePositiveList(sizesArg.isSet() ? sizesArg.getValue() : (quick ? "64" : "160,256"), "--sizes", 8);
   const auto ks = ParsePositiveList(ksArg.isSet() ? ksArg.getValue() : (quick ? "4" : "2,3,4,5,6,7,8"), "--ks", 2);
   std::vector<std::string> methods;
   for (const auto & name : SplitList(methodsArg.getValue()))
@@ -956,8 +1001,8 @@ Run(int argc, char * argv[])
     MethodEnum method;
     if (!FilterType::MethodFromString(name, method))
     {
-      throw dgi::InputError("unknown method '" + name + "' in --methods; valid methods: " +
-                            Join(dgi::tools::MethodNames(), ", "));
+      throw dgi::InputError("unknown method '" + name +
+                            "' in --methods; valid methods: " + Join(dgi::tools::MethodNames(), ", "));
     }
     if (std::find(methods.begin(), methods.end(), name) == methods.end())
     {
@@ -1070,8 +1115,11 @@ Run(int argc, char * argv[])
   const std::size_t total = cases.size() * ks.size() * methods.size();
   std::size_t       done = 0;
   const bool        perLabel = perLabelArg.getValue();
-  auto              row = [](const std::string & name, const std::string & k, const std::string & method,
-                const std::string & label, const std::string & kept) {
+  auto              row = [](const std::string & name,
+                const std::string & k,
+                const std::string & method,
+                const std::string & label,
+                const std::string & kept) {
     std::vector<std::string> cells(Header().size(), "-");
     cells[0] = name;
     cells[1] = k;
@@ -1111,8 +1159,8 @@ Run(int argc, char * argv[])
       if (sparse.Kept.size() < 2)
       {
         auto cells = row(c.Name, std::to_string(k), "-", "-", std::to_string(sparse.Kept.size()));
-        cells.back() = "skipped: " + std::to_string(sparse.Kept.size()) +
-                       " kept slice(s) hold a label; interpolation needs two";
+        cells.back() =
+          "skipped: " + std::to_string(sparse.Kept.size()) + " kept slice(s) hold a label; interpolation needs two";
         table.Rows.push_back(cells);
         done += methods.size();
         std::cerr << ToolName << ": " << c.Name << " k=" << k << ": " << cells.back() << std::endl;

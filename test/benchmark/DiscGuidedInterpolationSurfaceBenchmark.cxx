@@ -142,9 +142,9 @@ ShareAsVtkImage(const LabelImage * image)
       }
     }
   }
-  const auto region = image->GetBufferedRegion();
-  const auto size = region.GetSize();
-  const auto spacing = image->GetSpacing();
+  const auto            region = image->GetBufferedRegion();
+  const auto            size = region.GetSize();
+  const auto            spacing = image->GetSpacing();
   LabelImage::PointType origin;
   image->TransformIndexToPhysicalPoint(region.GetIndex(), origin); // the buffer's first voxel
   auto vtkImage = vtkSmartPointer<vtkImageData>::New();
@@ -155,7 +155,8 @@ ShareAsVtkImage(const LabelImage * image)
   scalars->SetNumberOfComponents(1);
   scalars->SetName("labels");
   scalars->SetArray(const_cast<unsigned char *>(image->GetBufferPointer()),
-                    static_cast<vtkIdType>(region.GetNumberOfPixels()), 1 /* save: ITK owns the buffer */);
+                    static_cast<vtkIdType>(region.GetNumberOfPixels()),
+                    1 /* save: ITK owns the buffer */);
   vtkImage->GetPointData()->SetScalars(scalars);
   return vtkImage;
 }
@@ -263,10 +264,10 @@ Measure(const itk::TriangleMesh & mesh, double voxelVolume, double seconds)
   std::sort(angles.begin(), angles.end());
   r.AngleP5 = Percentile(angles, 5.0);
   r.AngleP50 = Percentile(angles, 50.0);
-  r.FractionBelow10 = angles.empty() ? std::numeric_limits<double>::quiet_NaN()
-                                     : static_cast<double>(std::lower_bound(angles.begin(), angles.end(), 10.0) -
-                                                           angles.begin()) /
-                                         static_cast<double>(angles.size());
+  r.FractionBelow10 = angles.empty()
+                        ? std::numeric_limits<double>::quiet_NaN()
+                        : static_cast<double>(std::lower_bound(angles.begin(), angles.end(), 10.0) - angles.begin()) /
+                            static_cast<double>(angles.size());
   r.Seconds = seconds;
   return r;
 }
@@ -290,8 +291,14 @@ RunFilter(const LabelImage * sparse, Filter::MethodEnum method, double surfaceSp
 
 /** Runs one case; appends its rows. */
 void
-RunCase(const std::string & name, dgi::phantom::Shape shape, int size, int every, Filter::MethodEnum method,
-        double surfaceSpacingOption, int threads, std::vector<Row> & rows)
+RunCase(const std::string & name,
+        dgi::phantom::Shape shape,
+        int                 size,
+        int                 every,
+        Filter::MethodEnum  method,
+        double              surfaceSpacingOption,
+        int                 threads,
+        std::vector<Row> &  rows)
 {
   const double voxelSpacing = 1.0;
   auto         sparse = dgi::phantom::Rasterise(shape, static_cast<unsigned int>(size), voxelSpacing);
@@ -302,8 +309,8 @@ RunCase(const std::string & name, dgi::phantom::Shape shape, int size, int every
   }
   const double surfaceSpacing = surfaceSpacingOption > 0.0 ? surfaceSpacingOption : voxelSpacing;
 
-  const auto regularised = RunFilter(sparse, method, surfaceSpacing, true, threads);
-  const auto plain = RunFilter(sparse, method, surfaceSpacing, false, threads);
+  const auto         regularised = RunFilter(sparse, method, surfaceSpacing, true, threads);
+  const auto         plain = RunFilter(sparse, method, surfaceSpacing, false, threads);
   const LabelImage * dense = regularised->GetOutput();
   const std::size_t  voxels = dense->GetBufferedRegion().GetNumberOfPixels();
   if (std::memcmp(dense->GetBufferPointer(), plain->GetOutput()->GetBufferPointer(), voxels) != 0)
@@ -325,9 +332,9 @@ RunCase(const std::string & name, dgi::phantom::Shape shape, int size, int every
   const auto vtkImage = ShareAsVtkImage(dense);
   for (std::size_t l = 0; l < labels.size(); ++l)
   {
-    const auto label = labels[l];
-    const auto count = static_cast<std::size_t>(
-      std::count(dense->GetBufferPointer(), dense->GetBufferPointer() + voxels, static_cast<LabelImage::PixelType>(label)));
+    const auto   label = labels[l];
+    const auto   count = static_cast<std::size_t>(std::count(
+      dense->GetBufferPointer(), dense->GetBufferPointer() + voxels, static_cast<LabelImage::PixelType>(label)));
     const double labelVolume = static_cast<double>(count) * voxelVolume;
 
     auto add = [&](Row row, const std::string & extractor) {
@@ -375,7 +382,7 @@ PrintTable(std::ostream & out, const std::vector<Row> & rows)
     for (std::size_t c = 0; c < line.size(); ++c)
     {
       // Text columns left-aligned, numbers right-aligned.
-      const bool left = c == 0 || c == 3 || c == 8;
+      const bool        left = c == 0 || c == 3 || c == 8;
       const std::string pad(width[c] - line[c].size(), ' ');
       text += (c ? "  " : "") + (left ? line[c] + pad : pad + line[c]);
     }
@@ -416,23 +423,32 @@ Run(int argc, char * argv[])
                      ' ',
                      "0.1.0");
   cmd.setExceptionHandling(false);
-  TCLAP::ValueArg<std::string> phantomsArg("", "phantoms",
+  TCLAP::ValueArg<std::string> phantomsArg("",
+                                           "phantoms",
                                            "Phantoms, comma-separated (default sphere,torus-lying,torus-standing,"
                                            "y-branch,ellipsoid). Known: " +
                                              PhantomNames() + ".",
-                                           false, "sphere,torus-lying,torus-standing,y-branch,ellipsoid", "LIST", cmd);
-  TCLAP::ValueArg<std::string> sizesArg("", "sizes", "Phantom sizes in voxels, comma-separated (default 128,256).",
-                                        false, "128,256", "LIST", cmd);
+                                           false,
+                                           "sphere,torus-lying,torus-standing,y-branch,ellipsoid",
+                                           "LIST",
+                                           cmd);
+  TCLAP::ValueArg<std::string> sizesArg(
+    "", "sizes", "Phantom sizes in voxels, comma-separated (default 128,256).", false, "128,256", "LIST", cmd);
   TCLAP::ValueArg<int> everyArg("", "every", "Keep every K-th slice along axis 2 (default 8).", false, 8, "K", cmd);
-  TCLAP::ValueArg<std::string> methodArg("", "method", "Interpolation method (default: the filter's default).", false,
-                                         "", "NAME", cmd);
-  TCLAP::ValueArg<double>      spacingArg("", "surface-spacing",
-                                     "BCC lattice cell size in mm for both filter runs (default: the voxel spacing, 1).",
-                                     false, 0.0, "MM", cmd);
-  TCLAP::ValueArg<int>         threadsArg("", "threads", "Threads of ITK and of VTK's SMP tools (default 2).", false, 2,
-                                  "N", cmd);
-  TCLAP::ValueArg<std::string> tsvArg("", "tsv", "Also write the table as tab-separated values.", false, "", "FILE",
-                                      cmd);
+  TCLAP::ValueArg<std::string> methodArg(
+    "", "method", "Interpolation method (default: the filter's default).", false, "", "NAME", cmd);
+  TCLAP::ValueArg<double> spacingArg(
+    "",
+    "surface-spacing",
+    "BCC lattice cell size in mm for both filter runs (default: the voxel spacing, 1).",
+    false,
+    0.0,
+    "MM",
+    cmd);
+  TCLAP::ValueArg<int> threadsArg(
+    "", "threads", "Threads of ITK and of VTK's SMP tools (default 2).", false, 2, "N", cmd);
+  TCLAP::ValueArg<std::string> tsvArg(
+    "", "tsv", "Also write the table as tab-separated values.", false, "", "FILE", cmd);
   TCLAP::SwitchArg quickArg("", "quick", "Smoke run: the first phantom of --phantoms only, at size 48.", cmd);
   cmd.parse(argc, argv);
 

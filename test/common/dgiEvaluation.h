@@ -76,8 +76,8 @@ VolumeErrorPercent(const MaskImage * result, const MaskImage * truth)
 inline std::vector<MaskImage::IndexType>
 BoundaryVoxels(const MaskImage * mask)
 {
-  std::vector<MaskImage::IndexType>                  boundary;
-  const auto                                         region = mask->GetBufferedRegion();
+  std::vector<MaskImage::IndexType>                 boundary;
+  const auto                                        region = mask->GetBufferedRegion();
   itk::ImageRegionConstIteratorWithIndex<MaskImage> it(mask, region);
   for (; !it.IsAtEnd(); ++it)
   {
@@ -168,7 +168,10 @@ struct Scores
 
 template <typename TImage>
 Scores
-Compare(const TImage * result, const TImage * truth, typename TImage::PixelType label, const itk::ImageRegion<3> & region)
+Compare(const TImage *              result,
+        const TImage *              truth,
+        typename TImage::PixelType  label,
+        const itk::ImageRegion<3> & region)
 {
   const auto r = LabelMask(result, label, region);
   const auto t = LabelMask(truth, label, region);

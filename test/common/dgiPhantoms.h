@@ -25,10 +25,10 @@ enum class Shape
 {
   Sphere,
   Ellipsoid,
-  TorusLying,    // axis along z: every axial slice an annulus
-  TorusStanding, // axis along x: axial slices go 1 -> 2 -> 1 regions
-  YBranch,       // trunk along z splitting into two branches
-  TwoBodies,     // two bodies overlapping in projection along z, a gap between them, one label
+  TorusLying,         // axis along z: every axial slice an annulus
+  TorusStanding,      // axis along x: axial slices go 1 -> 2 -> 1 regions
+  YBranch,            // trunk along z splitting into two branches
+  TwoBodies,          // two bodies overlapping in projection along z, a gap between them, one label
   TwoBodiesTwoLabels, // two touching bodies, labels 1 and 2
   ThinTiltedTube,     // tube of radius `TubeRadiusVoxels`, tilted `TiltDegrees` from z towards x
   ThinShell,          // spherical shell `ShellVoxels` thick
@@ -100,8 +100,7 @@ LabelAt(Shape shape, const Vec3 & u, double voxel, const Parameters & p)
   {
     case Shape::Sphere:
       return x * x + y * y + z * z <= 0.75 * 0.75;
-    case Shape::Ellipsoid:
-    {
+    case Shape::Ellipsoid: {
       const double c = std::cos(M_PI / 6), s = std::sin(M_PI / 6);
       const double xr = c * x + s * y, yr = -s * x + c * y;
       return std::pow(xr / 0.8, 2) + std::pow(yr / 0.45, 2) + std::pow(z / 0.65, 2) <= 1.0;
@@ -123,23 +122,20 @@ LabelAt(Shape shape, const Vec3 & u, double voxel, const Parameters & p)
         return 2;
       }
       return x * x + y * y + std::pow(z + 0.3, 2) <= 0.35 * 0.35 ? 1 : 0;
-    case Shape::ThinTiltedTube:
-    {
+    case Shape::ThinTiltedTube: {
       // A capsule (rounded ends) whose axis runs through the centre, ending inside the grid.
       const double t = p.TiltDegrees * M_PI / 180.0;
       const Vec3   axis{ 0.8 * std::sin(t), 0.0, 0.8 * std::cos(t) };
       const Vec3   a{ -axis[0], -axis[1], -axis[2] };
       return SegmentDistance(u, a, axis) <= p.TubeRadiusVoxels * voxel;
     }
-    case Shape::ThinShell:
-    {
+    case Shape::ThinShell: {
       const double r = std::sqrt(x * x + y * y + z * z);
       return r <= 0.7 && r >= 0.7 - p.ShellVoxels * voxel;
     }
     case Shape::ShiftedCylinder:
       return std::abs(z) <= 0.7 && std::pow(x - 0.4 * z, 2) + y * y <= 0.3 * 0.3;
-    case Shape::TwoLeaningTubes:
-    {
+    case Shape::TwoLeaningTubes: {
       if (std::abs(z) > 0.7)
       {
         return 0;
@@ -155,13 +151,15 @@ LabelAt(Shape shape, const Vec3 & u, double voxel, const Parameters & p)
 
 /** Rasterises a phantom on a grid of `size` voxels of `spacing` mm (voxel centres sampled). */
 inline LabelImage::Pointer
-Rasterise(Shape shape, const std::array<unsigned int, 3> & size, const std::array<double, 3> & spacing,
-          const Parameters & parameters = Parameters())
+Rasterise(Shape                               shape,
+          const std::array<unsigned int, 3> & size,
+          const std::array<double, 3> &       spacing,
+          const Parameters &                  parameters = Parameters())
 {
-  auto                 image = LabelImage::New();
-  LabelImage::SizeType s;
+  auto                    image = LabelImage::New();
+  LabelImage::SizeType    s;
   LabelImage::SpacingType sp;
-  double               half = std::numeric_limits<double>::max();
+  double                  half = std::numeric_limits<double>::max();
   for (unsigned int d = 0; d < 3; ++d)
   {
     s[d] = size[d];
@@ -171,7 +169,7 @@ Rasterise(Shape shape, const std::array<unsigned int, 3> & size, const std::arra
   image->SetRegions(s);
   image->SetSpacing(sp);
   image->Allocate(true);
-  const double voxel = *std::min_element(spacing.begin(), spacing.end()) / half;
+  const double                                  voxel = *std::min_element(spacing.begin(), spacing.end()) / half;
   itk::ImageRegionIteratorWithIndex<LabelImage> it(image, image->GetLargestPossibleRegion());
   for (; !it.IsAtEnd(); ++it)
   {
@@ -210,9 +208,9 @@ std::vector<itk::IndexValueType>
 KeepEveryKthSlice(TImage * image, unsigned int axis, unsigned int k, itk::IndexValueType first = -1)
 {
   using PixelType = typename TImage::PixelType;
-  const auto region = image->GetLargestPossibleRegion();
-  const auto n = static_cast<itk::IndexValueType>(region.GetSize()[axis]);
-  std::vector<char> occupied(n, 0);
+  const auto                                region = image->GetLargestPossibleRegion();
+  const auto                                n = static_cast<itk::IndexValueType>(region.GetSize()[axis]);
+  std::vector<char>                         occupied(n, 0);
   itk::ImageRegionIteratorWithIndex<TImage> it(image, region);
   for (; !it.IsAtEnd(); ++it)
   {

@@ -56,9 +56,9 @@ CutSection(const TImage * map, const PlaneGrid & plane)
   spacing[1] = plane.Spacing;
   spacing[2] = plane.Thickness;
   section->SetSpacing(spacing);
-  typename TImage::PointType origin;
+  typename TImage::PointType     origin;
   typename TImage::DirectionType direction;
-  const Vec3                 n = Cross(plane.U, plane.V);
+  const Vec3                     n = Cross(plane.U, plane.V);
   for (unsigned int r = 0; r < 3; ++r)
   {
     origin[r] = plane.Origin[r];
@@ -86,7 +86,10 @@ CutSection(const TImage * map, const PlaneGrid & plane)
 /** The single-slice image of `plane` cut from the analytic phantom `shape` as Rasterise lays it
  * out on an n^3 grid of `voxelSize` mm (origin 0): the exact section, not a resampled one. */
 inline phantom::LabelImage::Pointer
-CutPhantom(phantom::Shape shape, unsigned int n, double voxelSize, const PlaneGrid & plane,
+CutPhantom(phantom::Shape              shape,
+           unsigned int                n,
+           double                      voxelSize,
+           const PlaneGrid &           plane,
            const phantom::Parameters & parameters = phantom::Parameters())
 {
   auto         blank = phantom::LabelImage::New();
@@ -113,8 +116,16 @@ CutPhantom(phantom::Shape shape, unsigned int n, double voxelSize, const PlaneGr
  * (radians; zeroDirection a unit vector orthogonal to the axis). Each plane's grid runs along
  * the axis (U) over [-halfLength, halfLength] and away from it (V) over [near, far] mm. */
 inline std::vector<PlaneGrid>
-Fan(const Vec3 & axisPoint, const Vec3 & axis, const Vec3 & zeroDirection, double firstAngle, double lastAngle,
-    unsigned int count, double halfLength, double nearDistance, double farDistance, double spacing)
+Fan(const Vec3 & axisPoint,
+    const Vec3 & axis,
+    const Vec3 & zeroDirection,
+    double       firstAngle,
+    double       lastAngle,
+    unsigned int count,
+    double       halfLength,
+    double       nearDistance,
+    double       farDistance,
+    double       spacing)
 {
   const Vec3             w = Cross(axis, zeroDirection);
   std::vector<PlaneGrid> planes;
@@ -153,7 +164,7 @@ ParallelStack(const Vec3 & centre, const Vec3 & normal, double gap, unsigned int
   {
     c /= lu;
   }
-  Vec3 v = Cross(normal, u);
+  Vec3                   v = Cross(normal, u);
   std::vector<PlaneGrid> planes;
   for (unsigned int k = 0; k < count; ++k)
   {
@@ -177,8 +188,9 @@ ParallelStack(const Vec3 & centre, const Vec3 & normal, double gap, unsigned int
  * frames on the third axis, Seq_FrameNNNN_ImageToReferenceTransform mapping pixel indices to
  * mm). `status` (if not empty) gives each frame's TransformStatus. False on a write error. */
 inline bool
-WriteTrackedSequence(const std::string & path, const std::vector<phantom::LabelImage::Pointer> & frames,
-                     const std::vector<std::string> & status = {})
+WriteTrackedSequence(const std::string &                               path,
+                     const std::vector<phantom::LabelImage::Pointer> & frames,
+                     const std::vector<std::string> &                  status = {})
 {
   std::ofstream out(path, std::ios::binary);
   const auto &  size = frames.at(0)->GetLargestPossibleRegion().GetSize();
@@ -188,10 +200,10 @@ WriteTrackedSequence(const std::string & path, const std::vector<phantom::LabelI
       << std::setprecision(17);
   for (std::size_t k = 0; k < frames.size(); ++k)
   {
-    const auto & f = frames[k];
-    const auto & d = f->GetDirection();
-    const auto & sp = f->GetSpacing();
-    const auto & o = f->GetOrigin();
+    const auto &       f = frames[k];
+    const auto &       d = f->GetDirection();
+    const auto &       sp = f->GetSpacing();
+    const auto &       o = f->GetOrigin();
     std::ostringstream name;
     name << "Seq_Frame" << std::setw(4) << std::setfill('0') << k << "_ImageToReferenceTransform";
     out << name.str() << " =";

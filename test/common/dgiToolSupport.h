@@ -119,8 +119,8 @@ ReadConverted(const dgi::ImageHeader & header)
     if (v < static_cast<double>(INT_MIN) || v > static_cast<double>(INT_MAX))
     {
       std::ostringstream m;
-      m << "truth " << header.Path << " has the value " << std::setprecision(17) << v << " at voxel "
-        << it.GetIndex() << ", outside the range of " << (isFloat ? "" : "32-bit ") << "integer labels";
+      m << "truth " << header.Path << " has the value " << std::setprecision(17) << v << " at voxel " << it.GetIndex()
+        << ", outside the range of " << (isFloat ? "" : "32-bit ") << "integer labels";
       throw dgi::InputError(m.str());
     }
     *out = static_cast<int>(v);
@@ -187,7 +187,9 @@ PrintTable(std::ostream &                                out,
 
 /** Writes a table tab-separated with a header line, atomically (dgi::WriteAtomically). */
 inline void
-WriteTsv(const std::string & path, const std::vector<std::string> & header, const std::vector<std::vector<std::string>> & rows)
+WriteTsv(const std::string &                           path,
+         const std::vector<std::string> &              header,
+         const std::vector<std::vector<std::string>> & rows)
 {
   dgi::WriteAtomically(path, [&header, &rows](const std::string & tmp) {
     std::ofstream out(tmp);

@@ -69,21 +69,19 @@ LLVMFuzzerTestOneInput(const std::uint8_t * data, std::size_t size)
       {
         __builtin_trap();
       }
-      if (!options.sections.empty() && options.reference.empty() && !(options.spacing > 0.0 && std::isfinite(options.spacing)))
+      if (!options.sections.empty() && options.reference.empty() &&
+          !(options.spacing > 0.0 && std::isfinite(options.spacing)))
       {
         __builtin_trap();
       }
     }
   }
   catch (const dgi::InputError &)
-  {
-  }
+  {}
   catch (const TCLAP::ArgException &)
-  {
-  }
+  {}
   catch (const TCLAP::ExitException &)
-  {
-  }
+  {}
   std::cout.rdbuf(out);
   return 0;
 }

@@ -67,7 +67,8 @@ PickDirection(FuzzedDataProvider & in)
       x /= n;
     }
   }
-  v[2] = { v[0][1] * v[1][2] - v[0][2] * v[1][1], v[0][2] * v[1][0] - v[0][0] * v[1][2],
+  v[2] = { v[0][1] * v[1][2] - v[0][2] * v[1][1],
+           v[0][2] * v[1][0] - v[0][0] * v[1][2],
            v[0][0] * v[1][1] - v[0][1] * v[1][0] };
   for (int c = 0; c < 3; ++c)
   {
@@ -95,7 +96,7 @@ FillSlice(FuzzedDataProvider & in, ImageType * image, const ImageType::RegionTyp
       r.SetIndex(d, slice.GetIndex(d) + a);
       r.SetSize(d, static_cast<itk::SizeValueType>(b - a + 1));
     }
-    const unsigned char label = in.ConsumeIntegralInRange<unsigned char>(1, labels);
+    const unsigned char                 label = in.ConsumeIntegralInRange<unsigned char>(1, labels);
     itk::ImageRegionIterator<ImageType> it(image, r);
     for (; !it.IsAtEnd(); ++it)
     {
@@ -135,8 +136,8 @@ LabelMapMode(FuzzedDataProvider & in, FilterType * filter)
   std::vector<long>   slices;
   for (int k = 0; k < count; ++k)
   {
-    const long                s = in.ConsumeIntegralInRange<long>(0, static_cast<long>(size[axis]) - 1);
-    ImageType::RegionType     slice(size);
+    const long            s = in.ConsumeIntegralInRange<long>(0, static_cast<long>(size[axis]) - 1);
+    ImageType::RegionType slice(size);
     slice.SetIndex(axis, s);
     slice.SetSize(axis, 1);
     FillSlice(in, image, slice, labels);
@@ -169,8 +170,9 @@ SectionMode(FuzzedDataProvider & in, FilterType * filter)
   for (int k = 0; k < n; ++k)
   {
     auto                section = ImageType::New();
-    ImageType::SizeType size{ { in.ConsumeIntegralInRange<unsigned int>(1, 10), in.ConsumeIntegralInRange<unsigned int>(1, 10),
-                                1 } };
+    ImageType::SizeType size{
+      { in.ConsumeIntegralInRange<unsigned int>(1, 10), in.ConsumeIntegralInRange<unsigned int>(1, 10), 1 }
+    };
     section->SetRegions(size);
     ImageType::SpacingType spacing;
     spacing[0] = spacing[1] = PickSpacing(in);
@@ -229,11 +231,12 @@ LLVMFuzzerTestOneInput(const std::uint8_t * data, std::size_t size)
   FuzzedDataProvider in(data, size);
   auto               filter = FilterType::New();
   filter->SetNumberOfWorkUnits(1);
-  const bool sections = in.ConsumeBool();
-  static const FilterType::MethodEnum methods[5] = {
-    FilterType::MethodEnum::ShapeBased, FilterType::MethodEnum::CentroidGuided, FilterType::MethodEnum::DiscGuided1999,
-    FilterType::MethodEnum::DiscGuided, FilterType::MethodEnum::DiscGuidedAligned
-  };
+  const bool                          sections = in.ConsumeBool();
+  static const FilterType::MethodEnum methods[5] = { FilterType::MethodEnum::ShapeBased,
+                                                     FilterType::MethodEnum::CentroidGuided,
+                                                     FilterType::MethodEnum::DiscGuided1999,
+                                                     FilterType::MethodEnum::DiscGuided,
+                                                     FilterType::MethodEnum::DiscGuidedAligned };
   filter->SetMethod(methods[in.ConsumeIntegralInRange<int>(0, 4)]);
   filter->SetComputeSurfaces(in.ConsumeIntegralInRange<int>(0, 3) == 0);
   if (sections)
@@ -258,7 +261,6 @@ LLVMFuzzerTestOneInput(const std::uint8_t * data, std::size_t size)
     }
   }
   catch (const itk::ExceptionObject &)
-  {
-  }
+  {}
   return 0;
 }

@@ -39,7 +39,6 @@ LLVMFuzzerTestOneInput(const std::uint8_t * data, std::size_t size)
     }
   }
   catch (const dgi::InputError &)
-  {
-  }
+  {}
   return 0;
 }

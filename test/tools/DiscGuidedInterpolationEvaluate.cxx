@@ -84,8 +84,8 @@ struct Row
 const std::vector<std::string> &
 Header()
 {
-  static const std::vector<std::string> header = { "label",       "method",     "kept",   "dice", "hd95_mm",
-                                                   "vol_err_pct", "components", "seconds" };
+  static const std::vector<std::string> header = { "label",   "method",      "kept",       "dice",
+                                                   "hd95_mm", "vol_err_pct", "components", "seconds" };
   return header;
 }
 
@@ -136,9 +136,15 @@ TimedUpdate(FilterType * filter, const std::string & method)
 
 /** Scores of every label, all labels and their mean, as rows. */
 void
-AddRows(std::vector<Row> & rows, const ImageType * result, const ImageType * truth, const std::vector<int> & labels,
-        const itk::ImageRegion<3> & region, const std::string & method, const std::vector<std::size_t> & kept,
-        std::size_t allKept, double seconds)
+AddRows(std::vector<Row> &               rows,
+        const ImageType *                result,
+        const ImageType *                truth,
+        const std::vector<int> &         labels,
+        const itk::ImageRegion<3> &      region,
+        const std::string &              method,
+        const std::vector<std::size_t> & kept,
+        std::size_t                      allKept,
+        double                           seconds)
 {
   auto makeRow = [&](const std::string & label, const std::string & nKept, const dgi::evaluation::Scores & s) {
     Row row;
@@ -181,8 +187,13 @@ AddRows(std::vector<Row> & rows, const ImageType * result, const ImageType * tru
 /** --fan N: oblique sections of a fan cut from the truth, interpolated onto its grid, scored
  * inside the fan's span (both maps cleared outside it). */
 int
-EvaluateFan(ImageType * truth, const std::vector<int> & labels, const std::vector<MethodEnum> & methods,
-            const std::vector<std::string> & methodNames, int count, const std::string & tsvPath, int threads)
+EvaluateFan(ImageType *                      truth,
+            const std::vector<int> &         labels,
+            const std::vector<MethodEnum> &  methods,
+            const std::vector<std::string> & methodNames,
+            int                              count,
+            const std::string &              tsvPath,
+            int                              threads)
 {
   using Vec3 = dgi::sections::Vec3;
   // The labelled box in index space.
@@ -222,14 +233,16 @@ EvaluateFan(ImageType * truth, const std::vector<int> & labels, const std::vecto
   // The fan's axis: along index axis 1, outside the box on the low side of axis 0 by 0.6 of the
   // box's extent along axis 0 (and 5 voxels), at the box's middle along axis 2.
   const double extent0 = (hi[0] - lo[0] + 1) * spacing[0];
-  const Vec3   axisPoint = physical(lo[0] - 5.0 - 0.6 * extent0 / spacing[0], 0.5 * (lo[1] + hi[1]), 0.5 * (lo[2] + hi[2]));
+  const Vec3   axisPoint =
+    physical(lo[0] - 5.0 - 0.6 * extent0 / spacing[0], 0.5 * (lo[1] + hi[1]), 0.5 * (lo[2] + hi[2]));
   // Plane k leaves the axis along cos(a) e0 + sin(a) e2 (dgi::sections::Fan with zero
   // direction e0: its w = e1 x e0 = -e2): the box corners' angles give the span.
   double first = 1e9, last = -1e9, nearest = 1e9, farthest = 0.0;
   for (int c = 0; c < 8; ++c)
   {
-    const Vec3 x = physical(c & 1 ? hi[0] + 0.5 : lo[0] - 0.5, c & 2 ? hi[1] + 0.5 : lo[1] - 0.5, c & 4 ? hi[2] + 0.5 : lo[2] - 0.5);
-    const Vec3 r{ { x[0] - axisPoint[0], x[1] - axisPoint[1], x[2] - axisPoint[2] } };
+    const Vec3 x =
+      physical(c & 1 ? hi[0] + 0.5 : lo[0] - 0.5, c & 2 ? hi[1] + 0.5 : lo[1] - 0.5, c & 4 ? hi[2] + 0.5 : lo[2] - 0.5);
+    const Vec3   r{ { x[0] - axisPoint[0], x[1] - axisPoint[1], x[2] - axisPoint[2] } };
     const double u = r[0] * e[0][0] + r[1] * e[0][1] + r[2] * e[0][2];
     const double w = r[0] * e[2][0] + r[1] * e[2][1] + r[2] * e[2][2];
     const double a = std::atan2(w, u);
@@ -242,17 +255,25 @@ EvaluateFan(ImageType * truth, const std::vector<int> & labels, const std::vecto
   const double inset = 0.05 * (last - first);
   first += inset;
   last -= inset;
-  const double pixel = std::min({ spacing[0], spacing[1], spacing[2] });
-  const double halfLength = 0.5 * (hi[1] - lo[1] + 1) * spacing[1] + 2.0 * pixel;
-  const auto   planes = dgi::sections::Fan(axisPoint, e[1], e[0], -last, -first, static_cast<unsigned int>(count),
-                                         halfLength, std::max(0.0, nearest - 2.0 * pixel), farthest + 2.0 * pixel, pixel);
+  const double                    pixel = std::min({ spacing[0], spacing[1], spacing[2] });
+  const double                    halfLength = 0.5 * (hi[1] - lo[1] + 1) * spacing[1] + 2.0 * pixel;
+  const auto                      planes = dgi::sections::Fan(axisPoint,
+                                         e[1],
+                                         e[0],
+                                         -last,
+                                         -first,
+                                         static_cast<unsigned int>(count),
+                                         halfLength,
+                                         std::max(0.0, nearest - 2.0 * pixel),
+                                         farthest + 2.0 * pixel,
+                                         pixel);
   std::vector<ImageType::Pointer> sections;
   std::vector<std::size_t>        kept(labels.size(), 0);
   std::size_t                     nonEmpty = 0;
   for (const auto & plane : planes)
   {
     sections.push_back(dgi::sections::CutSection(truth, plane));
-    const int * p = sections.back()->GetBufferPointer();
+    const int *         p = sections.back()->GetBufferPointer();
     const std::set<int> present(p, p + sections.back()->GetBufferedRegion().GetNumberOfPixels());
     for (std::size_t l = 0; l < labels.size(); ++l)
     {
@@ -282,10 +303,11 @@ EvaluateFan(ImageType * truth, const std::vector<int> & labels, const std::vecto
   };
   auto clippedTruth = dgi::phantom::DeepCopy(truth);
   clip(clippedTruth);
-  std::cout << "fan of " << count << " planes about a line along axis 1, " << (last - first) * 180.0 / 3.14159265358979323846
-            << " degrees in all; " << nonEmpty << " sections hold a label; plane spacing across the labelled box "
-            << Fixed(nearest * (last - first) / (count - 1), 2) << " to " << Fixed(farthest * (last - first) / (count - 1), 2)
-            << " mm" << std::endl;
+  std::cout << "fan of " << count << " planes about a line along axis 1, "
+            << (last - first) * 180.0 / 3.14159265358979323846 << " degrees in all; " << nonEmpty
+            << " sections hold a label; plane spacing across the labelled box "
+            << Fixed(nearest * (last - first) / (count - 1), 2) << " to "
+            << Fixed(farthest * (last - first) / (count - 1), 2) << " mm" << std::endl;
   std::vector<Row> rows;
   for (std::size_t m = 0; m < methods.size(); ++m)
   {
@@ -325,31 +347,44 @@ Run(int argc, char * argv[])
                      ' ',
                      "0.1.0");
   cmd.setExceptionHandling(false);
-  TCLAP::ValueArg<std::string> truthArg("", "truth", "Dense truth label map (NRRD, NIfTI or MetaImage).", true, "",
-                                        "FILE", cmd);
-  TCLAP::ValueArg<std::string> axisArg(
-    "", "axis", "Axis of the kept slices: 0, 1, 2 or auto (default auto, which is axis 2).", false, "auto", "A|auto",
-    cmd);
-  TCLAP::ValueArg<int> everyArg(
+  TCLAP::ValueArg<std::string> truthArg(
+    "", "truth", "Dense truth label map (NRRD, NIfTI or MetaImage).", true, "", "FILE", cmd);
+  TCLAP::ValueArg<std::string> axisArg("",
+                                       "axis",
+                                       "Axis of the kept slices: 0, 1, 2 or auto (default auto, which is axis 2).",
+                                       false,
+                                       "auto",
+                                       "A|auto",
+                                       cmd);
+  TCLAP::ValueArg<int>         everyArg(
     "", "every", "Keep every K-th slice (K >= 2), starting at the first labelled one.", false, 0, "K", cmd);
-  TCLAP::ValueArg<int> fanArg("", "fan",
-                              "Instead of --every: cut the truth with a fan of N >= 2 oblique planes about a line along "
-                              "axis 1 outside the labelled box, and interpolate those oriented sections.",
-                              false, 0, "N", cmd);
+  TCLAP::ValueArg<int> fanArg(
+    "",
+    "fan",
+    "Instead of --every: cut the truth with a fan of N >= 2 oblique planes about a line along "
+    "axis 1 outside the labelled box, and interpolate those oriented sections.",
+    false,
+    0,
+    "N",
+    cmd);
   TCLAP::ValueArg<std::string> methodsArg("",
                                           "methods",
-                                          "Comma-separated methods: " + Join(MethodNames(), ", ") +
-                                            " (default shape).",
+                                          "Comma-separated methods: " + Join(MethodNames(), ", ") + " (default shape).",
                                           false,
                                           "shape",
                                           "m,..",
                                           cmd);
   TCLAP::ValueArg<std::string> labelsArg(
-    "", "labels", "Comma-separated labels to evaluate; the other labels are removed from the truth first (default: "
-                  "all labels of the truth).",
-    false, "", "L,..", cmd);
-  TCLAP::ValueArg<std::string> tsvArg("", "tsv", "Also write the table, tab-separated with a header line, to FILE.",
-                                      false, "", "FILE", cmd);
+    "",
+    "labels",
+    "Comma-separated labels to evaluate; the other labels are removed from the truth first (default: "
+    "all labels of the truth).",
+    false,
+    "",
+    "L,..",
+    cmd);
+  TCLAP::ValueArg<std::string> tsvArg(
+    "", "tsv", "Also write the table, tab-separated with a header line, to FILE.", false, "", "FILE", cmd);
   TCLAP::ValueArg<int> threadsArg("", "threads", "Threads for ITK (default: ITK's default).", false, 0, "N", cmd);
   cmd.parse(argc, argv);
 
@@ -365,10 +400,11 @@ Run(int argc, char * argv[])
   const int every = fanArg.isSet() ? 2 : everyArg.getValue();
   if (every < 2)
   {
-    throw dgi::InputError("--every must be at least 2 (1 would keep every slice, leaving nothing to interpolate); got " +
-                          std::to_string(every));
+    throw dgi::InputError(
+      "--every must be at least 2 (1 would keep every slice, leaving nothing to interpolate); got " +
+      std::to_string(every));
   }
-  int axis = 2;
+  int               axis = 2;
   const std::string axisText = axisArg.getValue();
   if (axisText == "0" || axisText == "1" || axisText == "2")
   {
@@ -481,7 +517,12 @@ Run(int argc, char * argv[])
 
   if (fanArg.isSet())
   {
-    return EvaluateFan(truth.GetPointer(), labels, methods, methodNames, fanArg.getValue(), tsvArg.isSet() ? tsvPath : "",
+    return EvaluateFan(truth.GetPointer(),
+                       labels,
+                       methods,
+                       methodNames,
+                       fanArg.getValue(),
+                       tsvArg.isSet() ? tsvPath : "",
                        threadsArg.isSet() ? threadsArg.getValue() : 0);
   }
   // The sparse map: every k-th slice along the axis.
@@ -501,7 +542,8 @@ Run(int argc, char * argv[])
   const FilterType::SliceListType annotated = sparsified.Annotated;
   // Kept slices holding each label.
   const auto & labelKept = sparsified.LabelKept;
-  const auto slab = dgi::evaluation::Slab(truth.GetPointer(), static_cast<unsigned int>(axis), kept.front(), kept.back());
+  const auto   slab =
+    dgi::evaluation::Slab(truth.GetPointer(), static_cast<unsigned int>(axis), kept.front(), kept.back());
 
   std::vector<Row> rows;
   for (std::size_t m = 0; m < methods.size(); ++m)
@@ -516,13 +558,20 @@ Run(int argc, char * argv[])
     {
       filter->SetNumberOfWorkUnits(static_cast<itk::ThreadIdType>(threadsArg.getValue()));
     }
-    const double seconds = TimedUpdate(filter, methodNames[m]);
+    const double             seconds = TimedUpdate(filter, methodNames[m]);
     std::vector<std::size_t> keptCount;
     for (const auto & list : labelKept)
     {
       keptCount.push_back(list.size());
     }
-    AddRows(rows, filter->GetOutput(), truth.GetPointer(), labels, slab, methodNames[m], keptCount, annotated.size(),
+    AddRows(rows,
+            filter->GetOutput(),
+            truth.GetPointer(),
+            labels,
+            slab,
+            methodNames[m],
+            keptCount,
+            annotated.size(),
             seconds);
   }
 

@@ -56,16 +56,27 @@ SliceList(const std::vector<itk::IndexValueType> & slices)
 /** The fan of the oriented-section tests, scaled to the phantom: planes through an axis along y
  * at 0.36 of the box outside it, 36 degrees in all, 1 pixel = 1 voxel. */
 int
-WriteFan(dgi::phantom::Shape shape, int size, double spacing, int count, const std::string & truthPath,
+WriteFan(dgi::phantom::Shape shape,
+         int                 size,
+         double              spacing,
+         int                 count,
+         const std::string & truthPath,
          const std::string & folder)
 {
   namespace fs = std::filesystem;
   const double L = size * spacing;
   const double s = L / 96.0;
   const double pi = 3.14159265358979323846;
-  const auto   planes = dgi::sections::Fan({ { -35.0 * s, 0.5 * L, 0.5 * L } }, { { 0, 1, 0 } }, { { 1, 0, 0 } },
-                                         -18.0 * pi / 180.0, 18.0 * pi / 180.0, static_cast<unsigned int>(count),
-                                         0.5 * L + 2 * spacing, 40.0 * s, 140.0 * s, spacing);
+  const auto   planes = dgi::sections::Fan({ { -35.0 * s, 0.5 * L, 0.5 * L } },
+                                         { { 0, 1, 0 } },
+                                         { { 1, 0, 0 } },
+                                         -18.0 * pi / 180.0,
+                                         18.0 * pi / 180.0,
+                                         static_cast<unsigned int>(count),
+                                         0.5 * L + 2 * spacing,
+                                         40.0 * s,
+                                         140.0 * s,
+                                         spacing);
   dgi::CheckOutputPath(truthPath, {});
   if (fs::exists(folder) && !fs::is_directory(folder))
   {
@@ -74,7 +85,7 @@ WriteFan(dgi::phantom::Shape shape, int size, double spacing, int count, const s
   fs::create_directories(folder);
   const auto truth = dgi::phantom::Rasterise(shape, static_cast<unsigned int>(size), spacing);
   dgi::WriteImage(truth.GetPointer(), truthPath);
-  std::ofstream list(fs::path(folder) / "sections.txt");
+  std::ofstream                                  list(fs::path(folder) / "sections.txt");
   std::vector<dgi::phantom::LabelImage::Pointer> sections;
   for (int k = 0; k < count; ++k)
   {
@@ -107,15 +118,24 @@ Run(int argc, char * argv[])
   TCLAP::ValueArg<std::string> shapeArg("", "shape", "Phantom: " + ShapeNames() + ".", true, "", "NAME", cmd);
   TCLAP::ValueArg<int>         sizeArg("", "size", "Voxels along each axis (default 96).", false, 96, "N", cmd);
   TCLAP::ValueArg<double>      spacingArg("", "spacing", "Voxel spacing in mm (default 1).", false, 1.0, "MM", cmd);
-  TCLAP::ValueArg<int>         everyArg(
-    "", "every", "Also write SPARSE, keeping every K-th slice (K >= 2) from the first labelled one.", false, 0, "K", cmd);
-  TCLAP::ValueArg<int> fanArg("", "fan",
+  TCLAP::ValueArg<int>         everyArg("",
+                                "every",
+                                "Also write SPARSE, keeping every K-th slice (K >= 2) from the first labelled one.",
+                                false,
+                                0,
+                                "K",
+                                cmd);
+  TCLAP::ValueArg<int>         fanArg("",
+                              "fan",
                               "Instead of SPARSE, write N >= 2 exact oriented sections on a fan of planes into the "
-                              "folder SPARSE (single-slice images, sections.txt, fan.seq.mha).",
-                              false, 0, "N", cmd);
+                                      "folder SPARSE (single-slice images, sections.txt, fan.seq.mha).",
+                              false,
+                              0,
+                              "N",
+                              cmd);
   TCLAP::ValueArg<int> axisArg("", "axis", "Axis of the kept slices: 0, 1 or 2 (default 2).", false, 2, "A", cmd);
-  TCLAP::UnlabeledValueArg<std::string> truthArg("truth", "Output: the phantom (.nrrd, .nii.gz, .mha, ...).", true, "",
-                                                 "TRUTH", cmd);
+  TCLAP::UnlabeledValueArg<std::string> truthArg(
+    "truth", "Output: the phantom (.nrrd, .nii.gz, .mha, ...).", true, "", "TRUTH", cmd);
   TCLAP::UnlabeledValueArg<std::string> sparseArg(
     "sparse", "Output with --every: the sparse copy.", false, "", "SPARSE", cmd);
   cmd.parse(argc, argv);

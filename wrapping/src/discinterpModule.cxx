@@ -169,9 +169,9 @@ template <typename TImage>
 py::tuple
 GeometryTuple(const TImage * image)
 {
-  const auto & s = image->GetSpacing();
-  const auto & o = image->GetOrigin();
-  const auto & d = image->GetDirection();
+  const auto &        s = image->GetSpacing();
+  const auto &        o = image->GetOrigin();
+  const auto &        d = image->GetDirection();
   py::array_t<double> direction({ 3, 3 });
   auto                m = direction.template mutable_unchecked<2>();
   for (py::ssize_t r = 0; r < 3; ++r)
@@ -191,12 +191,12 @@ GeometryTuple(const TImage * image)
  * where the input is not). */
 struct LabelArray
 {
-  py::array             Array;
-  py::dtype             Dtype; // the input's dtype, native byte order: the result's dtype
-  char                  Kind = 0;
-  std::size_t           ItemSize = 0;
+  py::array                  Array;
+  py::dtype                  Dtype; // the input's dtype, native byte order: the result's dtype
+  char                       Kind = 0;
+  std::size_t                ItemSize = 0;
   std::array<std::size_t, 3> Shape{}; // numpy order: [k, j, i]
-  bool                  Copied = false;
+  bool                       Copied = false;
 
   itk::Size<3>
   ITKSize() const
@@ -226,7 +226,7 @@ PrepareArray(const py::handle & object, const char * role, bool allowFloat)
     throw py::type_error(std::string(role) + " must be a 3-D array indexed [k, j, i]; got a " +
                          std::to_string(a.ndim()) + "-D array");
   }
-  py::dtype dtype = a.dtype();
+  py::dtype  dtype = a.dtype();
   const char kind = dtype.kind();
   const bool integer = kind == 'i' || kind == 'u' || kind == 'b';
   const bool real = kind == 'f';
@@ -308,7 +308,7 @@ typename itk::Image<TPixel, 3>::Pointer
 WrapBuffer(const TPixel * buffer, const itk::Size<3> & size, const Geometry & geometry)
 {
   using ImageType = itk::Image<TPixel, 3>;
-  auto                         image = ImageType::New();
+  auto                           image = ImageType::New();
   typename ImageType::RegionType region;
   region.SetSize(size);
   image->SetRegions(region);
@@ -329,9 +329,10 @@ ArrayOfImage(const typename TImage::Pointer & image, const py::dtype & dtype)
   {
     throw std::logic_error("dtype and pixel type differ in size");
   }
-  const auto & size = image->GetBufferedRegion().GetSize();
-  const auto   s = static_cast<py::ssize_t>(sizeof(PixelType));
-  std::vector<py::ssize_t> shape{ static_cast<py::ssize_t>(size[2]), static_cast<py::ssize_t>(size[1]),
+  const auto &             size = image->GetBufferedRegion().GetSize();
+  const auto               s = static_cast<py::ssize_t>(sizeof(PixelType));
+  std::vector<py::ssize_t> shape{ static_cast<py::ssize_t>(size[2]),
+                                  static_cast<py::ssize_t>(size[1]),
                                   static_cast<py::ssize_t>(size[0]) };
   std::vector<py::ssize_t> strides{ shape[1] * shape[2] * s, shape[2] * s, s };
   auto *                   holder = new typename TImage::Pointer(image);
@@ -416,16 +417,22 @@ MemoryLimit(const py::handle & value)
   if (mb < 0 || mb > (1ll << 40))
   {
     throw py::value_error("memory_limit_mb must be a number of megabytes between 1 and 2^40, or None (or 0) for 80% "
-                          "of the physical memory; got " + std::to_string(mb));
+                          "of the physical memory; got " +
+                          std::to_string(mb));
   }
-  const unsigned long long bytes = mb > 0 ? static_cast<unsigned long long>(mb) << 20
-                                          : static_cast<unsigned long long>(0.8 * static_cast<double>(dgi::PhysicalMemoryBytes()));
+  const unsigned long long bytes =
+    mb > 0 ? static_cast<unsigned long long>(mb) << 20
+           : static_cast<unsigned long long>(0.8 * static_cast<double>(dgi::PhysicalMemoryBytes()));
   return bytes == 0 ? ~0ull : bytes;
 }
 
 Options
-MakeOptions(const std::string & method, const py::handle & axis, const py::handle & labels, const py::handle & slices,
-            const py::handle & threads, const py::handle & memoryLimit)
+MakeOptions(const std::string & method,
+            const py::handle &  axis,
+            const py::handle &  labels,
+            const py::handle &  slices,
+            const py::handle &  threads,
+            const py::handle &  memoryLimit)
 {
   Options options;
   options.MemoryLimit = MemoryLimit(memoryLimit);
@@ -434,7 +441,8 @@ MakeOptions(const std::string & method, const py::handle & axis, const py::handl
     Filter::MethodEnum m;
     if (!Filter::MethodFromString(method, m))
     {
-      throw py::value_error("method must be one of shape, centroid, disc-1999, disc, disc-aligned; got '" + method + "'");
+      throw py::value_error("method must be one of shape, centroid, disc-1999, disc, disc-aligned; got '" + method +
+                            "'");
     }
     options.Method = method;
   }
@@ -513,10 +521,10 @@ LabelsOfType(const std::vector<long long> & values, const std::string & dtypeNam
 
 struct ProgressState
 {
-  py::object                              Callback; // None or a callable(float)
-  std::mutex                              Mutex;
-  float                                   Last = -1.0f;
-  bool                                    Cancelled = false;
+  py::object                             Callback; // None or a callable(float)
+  std::mutex                             Mutex;
+  float                                  Last = -1.0f;
+  bool                                   Cancelled = false;
   std::unique_ptr<py::error_already_set> Pending; // raised by the callback, or KeyboardInterrupt
 };
 
@@ -531,7 +539,7 @@ OnProgress(itk::Object * caller, const itk::EventObject &, void * data)
     process->AbortGenerateDataOn();
     return;
   }
-  const float p = process->GetProgress();
+  const float            p = process->GetProgress();
   py::gil_scoped_acquire gil;
   if (PyErr_CheckSignals() != 0)
   {
@@ -581,20 +589,20 @@ RaiseIfStopped(ProgressState & state)
 
 struct SurfaceData
 {
-  long long                            Label = 0;
-  std::vector<std::array<double, 3>>   Points;
+  long long                                 Label = 0;
+  std::vector<std::array<double, 3>>        Points;
   std::vector<std::array<std::uint32_t, 3>> Triangles;
-  double                               Volume = 0.0;
-  double                               VoxelVolume = 0.0;
-  bool                                 Closed = false;
+  double                                    Volume = 0.0;
+  double                                    VoxelVolume = 0.0;
+  bool                                      Closed = false;
 };
 
 template <typename TPixel>
 struct FilterResult
 {
   typename itk::Image<TPixel, 3>::Pointer Image;
-  std::vector<SurfaceData>               Surfaces;
-  std::vector<long long>                 SectionOrder; // oriented sections: the order they were interpolated in
+  std::vector<SurfaceData>                Surfaces;
+  std::vector<long long>                  SectionOrder; // oriented sections: the order they were interpolated in
 };
 
 /** Oriented sections instead of a label map: the sections (single-slice images, in sweep
@@ -612,9 +620,11 @@ struct SectionInput
  * oriented sections of `sectionInput` when `image` is null. Called with the GIL released. */
 template <typename TPixel>
 FilterResult<TPixel>
-RunFilter(const typename itk::Image<TPixel, 3>::Pointer & image, const Options & options,
-          const std::vector<TPixel> & labels, ProgressState & state,
-          const SectionInput<TPixel> * sectionInput = nullptr)
+RunFilter(const typename itk::Image<TPixel, 3>::Pointer & image,
+          const Options &                                 options,
+          const std::vector<TPixel> &                     labels,
+          ProgressState &                                 state,
+          const SectionInput<TPixel> *                    sectionInput = nullptr)
 {
   using ImageType = itk::Image<TPixel, 3>;
   using Filter = itk::DiscGuidedInterpolationImageFilter<ImageType>;
@@ -706,10 +716,10 @@ RunFilter(const typename itk::Image<TPixel, 3>::Pointer & image, const Options &
   }
   if (options.Surfaces)
   {
-    const auto & used = filter->GetUsedLabels();
-    const auto & surfaces = filter->GetSurfaces();
-    const auto & spacing = result.Image->GetSpacing();
-    const double voxel = spacing[0] * spacing[1] * spacing[2];
+    const auto &                  used = filter->GetUsedLabels();
+    const auto &                  surfaces = filter->GetSurfaces();
+    const auto &                  spacing = result.Image->GetSpacing();
+    const double                  voxel = spacing[0] * spacing[1] * spacing[2];
     std::map<TPixel, std::size_t> counts;
     const TPixel *                p = result.Image->GetBufferPointer();
     const std::size_t             n = result.Image->GetBufferedRegion().GetNumberOfPixels();
@@ -776,9 +786,14 @@ SurfaceList(const std::vector<SurfaceData> & surfaces)
  * Returns (dense array of dtype `resultDtype`, surfaces). */
 template <typename TPixel>
 std::pair<py::array, std::vector<SurfaceData>>
-InterpolateInteger(const TPixel * buffer, const py::handle & keepAlive, const itk::Size<3> & size,
-                   const Geometry & geometry, const Options & options, const std::vector<TPixel> & labels,
-                   ProgressState & state, const py::dtype & resultDtype)
+InterpolateInteger(const TPixel *              buffer,
+                   const py::handle &          keepAlive,
+                   const itk::Size<3> &        size,
+                   const Geometry &            geometry,
+                   const Options &             options,
+                   const std::vector<TPixel> & labels,
+                   ProgressState &             state,
+                   const py::dtype &           resultDtype)
 {
   using ImageType = itk::Image<TPixel, 3>;
   py::object           alive = py::reinterpret_borrow<py::object>(keepAlive);
@@ -813,8 +828,14 @@ Compute(const py::handle & labelMap, const Geometry & geometry, Options options,
     return DispatchInteger(in.Kind, in.ItemSize, [&](auto tag) {
       using TPixel = decltype(tag);
       const auto labels = LabelsOfType<TPixel>(options.Labels, dtypeName);
-      return InterpolateInteger<TPixel>(static_cast<const TPixel *>(in.Array.data()), in.Array, in.ITKSize(), geometry,
-                                        options, labels, state, in.Dtype);
+      return InterpolateInteger<TPixel>(static_cast<const TPixel *>(in.Array.data()),
+                                        in.Array,
+                                        in.ITKSize(),
+                                        geometry,
+                                        options,
+                                        labels,
+                                        state,
+                                        in.Dtype);
     });
   }
   // Float label maps: accepted when every value is an integer (as on the command line), computed
@@ -840,17 +861,24 @@ Compute(const py::handle & labelMap, const Geometry & geometry, Options options,
     }
   }
   const auto labels = LabelsOfType<int>(options.Labels, dtypeName);
-  auto       result = InterpolateInteger<int>(ints.data(), py::none(), in.ITKSize(), geometry, options, labels, state,
-                                        py::dtype::of<int>());
+  auto       result = InterpolateInteger<int>(
+    ints.data(), py::none(), in.ITKSize(), geometry, options, labels, state, py::dtype::of<int>());
   result.first = py::reinterpret_borrow<py::array>(result.first.attr("astype")(in.Dtype));
   return result;
 }
 
 py::array
-Interpolate(const py::handle & labelMap, const py::handle & spacing, const py::handle & origin,
-            const py::handle & direction, const std::string & method, const py::handle & axis,
-            const py::handle & labels, const py::handle & slices, const py::handle & threads,
-            const py::object & progress, const py::handle & memoryLimit)
+Interpolate(const py::handle &  labelMap,
+            const py::handle &  spacing,
+            const py::handle &  origin,
+            const py::handle &  direction,
+            const std::string & method,
+            const py::handle &  axis,
+            const py::handle &  labels,
+            const py::handle &  slices,
+            const py::handle &  threads,
+            const py::object &  progress,
+            const py::handle &  memoryLimit)
 {
   const Geometry geometry = MakeGeometry(spacing, origin, direction);
   const Options  options = MakeOptions(method, axis, labels, slices, threads, memoryLimit);
@@ -882,10 +910,19 @@ SurfaceSpacing(const py::handle & surfaceSpacing)
 }
 
 py::tuple
-Surface(const py::handle & labelMap, const py::handle & spacing, const py::handle & origin,
-        const py::handle & direction, const std::string & method, const py::handle & axis, const py::handle & labels,
-        const py::handle & slices, const py::handle & threads, const py::object & progress,
-        const py::handle & surfaceSpacing, bool regularise, const py::handle & memoryLimit)
+Surface(const py::handle &  labelMap,
+        const py::handle &  spacing,
+        const py::handle &  origin,
+        const py::handle &  direction,
+        const std::string & method,
+        const py::handle &  axis,
+        const py::handle &  labels,
+        const py::handle &  slices,
+        const py::handle &  threads,
+        const py::object &  progress,
+        const py::handle &  surfaceSpacing,
+        bool                regularise,
+        const py::handle &  memoryLimit)
 {
   const Geometry geometry = MakeGeometry(spacing, origin, direction);
   Options        options = MakeOptions(method, axis, labels, slices, threads, memoryLimit);
@@ -920,8 +957,10 @@ SectionName(std::size_t k)
 
 /** A geometry of a section or a reference, its messages prefixed with `who`. */
 Geometry
-MakeGeometryOf(const std::string & who, const py::handle & spacing, const py::handle & origin,
-               const py::handle & direction)
+MakeGeometryOf(const std::string & who,
+               const py::handle &  spacing,
+               const py::handle &  origin,
+               const py::handle &  direction)
 {
   try
   {
@@ -1036,9 +1075,8 @@ MakeSections(const py::handle & sections)
     const LabelArray & first = result[0].Pixels;
     if (a.Kind != first.Kind || a.ItemSize != first.ItemSize)
     {
-      throw py::type_error("section " + std::to_string(k) + " has dtype " + DtypeName(a.Dtype) +
-                           ", the first has " + DtypeName(first.Dtype) +
-                           "; give every section the same dtype");
+      throw py::type_error("section " + std::to_string(k) + " has dtype " + DtypeName(a.Dtype) + ", the first has " +
+                           DtypeName(first.Dtype) + "; give every section the same dtype");
     }
   }
   return result;
@@ -1154,9 +1192,13 @@ struct SectionsResult
  * by the caller); GIL held on entry and exit, released while computing. */
 template <typename TPixel>
 SectionsResult
-InterpolateSectionsOf(const std::vector<const TPixel *> & buffers, const std::vector<SectionArray> & sections,
-                      const OutputGrid & grid, const Options & options, const std::vector<TPixel> & labels,
-                      ProgressState & state, const py::dtype & resultDtype)
+InterpolateSectionsOf(const std::vector<const TPixel *> & buffers,
+                      const std::vector<SectionArray> &   sections,
+                      const OutputGrid &                  grid,
+                      const Options &                     options,
+                      const std::vector<TPixel> &         labels,
+                      ProgressState &                     state,
+                      const py::dtype &                   resultDtype)
 {
   using ImageType = itk::Image<TPixel, 3>;
   FilterResult<TPixel> result;
@@ -1182,8 +1224,11 @@ InterpolateSectionsOf(const std::vector<const TPixel *> & buffers, const std::ve
 
 /** The common path of interpolate_sections() and surface_sections(). */
 SectionsResult
-ComputeSections(const py::handle & sectionObjects, const py::handle & reference, const py::handle & spacing,
-                const Options & options, const py::object & progress)
+ComputeSections(const py::handle & sectionObjects,
+                const py::handle & reference,
+                const py::handle & spacing,
+                const Options &    options,
+                const py::object & progress)
 {
   if (!progress.is_none() && !PyCallable_Check(progress.ptr()))
   {
@@ -1240,7 +1285,7 @@ ComputeSections(const py::handle & sectionObjects, const py::handle & reference,
   }
 
   const auto labels = LabelsOfType<int>(options.Labels, dtypeName);
-  auto result = InterpolateSectionsOf<int>(buffers, sections, grid, options, labels, state, py::dtype::of<int>());
+  auto       result = InterpolateSectionsOf<int>(buffers, sections, grid, options, labels, state, py::dtype::of<int>());
   result.Array = py::reinterpret_borrow<py::array>(result.Array.attr("astype")(first.Dtype));
   return result;
 }
@@ -1257,9 +1302,14 @@ OrderList(const std::vector<long long> & order)
 }
 
 py::tuple
-InterpolateSections(const py::handle & sections, const py::handle & reference, const py::handle & spacing,
-                    const std::string & method, const py::handle & labels, const py::handle & threads,
-                    const py::object & progress, const py::handle & memoryLimit)
+InterpolateSections(const py::handle &  sections,
+                    const py::handle &  reference,
+                    const py::handle &  spacing,
+                    const std::string & method,
+                    const py::handle &  labels,
+                    const py::handle &  threads,
+                    const py::object &  progress,
+                    const py::handle &  memoryLimit)
 {
   const Options options = MakeOptions(method, py::none(), labels, py::none(), threads, memoryLimit);
   auto          result = ComputeSections(sections, reference, spacing, options, progress);
@@ -1267,10 +1317,16 @@ InterpolateSections(const py::handle & sections, const py::handle & reference, c
 }
 
 py::tuple
-SurfaceSections(const py::handle & sections, const py::handle & reference, const py::handle & spacing,
-                const std::string & method, const py::handle & labels, const py::handle & threads,
-                const py::object & progress, const py::handle & surfaceSpacing, bool regularise,
-                const py::handle & memoryLimit)
+SurfaceSections(const py::handle &  sections,
+                const py::handle &  reference,
+                const py::handle &  spacing,
+                const std::string & method,
+                const py::handle &  labels,
+                const py::handle &  threads,
+                const py::object &  progress,
+                const py::handle &  surfaceSpacing,
+                bool                regularise,
+                const py::handle &  memoryLimit)
 {
   Options options = MakeOptions(method, py::none(), labels, py::none(), threads, memoryLimit);
   options.Surfaces = true;
@@ -1349,8 +1405,8 @@ ReadImage(const py::handle & pathObject)
       }
     }
     py::tuple geometry = GeometryTuple(image.GetPointer());
-    return py::make_tuple(ArrayOfImage<ImageType>(image, py::dtype::of<TPixel>()), geometry[0], geometry[1],
-                          geometry[2]);
+    return py::make_tuple(
+      ArrayOfImage<ImageType>(image, py::dtype::of<TPixel>()), geometry[0], geometry[1], geometry[2]);
   };
   return dgi::DispatchIntegerComponent(header.ComponentType, read, [&]() -> py::tuple {
     if (header.ComponentType == C::FLOAT)
@@ -1434,8 +1490,8 @@ ReadSectionsFile(const py::handle & pathObject, const py::handle & contourSpacin
     for (const auto & section : sections)
     {
       py::tuple geometry = GeometryTuple(section.GetPointer());
-      list.append(py::make_tuple(ArrayOfImage<ImageType>(section, py::dtype::of<TPixel>()), geometry[0], geometry[1],
-                                 geometry[2]));
+      list.append(py::make_tuple(
+        ArrayOfImage<ImageType>(section, py::dtype::of<TPixel>()), geometry[0], geometry[1], geometry[2]));
     }
     return list;
   };
@@ -1444,8 +1500,11 @@ ReadSectionsFile(const py::handle & pathObject, const py::handle & contourSpacin
 }
 
 void
-WriteImage(const py::handle & pathObject, const py::handle & array, const py::handle & spacing,
-           const py::handle & origin, const py::handle & direction)
+WriteImage(const py::handle & pathObject,
+           const py::handle & array,
+           const py::handle & spacing,
+           const py::handle & origin,
+           const py::handle & direction)
 {
   const std::string path = PathString(pathObject);
   LabelArray        in = PrepareArray(array, "image", true);
@@ -1456,7 +1515,7 @@ WriteImage(const py::handle & pathObject, const py::handle & array, const py::ha
   const Geometry geometry = MakeGeometry(spacing, origin, direction);
   auto           write = [&](auto tag) {
     using TPixel = decltype(tag);
-    const auto * buffer = static_cast<const TPixel *>(in.Array.data());
+    const auto *           buffer = static_cast<const TPixel *>(in.Array.data());
     py::gil_scoped_release release;
     try
     {
@@ -1511,27 +1570,68 @@ PYBIND11_MODULE(_discinterp, m)
   });
 
   const py::object identity = py::none();
-  m.def("interpolate", &Interpolate, py::arg("label_map"), py::pos_only(), py::arg("spacing") = py::make_tuple(1.0, 1.0, 1.0),
-        py::arg("origin") = py::make_tuple(0.0, 0.0, 0.0), py::arg("direction") = identity,
-        py::arg("method") = "disc-aligned", py::arg("axis") = "auto", py::arg("labels") = py::none(),
-        py::arg("slices") = py::none(), py::arg("threads") = py::none(), py::arg("progress") = py::none(),
+  m.def("interpolate",
+        &Interpolate,
+        py::arg("label_map"),
+        py::pos_only(),
+        py::arg("spacing") = py::make_tuple(1.0, 1.0, 1.0),
+        py::arg("origin") = py::make_tuple(0.0, 0.0, 0.0),
+        py::arg("direction") = identity,
+        py::arg("method") = "disc-aligned",
+        py::arg("axis") = "auto",
+        py::arg("labels") = py::none(),
+        py::arg("slices") = py::none(),
+        py::arg("threads") = py::none(),
+        py::arg("progress") = py::none(),
         py::arg("memory_limit_mb") = py::none());
-  m.def("surface", &Surface, py::arg("label_map"), py::pos_only(), py::arg("spacing") = py::make_tuple(1.0, 1.0, 1.0),
-        py::arg("origin") = py::make_tuple(0.0, 0.0, 0.0), py::arg("direction") = identity,
-        py::arg("method") = "disc-aligned", py::arg("axis") = "auto", py::arg("labels") = py::none(),
-        py::arg("slices") = py::none(), py::arg("threads") = py::none(), py::arg("progress") = py::none(),
-        py::arg("surface_spacing") = py::none(), py::arg("regularise") = true, py::arg("memory_limit_mb") = py::none());
-  m.def("interpolate_sections", &InterpolateSections, py::arg("sections"), py::pos_only(),
-        py::arg("reference") = py::none(), py::arg("spacing") = py::none(), py::arg("method") = "disc-aligned",
-        py::arg("labels") = py::none(), py::arg("threads") = py::none(), py::arg("progress") = py::none(),
+  m.def("surface",
+        &Surface,
+        py::arg("label_map"),
+        py::pos_only(),
+        py::arg("spacing") = py::make_tuple(1.0, 1.0, 1.0),
+        py::arg("origin") = py::make_tuple(0.0, 0.0, 0.0),
+        py::arg("direction") = identity,
+        py::arg("method") = "disc-aligned",
+        py::arg("axis") = "auto",
+        py::arg("labels") = py::none(),
+        py::arg("slices") = py::none(),
+        py::arg("threads") = py::none(),
+        py::arg("progress") = py::none(),
+        py::arg("surface_spacing") = py::none(),
+        py::arg("regularise") = true,
         py::arg("memory_limit_mb") = py::none());
-  m.def("surface_sections", &SurfaceSections, py::arg("sections"), py::pos_only(), py::arg("reference") = py::none(),
-        py::arg("spacing") = py::none(), py::arg("method") = "disc-aligned", py::arg("labels") = py::none(),
-        py::arg("threads") = py::none(), py::arg("progress") = py::none(), py::arg("surface_spacing") = py::none(),
-        py::arg("regularise") = true, py::arg("memory_limit_mb") = py::none());
+  m.def("interpolate_sections",
+        &InterpolateSections,
+        py::arg("sections"),
+        py::pos_only(),
+        py::arg("reference") = py::none(),
+        py::arg("spacing") = py::none(),
+        py::arg("method") = "disc-aligned",
+        py::arg("labels") = py::none(),
+        py::arg("threads") = py::none(),
+        py::arg("progress") = py::none(),
+        py::arg("memory_limit_mb") = py::none());
+  m.def("surface_sections",
+        &SurfaceSections,
+        py::arg("sections"),
+        py::pos_only(),
+        py::arg("reference") = py::none(),
+        py::arg("spacing") = py::none(),
+        py::arg("method") = "disc-aligned",
+        py::arg("labels") = py::none(),
+        py::arg("threads") = py::none(),
+        py::arg("progress") = py::none(),
+        py::arg("surface_spacing") = py::none(),
+        py::arg("regularise") = true,
+        py::arg("memory_limit_mb") = py::none());
   m.def("read_image", &ReadImage, py::arg("path"));
   m.def("read_sections", &ReadSectionsFile, py::arg("path"), py::arg("contour_spacing") = py::none());
-  m.def("write_image", &WriteImage, py::arg("path"), py::arg("array"), py::arg("spacing") = py::make_tuple(1.0, 1.0, 1.0),
-        py::arg("origin") = py::make_tuple(0.0, 0.0, 0.0), py::arg("direction") = identity);
+  m.def("write_image",
+        &WriteImage,
+        py::arg("path"),
+        py::arg("array"),
+        py::arg("spacing") = py::make_tuple(1.0, 1.0, 1.0),
+        py::arg("origin") = py::make_tuple(0.0, 0.0, 0.0),
+        py::arg("direction") = identity);
   m.attr("ITK_MAX_THREADS") = ITK_MAX_THREADS;
 }
