@@ -66,7 +66,7 @@ endif()
 option(DGI_BUILD_PYTHON "Build the Python module discinterp (built when pybind11 and numpy are found)" ON)
 option(DGI_BUILD_BENCHMARKS "Build the benchmarks and their smoke tests" ON)
 
-# AddressSanitizer + UndefinedBehaviorSanitizer build (README.md, "Reliability"): every target,
+# AddressSanitizer + UndefinedBehaviorSanitizer build (doc/reliability.md): every target,
 # the tests included, is compiled and linked with the sanitizers; run.sh runs the tests with the
 # options and suppressions of test/sanitizers/. Any undefined behaviour aborts. With clang the
 # code is also instrumented for libFuzzer (-fsanitize=fuzzer-no-link), so that the same build
@@ -142,6 +142,7 @@ if(DGI_BUILD_TESTING OR DGI_BUILD_FUZZERS)
 endif()
 
 add_subdirectory(ITKModule)
+add_subdirectory(IO)
 add_subdirectory(SlicerModule)
 # The Python package discinterp (pybind11 on numpy) and the ITK wrapping files (before the
 # tests: the effect's tests use discinterp).

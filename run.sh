@@ -34,7 +34,7 @@ cmake -S . -B build -DCMAKE_BUILD_TYPE=Release
 cmake --build build -j"$jobs"
 
 sanitizer_stage() {
-  # The sanitizer build (README.md, "Reliability"): the tests and the tools they run, and the
+  # The sanitizer build (doc/reliability.md): the tests and the tools they run, and the
   # fuzz harnesses; no Python package (numpy's extension cannot load under ASan) and no
   # benchmarks. -O1 with line tables keeps it quick and its reports readable. The reports are
   # symbolized by llvm-symbolizer (llvm-14), without which the suppressions cannot match.

@@ -1,14 +1,5 @@
-# VTK: surfaces as vtkPolyData and model files.
-find_package(VTK 9.1 REQUIRED COMPONENTS CommonCore CommonDataModel FiltersCore FiltersGeneral IOLegacy IOXML IOXMLParser IOGeometry IOPLY)
+# The command-line tool and its Slicer CLI module description; file handling is in IO/.
 find_package(nlohmann_json 3 REQUIRED)
-
-# File handling shared by the command-line tools.
-add_library(DGICommandLineIO STATIC dgiImageIO.cxx dgiDebugPictures.cxx dgiSurfaceIO.cxx dgiSectionIO.cxx dgiContourIO.cxx
-  dgiLegacyPolyData.cxx)
-target_include_directories(DGICommandLineIO PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(DGICommandLineIO PUBLIC DiscGuidedInterpolationFilters ${ITK_LIBRARIES}
-  VTK::CommonCore VTK::CommonDataModel VTK::FiltersCore VTK::IOLegacy VTK::IOXML VTK::IOXMLParser VTK::IOGeometry
-  VTK::IOPLY)
 
 # The Slicer execution model description of the command line: version and homepage filled in,
 # then embedded in the executable (a raw string in a generated header), which prints it for
@@ -23,26 +14,32 @@ configure_file(dgiSlicerModuleDescription.h.in ${CMAKE_CURRENT_BINARY_DIR}/dgiSl
 set(DGI_MODULE_DESCRIPTION_FILE ${CMAKE_CURRENT_BINARY_DIR}/DiscGuidedInterpolation.xml CACHE INTERNAL
   "The configured module description (tests validate it)")
 
+# The command line's options and their Slicer form (TCLAP: Debian's libtclap-dev, or the copy
+# in Slicer's execution model), shared by the tool and the command-line fuzzer.
+find_path(TCLAP_INCLUDE_DIR tclap/CmdLine.h HINTS ${TCLAP_INCLUDE_DIRS} REQUIRED)
+add_library(DiscGuidedInterpolationCommandLine STATIC dgiSlicerCommandLine.cxx dgiCommandLineOptions.cxx)
+target_include_directories(DiscGuidedInterpolationCommandLine PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
+                                                                     ${CMAKE_CURRENT_BINARY_DIR} ${TCLAP_INCLUDE_DIR})
+target_link_libraries(DiscGuidedInterpolationCommandLine PUBLIC DiscGuidedInterpolationIO)
+target_compile_definitions(DiscGuidedInterpolationCommandLine PRIVATE DGI_VERSION="${PROJECT_VERSION}")
+
 # The command-line tool; it doubles as the Slicer CLI module. Inside a Slicer extension build
 # (Slicer_DIR given, see the top-level CMakeLists.txt) Slicer's SEMMacroBuildCLI builds it, so
 # that it lands in Slicer's CLI module folder and is packaged; it stays an executable that
 # prints its own description (EXECUTABLE_ONLY), and GenerateCLP only checks the XML.
-set(DGI_CLI_SOURCES dgiSlicerCommandLine.cxx dgiCommandLineOptions.cxx)
-set(DGI_CLI_LIBRARIES DiscGuidedInterpolationFilters DGICommandLineIO nlohmann_json::nlohmann_json)
+set(DGI_CLI_LIBRARIES DiscGuidedInterpolationFilters DiscGuidedInterpolationIO DiscGuidedInterpolationCommandLine
+                      nlohmann_json::nlohmann_json)
 if(DGI_SLICER_EXTENSION)
   SEMMacroBuildCLI(
     NAME DiscGuidedInterpolation
     EXECUTABLE_ONLY
     CLI_XML_FILE ${DGI_MODULE_DESCRIPTION_FILE}
-    ADDITIONAL_SRCS ${DGI_CLI_SOURCES}
     TARGET_LIBRARIES ${DGI_CLI_LIBRARIES}
     INCLUDE_DIRECTORIES ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}
   )
   set(_dgi_cli_compiled DiscGuidedInterpolationLib)
 else()
-  find_path(TCLAP_INCLUDE_DIR tclap/CmdLine.h REQUIRED)
-  add_executable(DiscGuidedInterpolation DiscGuidedInterpolation.cxx ${DGI_CLI_SOURCES})
-  target_include_directories(DiscGuidedInterpolation PRIVATE ${TCLAP_INCLUDE_DIR} ${CMAKE_CURRENT_BINARY_DIR})
+  add_executable(DiscGuidedInterpolation DiscGuidedInterpolation.cxx)
   target_link_libraries(DiscGuidedInterpolation PRIVATE ${DGI_CLI_LIBRARIES})
   install(TARGETS DiscGuidedInterpolation RUNTIME DESTINATION bin)
   set(_dgi_cli_compiled DiscGuidedInterpolation)

@@ -12,6 +12,8 @@
 #include "dgiCommandLineOptions.h"
 #include "dgiDebugPictures.h"
 #include "dgiImageIO.h"
+#include "dgiInterpolationRequest.h"
+#include "dgiProcess.h"
 #include "dgiSectionIO.h"
 #include "dgiSlicerCommandLine.h"
 #include "dgiSurfaceIO.h"
@@ -44,19 +46,24 @@ namespace
 {
 using Options = dgi::CommandLineOptions;
 
-std::string
-FormatBytes(double bytes)
+/** The request to the filter that the options make. */
+dgi::InterpolationRequest
+RequestOf(const Options & options)
 {
-  return itk::DiscGuidedInterpolationImageFilter<itk::Image<unsigned char, 3>>::FormatBytes(bytes);
-}
-
-/** The memory-limit refusal: the estimate and the limit, and the option that sets it. */
-dgi::InputError
-MemoryLimitError(double bytes, const Options & options, const std::string & detail = "")
-{
-  return dgi::InputError("this run needs about " + FormatBytes(bytes) + (detail.empty() ? "" : " (" + detail + ")") +
-                         ", above the memory limit of " + FormatBytes(static_cast<double>(options.memoryLimit)) +
-                         " (--memory-limit MB)");
+  dgi::InterpolationRequest request;
+  dgi::MethodFromName(options.method, request.Method); // checked by ParseCommandLine
+  request.Axis = options.axis;
+  request.Slices = options.slices;
+  request.Threads = options.threads;
+  request.KeepIntermediates = !options.debugDir.empty();
+  request.Surfaces = !options.surface.empty() || !options.report.empty();
+  request.SurfaceSpacing = options.surfaceSpacing;
+  request.Regularise = !options.plainSurface;
+  request.MemoryLimit = options.memoryLimit;
+  // What the tool already holds (its libraries, the images it read) besides the filter's input,
+  // which the filter counts itself.
+  request.HeldBytes = static_cast<double>(options.baseMemory) + options.heldBytes;
+  return request;
 }
 
 /** Writes the surfaces and the JSON report of a finished filter. */
@@ -119,8 +126,14 @@ WriteSurfacesAndReport(const TFilter * filter, const Options & options, double s
     }
   }
   report["output"] = options.output;
-  report["method"] = TFilter::MethodToString(filter->GetMethod());
+  report["method"] = dgi::MethodName(filter->GetMethod());
   report["slice_axis"] = filter->GetUsedSliceAxis();
+  if (filter->GetUsedSectionLayout() != TFilter::SectionLayoutEnum::SlicesAlongOneAxis)
+  {
+    report["slice_axis"] = nullptr;
+    report["slice_layout"] =
+      filter->GetUsedSectionLayout() == TFilter::SectionLayoutEnum::OrientedSections ? "oriented" : "several-axes";
+  }
   report["annotated_slices"] = filter->GetUsedSlices();
   const auto & dp = filter->GetDiscParameters();
   report["parameters"] = { { "minimum_disc_radius_pixels", dp.MinimumRadiusPixels },
@@ -208,33 +221,14 @@ Interpolate(const typename itk::Image<TPixel, 3>::Pointer &              image,
 {
   using ImageType = itk::Image<TPixel, 3>;
   using Filter = itk::DiscGuidedInterpolationImageFilter<ImageType>;
-  auto                        filter = Filter::New();
-  typename Filter::MethodEnum method;
-  Filter::MethodFromString(options.method, method);
-  filter->SetMethod(method);
-  filter->SetSliceAxis(options.axis);
-  filter->SetLabels(LabelsOfType<TPixel>(options.labels));
-  filter->SetAnnotatedSlices(typename Filter::SliceListType(options.slices.begin(), options.slices.end()));
-  if (options.threads > 0)
-  {
-    filter->SetNumberOfWorkUnits(static_cast<itk::ThreadIdType>(options.threads));
-  }
-  filter->SetKeepIntermediates(!options.debugDir.empty());
-  filter->SetComputeSurfaces(!options.surface.empty() || !options.report.empty());
-  filter->SetSurfaceSpacing(options.surfaceSpacing);
-  itk::MarchingTetrahedraParameters surfaceParameters;
-  surfaceParameters.Regularise = !options.plainSurface;
-  filter->SetSurfaceParameters(surfaceParameters);
-  if (image)
-  {
-    filter->SetInput(image);
-  }
-  for (const auto & section : sections)
-  {
-    filter->AddSection(section);
-  }
-  filter->SetReferenceImage(reference);
-  filter->SetOutputSpacing(options.spacing);
+  auto                            filter = Filter::New();
+  const dgi::InterpolationRequest request = RequestOf(options);
+  dgi::SectionInputs<ImageType>   sectionInputs{ sections, reference, options.spacing };
+  dgi::ConfigureFilter(filter.GetPointer(),
+                       request,
+                       LabelsOfType<TPixel>(options.labels),
+                       image.GetPointer(),
+                       image ? nullptr : &sectionInputs);
   // A signal aborts the filter at its next progress event (it then throws ProcessAborted).
   auto interrupt = itk::CStyleCommand::New();
   interrupt->SetCallback([](itk::Object * caller, const itk::EventObject &, void *) {
@@ -244,11 +238,6 @@ Interpolate(const typename itk::Image<TPixel, 3>::Pointer &              image,
     }
   });
   filter->AddObserver(itk::ProgressEvent(), interrupt);
-  // The memory budget: the limit less what the tool already holds (its libraries, the images it
-  // read) besides the filter's input, which the filter counts itself.
-  const double held = static_cast<double>(options.baseMemory) + options.heldBytes;
-  filter->SetMemoryBudget(
-    static_cast<itk::SizeValueType>(std::max(1.0, static_cast<double>(options.memoryLimit) - held)));
   // Progress for long runs, in the form the Slicer execution model reads on stdout.
   auto observer = itk::CStyleCommand::New();
   if (options.progress)
@@ -279,16 +268,9 @@ Interpolate(const typename itk::Image<TPixel, 3>::Pointer &              image,
   {
     filter->Update();
   }
-  catch (const itk::MemoryAllocationError & e)
+  catch (const itk::MemoryAllocationError &)
   {
-    // The filter's breakdown of its estimate: "This run needs about X (DETAIL), above ...".
-    const std::string description = e.GetDescription();
-    const auto        open = description.find(" (");
-    const auto        close = description.rfind("), above");
-    const std::string detail = open != std::string::npos && close != std::string::npos && close > open
-                                 ? description.substr(open + 2, close - open - 2) + ", the program " + FormatBytes(held)
-                                 : std::string();
-    throw MemoryLimitError(static_cast<double>(filter->GetEstimatedMemory()) + held, options, detail);
+    throw dgi::InputError(dgi::MemoryLimitMessage(filter.GetPointer(), request, "the program", "--memory-limit MB"));
   }
   catch (const itk::ProcessAborted & e)
   {
@@ -472,7 +454,8 @@ Run(const Options & options)
       std::ostringstream size;
       size << header.Size[0] << " x " << header.Size[1] << " x " << header.Size[2];
       throw dgi::InputError("input " + header.Path + " announces " + size.str() + " voxels of " +
-                            dgi::ComponentName(header.ComponentType) + ": " + MemoryLimitError(bytes, options).what());
+                            dgi::ComponentName(header.ComponentType) + ": " +
+                            dgi::MemoryLimitMessage(bytes, {}, 0.0, "", options.memoryLimit, "--memory-limit MB"));
     }
   }
   dgi::CheckVoxelCount(header, "input");

@@ -1,8 +1,9 @@
 #include "dgiCommandLineOptions.h"
 
 #include "dgiImageIO.h"
+#include "dgiProcess.h"
 #include "dgiSurfaceIO.h"
-#include "itkDiscGuidedInterpolationImageFilter.h"
+#include "dgiInterpolationRequest.h"
 
 #include "itkMultiThreaderBase.h"
 
@@ -231,12 +232,10 @@ ParseCommandLine(int argc, char * argv[])
   }
   options.method = method.getValue();
   {
-    using Filter = itk::DiscGuidedInterpolationImageFilter<itk::Image<unsigned char, 3>>;
-    Filter::MethodEnum m;
-    if (!Filter::MethodFromString(options.method, m))
+    MethodEnum m;
+    if (!MethodFromName(options.method, m))
     {
-      throw InputError("--method must be one of shape, centroid, disc-1999, disc, disc-aligned; got '" +
-                       options.method + "'");
+      throw InputError("--method must be one of " + MethodNameList() + "; got '" + options.method + "'");
     }
   }
   const std::string a = axis.getValue();

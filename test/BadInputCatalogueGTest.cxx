@@ -967,7 +967,7 @@ FilterCases()
             f->SetMethod(method);
             f->SetSliceAxis(2);
           });
-          EXPECT_TRUE(SamePixels(out.GetPointer(), full.GetPointer())) << Filter::MethodToString(method);
+          EXPECT_TRUE(SamePixels(out.GetPointer(), full.GetPointer())) << method;
         }
       },
       "" },

@@ -22,13 +22,6 @@ add_dependencies(ReliabilityGTest DiscGuidedInterpolation)
 set_target_properties(ReliabilityGTest PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
 gtest_discover_tests(ReliabilityGTest DISCOVERY_TIMEOUT 60)
 
-# The tools' file input and output. SlicerModule/ defines it; this is the fallback while it does not.
-if(NOT TARGET DGICommandLineIO)
-  add_library(DGICommandLineIO STATIC ${PROJECT_SOURCE_DIR}/SlicerModule/dgiImageIO.cxx)
-  target_include_directories(DGICommandLineIO PUBLIC ${PROJECT_SOURCE_DIR}/SlicerModule)
-  target_link_libraries(DGICommandLineIO PUBLIC ${ITK_LIBRARIES})
-endif()
-
 # Command-line tools: phantoms with a known truth, and evaluation of the methods against a truth.
 find_path(TCLAP_INCLUDE_DIR tclap/CmdLine.h)
 if(NOT TCLAP_INCLUDE_DIR)
@@ -41,19 +34,19 @@ set(DGI_TOOLS
 foreach(name ${DGI_TOOLS})
   add_executable(${name} tools/${name}.cxx)
   target_include_directories(${name} PRIVATE ${TCLAP_INCLUDE_DIR})
-  target_link_libraries(${name} PRIVATE DiscGuidedInterpolationFilters DGIPhantoms DGICommandLineIO)
+  target_link_libraries(${name} PRIVATE DiscGuidedInterpolationFilters DGIPhantoms DiscGuidedInterpolationIO)
 endforeach()
 
 # The tools run end to end, on phantoms and on the real label maps in data/.
 # The legacy VTK polydata parser and the contour reader (compared with VTK's own reader).
 add_executable(LegacyPolyDataGTest LegacyPolyDataGTest.cxx)
-target_link_libraries(LegacyPolyDataGTest PRIVATE DGICommandLineIO VTK::IOLegacy VTK::CommonDataModel GTest::gtest
+target_link_libraries(LegacyPolyDataGTest PRIVATE DiscGuidedInterpolationIO VTK::IOLegacy VTK::CommonDataModel GTest::gtest
   GTest::gtest_main)
 set_target_properties(LegacyPolyDataGTest PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
 gtest_discover_tests(LegacyPolyDataGTest DISCOVERY_TIMEOUT 60)
 
 add_executable(ToolsGTest ToolsGTest.cxx)
-target_link_libraries(ToolsGTest PRIVATE DGICommandLineIO GTest::gtest GTest::gtest_main)
+target_link_libraries(ToolsGTest PRIVATE DiscGuidedInterpolationIO GTest::gtest GTest::gtest_main)
 target_include_directories(ToolsGTest PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/common)
 target_compile_definitions(ToolsGTest PRIVATE
   DGI_PHANTOM_TOOL="$<TARGET_FILE:DiscGuidedInterpolationPhantom>"
@@ -82,21 +75,21 @@ if(DGI_BUILD_BENCHMARKS)
   # The benchmark: accuracy, wall time and peak memory of the methods on phantoms and label maps.
   add_executable(DiscGuidedInterpolationBenchmark benchmark/DiscGuidedInterpolationBenchmark.cxx)
   target_include_directories(DiscGuidedInterpolationBenchmark PRIVATE ${TCLAP_INCLUDE_DIR})
-  target_link_libraries(DiscGuidedInterpolationBenchmark PRIVATE DiscGuidedInterpolationFilters DGIPhantoms DGICommandLineIO)
+  target_link_libraries(DiscGuidedInterpolationBenchmark PRIVATE DiscGuidedInterpolationFilters DGIPhantoms DiscGuidedInterpolationIO)
   # Its only test: a smoke run (64^3, k = 4, two phantoms, every method) that must exit 0.
   # Benchmarks are not timed tests: nothing here checks a time or a memory figure.
   add_test(NAME Benchmark.QuickRuns COMMAND DiscGuidedInterpolationBenchmark --quick)
 
   # The surface benchmark: the filter's regularised and plain marching tetrahedra against VTK's
   # discrete flying edges on the dense label map (size, volume, closedness, triangle angles, time).
-  # VTK's imported targets from SlicerModule/ are not visible here (directory scope): import them.
+  # VTK's imported targets from IO/ are not visible here (directory scope): import them.
   if(NOT TARGET VTK::FiltersGeneral)
     find_package(VTK 9.1 REQUIRED COMPONENTS FiltersGeneral FiltersCore CommonDataModel)
   endif()
   add_executable(DiscGuidedInterpolationSurfaceBenchmark benchmark/DiscGuidedInterpolationSurfaceBenchmark.cxx)
   target_include_directories(DiscGuidedInterpolationSurfaceBenchmark PRIVATE ${TCLAP_INCLUDE_DIR})
   target_link_libraries(DiscGuidedInterpolationSurfaceBenchmark PRIVATE
-    DiscGuidedInterpolationFilters DGIPhantoms DGICommandLineIO VTK::FiltersGeneral VTK::FiltersCore)
+    DiscGuidedInterpolationFilters DGIPhantoms DiscGuidedInterpolationIO VTK::FiltersGeneral VTK::FiltersCore)
   # Its only test: a smoke run (one phantom, 48^3) that must exit 0; nothing checks a time.
   add_test(NAME SurfaceBenchmark.QuickRuns COMMAND DiscGuidedInterpolationSurfaceBenchmark --quick)
 endif()

@@ -77,10 +77,9 @@ ExpectDeterministic(const std::function<void(Filter *)> & setInputs)
                              Filter::MethodEnum::DiscGuidedAligned })
   {
     const std::string one = RunWithThreads(setInputs, method, 1);
-    EXPECT_EQ(RunWithThreads(setInputs, method, 2), one) << Filter::MethodToString(method) << ": 2 threads differ";
-    EXPECT_EQ(RunWithThreads(setInputs, method, 8), one) << Filter::MethodToString(method) << ": 8 threads differ";
-    EXPECT_EQ(RunWithThreads(setInputs, method, 8), one)
-      << Filter::MethodToString(method) << ": a repeated run differs";
+    EXPECT_EQ(RunWithThreads(setInputs, method, 2), one) << method << ": 2 threads differ";
+    EXPECT_EQ(RunWithThreads(setInputs, method, 8), one) << method << ": 8 threads differ";
+    EXPECT_EQ(RunWithThreads(setInputs, method, 8), one) << method << ": a repeated run differs";
   }
 }
 

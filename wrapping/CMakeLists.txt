@@ -74,13 +74,11 @@ configure_file(python/discinterp/__init__.py ${DGI_PYTHON_BUILD_DIR}/discinterp/
 
 # NO_EXTRAS: no link-time optimisation (minutes of serial linking on small machines).
 pybind11_add_module(_discinterp MODULE NO_EXTRAS src/discinterpModule.cxx)
-target_link_libraries(_discinterp PRIVATE DiscGuidedInterpolationFilters DGICommandLineIO)
+target_link_libraries(_discinterp PRIVATE DiscGuidedInterpolationFilters DiscGuidedInterpolationIO)
 # Of the static library, dgiImageIO and the section readers (dgiSectionIO, dgiContourIO: VTK for
 # contour files) are used: link only the shared libraries they need.
 target_link_options(_discinterp PRIVATE "LINKER:--as-needed")
 set_target_properties(_discinterp PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${DGI_PYTHON_BUILD_DIR}/discinterp)
-# The static library goes into a shared module.
-set_target_properties(DGICommandLineIO PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 # Installed as <prefix>/${DGI_PYTHON_INSTALL_DIR}/discinterp; with Debian's python3 and the
 # default prefix /usr/local that folder is on sys.path.

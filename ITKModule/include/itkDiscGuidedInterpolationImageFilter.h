@@ -5,6 +5,7 @@
 #ifndef itkDiscGuidedInterpolationImageFilter_h
 #define itkDiscGuidedInterpolationImageFilter_h
 
+#include "itkDiscGuidedInterpolationImageFilterEnums.h"
 #include "itkImageToImageFilter.h"
 #include "itkSectionInterpolator.h"
 
@@ -15,6 +16,11 @@
 
 namespace itk
 {
+namespace interpolation_detail
+{
+template <typename TImage>
+struct LabelOccupancy;
+} // namespace interpolation_detail
 
 /** \class DiscGuidedInterpolationImageFilter
  * \brief Dense label map from a sparsely annotated one, by shape-based interpolation of
@@ -84,6 +90,7 @@ public:
   using LabelType = typename TLabelImage::PixelType;
   using RegionType = typename TLabelImage::RegionType;
   using MethodEnum = DiscGuidedInterpolationImageFilterEnums::Method;
+  using SectionLayoutEnum = DiscGuidedInterpolationImageFilterEnums::SectionLayout;
   using ChamferMaskEnum = SignedChamferDistanceImageFilterEnums::Mask;
   using SliceListType = std::vector<IndexValueType>;
   using LabelListType = std::vector<LabelType>;
@@ -99,8 +106,13 @@ public:
   itkSetMacro(SliceAxis, int);
   itkGetConstMacro(SliceAxis, int);
 
-  /** The axis used by the last update (the detected one where SliceAxis is -1). */
+  /** The axis across which the slices of the last update lie (the detected one where SliceAxis
+   * is -1); -1 where they do not lie across one axis (GetUsedSectionLayout says why). */
   itkGetConstMacro(UsedSliceAxis, int);
+
+  /** What the sections of the last update were: slices across one axis (UsedSliceAxis), across
+   * several axes (GetUsedAxisSlices), or oriented sections (GetUsedSectionOrder). */
+  itkGetEnumMacro(UsedSectionLayout, SectionLayoutEnum);
 
   /** Labels to interpolate; empty (default) means every non-zero label in the input. */
   void
@@ -347,13 +359,29 @@ public:
   /** After an update (or a refusal): the largest memory estimate of the run, in bytes. */
   itkGetConstMacro(EstimatedMemory, SizeValueType);
 
-  /** "12.3 GB", "850 MB", "4 KB": a byte count as users read it (powers of 1024). */
-  static std::string
-  FormatBytes(double bytes);
+  /** One estimate of memory: its total in bytes (the parts and 10% for the allocator) and the
+   * parts it adds up, each named as a user reads it ("output image", "the surface lattice of
+   * label 3 (40 x 40 x 50 cells of 1 mm)"). */
+  struct MemoryEstimate
+  {
+    struct Part
+    {
+      std::string What;
+      double      Bytes{ 0.0 };
+    };
+    double            Bytes{ 0.0 };
+    std::vector<Part> Parts;
+  };
+  /** After an update (or a refusal): the largest estimate of the run, with its parts (the one
+   * refused, after a refusal). */
+  const MemoryEstimate &
+  GetMemoryEstimate() const
+  {
+    return m_MemoryEstimate;
+  }
 
-  /** After an update: the annotated slices along each axis (a label map annotated along more
-   * than one axis: UsedSliceAxis is then -2), or the order in which oriented sections were
-   * interpolated (indices of AddSection, UsedSliceAxis -3). */
+  /** After an update: the annotated slices along each axis (for every layout of label-map
+   * slices), or the order in which oriented sections were interpolated (indices of AddSection). */
   const std::array<SliceListType, 3> &
   GetUsedAxisSlices() const
   {
@@ -364,13 +392,6 @@ public:
   {
     return m_UsedSectionOrder;
   }
-
-  /** Parses "shape", "centroid", "disc-1999", "disc", "disc-aligned" (the command-line names);
-   * false if unknown. */
-  static bool
-  MethodFromString(const std::string & name, MethodEnum & method);
-  static std::string
-  MethodToString(MethodEnum method);
 
 protected:
   DiscGuidedInterpolationImageFilter();
@@ -400,18 +421,64 @@ protected:
   PrintSelf(std::ostream & os, Indent indent) const override;
 
 private:
+  using SectionType = AnnotatedSection<LabelType>;
+  using SectionSequenceType = std::vector<SectionType>;
+  using InterpolatorType = SectionInterpolator<LabelType>;
+
+  // The passes of GenerateData, in their order.
+
+  /** The labels asked for (SetLabels), sorted, without repeats; empty for every label. */
+  LabelListType
+  RequestedLabels() const;
+
+  /** The annotated slices of the label map as sections: one sequence of slices across one
+   * axis (OneAxisSequence), or one per axis of slices across several axes. Fills `labels` if
+   * empty, and the used axis, layout and slices. */
+  std::vector<SectionSequenceType>
+  LabelMapSequences(const LabelImageType * input, LabelListType & labels);
+
+  /** The annotated slices across the given or detected axis, each with the labels it annotates. */
+  SectionSequenceType
+  OneAxisSequence(const LabelImageType *                                       input,
+                  const interpolation_detail::LabelOccupancy<LabelImageType> & occupancy,
+                  const LabelListType &                                        labels);
+
   /** The oriented sections in sweep order with consistent normals; fills `labels` if empty. */
-  std::vector<AnnotatedSection<LabelType>>
+  SectionSequenceType
   OrientedSections(LabelListType & labels);
+
+  /** Makes the sections' normals consistent along the sweep and returns the order in which
+   * they are interpolated (indices into `sections`). */
+  std::vector<std::size_t>
+  SweepOrder(SectionSequenceType & sections) const;
+
+  /** Each sequence's interpolation: distances, discs, correspondences, the distance function
+   * (the sections' pixels are freed as they are used). */
+  std::vector<std::unique_ptr<InterpolatorType>>
+  InterpolateSequences(std::vector<SectionSequenceType> & sequences, const LabelListType & labels, bool fromLabelMap);
+
+  /** The interpolated labels on every voxel of the output grid; voxels of labels that are not
+   * interpolated keep their value. */
+  void
+  SampleDenseMap(const std::vector<const InterpolatorType *> & interpolators,
+                 const LabelImageType *                        input,
+                 const LabelListType &                         labels);
+
+  /** Slices across several axes: the annotated slices keep their voxels. */
+  void
+  RestoreAnnotatedSlices(const LabelImageType * input, const LabelListType & labels);
+
+  /** Oriented sections: refuses an output grid that holds none of the object. */
+  void
+  CheckOutputHoldsTheObject() const;
 
   /** The estimate of the run's memory before anything large is allocated; throws
    * MemoryAllocationError above the budget. */
   void
-  CheckMemoryOfRun(const std::vector<std::vector<AnnotatedSection<LabelType>>> & sequences,
-                   const LabelListType &                                         labels);
-  /** Records `bytes` as an estimate and refuses it above the budget. */
+  CheckMemoryOfRun(const std::vector<SectionSequenceType> & sequences, const LabelListType & labels);
+  /** Records an estimate and refuses it above the budget. */
   void
-  CheckMemory(double bytes, const std::string & detail);
+  CheckMemory(const MemoryEstimate & estimate);
 
   /** Surfaces of every used label from the interpolated distances of these sequences (their
    * maximum) on a BCC lattice aligned with the output grid. */
@@ -436,6 +503,7 @@ private:
   SizeValueType                           m_SurfaceEvaluatedPoints{ 0 };
   int                                     m_SliceAxis{ -1 };
   int                                     m_UsedSliceAxis{ -1 };
+  SectionLayoutEnum                       m_UsedSectionLayout{ SectionLayoutEnum::SlicesAlongOneAxis };
   LabelListType                           m_Labels;
   SliceListType                           m_AnnotatedSlices;
   std::map<LabelType, SliceListType>      m_LabelAnnotatedSlices;
@@ -451,6 +519,7 @@ private:
   SliceListType                           m_UsedSectionOrder;
   SizeValueType                           m_MemoryBudget{ 0 };
   SizeValueType                           m_EstimatedMemory{ 0 };
+  MemoryEstimate                          m_MemoryEstimate;
   double                                  m_RunMemory{ 0.0 }; // the estimate without surfaces
 };
 

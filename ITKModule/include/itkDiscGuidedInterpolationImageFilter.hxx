@@ -27,6 +27,25 @@ namespace itk
 
 namespace interpolation_detail
 {
+/** "12.3 GB", "850 MB", "4 KB": a byte count as the filter's messages write it (powers of
+ * 1024); the tools word their memory refusals with it too. */
+inline std::string
+FormatBytes(double bytes)
+{
+  static const char * units[] = { "bytes", "KB", "MB", "GB", "TB", "PB", "EB" };
+  unsigned int        u = 0;
+  while (bytes >= 1024.0 && u + 1 < sizeof(units) / sizeof(units[0]))
+  {
+    bytes /= 1024.0;
+    ++u;
+  }
+  std::ostringstream out;
+  out.setf(std::ios::fixed);
+  out.precision(u == 0 || bytes >= 100.0 ? 0 : 1);
+  out << bytes << " " << units[u];
+  return out.str();
+}
+
 /** Label value as a number for messages (char types print as numbers). */
 template <typename T>
 typename NumericTraits<T>::PrintType
@@ -109,6 +128,18 @@ std::vector<typename TImage::PixelType>
 ExtractSliceValues(const TImage * image, unsigned int axis, IndexValueType slice)
 {
   return ExtractSlice(image, axis, slice, [](typename TImage::PixelType v) { return v; });
+}
+
+/** The slice `slice` across `axis` of an image as a section: its pose, its labels, its thickness. */
+template <typename TImage>
+AnnotatedSection<typename TImage::PixelType>
+SliceSection(const TImage * image, unsigned int axis, IndexValueType slice)
+{
+  AnnotatedSection<typename TImage::PixelType> section;
+  section.Pose = MakeSlicePose(image, axis, slice);
+  section.Pixels = ExtractSliceValues(image, axis, slice);
+  section.Thickness = image->GetSpacing()[axis];
+  return section;
 }
 
 /** Checks the geometry of an image: positive finite spacing, finite origin, orthonormal
@@ -242,57 +273,6 @@ DiscGuidedInterpolationImageFilter<TLabelImage>::DiscGuidedInterpolationImageFil
   this->DynamicMultiThreadingOn();
   // The label map is optional: oriented sections may be given instead.
   this->RemoveRequiredInputName("Primary");
-}
-
-template <typename TLabelImage>
-bool
-DiscGuidedInterpolationImageFilter<TLabelImage>::MethodFromString(const std::string & name, MethodEnum & method)
-{
-  if (name == "shape")
-  {
-    method = MethodEnum::ShapeBased;
-  }
-  else if (name == "centroid")
-  {
-    method = MethodEnum::CentroidGuided;
-  }
-  else if (name == "disc-1999")
-  {
-    method = MethodEnum::DiscGuided1999;
-  }
-  else if (name == "disc")
-  {
-    method = MethodEnum::DiscGuided;
-  }
-  else if (name == "disc-aligned")
-  {
-    method = MethodEnum::DiscGuidedAligned;
-  }
-  else
-  {
-    return false;
-  }
-  return true;
-}
-
-template <typename TLabelImage>
-std::string
-DiscGuidedInterpolationImageFilter<TLabelImage>::MethodToString(MethodEnum method)
-{
-  switch (method)
-  {
-    case MethodEnum::ShapeBased:
-      return "shape";
-    case MethodEnum::CentroidGuided:
-      return "centroid";
-    case MethodEnum::DiscGuided1999:
-      return "disc-1999";
-    case MethodEnum::DiscGuided:
-      return "disc";
-    case MethodEnum::DiscGuidedAligned:
-      return "disc-aligned";
-  }
-  return "unknown";
 }
 
 template <typename TLabelImage>
@@ -561,11 +541,9 @@ template <typename TLabelImage>
 void
 DiscGuidedInterpolationImageFilter<TLabelImage>::GenerateData()
 {
-  using Section = AnnotatedSection<LabelType>;
-  using Interpolator = SectionInterpolator<LabelType>;
   const LabelImageType * input = m_NumberOfSections == 0 ? this->GetInput() : nullptr;
-  LabelImageType *       output = this->GetOutput();
   m_EstimatedMemory = 0;
+  m_MemoryEstimate = {};
   m_RunMemory = 0.0;
   m_UsedAxisSlices = {};
   m_UsedSectionOrder.clear();
@@ -573,123 +551,11 @@ DiscGuidedInterpolationImageFilter<TLabelImage>::GenerateData()
 
   // Sections with poses: the annotated slices of the label map (one sequence, or one per axis
   // for slices along several axes), or the oriented sections.
-  std::vector<std::vector<Section>> sequences;
-  LabelListType                     labels = m_Labels;
-  std::sort(labels.begin(), labels.end());
-  labels.erase(std::unique(labels.begin(), labels.end()), labels.end());
-  for (const LabelType label : labels)
-  {
-    if (label == LabelType{})
-    {
-      itkExceptionMacro("Label 0 is the background and cannot be interpolated.");
-    }
-  }
+  LabelListType                    labels = this->RequestedLabels();
+  std::vector<SectionSequenceType> sequences;
   if (input)
   {
-    const interpolation_detail::LabelOccupancy<LabelImageType> occupancy(input);
-    if (occupancy.Labels.empty())
-    {
-      itkExceptionMacro("The label map is empty: no voxel has a non-zero label, so there is nothing to interpolate.");
-    }
-    if (labels.empty())
-    {
-      labels = occupancy.Labels;
-    }
-    for (const LabelType label : labels)
-    {
-      if (occupancy.Find(label) < 0)
-      {
-        itkExceptionMacro("Label " << interpolation_detail::Print(label) << " does not occur in the label map.");
-      }
-    }
-    // Slices along several axes?
-    std::array<SliceListType, 3> axisSlices;
-    unsigned int                 annotatedAxes = 0;
-    if (m_SliceAxis < 0 && m_AnnotatedSlices.empty() && m_LabelAnnotatedSlices.empty())
-    {
-      axisSlices = interpolation_detail::DetectSlicesPerAxis(input, labels);
-      for (const auto & list : axisSlices)
-      {
-        annotatedAxes += list.size() >= 2;
-      }
-    }
-    if (annotatedAxes >= 2)
-    {
-      m_UsedSliceAxis = -2;
-      m_UsedAxisSlices = axisSlices;
-      for (unsigned int a = 0; a < ImageDimension; ++a)
-      {
-        if (axisSlices[a].size() < 2)
-        {
-          continue;
-        }
-        std::vector<Section> sections;
-        for (const IndexValueType s : axisSlices[a])
-        {
-          Section section;
-          section.Pose = MakeSlicePose(input, a, s);
-          section.Pixels = interpolation_detail::ExtractSliceValues(input, a, s);
-          section.Thickness = input->GetSpacing()[a];
-          sections.push_back(std::move(section));
-        }
-        sequences.push_back(std::move(sections));
-      }
-    }
-    else
-    {
-      const unsigned int axis = m_SliceAxis >= 0 ? static_cast<unsigned int>(m_SliceAxis)
-                                                 : interpolation_detail::DetectSliceAxis(input, occupancy, labels);
-      m_UsedSliceAxis = static_cast<int>(axis);
-      const std::vector<SliceListType> labelSlices = interpolation_detail::AnnotatedSlicesPerLabel(
-        input, occupancy, labels, axis, m_AnnotatedSlices, m_LabelAnnotatedSlices);
-      for (std::size_t l = 0; l < labels.size(); ++l)
-      {
-        const auto & o = occupancy.Occupied[occupancy.Find(labels[l])][axis];
-        const auto   begin = input->GetLargestPossibleRegion().GetIndex()[axis];
-        if (std::none_of(
-              labelSlices[l].begin(), labelSlices[l].end(), [&](IndexValueType s) { return o[s - begin] != 0; }))
-        {
-          itkExceptionMacro("Label " << interpolation_detail::Print(labels[l])
-                                     << " is absent from every annotated slice along axis " << axis << ".");
-        }
-      }
-      SliceListType slices;
-      for (const auto & list : labelSlices)
-      {
-        slices.insert(slices.end(), list.begin(), list.end());
-      }
-      std::sort(slices.begin(), slices.end());
-      slices.erase(std::unique(slices.begin(), slices.end()), slices.end());
-      if (slices.size() < 2)
-      {
-        if (slices.empty())
-        {
-          itkExceptionMacro("No annotated slice along axis " << axis << ": nothing to interpolate.");
-        }
-        itkExceptionMacro("Only one annotated slice (slice " << slices[0] << " along axis " << axis
-                                                             << "); interpolation needs at least two.");
-      }
-      m_UsedSlices = slices;
-      m_UsedAxisSlices[axis] = slices;
-      std::vector<Section> sections;
-      for (const IndexValueType s : slices)
-      {
-        Section section;
-        section.Pose = MakeSlicePose(input, axis, s);
-        section.Pixels = interpolation_detail::ExtractSliceValues(input, axis, s);
-        section.Thickness = input->GetSpacing()[axis];
-        if (labels.size() > 1 || !std::binary_search(labelSlices[0].begin(), labelSlices[0].end(), s))
-        {
-          section.AnnotatedFor.resize(labels.size());
-          for (std::size_t l = 0; l < labels.size(); ++l)
-          {
-            section.AnnotatedFor[l] = std::binary_search(labelSlices[l].begin(), labelSlices[l].end(), s) ? 1 : 0;
-          }
-        }
-        sections.push_back(std::move(section));
-      }
-      sequences.push_back(std::move(sections));
-    }
+    sequences = this->LabelMapSequences(input, labels);
   }
   else
   {
@@ -706,6 +572,182 @@ DiscGuidedInterpolationImageFilter<TLabelImage>::GenerateData()
   }
 
   // The interpolation of each sequence: distances, discs, correspondences, label function.
+  const auto interpolators = this->InterpolateSequences(sequences, labels, input != nullptr);
+  m_DiscCounts = interpolators[0]->GetDiscCounts();
+  std::vector<const InterpolatorType *> sequenceList;
+  for (const auto & interpolator : interpolators)
+  {
+    sequenceList.push_back(interpolator.get());
+  }
+  ThrowIfAborted(this);
+
+  this->SampleDenseMap(sequenceList, input, labels);
+  if (input && m_UsedSectionLayout == SectionLayoutEnum::SlicesAlongSeveralAxes)
+  {
+    this->RestoreAnnotatedSlices(input, labels);
+  }
+  if (!input)
+  {
+    this->CheckOutputHoldsTheObject();
+  }
+  m_Surfaces.clear();
+  m_SurfaceSeconds = 0.0;
+  m_SurfaceEvaluatedPoints = 0;
+  m_SurfaceLatticePoints = 0;
+  if (m_ComputeSurfaces)
+  {
+    const auto start = std::chrono::steady_clock::now();
+    this->ExtractSurfaces(sequenceList);
+    m_SurfaceSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  }
+  m_KeptSections.clear();
+  m_KeptCorrespondences.clear();
+  if (m_KeepIntermediates)
+  {
+    m_KeptSections = std::move(interpolators[0]->GetUnionSections());
+    m_KeptCorrespondences = std::move(interpolators[0]->GetCorrespondences());
+  }
+}
+
+template <typename TLabelImage>
+auto
+DiscGuidedInterpolationImageFilter<TLabelImage>::RequestedLabels() const -> LabelListType
+{
+  LabelListType labels = m_Labels;
+  std::sort(labels.begin(), labels.end());
+  labels.erase(std::unique(labels.begin(), labels.end()), labels.end());
+  for (const LabelType label : labels)
+  {
+    if (label == LabelType{})
+    {
+      itkExceptionMacro("Label 0 is the background and cannot be interpolated.");
+    }
+  }
+  return labels;
+}
+
+template <typename TLabelImage>
+auto
+DiscGuidedInterpolationImageFilter<TLabelImage>::LabelMapSequences(const LabelImageType * input, LabelListType & labels)
+  -> std::vector<SectionSequenceType>
+{
+  const interpolation_detail::LabelOccupancy<LabelImageType> occupancy(input);
+  if (occupancy.Labels.empty())
+  {
+    itkExceptionMacro("The label map is empty: no voxel has a non-zero label, so there is nothing to interpolate.");
+  }
+  if (labels.empty())
+  {
+    labels = occupancy.Labels;
+  }
+  for (const LabelType label : labels)
+  {
+    if (occupancy.Find(label) < 0)
+    {
+      itkExceptionMacro("Label " << interpolation_detail::Print(label) << " does not occur in the label map.");
+    }
+  }
+  // Slices along several axes?
+  std::array<SliceListType, 3> axisSlices;
+  unsigned int                 annotatedAxes = 0;
+  if (m_SliceAxis < 0 && m_AnnotatedSlices.empty() && m_LabelAnnotatedSlices.empty())
+  {
+    axisSlices = interpolation_detail::DetectSlicesPerAxis(input, labels);
+    for (const auto & list : axisSlices)
+    {
+      annotatedAxes += list.size() >= 2;
+    }
+  }
+  if (annotatedAxes < 2)
+  {
+    return { this->OneAxisSequence(input, occupancy, labels) };
+  }
+  m_UsedSliceAxis = -1;
+  m_UsedSectionLayout = SectionLayoutEnum::SlicesAlongSeveralAxes;
+  m_UsedAxisSlices = axisSlices;
+  std::vector<SectionSequenceType> sequences;
+  for (unsigned int a = 0; a < ImageDimension; ++a)
+  {
+    if (axisSlices[a].size() < 2)
+    {
+      continue;
+    }
+    SectionSequenceType sections;
+    for (const IndexValueType s : axisSlices[a])
+    {
+      sections.push_back(interpolation_detail::SliceSection(input, a, s));
+    }
+    sequences.push_back(std::move(sections));
+  }
+  return sequences;
+}
+
+template <typename TLabelImage>
+auto
+DiscGuidedInterpolationImageFilter<TLabelImage>::OneAxisSequence(
+  const LabelImageType *                                       input,
+  const interpolation_detail::LabelOccupancy<LabelImageType> & occupancy,
+  const LabelListType &                                        labels) -> SectionSequenceType
+{
+  const unsigned int axis = m_SliceAxis >= 0 ? static_cast<unsigned int>(m_SliceAxis)
+                                             : interpolation_detail::DetectSliceAxis(input, occupancy, labels);
+  m_UsedSliceAxis = static_cast<int>(axis);
+  m_UsedSectionLayout = SectionLayoutEnum::SlicesAlongOneAxis;
+  const std::vector<SliceListType> labelSlices = interpolation_detail::AnnotatedSlicesPerLabel(
+    input, occupancy, labels, axis, m_AnnotatedSlices, m_LabelAnnotatedSlices);
+  for (std::size_t l = 0; l < labels.size(); ++l)
+  {
+    const auto & o = occupancy.Occupied[occupancy.Find(labels[l])][axis];
+    const auto   begin = input->GetLargestPossibleRegion().GetIndex()[axis];
+    if (std::none_of(labelSlices[l].begin(), labelSlices[l].end(), [&](IndexValueType s) { return o[s - begin] != 0; }))
+    {
+      itkExceptionMacro("Label " << interpolation_detail::Print(labels[l])
+                                 << " is absent from every annotated slice along axis " << axis << ".");
+    }
+  }
+  SliceListType slices;
+  for (const auto & list : labelSlices)
+  {
+    slices.insert(slices.end(), list.begin(), list.end());
+  }
+  std::sort(slices.begin(), slices.end());
+  slices.erase(std::unique(slices.begin(), slices.end()), slices.end());
+  if (slices.size() < 2)
+  {
+    if (slices.empty())
+    {
+      itkExceptionMacro("No annotated slice along axis " << axis << ": nothing to interpolate.");
+    }
+    itkExceptionMacro("Only one annotated slice (slice " << slices[0] << " along axis " << axis
+                                                         << "); interpolation needs at least two.");
+  }
+  m_UsedSlices = slices;
+  m_UsedAxisSlices[axis] = slices;
+  SectionSequenceType sections;
+  for (const IndexValueType s : slices)
+  {
+    SectionType section = interpolation_detail::SliceSection(input, axis, s);
+    // Which labels the slice annotates, where that is not every label on every slice.
+    if (labels.size() > 1 || !std::binary_search(labelSlices[0].begin(), labelSlices[0].end(), s))
+    {
+      section.AnnotatedFor.resize(labels.size());
+      for (std::size_t l = 0; l < labels.size(); ++l)
+      {
+        section.AnnotatedFor[l] = std::binary_search(labelSlices[l].begin(), labelSlices[l].end(), s) ? 1 : 0;
+      }
+    }
+    sections.push_back(std::move(section));
+  }
+  return sections;
+}
+
+template <typename TLabelImage>
+auto
+DiscGuidedInterpolationImageFilter<TLabelImage>::InterpolateSequences(std::vector<SectionSequenceType> & sequences,
+                                                                      const LabelListType &              labels,
+                                                                      bool                               fromLabelMap)
+  -> std::vector<std::unique_ptr<InterpolatorType>>
+{
   SectionInterpolationParameters parameters;
   parameters.Method = m_Method;
   parameters.ChamferMask = m_ChamferMask;
@@ -716,28 +758,32 @@ DiscGuidedInterpolationImageFilter<TLabelImage>::GenerateData()
   // intermediates), every read of a correspondence field falls on one of its pixels: parallel
   // slices of one grid project pixel onto pixel, and the grid's voxels lie on the slices'
   // pixels. The band's margin, which covers the bilinear cells of reads between pixels, is then
-  // not needed (ours, for speed: a smaller band, the same labels).
-  const bool readsOnPixels = input && !m_ComputeSurfaces && !m_KeepIntermediates;
+  // not needed: a smaller band, the same labels.
+  const bool readsOnPixels = fromLabelMap && !m_ComputeSurfaces && !m_KeepIntermediates;
   parameters.BandMarginPixels = readsOnPixels ? 0.0 : m_BandMarginPixels;
   parameters.MaximumDirectionAngle = m_MaximumDirectionAngle;
   parameters.KeepIntersection = m_KeepIntersection;
   this->GetMultiThreader()->SetNumberOfWorkUnits(this->GetNumberOfWorkUnits());
-  std::vector<std::unique_ptr<Interpolator>> interpolators;
+  std::vector<std::unique_ptr<InterpolatorType>> interpolators;
   for (std::size_t q = 0; q < sequences.size(); ++q)
   {
+    // The sequences take progress from 0 to 0.4.
     const float share = 0.4f / static_cast<float>(sequences.size());
-    interpolators.push_back(std::make_unique<Interpolator>(
+    interpolators.push_back(std::make_unique<InterpolatorType>(
       sequences[q], labels, parameters, this, share * static_cast<float>(q), share * static_cast<float>(q + 1)));
     sequences[q] = {}; // the sections' pixels are no longer needed
   }
-  m_DiscCounts = interpolators[0]->GetDiscCounts();
-  std::vector<const Interpolator *> sequenceList;
-  for (const auto & interpolator : interpolators)
-  {
-    sequenceList.push_back(interpolator.get());
-  }
-  ThrowIfAborted(this);
+  return interpolators;
+}
 
+template <typename TLabelImage>
+void
+DiscGuidedInterpolationImageFilter<TLabelImage>::SampleDenseMap(
+  const std::vector<const InterpolatorType *> & interpolators,
+  const LabelImageType *                        input,
+  const LabelListType &                         labels)
+{
+  LabelImageType * output = this->GetOutput();
   // Sample the interpolated labels onto the output grid, in blocks of slices so that progress
   // advances steadily and an abort is honoured promptly. Voxels of labels that are not
   // interpolated keep their value. Several sequences are combined by EvaluateSequences.
@@ -778,7 +824,7 @@ DiscGuidedInterpolationImageFilter<TLabelImage>::GenerateData()
           {
             double d;
             out[s] = EvaluateSequences(
-              sequenceList, section_math::Add(x0, section_math::Scale(dx, static_cast<double>(s))), d);
+              interpolators, section_math::Add(x0, section_math::Scale(dx, static_cast<double>(s))), d);
           }
         }
       },
@@ -800,55 +846,48 @@ DiscGuidedInterpolationImageFilter<TLabelImage>::GenerateData()
     this->UpdateProgress(0.4f + share * static_cast<float>(b + 1) / static_cast<float>(blocks));
     ThrowIfAborted(this);
   }
-  // Slices along several axes: the annotated slices keep their voxels.
-  if (input && m_UsedSliceAxis == -2)
+}
+
+template <typename TLabelImage>
+void
+DiscGuidedInterpolationImageFilter<TLabelImage>::RestoreAnnotatedSlices(const LabelImageType * input,
+                                                                        const LabelListType &  labels)
+{
+  // Slices along several axes: each sequence interpolates between its own slices only, so the
+  // annotated slices of the other axes get their voxels back.
+  LabelImageType * output = this->GetOutput();
+  for (unsigned int a = 0; a < ImageDimension; ++a)
   {
-    for (unsigned int a = 0; a < ImageDimension; ++a)
+    for (const IndexValueType s : m_UsedAxisSlices[a])
     {
-      for (const IndexValueType s : m_UsedAxisSlices[a])
+      RegionType slice = input->GetLargestPossibleRegion();
+      slice.SetIndex(a, s);
+      slice.SetSize(a, 1);
+      ImageRegionConstIterator<LabelImageType> from(input, slice);
+      ImageRegionIterator<LabelImageType>      to(output, slice);
+      for (; !from.IsAtEnd(); ++from, ++to)
       {
-        RegionType slice = input->GetLargestPossibleRegion();
-        slice.SetIndex(a, s);
-        slice.SetSize(a, 1);
-        ImageRegionConstIterator<LabelImageType> from(input, slice);
-        ImageRegionIterator<LabelImageType>      to(output, slice);
-        for (; !from.IsAtEnd(); ++from, ++to)
+        const LabelType v = from.Get();
+        if (v == LabelType{} || std::binary_search(labels.begin(), labels.end(), v))
         {
-          const LabelType v = from.Get();
-          if (v == LabelType{} || std::binary_search(labels.begin(), labels.end(), v))
-          {
-            to.Set(v);
-          }
+          to.Set(v);
         }
       }
     }
   }
-  if (!input)
+}
+
+template <typename TLabelImage>
+void
+DiscGuidedInterpolationImageFilter<TLabelImage>::CheckOutputHoldsTheObject() const
+{
+  const LabelImageType * output = this->GetOutput();
+  const LabelType *      p = output->GetBufferPointer();
+  const auto             n = output->GetBufferedRegion().GetNumberOfPixels();
+  if (std::all_of(p, p + n, [](LabelType v) { return v == LabelType{}; }))
   {
-    const LabelType * p = output->GetBufferPointer();
-    const auto        n = output->GetBufferedRegion().GetNumberOfPixels();
-    if (std::all_of(p, p + n, [](LabelType v) { return v == LabelType{}; }))
-    {
-      itkExceptionMacro("No voxel of the output grid lies inside the interpolated object: the oriented sections "
-                        "do not overlap the output grid (check the reference image, or the sections' poses).");
-    }
-  }
-  m_Surfaces.clear();
-  m_SurfaceSeconds = 0.0;
-  m_SurfaceEvaluatedPoints = 0;
-  m_SurfaceLatticePoints = 0;
-  if (m_ComputeSurfaces)
-  {
-    const auto start = std::chrono::steady_clock::now();
-    this->ExtractSurfaces(sequenceList);
-    m_SurfaceSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  }
-  m_KeptSections.clear();
-  m_KeptCorrespondences.clear();
-  if (m_KeepIntermediates)
-  {
-    m_KeptSections = std::move(interpolators[0]->GetUnionSections());
-    m_KeptCorrespondences = std::move(interpolators[0]->GetCorrespondences());
+    itkExceptionMacro("No voxel of the output grid lies inside the interpolated object: the oriented sections "
+                      "do not overlap the output grid (check the reference image, or the sections' poses).");
   }
 }
 
@@ -866,11 +905,8 @@ DiscGuidedInterpolationImageFilter<TLabelImage>::OrientedSections(LabelListType 
     const LabelImageType * image = this->GetSection(k);
     interpolation_detail::CheckGeometry(image, "Section " + std::to_string(k));
     const unsigned int thin = interpolation_detail::SectionThinAxis(image, k);
-    Section            section;
-    section.Pose = MakeSlicePose(image, thin, image->GetLargestPossibleRegion().GetIndex()[thin]);
-    section.Pixels =
-      interpolation_detail::ExtractSliceValues(image, thin, image->GetLargestPossibleRegion().GetIndex()[thin]);
-    section.Thickness = image->GetSpacing()[thin];
+    Section            section =
+      interpolation_detail::SliceSection(image, thin, image->GetLargestPossibleRegion().GetIndex()[thin]);
     for (const LabelType v : section.Pixels)
     {
       if (v != LabelType{})
@@ -900,6 +936,23 @@ DiscGuidedInterpolationImageFilter<TLabelImage>::OrientedSections(LabelListType 
       itkExceptionMacro("Label " << interpolation_detail::Print(label) << " is absent from every oriented section.");
     }
   }
+  const std::vector<std::size_t> order = this->SweepOrder(sections);
+  std::vector<Section>           sorted;
+  for (const std::size_t k : order)
+  {
+    sorted.push_back(std::move(sections[k]));
+    m_UsedSectionOrder.push_back(static_cast<IndexValueType>(k));
+  }
+  m_UsedSliceAxis = -1;
+  m_UsedSectionLayout = SectionLayoutEnum::OrientedSections;
+  return sorted;
+}
+
+template <typename TLabelImage>
+std::vector<std::size_t>
+DiscGuidedInterpolationImageFilter<TLabelImage>::SweepOrder(std::vector<AnnotatedSection<LabelType>> & sections) const
+{
+  using section_math::Dot;
   // Consistent normals along the sweep. All parallel: sorted by position along the first
   // normal (stable), every normal that one. Otherwise: each normal agrees with the previous one,
   // and all flip together so that the sweep advances along them.
@@ -972,14 +1025,7 @@ DiscGuidedInterpolationImageFilter<TLabelImage>::OrientedSections(LabelListType 
       }
     }
   }
-  std::vector<Section> sorted;
-  for (const std::size_t k : order)
-  {
-    sorted.push_back(std::move(sections[k]));
-    m_UsedSectionOrder.push_back(static_cast<IndexValueType>(k));
-  }
-  m_UsedSliceAxis = -3;
-  return sorted;
+  return order;
 }
 
 template <typename TLabelImage>
@@ -1078,12 +1124,16 @@ DiscGuidedInterpolationImageFilter<TLabelImage>::ExtractSurfaces(
         held +=
           24.0 * static_cast<double>(mesh.Points.capacity()) + 12.0 * static_cast<double>(mesh.Triangles.capacity());
       }
-      std::ostringstream detail;
-      detail << "the interpolation " << FormatBytes(m_RunMemory) << ", the surface lattice of label "
-             << interpolation_detail::Print(m_UsedLabels[l]) << " " << FormatBytes(lattice_bytes) << " ("
-             << lattice.Size[0] << " x " << lattice.Size[1] << " x " << lattice.Size[2] << " cells of " << h
-             << " mm) and its mesh " << FormatBytes(mesh_bytes + held) << ", 10% for the allocator";
-      this->CheckMemory(m_RunMemory + 1.1 * (lattice_bytes + mesh_bytes + held), detail.str());
+      std::ostringstream lattice_name;
+      lattice_name << "the surface lattice of label " << interpolation_detail::Print(m_UsedLabels[l]) << " ("
+                   << lattice.Size[0] << " x " << lattice.Size[1] << " x " << lattice.Size[2] << " cells of " << h
+                   << " mm)";
+      MemoryEstimate estimate;
+      estimate.Bytes = m_RunMemory + 1.1 * (lattice_bytes + mesh_bytes + held);
+      estimate.Parts = { { "the interpolation", m_RunMemory },
+                         { lattice_name.str(), lattice_bytes },
+                         { "its mesh", mesh_bytes + held } };
+      this->CheckMemory(estimate);
     }
     LargeArray<float> values(lattice.NumberOfCorners() + lattice.NumberOfCentres()); // every point written below
     const auto &      n = lattice.Size;
@@ -1328,33 +1378,26 @@ DiscGuidedInterpolationImageFilter<TLabelImage>::ExtractSurfaces(
 }
 
 template <typename TLabelImage>
-std::string
-DiscGuidedInterpolationImageFilter<TLabelImage>::FormatBytes(double bytes)
-{
-  static const char * units[] = { "bytes", "KB", "MB", "GB", "TB", "PB", "EB" };
-  unsigned int        u = 0;
-  while (bytes >= 1024.0 && u + 1 < sizeof(units) / sizeof(units[0]))
-  {
-    bytes /= 1024.0;
-    ++u;
-  }
-  std::ostringstream out;
-  out.setf(std::ios::fixed);
-  out.precision(u == 0 || bytes >= 100.0 ? 0 : 1);
-  out << bytes << " " << units[u];
-  return out.str();
-}
-
-template <typename TLabelImage>
 void
-DiscGuidedInterpolationImageFilter<TLabelImage>::CheckMemory(double bytes, const std::string & detail)
+DiscGuidedInterpolationImageFilter<TLabelImage>::CheckMemory(const MemoryEstimate & estimate)
 {
-  m_EstimatedMemory = std::max(m_EstimatedMemory, static_cast<SizeValueType>(std::min(bytes, 1.8e19)));
-  if (m_MemoryBudget > 0 && bytes > static_cast<double>(m_MemoryBudget))
+  m_EstimatedMemory = std::max(m_EstimatedMemory, static_cast<SizeValueType>(std::min(estimate.Bytes, 1.8e19)));
+  const bool refused = m_MemoryBudget > 0 && estimate.Bytes > static_cast<double>(m_MemoryBudget);
+  if (refused || estimate.Bytes >= m_MemoryEstimate.Bytes)
   {
+    m_MemoryEstimate = estimate;
+  }
+  if (refused)
+  {
+    using interpolation_detail::FormatBytes;
     std::ostringstream m;
-    m << "This run needs about " << FormatBytes(bytes) << " (" << detail << "), above the memory budget of "
-      << FormatBytes(static_cast<double>(m_MemoryBudget)) << ".";
+    m << "This run needs about " << FormatBytes(estimate.Bytes) << " (";
+    for (const auto & part : estimate.Parts)
+    {
+      m << part.What << " " << FormatBytes(part.Bytes) << ", ";
+    }
+    m << "10% for the allocator), above the memory budget of " << FormatBytes(static_cast<double>(m_MemoryBudget))
+      << ".";
     MemoryAllocationError e(__FILE__, __LINE__, m.str(), ITK_LOCATION);
     throw e;
   }
@@ -1438,15 +1481,16 @@ DiscGuidedInterpolationImageFilter<TLabelImage>::CheckMemoryOfRun(
   // And 10% for the allocator's overhead and the small vectors not counted: measured peaks
   // stay below the estimate (see the README).
   m_RunMemory = 1.1 * (inputs + output + sectionBytes + fieldBytes + temporaries);
-  std::ostringstream detail;
-  detail << "inputs " << FormatBytes(inputs) << ", output image " << FormatBytes(output)
-         << ", sections and their distance fields " << FormatBytes(sectionBytes + temporaries);
+  MemoryEstimate estimate;
+  estimate.Bytes = m_RunMemory;
+  estimate.Parts = { { "inputs", inputs },
+                     { "output image", output },
+                     { "sections and their distance fields", sectionBytes + temporaries } };
   if (disc)
   {
-    detail << ", correspondence fields " << FormatBytes(fieldBytes);
+    estimate.Parts.push_back({ "correspondence fields", fieldBytes });
   }
-  detail << ", 10% for the allocator";
-  this->CheckMemory(m_RunMemory, detail.str());
+  this->CheckMemory(estimate);
 }
 
 template <typename TLabelImage>
@@ -1457,6 +1501,7 @@ DiscGuidedInterpolationImageFilter<TLabelImage>::PrintSelf(std::ostream & os, In
   os << indent << "Method: " << m_Method << std::endl;
   os << indent << "SliceAxis: " << m_SliceAxis << std::endl;
   os << indent << "UsedSliceAxis: " << m_UsedSliceAxis << std::endl;
+  os << indent << "UsedSectionLayout: " << m_UsedSectionLayout << std::endl;
   os << indent << "Labels:";
   for (const auto l : m_Labels)
   {

@@ -5,6 +5,7 @@
 #ifndef itkSectionInterpolator_h
 #define itkSectionInterpolator_h
 
+#include "itkDiscGuidedInterpolationImageFilterEnums.h"
 #include "itkGridSampler.h"
 #include "itkInterpolatedDistanceFunction.h"
 #include "itkMarchingTetrahedra.h"
@@ -23,47 +24,6 @@
 
 namespace itk
 {
-
-/** \class DiscGuidedInterpolationImageFilterEnums
- * \ingroup DiscGuidedInterpolation
- */
-class DiscGuidedInterpolationImageFilterEnums
-{
-public:
-  /** ShapeBased: linear interpolation of the signed distances along the normal (Raya and
-   * Udupa; Herman et al.). CentroidGuided: contours aligned by centroid and bounding box.
-   * DiscGuided1999: local centroids of internal maximal discs (paper figure 4a).
-   * DiscGuided: disc correspondence with internal and external maximal discs (the paper's
-   * new method). DiscGuidedAligned: DiscGuided whose disc correspondences are measured after a
-   * region-level alignment of the two sections (our extension, itkRegionAlignment.h). */
-  enum class Method : uint8_t
-  {
-    ShapeBased = 0,
-    CentroidGuided = 1,
-    DiscGuided1999 = 2,
-    DiscGuided = 3,
-    DiscGuidedAligned = 4
-  };
-};
-
-inline std::ostream &
-operator<<(std::ostream & out, const DiscGuidedInterpolationImageFilterEnums::Method value)
-{
-  switch (value)
-  {
-    case DiscGuidedInterpolationImageFilterEnums::Method::ShapeBased:
-      return out << "ShapeBased";
-    case DiscGuidedInterpolationImageFilterEnums::Method::CentroidGuided:
-      return out << "CentroidGuided";
-    case DiscGuidedInterpolationImageFilterEnums::Method::DiscGuided1999:
-      return out << "DiscGuided1999";
-    case DiscGuidedInterpolationImageFilterEnums::Method::DiscGuided:
-      return out << "DiscGuided";
-    case DiscGuidedInterpolationImageFilterEnums::Method::DiscGuidedAligned:
-      return out << "DiscGuidedAligned";
-  }
-  return out << "Unknown";
-}
 
 /** Everything that decides how a sequence of sections is interpolated. */
 struct SectionInterpolationParameters

@@ -69,6 +69,9 @@ InterpolateSections(const std::vector<LabelImage::Pointer> & sections,
     filter->SetReferenceImage(reference);
   }
   filter->Update();
+  EXPECT_EQ(filter->GetUsedSectionLayout(), Filter::SectionLayoutEnum::OrientedSections);
+  EXPECT_EQ(filter->GetUsedSliceAxis(), -1);
+  EXPECT_EQ(filter->GetUsedSectionOrder().size(), sections.size());
   return filter->GetOutput();
 }
 
@@ -124,11 +127,11 @@ TEST(OrientedSections, FanOfTenPlanes)
     {
       const auto   result = InterpolateSections(sections, truth, method);
       const double dice = DiceWhere(result, truth, 1, [&](const Vec3 & x) { return fan.InSpan(x); });
-      std::cout << "fan of 10, shape " << static_cast<int>(shape) << " method " << Filter::MethodToString(method)
-                << ": Dice " << dice << std::endl;
+      std::cout << "fan of 10, shape " << static_cast<int>(shape) << " method " << method << ": Dice " << dice
+                << std::endl;
       // Plain shape-based may sit half a point lower.
       EXPECT_GE(dice, method == Filter::MethodEnum::ShapeBased ? minimum - 0.005 : minimum)
-        << "shape " << static_cast<int>(shape) << " " << Filter::MethodToString(method);
+        << "shape " << static_cast<int>(shape) << " " << method;
     }
   }
 }
@@ -216,7 +219,7 @@ TEST(OrientedSections, ParallelSectionsBitIdenticalToLabelMapPath)
       EXPECT_TRUE(std::equal(map->GetOutput()->GetBufferPointer(),
                              map->GetOutput()->GetBufferPointer() + n,
                              fromSections->GetBufferPointer()))
-        << "shape " << static_cast<int>(shape) << " method " << Filter::MethodToString(method);
+        << "shape " << static_cast<int>(shape) << " method " << method;
     }
   }
 }
@@ -258,7 +261,8 @@ TEST(OrientedSections, MixedAxialAndSagittalSlicesOfOneMap)
       filter->Update();
       if (mode == 2)
       {
-        EXPECT_EQ(filter->GetUsedSliceAxis(), -2);
+        EXPECT_EQ(filter->GetUsedSliceAxis(), -1);
+        EXPECT_EQ(filter->GetUsedSectionLayout(), Filter::SectionLayoutEnum::SlicesAlongSeveralAxes);
         EXPECT_EQ(filter->GetUsedAxisSlices()[0], sagittal);
         std::vector<itk::IndexValueType> holding; // the axial slices that hold the object
         for (const auto z : axial)
@@ -331,7 +335,11 @@ TEST(OrientedSections, MixedOrientationsOfRealMapsBeatEitherAlone)
       auto filter = Filter::New();
       filter->SetInput(sparse);
       filter->Update();
-      EXPECT_EQ(filter->GetUsedSliceAxis(), mode == 0 ? 2 : mode == 1 ? 0 : -2) << name;
+      EXPECT_EQ(filter->GetUsedSliceAxis(), mode == 0 ? 2 : mode == 1 ? 0 : -1) << name;
+      EXPECT_EQ(filter->GetUsedSectionLayout(),
+                mode == 2 ? Filter::SectionLayoutEnum::SlicesAlongSeveralAxes
+                          : Filter::SectionLayoutEnum::SlicesAlongOneAxis)
+        << name;
       std::map<int, std::array<std::size_t, 3>>          counts;
       itk::ImageRegionConstIteratorWithIndex<LabelImage> t(truth, truth->GetLargestPossibleRegion());
       for (; !t.IsAtEnd(); ++t)

@@ -63,6 +63,7 @@
 #include "dgiEvaluation.h"
 #include "dgiCommandLine.h"
 #include "dgiImageIO.h"
+#include "dgiInterpolationRequest.h"
 #include "dgiPhantoms.h"
 #include "dgiTestFiles.h"
 #include "dgiToolSupport.h"
@@ -203,7 +204,7 @@ RunChild(const RunRequest & r)
   try
   {
     MethodEnum method;
-    if (!FilterType::MethodFromString(r.Method, method))
+    if (!dgi::MethodFromName(r.Method, method))
     {
       throw std::runtime_error("unknown method '" + r.Method + "'");
     }
@@ -999,7 +1000,7 @@ Run(int argc, char * argv[])
   for (const auto & name : SplitList(methodsArg.getValue()))
   {
     MethodEnum method;
-    if (!FilterType::MethodFromString(name, method))
+    if (!dgi::MethodFromName(name, method))
     {
       throw dgi::InputError("unknown method '" + name +
                             "' in --methods; valid methods: " + Join(dgi::tools::MethodNames(), ", "));

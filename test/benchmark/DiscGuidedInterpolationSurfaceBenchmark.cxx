@@ -51,6 +51,7 @@
 #include "dgiCommandLine.h"
 #include "dgiToolSupport.h"
 #include "dgiImageIO.h"
+#include "dgiInterpolationRequest.h"
 #include "dgiPhantoms.h"
 #include "itkDiscGuidedInterpolationImageFilter.h"
 #include "itkMarchingTetrahedra.h"
@@ -506,7 +507,7 @@ Run(int argc, char * argv[])
     throw dgi::InputError("--surface-spacing must be a positive number of mm (0: the voxel spacing)");
   }
   Filter::MethodEnum method = Filter::New()->GetMethod();
-  if (methodArg.isSet() && !Filter::MethodFromString(methodArg.getValue(), method))
+  if (methodArg.isSet() && !dgi::MethodFromName(methodArg.getValue(), method))
   {
     throw dgi::InputError("unknown --method '" + methodArg.getValue() + "'");
   }
@@ -522,7 +523,7 @@ Run(int argc, char * argv[])
 
   itk::MultiThreaderBase::SetGlobalDefaultNumberOfThreads(static_cast<itk::ThreadIdType>(threads));
   vtkSMPTools::Initialize(threads);
-  std::cerr << ToolName << ": method " << Filter::MethodToString(method) << ", every " << every
+  std::cerr << ToolName << ": method " << dgi::MethodName(method) << ", every " << every
             << " slices along axis 2, lattice spacing "
             << (surfaceSpacing > 0.0 ? std::to_string(surfaceSpacing) + " mm" : std::string("= voxel spacing (1 mm)"))
             << ", threads " << threads << " (VTK SMP backend " << vtkSMPTools::GetBackend() << ", "

@@ -1,4 +1,4 @@
-# libFuzzer harnesses (DGI_BUILD_FUZZERS; clang, in the sanitizer build: README.md, "Reliability").
+# libFuzzer harnesses (DGI_BUILD_FUZZERS; clang, in the sanitizer build: doc/reliability.md).
 # Per harness three CTest tests:
 #   Fuzz.<harness>.Corpus       replays the seed corpus corpus/<harness>/ (small valid examples)
 #   Fuzz.<harness>.Regressions  replays every input that once crashed it, regressions/<harness>/
@@ -28,20 +28,17 @@ set(DGI_FUZZ_RUNS_FuzzIntegerList 200000)
 set(DGI_FUZZ_RUNS_FuzzCommandLine 50000)
 set(DGI_FUZZ_RUNS_FuzzFilter 1200)
 find_path(TCLAP_INCLUDE_DIR tclap/CmdLine.h REQUIRED)
-set(_dgi_cli_dir ${PROJECT_SOURCE_DIR}/SlicerModule)
 add_executable(FuzzTrackedSequence FuzzTrackedSequence.cxx)
-target_link_libraries(FuzzTrackedSequence PRIVATE DGICommandLineIO)
+target_link_libraries(FuzzTrackedSequence PRIVATE DiscGuidedInterpolationIO)
 add_executable(FuzzContours FuzzContours.cxx)
-target_link_libraries(FuzzContours PRIVATE DGICommandLineIO)
+target_link_libraries(FuzzContours PRIVATE DiscGuidedInterpolationIO)
 add_executable(FuzzSectionList FuzzSectionList.cxx)
-target_link_libraries(FuzzSectionList PRIVATE DGICommandLineIO)
+target_link_libraries(FuzzSectionList PRIVATE DiscGuidedInterpolationIO)
 add_executable(FuzzIntegerList FuzzIntegerList.cxx)
-target_link_libraries(FuzzIntegerList PRIVATE DGICommandLineIO)
-# The command line's parsing, compiled from the tool's own sources.
-add_executable(FuzzCommandLine FuzzCommandLine.cxx ${_dgi_cli_dir}/dgiCommandLineOptions.cxx ${_dgi_cli_dir}/dgiSlicerCommandLine.cxx)
-target_include_directories(FuzzCommandLine PRIVATE ${TCLAP_INCLUDE_DIR} ${PROJECT_BINARY_DIR}/SlicerModule)
-target_link_libraries(FuzzCommandLine PRIVATE DGICommandLineIO)
-target_compile_definitions(FuzzCommandLine PRIVATE DGI_VERSION="${PROJECT_VERSION}")
+target_link_libraries(FuzzIntegerList PRIVATE DiscGuidedInterpolationIO)
+# The command line's parsing: the tool's own options library.
+add_executable(FuzzCommandLine FuzzCommandLine.cxx)
+target_link_libraries(FuzzCommandLine PRIVATE DiscGuidedInterpolationCommandLine)
 add_executable(FuzzFilter FuzzFilter.cxx)
 target_link_libraries(FuzzFilter PRIVATE DiscGuidedInterpolationFilters)
 

@@ -14,6 +14,7 @@
 #include "dgiEvaluation.h"
 #include "dgiCommandLine.h"
 #include "dgiImageIO.h"
+#include "dgiInterpolationRequest.h"
 #include "dgiPhantoms.h"
 #include "dgiSections.h"
 #include "dgiToolSupport.h"
@@ -419,7 +420,7 @@ Run(int argc, char * argv[])
   for (const auto & name : SplitList(methodsArg.getValue()))
   {
     MethodEnum method;
-    if (!FilterType::MethodFromString(name, method))
+    if (!dgi::MethodFromName(name, method))
     {
       throw dgi::InputError("unknown method '" + name + "' in --methods; valid methods: " + Join(MethodNames(), ", "));
     }

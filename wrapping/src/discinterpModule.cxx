@@ -9,6 +9,8 @@
 // callback (and to check for Ctrl-C). The checks and messages mirror the command line
 // (SlicerModule/DiscGuidedInterpolation.cxx).
 #include "dgiImageIO.h"
+#include "dgiInterpolationRequest.h"
+#include "dgiProcess.h"
 #include "dgiSectionIO.h"
 #include "itkDiscGuidedInterpolationImageFilter.h"
 
@@ -343,18 +345,12 @@ ArrayOfImage(const typename TImage::Pointer & image, const py::dtype & dtype)
 // ---------------------------------------------------------------------------------------------
 // Options
 
-struct Options
+/** The filter's settings as the command line gives them (MemoryLimit: memory_limit_mb, by
+ * default 80% of the physical memory; HeldBytes: the copies the package makes besides the
+ * filter's input), and the labels to interpolate. */
+struct Options : dgi::InterpolationRequest
 {
-  std::string            Method = "disc-aligned";
-  int                    Axis = -1;
   std::vector<long long> Labels;
-  std::vector<long long> Slices;
-  int                    Threads = 0;
-  bool                   Surfaces = false;
-  double                 SurfaceSpacing = 0.0;
-  bool                   Regularise = true;
-  unsigned long long     MemoryLimit = ~0ull; // bytes (memory_limit_mb; default 80% of the physical memory)
-  double                 HeldBytes = 0.0;     // copies the package makes besides the filter's input
 };
 
 long long
@@ -436,15 +432,9 @@ MakeOptions(const std::string & method,
 {
   Options options;
   options.MemoryLimit = MemoryLimit(memoryLimit);
+  if (!dgi::MethodFromName(method, options.Method))
   {
-    using Filter = itk::DiscGuidedInterpolationImageFilter<itk::Image<unsigned char, 3>>;
-    Filter::MethodEnum m;
-    if (!Filter::MethodFromString(method, m))
-    {
-      throw py::value_error("method must be one of shape, centroid, disc-1999, disc, disc-aligned; got '" + method +
-                            "'");
-    }
-    options.Method = method;
+    throw py::value_error("method must be one of " + dgi::MethodNameList() + "; got '" + method + "'");
   }
   if (py::isinstance<py::str>(axis))
   {
@@ -605,16 +595,10 @@ struct FilterResult
   std::vector<long long>                  SectionOrder; // oriented sections: the order they were interpolated in
 };
 
-/** Oriented sections instead of a label map: the sections (single-slice images, in sweep
- * order) and the output grid, a reference image's geometry or a spacing (the command line's
- * --sections with --reference or --spacing). */
+/** Oriented sections instead of a label map (the command line's --sections with --reference or
+ * --spacing). */
 template <typename TPixel>
-struct SectionInput
-{
-  std::vector<typename itk::Image<TPixel, 3>::Pointer> Sections;
-  itk::ImageBase<3>::ConstPointer                      Reference;
-  double                                               Spacing = 0.0;
-};
+using SectionInput = dgi::SectionInputs<itk::Image<TPixel, 3>>;
 
 /** Runs the filter as the command line does (Interpolate<TPixel>): on `image`, or on the
  * oriented sections of `sectionInput` when `image` is null. Called with the GIL released. */
@@ -628,67 +612,19 @@ RunFilter(const typename itk::Image<TPixel, 3>::Pointer & image,
 {
   using ImageType = itk::Image<TPixel, 3>;
   using Filter = itk::DiscGuidedInterpolationImageFilter<ImageType>;
-  auto                        filter = Filter::New();
-  typename Filter::MethodEnum method;
-  Filter::MethodFromString(options.Method, method);
-  filter->SetMethod(method);
-  filter->SetSliceAxis(options.Axis);
-  filter->SetLabels(labels);
-  filter->SetAnnotatedSlices(typename Filter::SliceListType(options.Slices.begin(), options.Slices.end()));
-  if (options.Threads > 0)
-  {
-    filter->SetNumberOfWorkUnits(static_cast<itk::ThreadIdType>(options.Threads));
-  }
-  filter->SetComputeSurfaces(options.Surfaces);
-  filter->SetSurfaceSpacing(options.SurfaceSpacing);
-  itk::MarchingTetrahedraParameters surfaceParameters;
-  surfaceParameters.Regularise = options.Regularise;
-  filter->SetSurfaceParameters(surfaceParameters);
-  if (image)
-  {
-    filter->SetInput(image);
-  }
-  if (sectionInput)
-  {
-    for (const auto & section : sectionInput->Sections)
-    {
-      filter->AddSection(section);
-    }
-    filter->SetReferenceImage(sectionInput->Reference);
-    filter->SetOutputSpacing(sectionInput->Spacing);
-  }
+  auto filter = Filter::New();
+  dgi::ConfigureFilter(filter.GetPointer(), options, labels, image.GetPointer(), sectionInput);
   auto observer = itk::CStyleCommand::New();
   observer->SetCallback(&OnProgress);
   observer->SetClientData(&state);
   filter->AddObserver(itk::ProgressEvent(), observer);
-  // The memory budget, as on the command line: the limit less what is held besides the
-  // filter's input (which the filter counts itself).
-  const double held = options.HeldBytes;
-  filter->SetMemoryBudget(
-    static_cast<itk::SizeValueType>(std::max(1.0, static_cast<double>(options.MemoryLimit) - held)));
   try
   {
     filter->Update();
   }
-  catch (const itk::MemoryAllocationError & e)
+  catch (const itk::MemoryAllocationError &)
   {
-    // The command line's refusal (DiscGuidedInterpolation.cxx, MemoryLimitError), naming this
-    // keyword instead of --memory-limit MB: "this run needs about X (DETAIL), above the memory
-    // limit of Y (memory_limit_mb)".
-    const std::string description = e.GetDescription();
-    const auto        open = description.find(" (");
-    const auto        close = description.rfind("), above");
-    std::string       detail = open != std::string::npos && close != std::string::npos && close > open
-                                 ? description.substr(open + 2, close - open - 2)
-                                 : std::string();
-    if (!detail.empty() && held > 0.0)
-    {
-      detail += ", copies " + Filter::FormatBytes(held);
-    }
-    throw py::value_error("this run needs about " +
-                          Filter::FormatBytes(static_cast<double>(filter->GetEstimatedMemory()) + held) +
-                          (detail.empty() ? "" : " (" + detail + ")") + ", above the memory limit of " +
-                          Filter::FormatBytes(static_cast<double>(options.MemoryLimit)) + " (memory_limit_mb)");
+    throw py::value_error(dgi::MemoryLimitMessage(filter.GetPointer(), options, "copies", "memory_limit_mb"));
   }
   catch (const itk::ProcessAborted &)
   {

@@ -1,5 +1,7 @@
 #include "dgiImageIO.h"
 
+#include "dgiProcess.h"
+
 #include "itkImageIOFactory.h"
 
 #include <algorithm>
@@ -20,149 +22,6 @@ namespace fs = std::filesystem;
 
 namespace dgi
 {
-
-namespace
-{
-std::string
-Lower(std::string s)
-{
-  std::transform(s.begin(), s.end(), s.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-  return s;
-}
-
-bool
-EndsWith(const std::string & s, const std::string & suffix)
-{
-  return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
-}
-} // namespace
-
-bool
-EndsWithIgnoringCase(const std::string & text, const std::string & suffix)
-{
-  if (text.size() < suffix.size())
-  {
-    return false;
-  }
-  return std::equal(suffix.rbegin(), suffix.rend(), text.rbegin(), [](char a, char b) {
-    return std::tolower(static_cast<unsigned char>(a)) == b;
-  });
-}
-
-namespace
-{
-std::atomic<int> s_Signal{ 0 };
-static_assert(std::atomic<int>::is_always_lock_free, "the signal handler needs a lock-free atomic");
-std::vector<std::string> s_Committed;
-std::mutex               s_CommittedMutex;
-bool                     s_TrackCommitted = false;
-
-extern "C" void
-RecordSignal(int signal)
-{
-  s_Signal.store(signal);
-}
-} // namespace
-
-void
-InstallInterruptHandlers()
-{
-  struct sigaction action = {};
-  action.sa_handler = RecordSignal;
-  sigemptyset(&action.sa_mask);
-  action.sa_flags = SA_RESTART;
-  sigaction(SIGINT, &action, nullptr);
-  sigaction(SIGTERM, &action, nullptr);
-}
-
-int
-InterruptSignal()
-{
-  return s_Signal.load();
-}
-
-void
-ThrowIfInterrupted()
-{
-  if (const int signal = s_Signal.load())
-  {
-    throw Interrupted(signal);
-  }
-}
-
-void
-TrackCommittedFiles()
-{
-  std::lock_guard<std::mutex> lock(s_CommittedMutex);
-  s_TrackCommitted = true;
-}
-
-std::vector<std::string>
-CommittedFiles()
-{
-  std::lock_guard<std::mutex> lock(s_CommittedMutex);
-  return s_Committed;
-}
-
-void
-RemoveCommittedFiles()
-{
-  std::lock_guard<std::mutex> lock(s_CommittedMutex);
-  for (const auto & file : s_Committed)
-  {
-    std::error_code ec;
-    fs::remove(file, ec);
-  }
-  s_Committed.clear();
-}
-
-unsigned long long
-PhysicalMemoryBytes()
-{
-  const long pages = sysconf(_SC_PHYS_PAGES);
-  const long size = sysconf(_SC_PAGE_SIZE);
-  return pages > 0 && size > 0 ? static_cast<unsigned long long>(pages) * static_cast<unsigned long long>(size) : 0;
-}
-
-unsigned long long
-ResidentMemoryBytes()
-{
-  std::ifstream      statm("/proc/self/statm");
-  unsigned long long total = 0, resident = 0;
-  const long         size = sysconf(_SC_PAGE_SIZE);
-  if (!(statm >> total >> resident) || size <= 0)
-  {
-    return 0;
-  }
-  return resident * static_cast<unsigned long long>(size);
-}
-
-std::string
-OneLine(const std::string & message)
-{
-  std::string s = message;
-  std::replace(s.begin(), s.end(), '\n', ' ');
-  std::replace(s.begin(), s.end(), '\r', ' ');
-  // ITK's exception descriptions start "ITK ERROR: ClassName(0x...): " (or "itk::ERROR: ").
-  for (const std::string prefix : { "ITK ERROR: ", "itk::ERROR: " })
-  {
-    if (s.rfind(prefix, 0) == 0)
-    {
-      // The class name and address, when there is one (itkGenericExceptionMacro has none, and
-      // the message itself may hold "): ").
-      const auto p = s.find("): ");
-      const auto q = s.find('(', prefix.size());
-      const bool named =
-        p != std::string::npos && q < p && s.compare(q, 3, "(0x") == 0 && s.find(' ', prefix.size()) > q;
-      s = named ? s.substr(p + 3) : s.substr(prefix.size());
-    }
-  }
-  // Collapse runs of spaces left by the line breaks.
-  s.erase(std::unique(s.begin(), s.end(), [](char a, char b) { return a == ' ' && b == ' '; }), s.end());
-  const auto first = s.find_first_not_of(' ');
-  const auto last = s.find_last_not_of(' ');
-  return first == std::string::npos ? std::string() : s.substr(first, last - first + 1);
-}
 
 CaptureConsole::CaptureConsole()
   : m_Out(std::cout.rdbuf(m_Buffer.rdbuf()))
@@ -320,7 +179,7 @@ ReadLabelMapHeader(const std::string & path, const std::string & role, bool chec
     const std::string lower = Lower(path);
     std::error_code   sizeError;
     const auto        fileSize = fs::file_size(path, sizeError);
-    if (!sizeError && EndsWith(lower, ".nii") &&
+    if (!sizeError && EndsWithIgnoringCase(lower, ".nii") &&
         static_cast<double>(fileSize) < 348.0 + static_cast<double>(header.IO->GetImageSizeInBytes()))
     {
       std::ostringstream m;
@@ -331,7 +190,7 @@ ReadLabelMapHeader(const std::string & path, const std::string & role, bool chec
   }
   // An uncompressed MetaImage whose pixel data is shorter than its header promises (ITK reads
   // it silently, the missing voxels zero).
-  if (EndsWith(Lower(path), ".mha") || EndsWith(Lower(path), ".mhd"))
+  if (EndsWithIgnoringCase(path, ".mha") || EndsWithIgnoringCase(path, ".mhd"))
   {
     std::ifstream in(path, std::ios::binary);
     std::string   line;
@@ -419,7 +278,7 @@ CheckOutputPath(const std::string & output, const std::vector<std::string> & inp
   bool                known = false;
   for (const char * e : extensions)
   {
-    known = known || EndsWith(lower, e);
+    known = known || EndsWithIgnoringCase(lower, e);
   }
   if (!known)
   {
@@ -476,11 +335,7 @@ WriteAtomically(const std::string & output, const std::function<void(const std::
     {
       const fs::path to = parent / entry.path().filename();
       fs::rename(entry.path(), to);
-      std::lock_guard<std::mutex> lock(s_CommittedMutex);
-      if (s_TrackCommitted)
-      {
-        s_Committed.push_back(to.string());
-      }
+      RecordCommittedFile(to.string());
     }
     fs::remove(tmp, ec);
   }
@@ -499,37 +354,6 @@ WriteAtomically(const std::string & output, const std::function<void(const std::
     fs::remove_all(tmp, ec);
     throw InputError("cannot write " + output + ": " + OneLine(e.what()));
   }
-}
-
-std::vector<long long>
-ParseIntegerList(const std::string & text, const std::string & option)
-{
-  std::vector<long long> values;
-  std::stringstream      in(text);
-  std::string            item;
-  while (std::getline(in, item, ','))
-  {
-    const auto first = item.find_first_not_of(" \t");
-    const auto last = item.find_last_not_of(" \t");
-    if (first == std::string::npos)
-    {
-      throw InputError(option + " needs a comma-separated list of integers; got '" + text + "'");
-    }
-    item = item.substr(first, last - first + 1);
-    char * end = nullptr;
-    errno = 0;
-    const long long v = std::strtoll(item.c_str(), &end, 10);
-    if (end == item.c_str() || *end != '\0' || errno == ERANGE)
-    {
-      throw InputError(option + " needs a comma-separated list of integers; '" + item + "' is not one");
-    }
-    values.push_back(v);
-  }
-  if (values.empty() || (!text.empty() && text.back() == ','))
-  {
-    throw InputError(option + " needs a comma-separated list of integers; got '" + text + "'");
-  }
-  return values;
 }
 
 } // namespace dgi

@@ -1,7 +1,10 @@
-// File input and output for the command-line tools: header checks before any pixel is read,
-// label-map reading with pixel-type dispatch, and writing that leaves no partial file.
+// Label-map files for the tools and the Python module: header checks before any pixel is read,
+// reading with pixel-type dispatch, and writing that leaves no partial file.
 #ifndef dgiImageIO_h
 #define dgiImageIO_h
+
+#include "dgiInputError.h"
+#include "dgiText.h"
 
 #include "itkImage.h"
 #include "itkImageFileReader.h"
@@ -17,60 +20,6 @@
 
 namespace dgi
 {
-
-/** A problem with the user's input or options: the tools print its message on one line and
- * exit with status 1. */
-class InputError : public std::runtime_error
-{
-public:
-  using std::runtime_error::runtime_error;
-};
-
-/** The run was interrupted by a signal (SIGINT, SIGTERM): the tools print "interrupted" and
- * exit with status 128 + the signal's number, leaving no output. */
-class Interrupted : public std::runtime_error
-{
-public:
-  explicit Interrupted(int signal)
-    : std::runtime_error("interrupted")
-    , Signal(signal)
-  {}
-  int Signal;
-};
-
-/** Installs handlers for SIGINT and SIGTERM that only record the signal (an atomic store); the
- * work checks it: ThrowIfInterrupted, or a filter's progress observer aborting the filter. */
-void
-InstallInterruptHandlers();
-
-/** The signal received since InstallInterruptHandlers, or 0. */
-int
-InterruptSignal();
-
-/** Throws Interrupted when a signal has arrived. */
-void
-ThrowIfInterrupted();
-
-/** From now on, remembers the files WriteAtomically moves into place (a tool's outputs). */
-void
-TrackCommittedFiles();
-
-/** The files WriteAtomically has moved into place since TrackCommittedFiles (to remove them
- * when the run fails after writing some of its outputs). */
-std::vector<std::string>
-CommittedFiles();
-
-/** Removes the files of CommittedFiles (a failed run leaves none of its outputs). */
-void
-RemoveCommittedFiles();
-
-/** Physical memory of the machine in bytes (sysconf), 0 if unknown. */
-unsigned long long
-PhysicalMemoryBytes();
-
-/** Resident memory of this process now in bytes (/proc/self/statm), 0 if unknown. */
-unsigned long long
-ResidentMemoryBytes();
 
 /** What a file's header says, read without loading the pixels. */
 struct ImageHeader
@@ -110,10 +59,6 @@ ComponentName(itk::IOComponentEnum type);
 void
 CheckOutputPath(const std::string & output, const std::vector<std::string> & inputs);
 
-/** One line: an exception's description with its line breaks and ITK's location prefix removed. */
-std::string
-OneLine(const std::string & message);
-
 /** While alive, captures what libraries print on std::cout and std::cerr (MetaIO and ITK's
  * output window print there), so that a tool's error stays on one line. */
 class CaptureConsole
@@ -133,9 +78,6 @@ private:
 
 /** Reads the image of a checked header. Throws InputError when the pixels cannot be read
  * (a truncated file, say). */
-std::string
-OneLine(const std::string & message);
-
 template <typename TImage>
 typename TImage::Pointer
 ReadImage(const ImageHeader & header)
@@ -174,10 +116,6 @@ WriteImage(const TImage * image, const std::string & output)
 }
 
 
-/** True if `text` ends with `suffix` (lower case), ignoring the case of `text`. */
-bool
-EndsWithIgnoringCase(const std::string & text, const std::string & suffix);
-
 /** Calls `label(T{})` with the integer pixel type T that reads a file's integer component type
  * (unsigned long and long as their 64-bit types), else returns `otherwise()`: the one place
  * that maps a header's component type onto the label pixel types the tools instantiate. */
@@ -210,10 +148,6 @@ DispatchIntegerComponent(itk::IOComponentEnum type, TLabel && label, TOtherwise 
       return otherwise();
   }
 }
-
-/** Parses "1,2,5" into integers; throws InputError naming the option on anything else. */
-std::vector<long long>
-ParseIntegerList(const std::string & text, const std::string & option);
 
 } // namespace dgi
 

@@ -1,0 +1,82 @@
+/*=========================================================================
+ *  DiscGuidedInterpolation: region-correspondence shape-based interpolation.
+ *  Licensed under the Apache License, Version 2.0.
+ *=========================================================================*/
+#ifndef itkDiscGuidedInterpolationImageFilterEnums_h
+#define itkDiscGuidedInterpolationImageFilterEnums_h
+
+#include <cstdint>
+#include <ostream>
+
+namespace itk
+{
+
+/** \class DiscGuidedInterpolationImageFilterEnums
+ * \ingroup DiscGuidedInterpolation
+ */
+class DiscGuidedInterpolationImageFilterEnums
+{
+public:
+  /** ShapeBased: linear interpolation of the signed distances along the normal (Raya and
+   * Udupa; Herman et al.). CentroidGuided: contours aligned by centroid and bounding box.
+   * DiscGuided1999: local centroids of internal maximal discs (paper figure 4a).
+   * DiscGuided: disc correspondence with internal and external maximal discs (the paper's
+   * new method). DiscGuidedAligned: DiscGuided whose disc correspondences are measured after a
+   * region-level alignment of the two sections (our extension, itkRegionAlignment.h). */
+  enum class Method : uint8_t
+  {
+    ShapeBased = 0,
+    CentroidGuided = 1,
+    DiscGuided1999 = 2,
+    DiscGuided = 3,
+    DiscGuidedAligned = 4
+  };
+
+  /** What the sections of the last update were: slices of a label map across one axis, slices
+   * of a label map across more than one axis (each axis's slices interpolated as a sequence of
+   * their own), or oriented cross-sections given one by one (AddSection). */
+  enum class SectionLayout : uint8_t
+  {
+    SlicesAlongOneAxis = 0,
+    SlicesAlongSeveralAxes = 1,
+    OrientedSections = 2
+  };
+};
+
+inline std::ostream &
+operator<<(std::ostream & out, const DiscGuidedInterpolationImageFilterEnums::Method value)
+{
+  switch (value)
+  {
+    case DiscGuidedInterpolationImageFilterEnums::Method::ShapeBased:
+      return out << "ShapeBased";
+    case DiscGuidedInterpolationImageFilterEnums::Method::CentroidGuided:
+      return out << "CentroidGuided";
+    case DiscGuidedInterpolationImageFilterEnums::Method::DiscGuided1999:
+      return out << "DiscGuided1999";
+    case DiscGuidedInterpolationImageFilterEnums::Method::DiscGuided:
+      return out << "DiscGuided";
+    case DiscGuidedInterpolationImageFilterEnums::Method::DiscGuidedAligned:
+      return out << "DiscGuidedAligned";
+  }
+  return out << "Unknown";
+}
+
+inline std::ostream &
+operator<<(std::ostream & out, const DiscGuidedInterpolationImageFilterEnums::SectionLayout value)
+{
+  switch (value)
+  {
+    case DiscGuidedInterpolationImageFilterEnums::SectionLayout::SlicesAlongOneAxis:
+      return out << "SlicesAlongOneAxis";
+    case DiscGuidedInterpolationImageFilterEnums::SectionLayout::SlicesAlongSeveralAxes:
+      return out << "SlicesAlongSeveralAxes";
+    case DiscGuidedInterpolationImageFilterEnums::SectionLayout::OrientedSections:
+      return out << "OrientedSections";
+  }
+  return out << "Unknown";
+}
+
+} // namespace itk
+
+#endif
