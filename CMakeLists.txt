@@ -3,7 +3,7 @@ cmake_minimum_required(VERSION 3.16)
 project(DiscGuidedInterpolation VERSION 0.1.0 LANGUAGES C CXX)
 
 # Built inside an ITK source tree as a remote module (ITK's module system has already read
-# itk-module.cmake): hand over to ITK's macros. See README.md, "As an ITK remote module".
+# itk-module.cmake): hand over to ITK's macros. See README.md, "ITK".
 if(ITK_SOURCE_DIR)
   set(DiscGuidedInterpolation_INCLUDE_DIRS ${CMAKE_CURRENT_SOURCE_DIR}/ITKModule/include)
   itk_module_impl()

@@ -1479,7 +1479,7 @@ DiscGuidedInterpolationImageFilter<TLabelImage>::CheckMemoryOfRun(
   // Each worker's masks and rows, and about 1 MB of its own (stack, allocator arena).
   const double temporaries = workers * (largest * (disc ? 16.0 : 4.0) + 1048576.0);
   // And 10% for the allocator's overhead and the small vectors not counted: measured peaks
-  // stay below the estimate (see the README).
+  // stay below the estimate (doc/reliability.md, "Memory limits").
   m_RunMemory = 1.1 * (inputs + output + sectionBytes + fieldBytes + temporaries);
   MemoryEstimate estimate;
   estimate.Bytes = m_RunMemory;
