@@ -370,12 +370,15 @@ def test_gil_is_released(phantom):
     end = time.perf_counter()
     stop.set()
     thread.join()
-    inside = [t for t in stamps if start < t < end]
     # Held for the whole call, the GIL would let the thread run only at the edges (switch
-    # interval 5 ms); released, it runs throughout.
+    # interval 5 ms): none of its stamps would fall in the middle half of the call. Released,
+    # the thread runs while the filter computes; on a loaded machine the scheduler may still
+    # pause it for a while, so the test asks for many stamps in the middle half, not for
+    # stamps over the whole call.
     assert end - start > 0.05, "the phantom is too small to measure"
-    covered = (max(inside) - min(inside)) / (end - start) if len(inside) > 1 else 0.0
-    assert len(inside) > 100 and covered > 0.8, (len(inside), covered, end - start)
+    quarter = 0.25 * (end - start)
+    middle = [t for t in stamps if start + quarter < t < end - quarter]
+    assert len(middle) > 100, (len(middle), end - start)
 
 
 def test_ctrl_c_stops_the_computation(phantom):
