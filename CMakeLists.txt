@@ -6,7 +6,12 @@ project(DiscGuidedInterpolation VERSION 0.1.0 LANGUAGES C CXX)
 # itk-module.cmake): hand over to ITK's macros. See README.md, "ITK".
 if(ITK_SOURCE_DIR)
   set(DiscGuidedInterpolation_INCLUDE_DIRS ${CMAKE_CURRENT_SOURCE_DIR}/ITKModule/include)
+  # The module's compiled code: library DiscGuidedInterpolation from ITKModule/src, which ITK
+  # does not add itself (it adds a src/ at the module's root only).
+  set(DiscGuidedInterpolation_LIBRARIES DiscGuidedInterpolation)
   itk_module_impl()
+  set_property(GLOBAL APPEND PROPERTY ITKTargets_MODULES DiscGuidedInterpolation)
+  add_subdirectory(ITKModule/src)
   return()
 endif()
 
