@@ -73,7 +73,15 @@ set(DGI_PYTHON_BUILD_DIR ${PROJECT_BINARY_DIR}/python)
 configure_file(python/discinterp/__init__.py ${DGI_PYTHON_BUILD_DIR}/discinterp/__init__.py @ONLY)
 
 # NO_EXTRAS: no link-time optimisation (minutes of serial linking on small machines).
-pybind11_add_module(_discinterp MODULE NO_EXTRAS src/discinterpModule.cxx)
+pybind11_add_module(_discinterp MODULE NO_EXTRAS
+  src/discinterpModule.cxx
+  src/discinterpArrays.cxx
+  src/discinterpOptions.cxx
+  src/discinterpProgress.cxx
+  src/discinterpFilter.cxx
+  src/discinterpLabelMaps.cxx
+  src/discinterpSections.cxx
+  src/discinterpFiles.cxx)
 target_link_libraries(_discinterp PRIVATE DiscGuidedInterpolationFilters DiscGuidedInterpolationIO)
 # Of the static library, dgiImageIO and the section readers (dgiSectionIO, dgiContourIO: VTK for
 # contour files) are used: link only the shared libraries they need.
