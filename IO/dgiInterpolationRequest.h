@@ -8,8 +8,10 @@
 #include "dgiText.h"
 
 #include "itkDiscGuidedInterpolationImageFilter.h"
+#include "itkDiscGuidedInterpolationSurfaceFilter.h"
 
 #include <algorithm>
+#include <chrono>
 #include <string>
 #include <vector>
 
@@ -59,8 +61,19 @@ struct SectionInputs
   double                                Spacing = 0.0;
 };
 
-/** Gives `filter` the request's settings, the labels and the inputs: `image`, or (image null)
- * the oriented sections. The memory budget is the limit less what the caller holds. */
+/** The budget of the filters: the limit less what the caller holds (0, no limit, without one). */
+inline itk::SizeValueType
+MemoryBudgetOf(const InterpolationRequest & request)
+{
+  if (request.MemoryLimit == 0)
+  {
+    return 0;
+  }
+  return static_cast<itk::SizeValueType>(std::max(1.0, static_cast<double>(request.MemoryLimit) - request.HeldBytes));
+}
+
+/** Gives the interpolation filter the request's settings, the labels and the inputs: `image`,
+ * or (image null) the oriented sections. It keeps its distance function where surfaces follow. */
 template <typename TFilter>
 void
 ConfigureFilter(TFilter *                                               filter,
@@ -78,11 +91,7 @@ ConfigureFilter(TFilter *                                               filter,
     filter->SetNumberOfWorkUnits(static_cast<itk::ThreadIdType>(request.Threads));
   }
   filter->SetKeepIntermediates(request.KeepIntermediates);
-  filter->SetComputeSurfaces(request.Surfaces);
-  filter->SetSurfaceSpacing(request.SurfaceSpacing);
-  itk::MarchingTetrahedraParameters surfaceParameters;
-  surfaceParameters.Regularise = request.Regularise;
-  filter->SetSurfaceParameters(surfaceParameters);
+  filter->SetKeepDistanceFunction(request.Surfaces);
   if (image)
   {
     filter->SetInput(image);
@@ -96,15 +105,130 @@ ConfigureFilter(TFilter *                                               filter,
     filter->SetReferenceImage(sections->Reference);
     filter->SetOutputSpacing(sections->Spacing);
   }
-  if (request.MemoryLimit > 0)
-  {
-    filter->SetMemoryBudget(
-      static_cast<itk::SizeValueType>(std::max(1.0, static_cast<double>(request.MemoryLimit) - request.HeldBytes)));
-  }
+  filter->SetMemoryBudget(MemoryBudgetOf(request));
 }
 
+/** The surface filter's settings of a request. */
+template <typename TFilter>
+void
+ConfigureSurfaceFilter(TFilter * filter, const InterpolationRequest & request)
+{
+  filter->SetSurfaceSpacing(request.SurfaceSpacing);
+  itk::MarchingTetrahedraParameters surfaceParameters;
+  surfaceParameters.Regularise = request.Regularise;
+  filter->SetSurfaceParameters(surfaceParameters);
+  if (request.Threads > 0)
+  {
+    filter->SetNumberOfWorkUnits(static_cast<itk::ThreadIdType>(request.Threads));
+  }
+  filter->SetMemoryBudget(MemoryBudgetOf(request));
+}
+
+/** The filters a request runs, configured and connected: the interpolation, and the surfaces
+ * where the request asks for them. */
+template <typename TImage>
+class InterpolationPipeline
+{
+public:
+  using DenseFilter = itk::DiscGuidedInterpolationImageFilter<TImage>;
+  using SurfaceFilter = itk::DiscGuidedInterpolationSurfaceFilter<TImage>;
+
+  InterpolationPipeline(const InterpolationRequest &                    request,
+                        const std::vector<typename TImage::PixelType> & labels,
+                        const TImage *                                  image,
+                        const SectionInputs<TImage> *                   sections = nullptr)
+  {
+    ConfigureFilter(Dense.GetPointer(), request, labels, image, sections);
+    if (request.Surfaces)
+    {
+      Surfaces = SurfaceFilter::New();
+      ConfigureSurfaceFilter(Surfaces.GetPointer(), request);
+      Surfaces->SetInput(Dense->GetOutput());
+      Surfaces->SetDistance(Dense->GetDistanceOutput());
+    }
+  }
+
+  /** Adds `command` as an observer of `event` to both filters. */
+  void
+  AddObserver(const itk::EventObject & event, itk::Command * command)
+  {
+    Dense->AddObserver(event, command);
+    if (Surfaces)
+    {
+      Surfaces->AddObserver(event, command);
+    }
+  }
+
+  /** The progress of the whole run at a progress event of `filter`: the interpolation takes
+   * 0 to 0.7 where surfaces follow, the surfaces the rest. */
+  float
+  Progress(const itk::ProcessObject * filter) const
+  {
+    if (!Surfaces)
+    {
+      return filter->GetProgress();
+    }
+    return filter == Dense.GetPointer() ? 0.7f * filter->GetProgress() : 0.7f + 0.3f * filter->GetProgress();
+  }
+
+  /** The last filter of the run: its EndEvent ends the run. */
+  const itk::ProcessObject *
+  Last() const
+  {
+    return Surfaces ? static_cast<const itk::ProcessObject *>(Surfaces.GetPointer()) : Dense.GetPointer();
+  }
+
+  /** Runs the interpolation, then the surfaces (timed). */
+  void
+  Update()
+  {
+    Dense->Update();
+    if (Surfaces)
+    {
+      const auto start = std::chrono::steady_clock::now();
+      Surfaces->Update();
+      m_SurfaceSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    }
+  }
+
+  double
+  SurfaceSeconds() const
+  {
+    return m_SurfaceSeconds;
+  }
+
+  /** The largest memory estimate of the run in bytes, and that estimate. */
+  double
+  EstimatedMemory() const
+  {
+    return static_cast<double>(
+      std::max<itk::SizeValueType>(Dense->GetEstimatedMemory(), Surfaces ? Surfaces->GetEstimatedMemory() : 0));
+  }
+  const itk::DiscGuidedInterpolationMemoryEstimate &
+  LargestEstimate() const
+  {
+    return Surfaces && Surfaces->GetMemoryEstimate().Bytes > Dense->GetMemoryEstimate().Bytes
+             ? Surfaces->GetMemoryEstimate()
+             : Dense->GetMemoryEstimate();
+  }
+
+  /** The surfaces of the run (none without them), in the order of the used labels. */
+  const std::vector<itk::TriangleMesh> &
+  GetSurfaces() const
+  {
+    static const std::vector<itk::TriangleMesh> none;
+    return Surfaces ? Surfaces->GetSurfaces() : none;
+  }
+
+  typename DenseFilter::Pointer   Dense = DenseFilter::New();
+  typename SurfaceFilter::Pointer Surfaces;
+
+private:
+  double m_SurfaceSeconds = 0.0;
+};
+
 /** "this run needs about 1.2 GB (inputs 10 MB, ..., 10% for the allocator, HELDNAME 20 MB),
- * above the memory limit of 1.0 GB (OPTION)": the refusal of a run, worded from the filter's
+ * above the memory limit of 1.0 GB (OPTION)": the refusal of a run, worded from the filters'
  * estimate and what the caller holds. */
 std::string
 MemoryLimitMessage(double                           bytes,
@@ -114,21 +238,20 @@ MemoryLimitMessage(double                           bytes,
                    unsigned long long               limit,
                    const std::string &              option);
 
-template <typename TFilter>
+template <typename TImage>
 std::string
-MemoryLimitMessage(const TFilter *              filter,
-                   const InterpolationRequest & request,
-                   const std::string &          heldName,
-                   const std::string &          option)
+MemoryLimitMessage(const InterpolationPipeline<TImage> & pipeline,
+                   const InterpolationRequest &          request,
+                   const std::string &                   heldName,
+                   const std::string &                   option)
 {
-  const auto &             estimate = filter->GetMemoryEstimate();
   std::vector<std::string> parts;
-  for (const auto & part : estimate.Parts)
+  for (const auto & part : pipeline.LargestEstimate().Parts)
   {
     parts.push_back(part.What + " " + itk::interpolation_detail::FormatBytes(part.Bytes));
   }
   return MemoryLimitMessage(
-    static_cast<double>(filter->GetEstimatedMemory()), parts, request.HeldBytes, heldName, request.MemoryLimit, option);
+    pipeline.EstimatedMemory(), parts, request.HeldBytes, heldName, request.MemoryLimit, option);
 }
 
 } // namespace dgi

@@ -66,11 +66,13 @@ RequestOf(const Options & options)
   return request;
 }
 
-/** Writes the surfaces and the JSON report of a finished filter. */
-template <typename TFilter>
+/** Writes the surfaces and the JSON report of a finished run. */
+template <typename TPipeline>
 void
-WriteSurfacesAndReport(const TFilter * filter, const Options & options, double seconds)
+WriteSurfacesAndReport(const TPipeline & pipeline, const Options & options, double seconds)
 {
+  using TFilter = typename TPipeline::DenseFilter;
+  const TFilter * filter = pipeline.Dense.GetPointer();
   using LabelType = typename TFilter::LabelType;
   const auto *                     output = filter->GetOutput();
   const auto &                     labels = filter->GetUsedLabels();
@@ -91,7 +93,7 @@ WriteSurfacesAndReport(const TFilter * filter, const Options & options, double s
   std::vector<std::string> surfaceFiles;
   if (!options.surface.empty())
   {
-    const auto & surfaces = filter->GetSurfaces();
+    const auto & surfaces = pipeline.GetSurfaces();
     for (std::size_t l = 0; l < surfaces.size(); ++l)
     {
       const std::string path = labels.size() == 1
@@ -144,10 +146,9 @@ WriteSurfacesAndReport(const TFilter * filter, const Options & options, double s
                            { "band_margin_pixels", filter->GetBandMarginPixels() },
                            { "surface_spacing_mm", options.surfaceSpacing },
                            { "surface_regularised", !options.plainSurface } };
-  report["seconds"] = { { "total", seconds }, { "surfaces", filter->GetSurfaceSeconds() } };
+  report["seconds"] = { { "total", seconds }, { "surfaces", pipeline.SurfaceSeconds() } };
   report["memory"] = { { "estimate_bytes",
-                         static_cast<double>(filter->GetEstimatedMemory()) + static_cast<double>(options.baseMemory) +
-                           options.heldBytes },
+                         pipeline.EstimatedMemory() + static_cast<double>(options.baseMemory) + options.heldBytes },
                        { "limit_bytes", options.memoryLimit } };
   nlohmann::json discs = nlohmann::json::array();
   for (const auto & c : filter->GetDiscCounts())
@@ -162,9 +163,9 @@ WriteSurfacesAndReport(const TFilter * filter, const Options & options, double s
     entry["label"] = static_cast<long long>(labels[l]);
     entry["voxels"] = counts[labels[l]];
     entry["voxel_volume_mm3"] = static_cast<double>(counts[labels[l]]) * voxel;
-    if (l < filter->GetSurfaces().size())
+    if (l < pipeline.GetSurfaces().size())
     {
-      const auto & mesh = filter->GetSurfaces()[l];
+      const auto & mesh = pipeline.GetSurfaces()[l];
       entry["mesh_volume_mm3"] = mesh.Volume();
       entry["triangles"] = mesh.Triangles.size();
       entry["vertices"] = mesh.Points.size();
@@ -220,15 +221,12 @@ Interpolate(const typename itk::Image<TPixel, 3>::Pointer &              image,
             const itk::ImageBase<3> *                                    reference = nullptr)
 {
   using ImageType = itk::Image<TPixel, 3>;
-  using Filter = itk::DiscGuidedInterpolationImageFilter<ImageType>;
-  auto                            filter = Filter::New();
+  using Pipeline = dgi::InterpolationPipeline<ImageType>;
   const dgi::InterpolationRequest request = RequestOf(options);
   dgi::SectionInputs<ImageType>   sectionInputs{ sections, reference, options.spacing };
-  dgi::ConfigureFilter(filter.GetPointer(),
-                       request,
-                       LabelsOfType<TPixel>(options.labels),
-                       image.GetPointer(),
-                       image ? nullptr : &sectionInputs);
+  Pipeline                        pipeline(
+    request, LabelsOfType<TPixel>(options.labels), image.GetPointer(), image ? nullptr : &sectionInputs);
+  const auto & filter = pipeline.Dense;
   // A signal aborts the filter at its next progress event (it then throws ProcessAborted).
   auto interrupt = itk::CStyleCommand::New();
   interrupt->SetCallback([](itk::Object * caller, const itk::EventObject &, void *) {
@@ -237,14 +235,16 @@ Interpolate(const typename itk::Image<TPixel, 3>::Pointer &              image,
       static_cast<itk::ProcessObject *>(caller)->AbortGenerateDataOn();
     }
   });
-  filter->AddObserver(itk::ProgressEvent(), interrupt);
+  pipeline.AddObserver(itk::ProgressEvent(), interrupt);
   // Progress for long runs, in the form the Slicer execution model reads on stdout.
   auto observer = itk::CStyleCommand::New();
   if (options.progress)
   {
-    observer->SetCallback([](itk::Object * caller, const itk::EventObject & event, void *) {
+    observer->SetClientData(&pipeline);
+    observer->SetCallback([](itk::Object * caller, const itk::EventObject & event, void * data) {
       const auto * process = static_cast<itk::ProcessObject *>(caller);
-      if (itk::StartEvent().CheckEvent(&event))
+      const auto * run = static_cast<const Pipeline *>(data);
+      if (itk::StartEvent().CheckEvent(&event) && process == run->Dense.GetPointer())
       {
         std::cout << "<filter-start><filter-name>DiscGuidedInterpolation</filter-name>"
                      "<filter-comment>interpolating the label map</filter-comment></filter-start>"
@@ -252,25 +252,25 @@ Interpolate(const typename itk::Image<TPixel, 3>::Pointer &              image,
       }
       else if (itk::ProgressEvent().CheckEvent(&event))
       {
-        std::cout << "<filter-progress>" << process->GetProgress() << "</filter-progress>" << std::endl;
+        std::cout << "<filter-progress>" << run->Progress(process) << "</filter-progress>" << std::endl;
       }
-      else if (itk::EndEvent().CheckEvent(&event))
+      else if (itk::EndEvent().CheckEvent(&event) && process == run->Last())
       {
         std::cout << "<filter-end><filter-name>DiscGuidedInterpolation</filter-name></filter-end>" << std::endl;
       }
     });
-    filter->AddObserver(itk::StartEvent(), observer);
-    filter->AddObserver(itk::ProgressEvent(), observer);
-    filter->AddObserver(itk::EndEvent(), observer);
+    pipeline.AddObserver(itk::StartEvent(), observer);
+    pipeline.AddObserver(itk::ProgressEvent(), observer);
+    pipeline.AddObserver(itk::EndEvent(), observer);
   }
   const auto start = std::chrono::steady_clock::now();
   try
   {
-    filter->Update();
+    pipeline.Update();
   }
   catch (const itk::MemoryAllocationError &)
   {
-    throw dgi::InputError(dgi::MemoryLimitMessage(filter.GetPointer(), request, "the program", "--memory-limit MB"));
+    throw dgi::InputError(dgi::MemoryLimitMessage(pipeline, request, "the program", "--memory-limit MB"));
   }
   catch (const itk::ProcessAborted & e)
   {
@@ -287,11 +287,11 @@ Interpolate(const typename itk::Image<TPixel, 3>::Pointer &              image,
   {
     const auto files =
       dgi::WriteCorrespondencePictures(options.debugDir, filter->GetSections(), filter->GetPairCorrespondences());
-    if (!filter->GetSurfaces().empty() && !filter->GetSections().empty())
+    if (!pipeline.GetSurfaces().empty() && !filter->GetSections().empty())
     {
       // The sections and the first label's surface together (the fan of an ultrasound sweep).
       const std::string picture = (std::filesystem::path(options.debugDir) / "sections-and-surface.png").string();
-      dgi::WriteSectionsAndSurfacePicture(picture, filter->GetSections(), filter->GetSurfaces()[0]);
+      dgi::WriteSectionsAndSurfacePicture(picture, filter->GetSections(), pipeline.GetSurfaces()[0]);
       std::cout << "Wrote " << picture << std::endl;
     }
     std::cout << "Wrote " << files.size() << " correspondence pictures to " << options.debugDir
@@ -312,7 +312,7 @@ Interpolate(const typename itk::Image<TPixel, 3>::Pointer &              image,
     }
   }
   WriteSurfacesAndReport(
-    filter.GetPointer(), options, std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+    pipeline, options, std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
   return filter->GetOutput();
 }
 

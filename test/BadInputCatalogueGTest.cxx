@@ -25,6 +25,7 @@
 //     perpendicular neighbours, a map and sections together;
 //   wrapping/test/test_discinterp.py: Python's type, value and OS errors.
 #include "itkDiscGuidedInterpolationImageFilter.h"
+#include "itkDiscGuidedInterpolationSurfaceFilter.h"
 
 #include "dgiPhantoms.h"
 #include "dgiSections.h"
@@ -994,10 +995,15 @@ FilterCases()
       [] {
         const auto sparse = SparseSphere();
         const auto run = EstimateWithoutSurfaces(sparse);
-        Interpolate<LabelImage>(sparse, [run](Filter * f) {
-          f->SetComputeSurfaces(true);
-          f->SetMemoryBudget(run + 1000);
-        });
+        auto       filter = Filter::New();
+        filter->SetInput(sparse);
+        filter->KeepDistanceFunctionOn();
+        filter->SetMemoryBudget(run + 1000);
+        auto surfaces = itk::DiscGuidedInterpolationSurfaceFilter<LabelImage>::New();
+        surfaces->SetInput(filter->GetOutput());
+        surfaces->SetDistance(filter->GetDistanceOutput());
+        surfaces->SetMemoryBudget(run + 1000);
+        surfaces->Update();
       },
       "the surface lattice of label 1" },
     { "MemoryBudgetRefusalIsAMemoryAllocationError",

@@ -3,6 +3,7 @@
 // and across repeated runs, for every method, on two phantoms and on oriented sections (a fan);
 // and the command line's files are byte-identical with --threads 1 and --threads 8.
 #include "itkDiscGuidedInterpolationImageFilter.h"
+#include "itkDiscGuidedInterpolationSurfaceFilter.h"
 
 #include "dgiPhantoms.h"
 #include "dgiSections.h"
@@ -28,17 +29,18 @@ namespace
 {
 using LabelImage = dgi::phantom::LabelImage;
 using Filter = itk::DiscGuidedInterpolationImageFilter<LabelImage>;
+using SurfaceFilter = itk::DiscGuidedInterpolationSurfaceFilter<LabelImage>;
 using dgi::phantom::Shape;
 constexpr double Pi = 3.14159265358979323846;
 
 /** Everything a run produces, as bytes: the dense map, each surface's points and triangles. */
 std::string
-Fingerprint(const Filter * filter)
+Fingerprint(const Filter * filter, const SurfaceFilter * surfaces)
 {
   const auto *      out = filter->GetOutput();
   const std::size_t n = out->GetLargestPossibleRegion().GetNumberOfPixels();
   std::string       bytes(reinterpret_cast<const char *>(out->GetBufferPointer()), n);
-  for (const auto & mesh : filter->GetSurfaces())
+  for (const auto & mesh : surfaces->GetSurfaces())
   {
     bytes.append(reinterpret_cast<const char *>(mesh.Points.data()), mesh.Points.size() * sizeof(mesh.Points[0]));
     bytes.append(reinterpret_cast<const char *>(mesh.Triangles.data()),
@@ -59,12 +61,16 @@ RunWithThreads(const std::function<void(Filter *)> & setInputs, Filter::MethodEn
   setInputs(filter);
   filter->SetMethod(method);
   filter->SetNumberOfWorkUnits(threads);
-  filter->SetComputeSurfaces(true);
-  filter->Update();
+  filter->KeepDistanceFunctionOn();
+  auto surfaces = SurfaceFilter::New();
+  surfaces->SetInput(filter->GetOutput());
+  surfaces->SetDistance(filter->GetDistanceOutput());
+  surfaces->SetNumberOfWorkUnits(threads);
+  surfaces->Update();
   itk::MultiThreaderBase::SetGlobalDefaultNumberOfThreads(global);
-  EXPECT_FALSE(filter->GetSurfaces().empty());
-  EXPECT_FALSE(filter->GetSurfaces()[0].Triangles.empty());
-  return Fingerprint(filter);
+  EXPECT_FALSE(surfaces->GetSurfaces().empty());
+  EXPECT_FALSE(surfaces->GetSurfaces()[0].Triangles.empty());
+  return Fingerprint(filter, surfaces);
 }
 
 void

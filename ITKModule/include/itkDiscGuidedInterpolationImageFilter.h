@@ -5,7 +5,9 @@
 #ifndef itkDiscGuidedInterpolationImageFilter_h
 #define itkDiscGuidedInterpolationImageFilter_h
 
+#include "itkDiscGuidedInterpolatedDistance.h"
 #include "itkDiscGuidedInterpolationImageFilterEnums.h"
+#include "itkDiscGuidedInterpolationMemory.h"
 #include "itkImageToImageFilter.h"
 #include "itkSectionInterpolator.h"
 
@@ -199,6 +201,26 @@ public:
   itkSetMacro(BandMarginPixels, double);
   itkGetConstMacro(BandMarginPixels, double);
 
+  /** Keep the interpolated distance of the last update in GetDistanceOutput, for
+   * DiscGuidedInterpolationSurfaceFilter (which samples it between the sections' pixels, so the
+   * correspondence band keeps its margin), instead of freeing it. Default off. */
+  itkSetMacro(KeepDistanceFunction, bool);
+  itkGetConstMacro(KeepDistanceFunction, bool);
+  itkBooleanMacro(KeepDistanceFunction);
+
+  using DistanceType = DiscGuidedInterpolatedDistance<LabelType>;
+  /** The interpolated distance of every label (output 1), filled with KeepDistanceFunction on. */
+  DistanceType *
+  GetDistanceOutput()
+  {
+    return itkDynamicCastInDebugMode<DistanceType *>(this->ProcessObject::GetOutput(1));
+  }
+  const DistanceType *
+  GetDistanceOutput() const
+  {
+    return itkDynamicCastInDebugMode<const DistanceType *>(this->ProcessObject::GetOutput(1));
+  }
+
   /** Keep the sections, discs and correspondence fields of the last update (for pictures and
    * inspection) instead of freeing them. Default off. */
   itkSetMacro(KeepIntermediates, bool);
@@ -217,55 +239,6 @@ public:
   {
     return m_KeptCorrespondences;
   }
-
-  /** Also extract the surface of every interpolated label (regularised marching tetrahedra on
-   * a body-centred cubic lattice sampling the interpolated signed distance itself). Default off. */
-  itkSetMacro(ComputeSurfaces, bool);
-  itkGetConstMacro(ComputeSurfaces, bool);
-  itkBooleanMacro(ComputeSurfaces);
-
-  /** Cell size of the BCC lattice in mm; <= 0 (default) takes the finest input spacing. */
-  itkSetMacro(SurfaceSpacing, double);
-  itkGetConstMacro(SurfaceSpacing, double);
-
-  /** Surface extraction parameters (regularisation on or off, merge guard). */
-  void
-  SetSurfaceParameters(const MarchingTetrahedraParameters & parameters)
-  {
-    m_SurfaceParameters = parameters;
-    this->Modified();
-  }
-  const MarchingTetrahedraParameters &
-  GetSurfaceParameters() const
-  {
-    return m_SurfaceParameters;
-  }
-
-  /** After an update with ComputeSurfaces: one closed surface per interpolated label (in the
-   * order of GetUsedLabels), physical LPS coordinates, outward normals. The surfaces close half
-   * a slice beyond the outermost annotated slices, where the voxels of those slices end. */
-  const std::vector<TriangleMesh> &
-  GetSurfaces() const
-  {
-    return m_Surfaces;
-  }
-  /** Seconds spent sampling the lattice and extracting the surfaces in the last update. */
-  itkGetConstMacro(SurfaceSeconds, double);
-
-  /** Ours (speed): evaluate the interpolated distance only on the lattice points near the
-   * boundary of each label in the dense label map (blocks of at least 2 voxels that hold or
-   * touch the boundary, and their neighbours); every other point takes its block's side. A
-   * ring of evaluated points around that band is checked against the label map, and a label
-   * whose check fails is sampled everywhere, so the surfaces are those of sampling everywhere
-   * (a test compares them). Default on; off samples every lattice point. */
-  itkSetMacro(SparseSurfaceSampling, bool);
-  itkGetConstMacro(SparseSurfaceSampling, bool);
-  itkBooleanMacro(SparseSurfaceSampling);
-
-  /** After an update with ComputeSurfaces: lattice points of all labels, and how many of them
-   * the interpolated distance was evaluated at. */
-  itkGetConstMacro(SurfaceLatticePoints, SizeValueType);
-  itkGetConstMacro(SurfaceEvaluatedPoints, SizeValueType);
 
   /** After an update: number of internal and external discs of each union section (disc-guided
    * methods), in sweep order. */
@@ -351,27 +324,14 @@ public:
 
   /** Memory budget in bytes (0, the default: no limit). Before allocating, GenerateData
    * estimates what the run needs (its inputs, the output image, the sections and their distance
-   * fields, the correspondence fields) and the surface extraction what each label's lattice and
-   * mesh need; above the budget it throws itk::MemoryAllocationError naming the estimate and the
-   * budget, instead of being killed by the system. */
+   * fields, the correspondence fields); above the budget it throws itk::MemoryAllocationError
+   * naming the estimate and the budget, instead of being killed by the system. */
   itkSetMacro(MemoryBudget, SizeValueType);
   itkGetConstMacro(MemoryBudget, SizeValueType);
   /** After an update (or a refusal): the largest memory estimate of the run, in bytes. */
   itkGetConstMacro(EstimatedMemory, SizeValueType);
 
-  /** One estimate of memory: its total in bytes (the parts and 10% for the allocator) and the
-   * parts it adds up, each named as a user reads it ("output image", "the surface lattice of
-   * label 3 (40 x 40 x 50 cells of 1 mm)"). */
-  struct MemoryEstimate
-  {
-    struct Part
-    {
-      std::string What;
-      double      Bytes{ 0.0 };
-    };
-    double            Bytes{ 0.0 };
-    std::vector<Part> Parts;
-  };
+  using MemoryEstimate = DiscGuidedInterpolationMemoryEstimate;
   /** After an update (or a refusal): the largest estimate of the run, with its parts (the one
    * refused, after a refusal). */
   const MemoryEstimate &
@@ -416,6 +376,11 @@ protected:
 
   void
   GenerateData() override;
+
+  using Superclass::MakeOutput;
+  /** Output 0 is the dense label map, output 1 the interpolated distance. */
+  DataObject::Pointer
+  MakeOutput(ProcessObject::DataObjectPointerArraySizeType index) override;
 
   void
   PrintSelf(std::ostream & os, Indent indent) const override;
@@ -476,31 +441,16 @@ private:
    * MemoryAllocationError above the budget. */
   void
   CheckMemoryOfRun(const std::vector<SectionSequenceType> & sequences, const LabelListType & labels);
-  /** Records an estimate and refuses it above the budget. */
-  void
-  CheckMemory(const MemoryEstimate & estimate);
-
-  /** Surfaces of every used label from the interpolated distances of these sequences (their
-   * maximum) on a BCC lattice aligned with the output grid. */
-  void
-  ExtractSurfaces(const std::vector<const SectionInterpolator<LabelType> *> & interpolators);
 
   MethodEnum                              m_Method{ MethodEnum::DiscGuidedAligned };
   MaximalDiscParameters                   m_DiscParameters;
   RegionAlignmentParameters               m_AlignmentParameters;
   double                                  m_BandMarginPixels{ 2.0 };
   bool                                    m_KeepIntermediates{ false };
+  bool                                    m_KeepDistanceFunction{ false };
   std::vector<CrossSection>               m_KeptSections;
   std::vector<PairCorrespondence>         m_KeptCorrespondences;
   std::vector<std::array<std::size_t, 2>> m_DiscCounts;
-  bool                                    m_ComputeSurfaces{ false };
-  double                                  m_SurfaceSpacing{ 0.0 };
-  MarchingTetrahedraParameters            m_SurfaceParameters;
-  std::vector<TriangleMesh>               m_Surfaces;
-  double                                  m_SurfaceSeconds{ 0.0 };
-  bool                                    m_SparseSurfaceSampling{ true };
-  SizeValueType                           m_SurfaceLatticePoints{ 0 };
-  SizeValueType                           m_SurfaceEvaluatedPoints{ 0 };
   int                                     m_SliceAxis{ -1 };
   int                                     m_UsedSliceAxis{ -1 };
   SectionLayoutEnum                       m_UsedSectionLayout{ SectionLayoutEnum::SlicesAlongOneAxis };

@@ -27,25 +27,6 @@ namespace itk
 
 namespace interpolation_detail
 {
-/** "12.3 GB", "850 MB", "4 KB": a byte count as the filter's messages write it (powers of
- * 1024); the tools word their memory refusals with it too. */
-inline std::string
-FormatBytes(double bytes)
-{
-  static const char * units[] = { "bytes", "KB", "MB", "GB", "TB", "PB", "EB" };
-  unsigned int        u = 0;
-  while (bytes >= 1024.0 && u + 1 < sizeof(units) / sizeof(units[0]))
-  {
-    bytes /= 1024.0;
-    ++u;
-  }
-  std::ostringstream out;
-  out.setf(std::ios::fixed);
-  out.precision(u == 0 || bytes >= 100.0 ? 0 : 1);
-  out << bytes << " " << units[u];
-  return out.str();
-}
-
 /** Label value as a number for messages (char types print as numbers). */
 template <typename T>
 typename NumericTraits<T>::PrintType
@@ -273,6 +254,9 @@ DiscGuidedInterpolationImageFilter<TLabelImage>::DiscGuidedInterpolationImageFil
   this->DynamicMultiThreadingOn();
   // The label map is optional: oriented sections may be given instead.
   this->RemoveRequiredInputName("Primary");
+  // Output 1: the interpolated distance, for the surface filter.
+  this->SetNumberOfRequiredOutputs(2);
+  this->SetNthOutput(1, this->MakeOutput(1));
 }
 
 template <typename TLabelImage>
@@ -542,6 +526,7 @@ void
 DiscGuidedInterpolationImageFilter<TLabelImage>::GenerateData()
 {
   const LabelImageType * input = m_NumberOfSections == 0 ? this->GetInput() : nullptr;
+  this->GetDistanceOutput()->Initialize(); // the last update's distance, if kept, is freed
   m_EstimatedMemory = 0;
   m_MemoryEstimate = {};
   m_RunMemory = 0.0;
@@ -572,7 +557,7 @@ DiscGuidedInterpolationImageFilter<TLabelImage>::GenerateData()
   }
 
   // The interpolation of each sequence: distances, discs, correspondences, label function.
-  const auto interpolators = this->InterpolateSequences(sequences, labels, input != nullptr);
+  auto interpolators = this->InterpolateSequences(sequences, labels, input != nullptr);
   m_DiscCounts = interpolators[0]->GetDiscCounts();
   std::vector<const InterpolatorType *> sequenceList;
   for (const auto & interpolator : interpolators)
@@ -590,23 +575,37 @@ DiscGuidedInterpolationImageFilter<TLabelImage>::GenerateData()
   {
     this->CheckOutputHoldsTheObject();
   }
-  m_Surfaces.clear();
-  m_SurfaceSeconds = 0.0;
-  m_SurfaceEvaluatedPoints = 0;
-  m_SurfaceLatticePoints = 0;
-  if (m_ComputeSurfaces)
-  {
-    const auto start = std::chrono::steady_clock::now();
-    this->ExtractSurfaces(sequenceList);
-    m_SurfaceSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  }
   m_KeptSections.clear();
   m_KeptCorrespondences.clear();
   if (m_KeepIntermediates)
   {
-    m_KeptSections = std::move(interpolators[0]->GetUnionSections());
-    m_KeptCorrespondences = std::move(interpolators[0]->GetCorrespondences());
+    // Copied where the distance function, which reads them, is kept too.
+    if (m_KeepDistanceFunction)
+    {
+      m_KeptSections = interpolators[0]->GetUnionSections();
+      m_KeptCorrespondences = interpolators[0]->GetCorrespondences();
+    }
+    else
+    {
+      m_KeptSections = std::move(interpolators[0]->GetUnionSections());
+      m_KeptCorrespondences = std::move(interpolators[0]->GetCorrespondences());
+    }
   }
+  if (m_KeepDistanceFunction)
+  {
+    this->GetDistanceOutput()->SetSequences(std::move(interpolators), labels, m_RunMemory);
+  }
+}
+
+template <typename TLabelImage>
+DataObject::Pointer
+DiscGuidedInterpolationImageFilter<TLabelImage>::MakeOutput(ProcessObject::DataObjectPointerArraySizeType index)
+{
+  if (index == 1)
+  {
+    return DistanceType::New().GetPointer();
+  }
+  return Superclass::MakeOutput(index);
 }
 
 template <typename TLabelImage>
@@ -754,12 +753,12 @@ DiscGuidedInterpolationImageFilter<TLabelImage>::InterpolateSequences(std::vecto
   parameters.SectionMargin = m_SectionMargin;
   parameters.Disc = m_DiscParameters;
   parameters.Alignment = m_AlignmentParameters;
-  // Where only the dense map of the input's own slices is sampled (no surface, no kept
-  // intermediates), every read of a correspondence field falls on one of its pixels: parallel
+  // Where only the dense map of the input's own slices is sampled (no kept distance function,
+  // no kept intermediates), every read of a correspondence field falls on one of its pixels: parallel
   // slices of one grid project pixel onto pixel, and the grid's voxels lie on the slices'
   // pixels. The band's margin, which covers the bilinear cells of reads between pixels, is then
   // not needed: a smaller band, the same labels.
-  const bool readsOnPixels = fromLabelMap && !m_ComputeSurfaces && !m_KeepIntermediates;
+  const bool readsOnPixels = fromLabelMap && !m_KeepDistanceFunction && !m_KeepIntermediates;
   parameters.BandMarginPixels = readsOnPixels ? 0.0 : m_BandMarginPixels;
   parameters.MaximumDirectionAngle = m_MaximumDirectionAngle;
   parameters.KeepIntersection = m_KeepIntersection;
@@ -841,9 +840,7 @@ DiscGuidedInterpolationImageFilter<TLabelImage>::SampleDenseMap(
     block.SetIndex(ImageDimension - 1, requested.GetIndex(ImageDimension - 1) + static_cast<IndexValueType>(begin));
     block.SetSize(ImageDimension - 1, end - begin);
     this->GetMultiThreader()->template ParallelizeImageRegion<ImageDimension>(block, sample, nullptr);
-    // With surfaces, the dense map takes progress to 0.7 and the surfaces the rest.
-    const float share = m_ComputeSurfaces ? 0.3f : 0.6f;
-    this->UpdateProgress(0.4f + share * static_cast<float>(b + 1) / static_cast<float>(blocks));
+    this->UpdateProgress(0.4f + 0.6f * static_cast<float>(b + 1) / static_cast<float>(blocks));
     ThrowIfAborted(this);
   }
 }
@@ -1030,381 +1027,6 @@ DiscGuidedInterpolationImageFilter<TLabelImage>::SweepOrder(std::vector<Annotate
 
 template <typename TLabelImage>
 void
-DiscGuidedInterpolationImageFilter<TLabelImage>::ExtractSurfaces(
-  const std::vector<const SectionInterpolator<LabelType> *> & interpolators)
-{
-  // The interpolated signed distance sampled on a BCC lattice aligned with the output grid's
-  // axes, over each label's sections and their neighbours grown by the largest correspondence,
-  // within the output grid's box.
-  const LabelImageType *             output = this->GetOutput();
-  const auto &                       spacing = output->GetSpacing();
-  const auto &                       size = output->GetLargestPossibleRegion().GetSize();
-  const auto &                       direction = output->GetDirection();
-  typename LabelImageType::PointType origin;
-  output->TransformIndexToPhysicalPoint(output->GetLargestPossibleRegion().GetIndex(), origin);
-  const double       h = m_SurfaceSpacing > 0.0 ? m_SurfaceSpacing : std::min({ spacing[0], spacing[1], spacing[2] });
-  section_math::Vec3 frameOrigin;
-  std::array<section_math::Vec3, 3> axes;
-  for (unsigned int r = 0; r < 3; ++r)
-  {
-    frameOrigin[r] = origin[r];
-    for (unsigned int d = 0; d < 3; ++d)
-    {
-      axes[d][r] = direction[r][d];
-    }
-  }
-  double reach = 0.0, cap = 0.0, pixel = 0.0;
-  for (const auto * interpolator : interpolators)
-  {
-    reach = std::max(reach, interpolator->GetReach());
-    cap = std::max(cap, interpolator->GetCap());
-    for (const auto & pose : interpolator->GetSequence().GetPoses())
-    {
-      pixel = std::max({ pixel, pose.Spacing[0], pose.Spacing[1] });
-    }
-  }
-  const std::size_t nLabels = m_UsedLabels.size();
-  for (std::size_t l = 0; l < nLabels; ++l)
-  {
-    section_math::Vec3 lo{
-      { std::numeric_limits<double>::max(), std::numeric_limits<double>::max(), std::numeric_limits<double>::max() }
-    };
-    section_math::Vec3 hi{ { std::numeric_limits<double>::lowest(),
-                             std::numeric_limits<double>::lowest(),
-                             std::numeric_limits<double>::lowest() } };
-    bool               any = false;
-    for (const auto * interpolator : interpolators)
-    {
-      any = interpolator->GrowLabelBox(l, frameOrigin, axes, lo, hi) || any;
-    }
-    if (!any)
-    {
-      m_Surfaces.emplace_back(); // the label is on no section: no surface
-      continue;
-    }
-    BCCLattice lattice;
-    lattice.Spacing = h;
-    lattice.Axes = axes;
-    for (unsigned int d = 0; d < 3; ++d)
-    {
-      const double margin = reach + 0.5 * pixel + cap + 3.0 * h;
-      lo[d] = std::max(lo[d] - margin, -0.5 * spacing[d] - 3.0 * h);
-      hi[d] = std::min(hi[d] + margin, (static_cast<double>(size[d]) - 0.5) * spacing[d] + 3.0 * h);
-      if (!(hi[d] > lo[d]))
-      {
-        hi[d] = lo[d];
-      }
-      lattice.Size[d] = static_cast<std::size_t>(std::ceil((hi[d] - lo[d]) / h)) + 1;
-    }
-    for (unsigned int r = 0; r < 3; ++r)
-    {
-      lattice.Origin[r] = frameOrigin[r] + lo[0] * axes[0][r] + lo[1] * axes[1][r] + lo[2] * axes[2][r];
-    }
-    // Lattice point ids are 32-bit, and each point holds a float: refuse what cannot be held.
-    const double points = 2.0 * static_cast<double>(lattice.Size[0]) * static_cast<double>(lattice.Size[1]) *
-                          static_cast<double>(lattice.Size[2]);
-    if (points > 1.5e9)
-    {
-      itkExceptionMacro("The surface lattice would have " << points << " points (cell " << h
-                                                          << " mm); raise the surface spacing.");
-    }
-    {
-      // The lattice's values, and the mesh: crossings (position, owner, crossing-table entry,
-      // triangles, the regulariser's incidence lists, with the vectors' growth: at most about
-      // 300 bytes each; the sides' bit rows and block states are a few percent more) of a
-      // surface no larger than the lattice box's, about 3 per cell face of it; the meshes of
-      // the labels before it.
-      const double a = static_cast<double>(lattice.Size[0]), b = static_cast<double>(lattice.Size[1]),
-                   c = static_cast<double>(lattice.Size[2]);
-      const double lattice_bytes = 4.0 * points;
-      const double mesh_bytes = 300.0 * 3.0 * 2.0 * (a * b + b * c + c * a);
-      double       held = 0.0;
-      for (const auto & mesh : m_Surfaces)
-      {
-        held +=
-          24.0 * static_cast<double>(mesh.Points.capacity()) + 12.0 * static_cast<double>(mesh.Triangles.capacity());
-      }
-      std::ostringstream lattice_name;
-      lattice_name << "the surface lattice of label " << interpolation_detail::Print(m_UsedLabels[l]) << " ("
-                   << lattice.Size[0] << " x " << lattice.Size[1] << " x " << lattice.Size[2] << " cells of " << h
-                   << " mm)";
-      MemoryEstimate estimate;
-      estimate.Bytes = m_RunMemory + 1.1 * (lattice_bytes + mesh_bytes + held);
-      estimate.Parts = { { "the interpolation", m_RunMemory },
-                         { lattice_name.str(), lattice_bytes },
-                         { "its mesh", mesh_bytes + held } };
-      this->CheckMemory(estimate);
-    }
-    LargeArray<float> values(lattice.NumberOfCorners() + lattice.NumberOfCentres()); // every point written below
-    const auto &      n = lattice.Size;
-    // Ours (speed; SparseSurfaceSampling): the surface of a label lies where its dense label
-    // map has a boundary. The output grid is cut into blocks of `block` voxels; blocks holding
-    // or touching a boundary of the label, and their neighbours, are "evaluated"; a lattice
-    // point in any other block takes the block's side (inside or outside) without evaluating
-    // the distance. The neighbours that touch no boundary form a ring around the evaluated
-    // band: every lattice point there is evaluated and must come out on its block's side, or
-    // the label is sampled everywhere after all. With that check, every lattice edge whose
-    // ends lie on different sides has both ends evaluated, so the mesh is the one that
-    // sampling everywhere gives.
-    std::array<std::size_t, 3> block, blocks;
-    for (unsigned int d = 0; d < 3; ++d)
-    {
-      block[d] = std::max<std::size_t>(2, static_cast<std::size_t>(std::ceil(h / spacing[d])) + 1);
-      blocks[d] = (size[d] + block[d] - 1) / block[d];
-    }
-    // Block states: 0 outside, 1 inside, 2 both; then as below.
-    std::vector<std::uint8_t> state;
-    const LabelType           label = m_UsedLabels[l];
-    if (m_SparseSurfaceSampling)
-    {
-      state.assign(blocks[0] * blocks[1] * blocks[2], 0);
-      const LabelType * map = output->GetBufferPointer();
-      this->GetMultiThreader()->ParallelizeArray(
-        0,
-        blocks[2],
-        [&](SizeValueType bz) {
-          std::vector<std::uint8_t> seen(blocks[0] * blocks[1], 0); // bit 0: outside voxel, bit 1: inside
-          for (std::size_t z = bz * block[2]; z < std::min(size[2], (bz + 1) * block[2]); ++z)
-          {
-            for (std::size_t y = 0; y < size[1]; ++y)
-            {
-              const LabelType * row = map + size[0] * (y + size[1] * z);
-              std::uint8_t *    seenRow = seen.data() + blocks[0] * (y / block[1]);
-              for (std::size_t bx = 0, x = 0; bx < blocks[0]; ++bx)
-              {
-                std::uint8_t seenHere = 0;
-                for (const std::size_t end = std::min(size[0], x + block[0]); x < end; ++x)
-                {
-                  seenHere |= row[x] == label ? 2 : 1;
-                }
-                seenRow[bx] |= seenHere;
-              }
-            }
-          }
-          for (std::size_t b = 0; b < seen.size(); ++b)
-          {
-            state[b + seen.size() * bz] = seen[b] == 3 ? 2 : seen[b] >> 1;
-          }
-        },
-        nullptr);
-      // Near: a block with both sides, or next to a block in another state (26 neighbours:
-      // the smallest and largest state over them differ); evaluated: near or next to a near
-      // block. 3 x 3 x 3 minima and maxima, axis by axis.
-      auto pass =
-        [&](const std::vector<std::uint8_t> & from, std::vector<std::uint8_t> & to, unsigned int axis, bool max) {
-          const std::size_t stride = axis == 0 ? 1 : axis == 1 ? blocks[0] : blocks[0] * blocks[1];
-          this->GetMultiThreader()->ParallelizeArray(
-            0,
-            blocks[2],
-            [&](SizeValueType z) {
-              for (std::size_t y = 0; y < blocks[1]; ++y)
-              {
-                for (std::size_t x = 0; x < blocks[0]; ++x)
-                {
-                  const std::size_t at[3] = { x, y, static_cast<std::size_t>(z) };
-                  const std::size_t b = x + blocks[0] * (y + blocks[1] * at[2]);
-                  std::uint8_t      v = from[b];
-                  if (at[axis] > 0)
-                  {
-                    v = max ? std::max(v, from[b - stride]) : std::min(v, from[b - stride]);
-                  }
-                  if (at[axis] + 1 < blocks[axis])
-                  {
-                    v = max ? std::max(v, from[b + stride]) : std::min(v, from[b + stride]);
-                  }
-                  to[b] = v;
-                }
-              }
-            },
-            nullptr);
-        };
-      auto filter3 = [&](const std::vector<std::uint8_t> & from, bool max) {
-        std::vector<std::uint8_t> a(from.size()), b(from.size());
-        pass(from, a, 0, max);
-        pass(a, b, 1, max);
-        pass(b, a, 2, max);
-        return a;
-      };
-      const auto                lowest = filter3(state, false);
-      std::vector<std::uint8_t> near = filter3(state, true);
-      for (std::size_t b = 0; b < state.size(); ++b)
-      {
-        near[b] = state[b] == 2 || lowest[b] != near[b];
-      }
-      const auto evaluated = filter3(near, true);
-      for (std::size_t b = 0; b < state.size(); ++b)
-      {
-        // 4: near; 5, 6: ring, outside or inside; 0, 1: skipped, outside or inside.
-        state[b] = near[b] ? 4 : evaluated[b] ? static_cast<std::uint8_t>(5 + state[b]) : state[b];
-      }
-    }
-    // The side of a skipped point, as a distance no larger than its distance to the boundary.
-    const float far =
-      static_cast<float>(std::min({ block[0] * spacing[0], block[1] * spacing[1], block[2] * spacing[2] }));
-    std::atomic<bool>   disagreed{ false };
-    std::atomic<size_t> evaluatedPoints{ 0 };
-    // Corners and centres, one lattice slice per job; the lattice's outer layer is forced
-    // outside so that every surface closes (objects touching the grid's border included).
-    auto sample = [&](bool everywhere) {
-      this->GetMultiThreader()->ParallelizeArray(
-        0,
-        2 * n[2],
-        [&](SizeValueType job) {
-          ThrowIfAborted(this);
-          const bool        centre = job >= n[2];
-          const std::size_t k = centre ? job - n[2] : job;
-          if (centre && k + 1 >= n[2])
-          {
-            return;
-          }
-          const std::size_t         ni = centre ? n[0] - 1 : n[0], nj = centre ? n[1] - 1 : n[1];
-          const double              off = centre ? 0.5 : 0.0;
-          const auto                dx = section_math::Scale(lattice.Axes[0], lattice.Spacing);
-          std::vector<float>        row(ni);
-          std::vector<std::uint8_t> kind(ni, 4); // the block state of each point of the row
-          std::size_t               count = 0;
-          auto                      blockOf = [&](double u, unsigned int d) {
-            const double      x = std::round(u / spacing[d]);
-            const std::size_t v = x <= 0.0 ? 0 : std::min(size[d] - 1, static_cast<std::size_t>(x));
-            return v / block[d];
-          };
-          for (std::size_t j = 0; j < nj; ++j)
-          {
-            const section_math::Vec3 x0 = lattice.Position(off, j + off, k + off);
-            if (!everywhere)
-            {
-              const std::size_t by = blockOf(lo[1] + (j + off) * h, 1), bz = blockOf(lo[2] + (k + off) * h, 2);
-              for (std::size_t i = 0; i < ni; ++i)
-              {
-                kind[i] = state[blockOf(lo[0] + (i + off) * h, 0) + blocks[0] * (by + blocks[1] * bz)];
-              }
-            }
-            // Runs of points to evaluate.
-            for (std::size_t first = 0; first < ni;)
-            {
-              if (kind[first] < 2)
-              {
-                row[first] = kind[first] == 1 ? far : -far;
-                ++first;
-                continue;
-              }
-              std::size_t last = first;
-              while (last < ni && kind[last] >= 2)
-              {
-                ++last;
-              }
-              const section_math::Vec3 xs = section_math::Add(x0, section_math::Scale(dx, static_cast<double>(first)));
-              if (interpolators.size() == 1)
-              {
-                interpolators[0]->GetFunction().SurfaceDistanceRow(
-                  xs, dx, last - first, l, interpolators[0]->GetCap(), row.data() + first);
-              }
-              else
-              {
-                for (std::size_t i = first; i < last; ++i)
-                {
-                  row[i] = static_cast<float>(SurfaceDistanceOfSequences(
-                    interpolators, section_math::Add(x0, section_math::Scale(dx, static_cast<double>(i))), l));
-                }
-              }
-              count += last - first;
-              for (std::size_t i = first; i < last; ++i)
-              {
-                // Ring points must lie on their block's side (see above).
-                if (kind[i] >= 5 && (row[i] >= 0.0f) != (kind[i] == 6))
-                {
-                  disagreed = true;
-                }
-              }
-              first = last;
-            }
-            for (std::size_t i = 0; i < ni; ++i)
-            {
-              float v = row[i];
-              // The grid's border closes objects that touch it half a voxel beyond the last
-              // voxels, where their voxels end (the far-point rule would extend them): the
-              // field is capped by the signed distance to the grid's box.
-              const double u[3] = { lo[0] + (i + off) * h, lo[1] + (j + off) * h, lo[2] + (k + off) * h };
-              double       box = std::numeric_limits<double>::max();
-              for (unsigned int d = 0; d < 3; ++d)
-              {
-                box =
-                  std::min({ box, u[d] + 0.5 * spacing[d], (static_cast<double>(size[d]) - 0.5) * spacing[d] - u[d] });
-              }
-              v = std::min(v, static_cast<float>(box));
-              // Two layers of corners and of centres: the tetrahedra end at the outer cells'
-              // centres, whose faces reach the second layer of corners.
-              const bool border =
-                i < 2 || j < 2 || k < 2 || i + 2 >= ni || j + 2 >= nj || k + 2 >= (centre ? n[2] - 1 : n[2]);
-              if (border || !std::isfinite(v))
-              {
-                v = std::min(std::isfinite(v) ? v : -static_cast<float>(h), -static_cast<float>(h));
-              }
-              values[centre ? lattice.CentreId(i, j, k) : lattice.CornerId(i, j, k)] = v;
-            }
-          }
-          evaluatedPoints += count;
-        },
-        nullptr);
-    };
-    sample(!m_SparseSurfaceSampling);
-    if (disagreed)
-    {
-      evaluatedPoints = 0;
-      sample(true);
-    }
-    m_SurfaceEvaluatedPoints += evaluatedPoints;
-    m_SurfaceLatticePoints += values.size();
-    this->UpdateProgress(0.7f + 0.3f * (static_cast<float>(l) + 0.6f) / static_cast<float>(nLabels));
-    ThrowIfAborted(this);
-    // The function the lattice samples, for the crossings' refinement: the label's distance
-    // capped by the signed distance to the grid's box (as above).
-    const auto function = [&](const section_math::Vec3 & x) {
-      double                   v = interpolators.size() == 1
-                                     ? interpolators[0]->GetFunction().SurfaceDistance(x, l, interpolators[0]->GetCap())
-                                     : SurfaceDistanceOfSequences(interpolators, x, l);
-      const section_math::Vec3 r = section_math::Sub(x, frameOrigin);
-      for (unsigned int d = 0; d < 3; ++d)
-      {
-        const double u = section_math::Dot(r, axes[d]);
-        v = std::min({ v, u + 0.5 * spacing[d], (static_cast<double>(size[d]) - 0.5) * spacing[d] - u });
-      }
-      return v;
-    };
-    m_Surfaces.push_back(
-      MarchingTetrahedra(lattice, values.data(), m_SurfaceParameters, this->GetMultiThreader(), function));
-    this->UpdateProgress(0.7f + 0.3f * static_cast<float>(l + 1) / static_cast<float>(nLabels));
-  }
-}
-
-template <typename TLabelImage>
-void
-DiscGuidedInterpolationImageFilter<TLabelImage>::CheckMemory(const MemoryEstimate & estimate)
-{
-  m_EstimatedMemory = std::max(m_EstimatedMemory, static_cast<SizeValueType>(std::min(estimate.Bytes, 1.8e19)));
-  const bool refused = m_MemoryBudget > 0 && estimate.Bytes > static_cast<double>(m_MemoryBudget);
-  if (refused || estimate.Bytes >= m_MemoryEstimate.Bytes)
-  {
-    m_MemoryEstimate = estimate;
-  }
-  if (refused)
-  {
-    using interpolation_detail::FormatBytes;
-    std::ostringstream m;
-    m << "This run needs about " << FormatBytes(estimate.Bytes) << " (";
-    for (const auto & part : estimate.Parts)
-    {
-      m << part.What << " " << FormatBytes(part.Bytes) << ", ";
-    }
-    m << "10% for the allocator), above the memory budget of " << FormatBytes(static_cast<double>(m_MemoryBudget))
-      << ".";
-    MemoryAllocationError e(__FILE__, __LINE__, m.str(), ITK_LOCATION);
-    throw e;
-  }
-}
-
-template <typename TLabelImage>
-void
 DiscGuidedInterpolationImageFilter<TLabelImage>::CheckMemoryOfRun(
   const std::vector<std::vector<AnnotatedSection<LabelType>>> & sequences,
   const LabelListType &                                         labels)
@@ -1490,7 +1112,7 @@ DiscGuidedInterpolationImageFilter<TLabelImage>::CheckMemoryOfRun(
   {
     estimate.Parts.push_back({ "correspondence fields", fieldBytes });
   }
-  this->CheckMemory(estimate);
+  interpolation_detail::CheckMemoryBudget(estimate, m_MemoryBudget, m_EstimatedMemory, m_MemoryEstimate);
 }
 
 template <typename TLabelImage>
@@ -1521,12 +1143,7 @@ DiscGuidedInterpolationImageFilter<TLabelImage>::PrintSelf(std::ostream & os, In
   os << indent << "KeepIntersection: " << m_KeepIntersection << std::endl;
   os << indent << "BandMarginPixels: " << m_BandMarginPixels << std::endl;
   os << indent << "KeepIntermediates: " << m_KeepIntermediates << std::endl;
-  os << indent << "ComputeSurfaces: " << m_ComputeSurfaces << std::endl;
-  os << indent << "SurfaceSpacing: " << m_SurfaceSpacing << std::endl;
-  os << indent << "SurfaceParameters: regularise " << m_SurfaceParameters.Regularise << ", maximum normal change "
-     << m_SurfaceParameters.MaximumNormalChangeDegrees << " degrees, refine crossings "
-     << m_SurfaceParameters.RefineCrossings << std::endl;
-  os << indent << "SparseSurfaceSampling: " << m_SparseSurfaceSampling << std::endl;
+  os << indent << "KeepDistanceFunction: " << m_KeepDistanceFunction << std::endl;
 }
 
 } // namespace itk

@@ -1,6 +1,7 @@
 // Tests of the surfaces: regularised marching tetrahedra on a BCC lattice sampling the
 // interpolated signed distance; topology, orientation, volume, triangle counts.
 #include "itkDiscGuidedInterpolationImageFilter.h"
+#include "itkDiscGuidedInterpolationSurfaceFilter.h"
 
 #include "dgiPhantoms.h"
 
@@ -18,6 +19,18 @@ namespace
 {
 using LabelImage = dgi::phantom::LabelImage;
 using Filter = itk::DiscGuidedInterpolationImageFilter<LabelImage>;
+using SurfaceFilter = itk::DiscGuidedInterpolationSurfaceFilter<LabelImage>;
+
+/** The surface filter on `filter`'s dense map and interpolated distance. */
+SurfaceFilter::Pointer
+SurfacesOf(Filter * filter)
+{
+  filter->KeepDistanceFunctionOn();
+  auto surfaces = SurfaceFilter::New();
+  surfaces->SetInput(filter->GetOutput());
+  surfaces->SetDistance(filter->GetDistanceOutput());
+  return surfaces;
+}
 using dgi::phantom::Shape;
 
 struct Result
@@ -38,15 +51,15 @@ Extract(const LabelImage * truth, unsigned int k, bool regularise = true, double
   auto filter = Filter::New();
   filter->SetInput(sparse);
   filter->SetSliceAxis(2);
-  filter->ComputeSurfacesOn();
-  filter->SetSurfaceSpacing(spacing);
+  auto surfaceFilter = SurfacesOf(filter);
+  surfaceFilter->SetSurfaceSpacing(spacing);
   itk::MarchingTetrahedraParameters p;
   p.Regularise = regularise;
   p.RefineCrossings = refine;
-  filter->SetSurfaceParameters(p);
-  filter->Update();
+  surfaceFilter->SetSurfaceParameters(p);
+  surfaceFilter->Update();
   Result r;
-  r.surfaces = filter->GetSurfaces();
+  r.surfaces = surfaceFilter->GetSurfaces();
   const auto & labels = filter->GetUsedLabels();
   const auto * out = filter->GetOutput();
   const auto & sp = out->GetSpacing();
@@ -219,9 +232,10 @@ TEST(Surfaces, DeterministicAcrossThreadsWithTheDefaultMethod)
     auto filter = Filter::New(); // default method: disc-aligned
     filter->SetInput(sparse);
     filter->SetNumberOfWorkUnits(run == 0 ? 1 : 5);
-    filter->ComputeSurfacesOn();
-    filter->Update();
-    meshes[run] = filter->GetSurfaces();
+    auto surfaceFilter = SurfacesOf(filter);
+    surfaceFilter->SetNumberOfWorkUnits(run == 0 ? 1 : 5);
+    surfaceFilter->Update();
+    meshes[run] = surfaceFilter->GetSurfaces();
     images[run] = filter->GetOutput();
   }
   const std::size_t n = images[0]->GetBufferedRegion().GetNumberOfPixels();
@@ -265,13 +279,13 @@ TEST(Surfaces, SparseSamplingGivesTheMeshesOfSamplingEverywhere)
       auto filter = Filter::New();
       filter->SetInput(sparse);
       filter->SetSliceAxis(2);
-      filter->ComputeSurfacesOn();
-      filter->SetSurfaceSpacing(c.spacing);
-      filter->SetSparseSurfaceSampling(run == 0);
-      filter->Update();
-      meshes[run] = filter->GetSurfaces();
-      evaluated[run] = filter->GetSurfaceEvaluatedPoints();
-      points[run] = filter->GetSurfaceLatticePoints();
+      auto surfaceFilter = SurfacesOf(filter);
+      surfaceFilter->SetSurfaceSpacing(c.spacing);
+      surfaceFilter->SetSparseSurfaceSampling(run == 0);
+      surfaceFilter->Update();
+      meshes[run] = surfaceFilter->GetSurfaces();
+      evaluated[run] = surfaceFilter->GetSurfaceEvaluatedPoints();
+      points[run] = surfaceFilter->GetSurfaceLatticePoints();
     }
     SCOPED_TRACE("shape " + std::to_string(static_cast<int>(c.shape)) + " every " + std::to_string(c.every) +
                  ", lattice " + std::to_string(c.spacing));
@@ -322,10 +336,10 @@ TEST(Surfaces, RealMapsGiveClosedManifoldMeshes)
     auto filter = Filter::New();
     filter->SetInput(sparse);
     filter->SetSliceAxis(2);
-    filter->ComputeSurfacesOn();
-    filter->Update();
+    auto surfaceFilter = SurfacesOf(filter);
+    surfaceFilter->Update();
     const auto & labels = filter->GetUsedLabels();
-    const auto & surfaces = filter->GetSurfaces();
+    const auto & surfaces = surfaceFilter->GetSurfaces();
     ASSERT_EQ(surfaces.size(), labels.size());
     const auto * out = filter->GetOutput();
     const auto & sp = out->GetSpacing();
@@ -356,4 +370,37 @@ TEST(Surfaces, RealMapsGiveClosedManifoldMeshes)
     }
     EXPECT_NEAR(meshTotal, voxelTotal, c.totalTolerance * voxelTotal);
   }
+}
+
+// The surface filter samples the distance the interpolation kept: without KeepDistanceFunction
+// there is none, and the surface filter says how to get it instead of giving no surfaces.
+TEST(Surfaces, SurfaceFilterNeedsTheKeptDistance)
+{
+  const auto truth = dgi::phantom::Rasterise(Shape::Sphere, 32);
+  auto       sparse = dgi::phantom::DeepCopy(truth.GetPointer());
+  dgi::phantom::KeepEveryKthSlice(sparse.GetPointer(), 2, 4);
+  auto filter = Filter::New();
+  filter->SetInput(sparse);
+  auto surfaces = SurfaceFilter::New();
+  surfaces->SetInput(filter->GetOutput());
+  surfaces->SetDistance(filter->GetDistanceOutput());
+  try
+  {
+    surfaces->Update();
+    FAIL() << "the surface filter ran on an empty distance";
+  }
+  catch (const itk::ExceptionObject & e)
+  {
+    EXPECT_NE(std::string(e.GetDescription()).find("KeepDistanceFunction"), std::string::npos) << e.GetDescription();
+  }
+  EXPECT_TRUE(filter->GetDistanceOutput()->IsEmpty());
+  // With it, one closed mesh, and the distance is freed again by a run without it.
+  filter->KeepDistanceFunctionOn();
+  surfaces->Update();
+  ASSERT_EQ(surfaces->GetSurfaces().size(), 1u);
+  EXPECT_EQ(surfaces->GetSurfaces()[0].ComputeTopology().BadEdges, 0u);
+  EXPECT_FALSE(filter->GetDistanceOutput()->IsEmpty());
+  filter->KeepDistanceFunctionOff();
+  filter->Update();
+  EXPECT_TRUE(filter->GetDistanceOutput()->IsEmpty());
 }

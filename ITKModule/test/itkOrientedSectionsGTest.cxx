@@ -2,6 +2,7 @@
 // planes as a rocked ultrasound probe gives, tilted parallel stacks), slices of a label map
 // along several axes, and the bit-for-bit agreement of parallel sections with the label-map path.
 #include "itkDiscGuidedInterpolationImageFilter.h"
+#include "itkDiscGuidedInterpolationSurfaceFilter.h"
 
 #include "dgiEvaluation.h"
 #include "dgiPhantoms.h"
@@ -388,10 +389,13 @@ TEST(OrientedSections, SurfaceOfAFanIsClosedWithTheVoxelVolume)
     filter->AddSection(s);
   }
   filter->SetReferenceImage(truth);
-  filter->ComputeSurfacesOn();
-  filter->Update();
-  ASSERT_EQ(filter->GetSurfaces().size(), 1u);
-  const auto & mesh = filter->GetSurfaces()[0];
+  filter->KeepDistanceFunctionOn();
+  auto surfaces = itk::DiscGuidedInterpolationSurfaceFilter<LabelImage>::New();
+  surfaces->SetInput(filter->GetOutput());
+  surfaces->SetDistance(filter->GetDistanceOutput());
+  surfaces->Update();
+  ASSERT_EQ(surfaces->GetSurfaces().size(), 1u);
+  const auto & mesh = surfaces->GetSurfaces()[0];
   const auto   topology = mesh.ComputeTopology();
   EXPECT_EQ(topology.BadEdges, 0u);
   EXPECT_EQ(topology.MisorientedEdges, 0u);

@@ -9,7 +9,7 @@
 // Cases: each phantom of --phantoms (dgiPhantoms.h) at each of --sizes (1 mm voxels), made
 // sparse by dgi::phantom::KeepEveryKthSlice along axis 2 (every --every-th slice kept from the
 // first labelled one). For each case the interpolation filter (its default method unless
-// --method) runs twice with ComputeSurfaces on, on the same BCC lattice (the same
+// --method) runs twice with the surface filter, on the same BCC lattice (the same
 // SurfaceSpacing: --surface-spacing, default the voxel spacing): once regularised
 // (MarchingTetrahedraParameters::Regularise on, the filter's default) and once with plain
 // marching tetrahedra (Regularise off). Then vtkDiscreteFlyingEdges3D contours the dense label
@@ -37,7 +37,7 @@
 //   min_angle_p5_deg, min_angle_p50_deg   5th and 50th percentiles (linear interpolation) of the
 //               triangles' smallest angles, degrees
 //   frac_min_angle_lt10   fraction of triangles whose smallest angle is below 10 degrees
-//   seconds     filter rows: GetSurfaceSeconds() of that run, which covers sampling the
+//   seconds     filter rows: the surface filter's Update() of that run, which covers sampling the
 //               interpolated distance on the lattice and the marching (and, for regularised-mt,
 //               the regularisation), for all labels of the case together; VTK rows: wall time
 //               of that label's vtkDiscreteFlyingEdges3D::Update() alone
@@ -54,6 +54,7 @@
 #include "dgiInterpolationRequest.h"
 #include "dgiPhantoms.h"
 #include "itkDiscGuidedInterpolationImageFilter.h"
+#include "itkDiscGuidedInterpolationSurfaceFilter.h"
 #include "itkMarchingTetrahedra.h"
 #include "itkMultiThreaderBase.h"
 
@@ -88,6 +89,7 @@ const char * const ToolName = "DiscGuidedInterpolationSurfaceBenchmark";
 
 using LabelImage = dgi::phantom::LabelImage; // itk::Image<unsigned char, 3>
 using Filter = itk::DiscGuidedInterpolationImageFilter<LabelImage>;
+using SurfaceFilter = itk::DiscGuidedInterpolationSurfaceFilter<LabelImage>;
 
 using dgi::tools::SplitList;
 
@@ -273,21 +275,37 @@ Measure(const itk::TriangleMesh & mesh, double voxelVolume, double seconds)
   return r;
 }
 
-Filter::Pointer
+/** The interpolation and its surfaces, and the seconds of the surface filter's update. */
+struct FilterRun
+{
+  Filter::Pointer        Dense;
+  SurfaceFilter::Pointer Surfaces;
+  double                 SurfaceSeconds = 0.0;
+};
+
+FilterRun
 RunFilter(const LabelImage * sparse, Filter::MethodEnum method, double surfaceSpacing, bool regularise, int threads)
 {
-  auto filter = Filter::New();
-  filter->SetInput(sparse);
-  filter->SetMethod(method);
-  filter->SetSliceAxis(2);
-  filter->SetNumberOfWorkUnits(static_cast<itk::ThreadIdType>(threads));
-  filter->ComputeSurfacesOn();
-  filter->SetSurfaceSpacing(surfaceSpacing);
+  FilterRun run;
+  run.Dense = Filter::New();
+  run.Dense->SetInput(sparse);
+  run.Dense->SetMethod(method);
+  run.Dense->SetSliceAxis(2);
+  run.Dense->SetNumberOfWorkUnits(static_cast<itk::ThreadIdType>(threads));
+  run.Dense->KeepDistanceFunctionOn();
+  run.Dense->Update();
+  run.Surfaces = SurfaceFilter::New();
+  run.Surfaces->SetInput(run.Dense->GetOutput());
+  run.Surfaces->SetDistance(run.Dense->GetDistanceOutput());
+  run.Surfaces->SetNumberOfWorkUnits(static_cast<itk::ThreadIdType>(threads));
+  run.Surfaces->SetSurfaceSpacing(surfaceSpacing);
   itk::MarchingTetrahedraParameters parameters;
   parameters.Regularise = regularise;
-  filter->SetSurfaceParameters(parameters);
-  filter->Update();
-  return filter;
+  run.Surfaces->SetSurfaceParameters(parameters);
+  const auto start = std::chrono::steady_clock::now();
+  run.Surfaces->Update();
+  run.SurfaceSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return run;
 }
 
 /** Runs one case; appends its rows. */
@@ -312,16 +330,16 @@ RunCase(const std::string & name,
 
   const auto         regularised = RunFilter(sparse, method, surfaceSpacing, true, threads);
   const auto         plain = RunFilter(sparse, method, surfaceSpacing, false, threads);
-  const LabelImage * dense = regularised->GetOutput();
+  const LabelImage * dense = regularised.Dense->GetOutput();
   const std::size_t  voxels = dense->GetBufferedRegion().GetNumberOfPixels();
-  if (std::memcmp(dense->GetBufferPointer(), plain->GetOutput()->GetBufferPointer(), voxels) != 0)
+  if (std::memcmp(dense->GetBufferPointer(), plain.Dense->GetOutput()->GetBufferPointer(), voxels) != 0)
   {
     std::cerr << ToolName << ": warning: " << name << " " << size
               << ": the dense maps of the regularised and plain runs differ" << std::endl;
   }
-  const auto & labels = regularised->GetUsedLabels();
-  const auto & regularisedSurfaces = regularised->GetSurfaces();
-  const auto & plainSurfaces = plain->GetSurfaces();
+  const auto & labels = regularised.Dense->GetUsedLabels();
+  const auto & regularisedSurfaces = regularised.Surfaces->GetSurfaces();
+  const auto & plainSurfaces = plain.Surfaces->GetSurfaces();
   if (regularisedSurfaces.size() != labels.size() || plainSurfaces.size() != labels.size())
   {
     throw std::runtime_error("the filter gave " + std::to_string(regularisedSurfaces.size()) + " surfaces for " +
@@ -345,8 +363,8 @@ RunCase(const std::string & name,
       row.Extractor = extractor;
       rows.push_back(row);
     };
-    add(Measure(regularisedSurfaces[l], labelVolume, regularised->GetSurfaceSeconds()), "regularised-mt");
-    add(Measure(plainSurfaces[l], labelVolume, plain->GetSurfaceSeconds()), "plain-mt");
+    add(Measure(regularisedSurfaces[l], labelVolume, regularised.SurfaceSeconds), "regularised-mt");
+    add(Measure(plainSurfaces[l], labelVolume, plain.SurfaceSeconds), "plain-mt");
 
     auto flyingEdges = vtkSmartPointer<vtkDiscreteFlyingEdges3D>::New();
     flyingEdges->SetInputData(vtkImage);

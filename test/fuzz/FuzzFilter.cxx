@@ -7,6 +7,7 @@
 //    (rotation, origin, pixel spacing) and a reference image (up to 12^3) or an output spacing.
 // Valid outcomes: an output on the expected grid, or an itk::ExceptionObject.
 #include "itkDiscGuidedInterpolationImageFilter.h"
+#include "itkDiscGuidedInterpolationSurfaceFilter.h"
 
 #include <fuzzer/FuzzedDataProvider.h>
 
@@ -238,7 +239,8 @@ LLVMFuzzerTestOneInput(const std::uint8_t * data, std::size_t size)
                                                      FilterType::MethodEnum::DiscGuided,
                                                      FilterType::MethodEnum::DiscGuidedAligned };
   filter->SetMethod(methods[in.ConsumeIntegralInRange<int>(0, 4)]);
-  filter->SetComputeSurfaces(in.ConsumeIntegralInRange<int>(0, 3) == 0);
+  const bool surfaces = in.ConsumeIntegralInRange<int>(0, 3) == 0;
+  filter->SetKeepDistanceFunction(surfaces);
   if (sections)
   {
     SectionMode(in, filter);
@@ -258,6 +260,18 @@ LLVMFuzzerTestOneInput(const std::uint8_t * data, std::size_t size)
     if (output->GetBufferedRegion().GetNumberOfPixels() == 0)
     {
       __builtin_trap();
+    }
+    if (surfaces)
+    {
+      auto surfaceFilter = itk::DiscGuidedInterpolationSurfaceFilter<ImageType>::New();
+      surfaceFilter->SetNumberOfWorkUnits(1);
+      surfaceFilter->SetInput(output);
+      surfaceFilter->SetDistance(filter->GetDistanceOutput());
+      surfaceFilter->Update();
+      if (surfaceFilter->GetSurfaces().size() != filter->GetUsedLabels().size())
+      {
+        __builtin_trap(); // one mesh per label
+      }
     }
   }
   catch (const itk::ExceptionObject &)

@@ -1,0 +1,301 @@
+/*=========================================================================
+ *  DiscGuidedInterpolation: region-correspondence shape-based interpolation.
+ *  Licensed under the Apache License, Version 2.0.
+ *=========================================================================*/
+#ifndef itkDiscGuidedInterpolationSurfaceFilter_h
+#define itkDiscGuidedInterpolationSurfaceFilter_h
+
+#include "itkDiscGuidedInterpolatedDistance.h"
+#include "itkDiscGuidedInterpolationMemory.h"
+#include "itkMarchingTetrahedra.h"
+#include "itkProcessObject.h"
+
+#include <array>
+#include <vector>
+
+namespace itk
+{
+
+/** \class DiscGuidedInterpolationSurfaces
+ * \brief The surface filter's output: one triangle mesh per label, as a pipeline data object.
+ * \ingroup DiscGuidedInterpolation
+ */
+class DiscGuidedInterpolationSurfaces : public DataObject
+{
+public:
+  ITK_DISALLOW_COPY_AND_MOVE(DiscGuidedInterpolationSurfaces);
+
+  using Self = DiscGuidedInterpolationSurfaces;
+  using Superclass = DataObject;
+  using Pointer = SmartPointer<Self>;
+  using ConstPointer = SmartPointer<const Self>;
+  using MeshListType = std::vector<TriangleMesh>;
+
+  itkNewMacro(Self);
+  itkTypeMacro(DiscGuidedInterpolationSurfaces, DataObject);
+
+  /** The meshes, one per label. */
+  const MeshListType &
+  Get() const
+  {
+    return m_Meshes;
+  }
+  void
+  Set(MeshListType meshes)
+  {
+    m_Meshes = std::move(meshes);
+    this->Modified();
+  }
+
+  /** Frees the meshes (the pipeline's release of this data). */
+  void
+  Initialize() override
+  {
+    Superclass::Initialize();
+    m_Meshes.clear();
+  }
+
+protected:
+  DiscGuidedInterpolationSurfaces() = default;
+  ~DiscGuidedInterpolationSurfaces() override = default;
+
+private:
+  MeshListType m_Meshes;
+};
+
+/** \class DiscGuidedInterpolationSurfaceFilter
+ * \brief Closed surfaces of every interpolated label: regularised marching tetrahedra on a
+ * body-centred cubic lattice that samples the interpolated signed distance itself.
+ *
+ * Inputs: the dense label map of DiscGuidedInterpolationImageFilter (its grid frames the
+ * lattice, and its label boundaries tell where the surfaces can be), and that filter's
+ * interpolated distance (GetDistanceOutput, with KeepDistanceFunction on):
+ * \code
+ *   interpolation->KeepDistanceFunctionOn();
+ *   surfaces->SetInput(interpolation->GetOutput());
+ *   surfaces->SetDistance(interpolation->GetDistanceOutput());
+ *   surfaces->Update(); // updates the interpolation first
+ * \endcode
+ * Output: one closed, oriented triangle mesh per label, in the order of the distance's labels,
+ * physical LPS coordinates, outward normals (a label on no section has an empty mesh). The
+ * surfaces close half a slice beyond the outermost annotated slices, where the voxels of those
+ * slices end, and half a voxel beyond the grid's border.
+ *
+ * Passes, per label: the lattice over the label's sections and their neighbours grown by the
+ * largest correspondence (LabelLattice), its memory (CheckLatticeMemory), the blocks of the
+ * dense map near the label's boundary (BlockStates), the distance sampled on the lattice near
+ * them (SampleLattice), then MarchingTetrahedra.
+ * \ingroup DiscGuidedInterpolation
+ */
+template <typename TLabelImage>
+class ITK_TEMPLATE_EXPORT DiscGuidedInterpolationSurfaceFilter : public ProcessObject
+{
+public:
+  ITK_DISALLOW_COPY_AND_MOVE(DiscGuidedInterpolationSurfaceFilter);
+
+  static_assert(TLabelImage::ImageDimension == 3, "DiscGuidedInterpolationSurfaceFilter takes 3-D label maps");
+
+  using Self = DiscGuidedInterpolationSurfaceFilter;
+  using Superclass = ProcessObject;
+  using Pointer = SmartPointer<Self>;
+  using ConstPointer = SmartPointer<const Self>;
+
+  using LabelImageType = TLabelImage;
+  using LabelType = typename TLabelImage::PixelType;
+  using DistanceType = DiscGuidedInterpolatedDistance<LabelType>;
+  using MeshListType = std::vector<TriangleMesh>;
+  using MeshListObjectType = DiscGuidedInterpolationSurfaces;
+  using MemoryEstimate = DiscGuidedInterpolationMemoryEstimate;
+
+  itkNewMacro(Self);
+  itkTypeMacro(DiscGuidedInterpolationSurfaceFilter, ProcessObject);
+
+  /** The dense label map the distance was sampled onto. */
+  void
+  SetInput(const LabelImageType * labelMap)
+  {
+    this->ProcessObject::SetNthInput(0, const_cast<LabelImageType *>(labelMap));
+  }
+  const LabelImageType *
+  GetInput() const
+  {
+    return itkDynamicCastInDebugMode<const LabelImageType *>(this->ProcessObject::GetInput(0));
+  }
+
+  /** The interpolated distance (DiscGuidedInterpolationImageFilter::GetDistanceOutput). */
+  void
+  SetDistance(const DistanceType * distance)
+  {
+    this->ProcessObject::SetInput("Distance", const_cast<DistanceType *>(distance));
+  }
+  const DistanceType *
+  GetDistance() const
+  {
+    return itkDynamicCastInDebugMode<const DistanceType *>(this->ProcessObject::GetInput("Distance"));
+  }
+
+  /** Cell size of the BCC lattice in mm; <= 0 (default) takes the finest spacing of the map. */
+  itkSetMacro(SurfaceSpacing, double);
+  itkGetConstMacro(SurfaceSpacing, double);
+
+  /** Marching tetrahedra's parameters (regularisation on or off, merge guard, refinement). */
+  void
+  SetSurfaceParameters(const MarchingTetrahedraParameters & parameters)
+  {
+    m_SurfaceParameters = parameters;
+    this->Modified();
+  }
+  const MarchingTetrahedraParameters &
+  GetSurfaceParameters() const
+  {
+    return m_SurfaceParameters;
+  }
+
+  /** Evaluate the interpolated distance only on the lattice points near the boundary of each
+   * label in the dense map (blocks of at least 2 voxels that hold or touch the boundary, and
+   * their neighbours); every other point takes its block's side. A ring of evaluated points
+   * around that band is checked against the label map, and a label whose check fails is
+   * sampled everywhere, so the surfaces are those of sampling everywhere (a test compares
+   * them). Default on; off samples every lattice point. */
+  itkSetMacro(SparseSurfaceSampling, bool);
+  itkGetConstMacro(SparseSurfaceSampling, bool);
+  itkBooleanMacro(SparseSurfaceSampling);
+
+  /** Memory budget in bytes (0, the default: no limit). Before each label's lattice is
+   * allocated, its lattice and mesh, the meshes before it and the interpolation the distance
+   * holds are estimated; above the budget the filter throws itk::MemoryAllocationError. */
+  itkSetMacro(MemoryBudget, SizeValueType);
+  itkGetConstMacro(MemoryBudget, SizeValueType);
+  /** After an update (or a refusal): the largest estimate in bytes, and that estimate. */
+  itkGetConstMacro(EstimatedMemory, SizeValueType);
+  const MemoryEstimate &
+  GetMemoryEstimate() const
+  {
+    return m_MemoryEstimate;
+  }
+
+  /** After an update: lattice points of all labels, and how many of them the interpolated
+   * distance was evaluated at. */
+  itkGetConstMacro(SurfaceLatticePoints, SizeValueType);
+  itkGetConstMacro(SurfaceEvaluatedPoints, SizeValueType);
+
+  /** The meshes, one per label of the distance (GetLabels), as a pipeline output. */
+  MeshListObjectType *
+  GetOutput()
+  {
+    return itkDynamicCastInDebugMode<MeshListObjectType *>(this->ProcessObject::GetOutput(0));
+  }
+  /** After an update: the meshes, in the order of GetLabels. */
+  const MeshListType &
+  GetSurfaces() const
+  {
+    return itkDynamicCastInDebugMode<const MeshListObjectType *>(this->ProcessObject::GetOutput(0))->Get();
+  }
+  /** After an update: the labels of the meshes. */
+  const std::vector<LabelType> &
+  GetLabels() const
+  {
+    return m_Labels;
+  }
+
+protected:
+  DiscGuidedInterpolationSurfaceFilter();
+  ~DiscGuidedInterpolationSurfaceFilter() override = default;
+
+  void
+  VerifyPreconditions() ITKv5_CONST override;
+
+  void
+  GenerateInputRequestedRegion() override;
+
+  void
+  GenerateData() override;
+
+  DataObject::Pointer
+  MakeOutput(DataObjectPointerArraySizeType index) override;
+
+  void
+  PrintSelf(std::ostream & os, Indent indent) const override;
+
+private:
+  using Vec3 = section_math::Vec3;
+
+  /** The lattice's frame: the label map's grid (first voxel, axes, spacing, size), the cell,
+   * and how far the interpolated objects reach beyond their sections. */
+  struct Frame
+  {
+    Vec3                       Origin;
+    std::array<Vec3, 3>        Axes;
+    std::array<double, 3>      Spacing;
+    std::array<std::size_t, 3> Size;
+    double                     Cell = 0.0;
+    double                     Reach = 0.0;
+    double                     Cap = 0.0;
+    double                     Pixel = 0.0;
+  };
+
+  /** A label's lattice and its box in frame coordinates (mm along the axes from the origin). */
+  struct LabelLattice
+  {
+    BCCLattice Lattice;
+    Vec3       Lo;
+    Vec3       Hi;
+  };
+
+  /** The blocks of the label map that SampleLattice evaluates: their size and count per axis,
+   * and each block's state (see BlockStates). */
+  struct Blocks
+  {
+    std::array<std::size_t, 3> Size;
+    std::array<std::size_t, 3> Count;
+    std::vector<std::uint8_t>  State;
+  };
+
+  Frame
+  MakeFrame() const;
+
+  /** The lattice of label l, or false where no section holds it. */
+  bool
+  MakeLabelLattice(const Frame & frame, std::size_t l, LabelLattice & result) const;
+
+  /** Refuses a lattice (and its mesh, with the meshes so far) above the budget. */
+  void
+  CheckLatticeMemory(const Frame & frame, const LabelLattice & lattice, std::size_t l);
+
+  /** The label map's blocks around label l's boundary: 4 near it, 5 and 6 the ring around
+   * them (outside, inside), 0 and 1 skipped (outside, inside). */
+  Blocks
+  BlockStates(const Frame & frame, std::size_t l);
+
+  /** The distance of label l on every lattice point: evaluated on the points of near and ring
+   * blocks (every point where `everywhere`), the block's side elsewhere, capped by the grid's
+   * box and forced outside on the lattice's border. Returns false where a ring point disagrees
+   * with its block's side. */
+  bool
+  SampleLattice(const Frame &        frame,
+                const LabelLattice & lattice,
+                const Blocks &       blocks,
+                std::size_t          l,
+                bool                 everywhere,
+                float *              values,
+                std::size_t &        evaluatedPoints);
+
+  double                       m_SurfaceSpacing{ 0.0 };
+  MarchingTetrahedraParameters m_SurfaceParameters;
+  bool                         m_SparseSurfaceSampling{ true };
+  SizeValueType                m_MemoryBudget{ 0 };
+  SizeValueType                m_EstimatedMemory{ 0 };
+  MemoryEstimate               m_MemoryEstimate;
+  SizeValueType                m_SurfaceLatticePoints{ 0 };
+  SizeValueType                m_SurfaceEvaluatedPoints{ 0 };
+  std::vector<LabelType>       m_Labels;
+  MeshListType                 m_Meshes; // the meshes of the update in progress
+};
+
+} // namespace itk
+
+#ifndef ITK_MANUAL_INSTANTIATION
+#  include "itkDiscGuidedInterpolationSurfaceFilter.hxx"
+#endif
+
+#endif

@@ -1,0 +1,515 @@
+/*=========================================================================
+ *  DiscGuidedInterpolation: region-correspondence shape-based interpolation.
+ *  Licensed under the Apache License, Version 2.0.
+ *=========================================================================*/
+#ifndef itkDiscGuidedInterpolationSurfaceFilter_hxx
+#define itkDiscGuidedInterpolationSurfaceFilter_hxx
+
+#include "itkDiscGuidedInterpolationSurfaceFilter.h"
+
+#include "itkGridSampler.h"
+#include "itkLargeArray.h"
+#include "itkMultiThreaderBase.h"
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <limits>
+#include <sstream>
+
+namespace itk
+{
+
+template <typename TLabelImage>
+DiscGuidedInterpolationSurfaceFilter<TLabelImage>::DiscGuidedInterpolationSurfaceFilter()
+{
+  this->SetNumberOfRequiredInputs(1);
+  this->AddRequiredInputName("Distance");
+  this->SetNumberOfRequiredOutputs(1);
+  this->SetNthOutput(0, this->MakeOutput(0));
+}
+
+template <typename TLabelImage>
+DataObject::Pointer
+DiscGuidedInterpolationSurfaceFilter<TLabelImage>::MakeOutput(DataObjectPointerArraySizeType)
+{
+  return MeshListObjectType::New().GetPointer();
+}
+
+template <typename TLabelImage>
+void
+DiscGuidedInterpolationSurfaceFilter<TLabelImage>::VerifyPreconditions() ITKv5_CONST
+{
+  Superclass::VerifyPreconditions();
+  if (!(m_SurfaceSpacing <= 0.0 || std::isfinite(m_SurfaceSpacing)))
+  {
+    itkExceptionMacro("Surface spacing must be finite; got " << m_SurfaceSpacing << ".");
+  }
+}
+
+template <typename TLabelImage>
+void
+DiscGuidedInterpolationSurfaceFilter<TLabelImage>::GenerateInputRequestedRegion()
+{
+  Superclass::GenerateInputRequestedRegion();
+  if (auto * map = const_cast<LabelImageType *>(this->GetInput()))
+  {
+    map->SetRequestedRegionToLargestPossibleRegion();
+  }
+}
+
+template <typename TLabelImage>
+void
+DiscGuidedInterpolationSurfaceFilter<TLabelImage>::GenerateData()
+{
+  const DistanceType * distance = this->GetDistance();
+  if (distance->IsEmpty())
+  {
+    itkExceptionMacro("The interpolated distance is empty: run the interpolation filter with KeepDistanceFunction "
+                      "on, and give its GetDistanceOutput().");
+  }
+  this->GetMultiThreader()->SetNumberOfWorkUnits(this->GetNumberOfWorkUnits());
+  m_Labels = distance->GetLabels();
+  m_Meshes.clear();
+  m_EstimatedMemory = 0;
+  m_MemoryEstimate = {};
+  m_SurfaceEvaluatedPoints = 0;
+  m_SurfaceLatticePoints = 0;
+  const Frame       frame = this->MakeFrame();
+  const std::size_t nLabels = m_Labels.size();
+  for (std::size_t l = 0; l < nLabels; ++l)
+  {
+    LabelLattice labelLattice;
+    if (!this->MakeLabelLattice(frame, l, labelLattice))
+    {
+      m_Meshes.emplace_back(); // the label is on no section: no surface
+      continue;
+    }
+    this->CheckLatticeMemory(frame, labelLattice, l);
+    const BCCLattice & lattice = labelLattice.Lattice;
+    LargeArray<float>  values(lattice.NumberOfCorners() + lattice.NumberOfCentres()); // every point written below
+    // Ours (speed; SparseSurfaceSampling): the surface of a label lies where its dense label
+    // map has a boundary. The output grid is cut into blocks of `block` voxels; blocks holding
+    // or touching a boundary of the label, and their neighbours, are "evaluated"; a lattice
+    // point in any other block takes the block's side (inside or outside) without evaluating
+    // the distance. The neighbours that touch no boundary form a ring around the evaluated
+    // band: every lattice point there is evaluated and must come out on its block's side, or
+    // the label is sampled everywhere after all. With that check, every lattice edge whose
+    // ends lie on different sides has both ends evaluated, so the mesh is the one that
+    // sampling everywhere gives.
+    const Blocks blocks = this->BlockStates(frame, l);
+    std::size_t  evaluated = 0;
+    if (!this->SampleLattice(frame, labelLattice, blocks, l, !m_SparseSurfaceSampling, values.data(), evaluated))
+    {
+      this->SampleLattice(frame, labelLattice, blocks, l, true, values.data(), evaluated);
+    }
+    m_SurfaceEvaluatedPoints += evaluated;
+    m_SurfaceLatticePoints += values.size();
+    this->UpdateProgress((static_cast<float>(l) + 0.6f) / static_cast<float>(nLabels));
+    ThrowIfAborted(this);
+    const auto & interpolators = distance->GetSequences();
+    const auto & spacing = frame.Spacing;
+    const auto & size = frame.Size;
+    // The function the lattice samples, for the crossings' refinement: the label's distance
+    // capped by the signed distance to the grid's box (as above).
+    const auto function = [&](const section_math::Vec3 & x) {
+      double                   v = interpolators.size() == 1
+                                     ? interpolators[0]->GetFunction().SurfaceDistance(x, l, interpolators[0]->GetCap())
+                                     : SurfaceDistanceOfSequences(interpolators, x, l);
+      const section_math::Vec3 r = section_math::Sub(x, frame.Origin);
+      for (unsigned int d = 0; d < 3; ++d)
+      {
+        const double u = section_math::Dot(r, frame.Axes[d]);
+        v = std::min({ v, u + 0.5 * spacing[d], (static_cast<double>(size[d]) - 0.5) * spacing[d] - u });
+      }
+      return v;
+    };
+    m_Meshes.push_back(
+      MarchingTetrahedra(lattice, values.data(), m_SurfaceParameters, this->GetMultiThreader(), function));
+    this->UpdateProgress(static_cast<float>(l + 1) / static_cast<float>(nLabels));
+  }
+  this->GetOutput()->Set(std::move(m_Meshes));
+  m_Meshes.clear();
+}
+
+template <typename TLabelImage>
+auto
+DiscGuidedInterpolationSurfaceFilter<TLabelImage>::MakeFrame() const -> Frame
+{
+  // The lattice's axes are the label map's grid axes, from its first voxel.
+  const LabelImageType *             map = this->GetInput();
+  const auto &                       direction = map->GetDirection();
+  typename LabelImageType::PointType origin;
+  map->TransformIndexToPhysicalPoint(map->GetLargestPossibleRegion().GetIndex(), origin);
+  Frame frame;
+  for (unsigned int d = 0; d < 3; ++d)
+  {
+    frame.Spacing[d] = map->GetSpacing()[d];
+    frame.Size[d] = map->GetLargestPossibleRegion().GetSize()[d];
+  }
+  const auto & spacing = frame.Spacing;
+  frame.Cell = m_SurfaceSpacing > 0.0 ? m_SurfaceSpacing : std::min({ spacing[0], spacing[1], spacing[2] });
+  for (unsigned int r = 0; r < 3; ++r)
+  {
+    frame.Origin[r] = origin[r];
+    for (unsigned int d = 0; d < 3; ++d)
+    {
+      frame.Axes[d][r] = direction[r][d];
+    }
+  }
+  for (const auto * interpolator : this->GetDistance()->GetSequences())
+  {
+    frame.Reach = std::max(frame.Reach, interpolator->GetReach());
+    frame.Cap = std::max(frame.Cap, interpolator->GetCap());
+    for (const auto & pose : interpolator->GetSequence().GetPoses())
+    {
+      frame.Pixel = std::max({ frame.Pixel, pose.Spacing[0], pose.Spacing[1] });
+    }
+  }
+  return frame;
+}
+
+template <typename TLabelImage>
+bool
+DiscGuidedInterpolationSurfaceFilter<TLabelImage>::MakeLabelLattice(const Frame &  frame,
+                                                                    std::size_t    l,
+                                                                    LabelLattice & result) const
+{
+  // The label's sections and their neighbours grown by the largest correspondence, the pixels
+  // and the caps beyond the end sections, within the label map's box.
+  Vec3 & lo = result.Lo;
+  Vec3 & hi = result.Hi;
+  lo = {
+    { std::numeric_limits<double>::max(), std::numeric_limits<double>::max(), std::numeric_limits<double>::max() }
+  };
+  hi = { { std::numeric_limits<double>::lowest(),
+           std::numeric_limits<double>::lowest(),
+           std::numeric_limits<double>::lowest() } };
+  bool any = false;
+  for (const auto * interpolator : this->GetDistance()->GetSequences())
+  {
+    any = interpolator->GrowLabelBox(l, frame.Origin, frame.Axes, lo, hi) || any;
+  }
+  if (!any)
+  {
+    return false;
+  }
+  const double h = frame.Cell;
+  const auto & spacing = frame.Spacing;
+  const auto & size = frame.Size;
+  BCCLattice & lattice = result.Lattice;
+  lattice.Spacing = h;
+  lattice.Axes = frame.Axes;
+  for (unsigned int d = 0; d < 3; ++d)
+  {
+    const double margin = frame.Reach + 0.5 * frame.Pixel + frame.Cap + 3.0 * h;
+    lo[d] = std::max(lo[d] - margin, -0.5 * spacing[d] - 3.0 * h);
+    hi[d] = std::min(hi[d] + margin, (static_cast<double>(size[d]) - 0.5) * spacing[d] + 3.0 * h);
+    if (!(hi[d] > lo[d]))
+    {
+      hi[d] = lo[d];
+    }
+    lattice.Size[d] = static_cast<std::size_t>(std::ceil((hi[d] - lo[d]) / h)) + 1;
+  }
+  for (unsigned int r = 0; r < 3; ++r)
+  {
+    lattice.Origin[r] =
+      frame.Origin[r] + lo[0] * frame.Axes[0][r] + lo[1] * frame.Axes[1][r] + lo[2] * frame.Axes[2][r];
+  }
+  return true;
+}
+
+template <typename TLabelImage>
+void
+DiscGuidedInterpolationSurfaceFilter<TLabelImage>::CheckLatticeMemory(const Frame &        frame,
+                                                                      const LabelLattice & labelLattice,
+                                                                      std::size_t          l)
+{
+  const BCCLattice & lattice = labelLattice.Lattice;
+  const double       h = frame.Cell;
+  // Lattice point ids are 32-bit, and each point holds a float: refuse what cannot be held.
+  const double points = 2.0 * static_cast<double>(lattice.Size[0]) * static_cast<double>(lattice.Size[1]) *
+                        static_cast<double>(lattice.Size[2]);
+  if (points > 1.5e9)
+  {
+    itkExceptionMacro("The surface lattice would have " << points << " points (cell " << h
+                                                        << " mm); raise the surface spacing.");
+  }
+  // The lattice's values, and the mesh: crossings (position, owner, crossing-table entry,
+  // triangles, the regulariser's incidence lists, with the vectors' growth: at most about
+  // 300 bytes each; the sides' bit rows and block states are a few percent more) of a
+  // surface no larger than the lattice box's, about 3 per cell face of it; the meshes of
+  // the labels before it; and the interpolation the distance holds.
+  const double a = static_cast<double>(lattice.Size[0]), b = static_cast<double>(lattice.Size[1]),
+               c = static_cast<double>(lattice.Size[2]);
+  const double lattice_bytes = 4.0 * points;
+  const double mesh_bytes = 300.0 * 3.0 * 2.0 * (a * b + b * c + c * a);
+  double       held = 0.0;
+  for (const auto & mesh : m_Meshes)
+  {
+    held += 24.0 * static_cast<double>(mesh.Points.capacity()) + 12.0 * static_cast<double>(mesh.Triangles.capacity());
+  }
+  const double       run = this->GetDistance()->GetRunBytes();
+  std::ostringstream lattice_name;
+  lattice_name << "the surface lattice of label "
+               << static_cast<typename NumericTraits<LabelType>::PrintType>(m_Labels[l]) << " (" << lattice.Size[0]
+               << " x " << lattice.Size[1] << " x " << lattice.Size[2] << " cells of " << h << " mm)";
+  MemoryEstimate estimate;
+  estimate.Bytes = run + 1.1 * (lattice_bytes + mesh_bytes + held);
+  estimate.Parts = { { "the interpolation", run },
+                     { lattice_name.str(), lattice_bytes },
+                     { "its mesh", mesh_bytes + held } };
+  interpolation_detail::CheckMemoryBudget(estimate, m_MemoryBudget, m_EstimatedMemory, m_MemoryEstimate);
+}
+
+template <typename TLabelImage>
+auto
+DiscGuidedInterpolationSurfaceFilter<TLabelImage>::BlockStates(const Frame & frame, std::size_t l) -> Blocks
+{
+  Blocks                       result;
+  std::array<std::size_t, 3> & block = result.Size;
+  std::array<std::size_t, 3> & blocks = result.Count;
+  const auto &                 spacing = frame.Spacing;
+  const auto &                 size = frame.Size;
+  const double                 h = frame.Cell;
+  for (unsigned int d = 0; d < 3; ++d)
+  {
+    block[d] = std::max<std::size_t>(2, static_cast<std::size_t>(std::ceil(h / spacing[d])) + 1);
+    blocks[d] = (size[d] + block[d] - 1) / block[d];
+  }
+  // Block states: 0 outside, 1 inside, 2 both; then as below.
+  std::vector<std::uint8_t> & state = result.State;
+  const LabelType             label = m_Labels[l];
+  if (m_SparseSurfaceSampling)
+  {
+    state.assign(blocks[0] * blocks[1] * blocks[2], 0);
+    const LabelType * map = this->GetInput()->GetBufferPointer();
+    this->GetMultiThreader()->ParallelizeArray(
+      0,
+      blocks[2],
+      [&](SizeValueType bz) {
+        std::vector<std::uint8_t> seen(blocks[0] * blocks[1], 0); // bit 0: outside voxel, bit 1: inside
+        for (std::size_t z = bz * block[2]; z < std::min(size[2], (bz + 1) * block[2]); ++z)
+        {
+          for (std::size_t y = 0; y < size[1]; ++y)
+          {
+            const LabelType * row = map + size[0] * (y + size[1] * z);
+            std::uint8_t *    seenRow = seen.data() + blocks[0] * (y / block[1]);
+            for (std::size_t bx = 0, x = 0; bx < blocks[0]; ++bx)
+            {
+              std::uint8_t seenHere = 0;
+              for (const std::size_t end = std::min(size[0], x + block[0]); x < end; ++x)
+              {
+                seenHere |= row[x] == label ? 2 : 1;
+              }
+              seenRow[bx] |= seenHere;
+            }
+          }
+        }
+        for (std::size_t b = 0; b < seen.size(); ++b)
+        {
+          state[b + seen.size() * bz] = seen[b] == 3 ? 2 : seen[b] >> 1;
+        }
+      },
+      nullptr);
+    // Near: a block with both sides, or next to a block in another state (26 neighbours:
+    // the smallest and largest state over them differ); evaluated: near or next to a near
+    // block. 3 x 3 x 3 minima and maxima, axis by axis.
+    auto pass =
+      [&](const std::vector<std::uint8_t> & from, std::vector<std::uint8_t> & to, unsigned int axis, bool max) {
+        const std::size_t stride = axis == 0 ? 1 : axis == 1 ? blocks[0] : blocks[0] * blocks[1];
+        this->GetMultiThreader()->ParallelizeArray(
+          0,
+          blocks[2],
+          [&](SizeValueType z) {
+            for (std::size_t y = 0; y < blocks[1]; ++y)
+            {
+              for (std::size_t x = 0; x < blocks[0]; ++x)
+              {
+                const std::size_t at[3] = { x, y, static_cast<std::size_t>(z) };
+                const std::size_t b = x + blocks[0] * (y + blocks[1] * at[2]);
+                std::uint8_t      v = from[b];
+                if (at[axis] > 0)
+                {
+                  v = max ? std::max(v, from[b - stride]) : std::min(v, from[b - stride]);
+                }
+                if (at[axis] + 1 < blocks[axis])
+                {
+                  v = max ? std::max(v, from[b + stride]) : std::min(v, from[b + stride]);
+                }
+                to[b] = v;
+              }
+            }
+          },
+          nullptr);
+      };
+    auto filter3 = [&](const std::vector<std::uint8_t> & from, bool max) {
+      std::vector<std::uint8_t> a(from.size()), b(from.size());
+      pass(from, a, 0, max);
+      pass(a, b, 1, max);
+      pass(b, a, 2, max);
+      return a;
+    };
+    const auto                lowest = filter3(state, false);
+    std::vector<std::uint8_t> near = filter3(state, true);
+    for (std::size_t b = 0; b < state.size(); ++b)
+    {
+      near[b] = state[b] == 2 || lowest[b] != near[b];
+    }
+    const auto evaluated = filter3(near, true);
+    for (std::size_t b = 0; b < state.size(); ++b)
+    {
+      // 4: near; 5, 6: ring, outside or inside; 0, 1: skipped, outside or inside.
+      state[b] = near[b] ? 4 : evaluated[b] ? static_cast<std::uint8_t>(5 + state[b]) : state[b];
+    }
+  }
+  return result;
+}
+
+template <typename TLabelImage>
+bool
+DiscGuidedInterpolationSurfaceFilter<TLabelImage>::SampleLattice(const Frame &        frame,
+                                                                 const LabelLattice & labelLattice,
+                                                                 const Blocks &       blocks,
+                                                                 std::size_t          l,
+                                                                 bool                 everywhere,
+                                                                 float *              values,
+                                                                 std::size_t &        evaluatedPoints)
+{
+  const auto &                       interpolators = this->GetDistance()->GetSequences();
+  const auto &                       spacing = frame.Spacing;
+  const auto &                       size = frame.Size;
+  const double                       h = frame.Cell;
+  const BCCLattice &                 lattice = labelLattice.Lattice;
+  const auto &                       lo = labelLattice.Lo;
+  const auto &                       n = lattice.Size;
+  const std::array<std::size_t, 3> & block = blocks.Size;
+  const std::array<std::size_t, 3> & blocksCount = blocks.Count;
+  const std::vector<std::uint8_t> &  state = blocks.State;
+  // The side of a skipped point, as a distance no larger than its distance to the boundary.
+  const float far =
+    static_cast<float>(std::min({ block[0] * spacing[0], block[1] * spacing[1], block[2] * spacing[2] }));
+  std::atomic<bool>        disagreed{ false };
+  std::atomic<std::size_t> evaluated{ 0 };
+  // Corners and centres, one lattice slice per job; the lattice's outer layer is forced
+  // outside so that every surface closes (objects touching the grid's border included).
+  this->GetMultiThreader()->ParallelizeArray(
+    0,
+    2 * n[2],
+    [&](SizeValueType job) {
+      ThrowIfAborted(this);
+      const bool        centre = job >= n[2];
+      const std::size_t k = centre ? job - n[2] : job;
+      if (centre && k + 1 >= n[2])
+      {
+        return;
+      }
+      const std::size_t         ni = centre ? n[0] - 1 : n[0], nj = centre ? n[1] - 1 : n[1];
+      const double              off = centre ? 0.5 : 0.0;
+      const auto                dx = section_math::Scale(lattice.Axes[0], lattice.Spacing);
+      std::vector<float>        row(ni);
+      std::vector<std::uint8_t> kind(ni, 4); // the block state of each point of the row
+      std::size_t               count = 0;
+      auto                      blockOf = [&](double u, unsigned int d) {
+        const double      x = std::round(u / spacing[d]);
+        const std::size_t v = x <= 0.0 ? 0 : std::min(size[d] - 1, static_cast<std::size_t>(x));
+        return v / block[d];
+      };
+      for (std::size_t j = 0; j < nj; ++j)
+      {
+        const section_math::Vec3 x0 = lattice.Position(off, j + off, k + off);
+        if (!everywhere)
+        {
+          const std::size_t by = blockOf(lo[1] + (j + off) * h, 1), bz = blockOf(lo[2] + (k + off) * h, 2);
+          for (std::size_t i = 0; i < ni; ++i)
+          {
+            kind[i] = state[blockOf(lo[0] + (i + off) * h, 0) + blocksCount[0] * (by + blocksCount[1] * bz)];
+          }
+        }
+        // Runs of points to evaluate.
+        for (std::size_t first = 0; first < ni;)
+        {
+          if (kind[first] < 2)
+          {
+            row[first] = kind[first] == 1 ? far : -far;
+            ++first;
+            continue;
+          }
+          std::size_t last = first;
+          while (last < ni && kind[last] >= 2)
+          {
+            ++last;
+          }
+          const section_math::Vec3 xs = section_math::Add(x0, section_math::Scale(dx, static_cast<double>(first)));
+          if (interpolators.size() == 1)
+          {
+            interpolators[0]->GetFunction().SurfaceDistanceRow(
+              xs, dx, last - first, l, interpolators[0]->GetCap(), row.data() + first);
+          }
+          else
+          {
+            for (std::size_t i = first; i < last; ++i)
+            {
+              row[i] = static_cast<float>(SurfaceDistanceOfSequences(
+                interpolators, section_math::Add(x0, section_math::Scale(dx, static_cast<double>(i))), l));
+            }
+          }
+          count += last - first;
+          for (std::size_t i = first; i < last; ++i)
+          {
+            // Ring points must lie on their block's side (see above).
+            if (kind[i] >= 5 && (row[i] >= 0.0f) != (kind[i] == 6))
+            {
+              disagreed = true;
+            }
+          }
+          first = last;
+        }
+        for (std::size_t i = 0; i < ni; ++i)
+        {
+          float v = row[i];
+          // The grid's border closes objects that touch it half a voxel beyond the last
+          // voxels, where their voxels end (the far-point rule would extend them): the
+          // field is capped by the signed distance to the grid's box.
+          const double u[3] = { lo[0] + (i + off) * h, lo[1] + (j + off) * h, lo[2] + (k + off) * h };
+          double       box = std::numeric_limits<double>::max();
+          for (unsigned int d = 0; d < 3; ++d)
+          {
+            box = std::min({ box, u[d] + 0.5 * spacing[d], (static_cast<double>(size[d]) - 0.5) * spacing[d] - u[d] });
+          }
+          v = std::min(v, static_cast<float>(box));
+          // Two layers of corners and of centres: the tetrahedra end at the outer cells'
+          // centres, whose faces reach the second layer of corners.
+          const bool border =
+            i < 2 || j < 2 || k < 2 || i + 2 >= ni || j + 2 >= nj || k + 2 >= (centre ? n[2] - 1 : n[2]);
+          if (border || !std::isfinite(v))
+          {
+            v = std::min(std::isfinite(v) ? v : -static_cast<float>(h), -static_cast<float>(h));
+          }
+          values[centre ? lattice.CentreId(i, j, k) : lattice.CornerId(i, j, k)] = v;
+        }
+      }
+      evaluated += count;
+    },
+    nullptr);
+  evaluatedPoints = evaluated;
+  return !disagreed;
+}
+
+template <typename TLabelImage>
+void
+DiscGuidedInterpolationSurfaceFilter<TLabelImage>::PrintSelf(std::ostream & os, Indent indent) const
+{
+  Superclass::PrintSelf(os, indent);
+  os << indent << "SurfaceSpacing: " << m_SurfaceSpacing << std::endl;
+  os << indent << "Regularise: " << m_SurfaceParameters.Regularise << std::endl;
+  os << indent << "SparseSurfaceSampling: " << m_SparseSurfaceSampling << std::endl;
+  os << indent << "MemoryBudget: " << m_MemoryBudget << std::endl;
+  os << indent << "EstimatedMemory: " << m_EstimatedMemory << std::endl;
+  os << indent << "SurfaceLatticePoints: " << m_SurfaceLatticePoints << std::endl;
+  os << indent << "SurfaceEvaluatedPoints: " << m_SurfaceEvaluatedPoints << std::endl;
+}
+
+} // namespace itk
+
+#endif
