@@ -85,7 +85,10 @@ public:
   SectionInterpolator &
   operator=(const SectionInterpolator &) = delete;
 
-  /** Builds everything for `sections` (sweep order, at least two) and the sorted labels. */
+  /** Builds everything for `sections` (sweep order, at least two) and the sorted labels, in
+   * the passes below: the union's distances, each label's distances (several labels), then the
+   * guidance between neighbouring sections (centroid-guided pairs, or maximal discs and the
+   * disc and point correspondences), and the interpolated label function over them. */
   SectionInterpolator(const SectionList &                    sections,
                       const std::vector<TLabel> &            labels,
                       const SectionInterpolationParameters & parameters,
@@ -94,7 +97,6 @@ public:
                       float                                  progressEnd)
     : m_Labels(labels)
   {
-    const std::size_t        nSections = sections.size();
     std::vector<SectionPose> poses;
     float                    farValue = 0.0f;
     for (const auto & s : sections)
@@ -106,222 +108,29 @@ public:
     }
     m_Sequence = SectionSequence(poses);
     m_Cap = 0.5 * std::max(sections.front().Thickness, sections.back().Thickness);
-    const bool multiLabel = labels.size() > 1;
-    auto       labelIndex = [&](TLabel v) -> int {
-      const auto it = std::lower_bound(labels.begin(), labels.end(), v);
-      return v != TLabel{} && it != labels.end() && *it == v ? static_cast<int>(it - labels.begin()) : -1;
-    };
-    auto annotated = [&](std::size_t k, std::size_t l) {
-      return sections[k].AnnotatedFor.empty() || sections[k].AnnotatedFor[l] != 0;
-    };
-    auto                abortCheck = [filter]() { ThrowIfAborted(filter); };
-    MultiThreaderBase * threader = filter->GetMultiThreader();
-    const float         span = progressEnd - progressBegin;
-
-    m_Union.resize(nSections);
+    const bool  multiLabel = labels.size() > 1;
+    const float span = progressEnd - progressBegin;
     {
       ProgressTransformer progress(progressBegin, progressBegin + span * (multiLabel ? 0.375f : 0.75f), filter);
-      threader->ParallelizeArray(
-        0,
-        nSections,
-        [&](SizeValueType k) {
-          abortCheck();
-          const auto &               s = sections[k];
-          std::vector<unsigned char> mask(s.Pixels.size());
-          for (std::size_t p = 0; p < mask.size(); ++p)
-          {
-            const int l = labelIndex(s.Pixels[p]);
-            mask[p] = l >= 0 && annotated(k, static_cast<std::size_t>(l)) ? 1 : 0;
-          }
-          m_Union[k] = CrossSection(s.Pose, mask, { 0, 0 }, s.Pose.Size, parameters.ChamferMask, farValue);
-        },
-        progress.GetProcessObject());
+      this->ComputeUnionDistances(sections, parameters, farValue, filter, progress.GetProcessObject());
     }
     if (multiLabel)
     {
-      // Each label's box: its bounding box over the sections of the same grid size, plus the
-      // margin (our choice: parallel slices of one image share one box per label).
-      using Size2 = std::array<std::size_t, 2>;
-      std::vector<std::map<Size2, std::array<std::size_t, 4>>> boxes(labels.size());
-      for (std::size_t k = 0; k < nSections; ++k)
-      {
-        const auto & s = sections[k];
-        for (std::size_t j = 0, p = 0; j < s.Pose.Size[1]; ++j)
-        {
-          for (std::size_t i = 0; i < s.Pose.Size[0]; ++i, ++p)
-          {
-            const int l = labelIndex(s.Pixels[p]);
-            if (l < 0 || !annotated(k, static_cast<std::size_t>(l)))
-            {
-              continue;
-            }
-            auto it = boxes[l].find(s.Pose.Size);
-            if (it == boxes[l].end())
-            {
-              it = boxes[l].emplace(s.Pose.Size, std::array<std::size_t, 4>{ i, j, i, j }).first;
-            }
-            auto & b = it->second;
-            b = { std::min(b[0], i), std::min(b[1], j), std::max(b[2], i), std::max(b[3], j) };
-          }
-        }
-      }
-      m_LabelSections.assign(labels.size(), std::vector<CrossSection>(nSections));
       ProgressTransformer progress(progressBegin + span * 0.375f, progressBegin + span * 0.75f, filter);
-      const std::size_t   margin = parameters.SectionMargin;
-      threader->ParallelizeArray(
-        0,
-        labels.size() * nSections,
-        [&](SizeValueType job) {
-          abortCheck();
-          const std::size_t l = job / nSections;
-          const std::size_t k = job % nSections;
-          const auto &      s = sections[k];
-          const auto        it = boxes[l].find(s.Pose.Size);
-          if (!annotated(k, l) || it == boxes[l].end())
-          {
-            m_LabelSections[l][k] = CrossSection::Empty(s.Pose, farValue);
-            return;
-          }
-          const auto & b = it->second;
-          const Size2  lo{ b[0] > margin ? b[0] - margin : 0, b[1] > margin ? b[1] - margin : 0 };
-          const Size2  hi{ std::min(s.Pose.Size[0], b[2] + 1 + margin), std::min(s.Pose.Size[1], b[3] + 1 + margin) };
-          std::vector<unsigned char> mask(s.Pixels.size());
-          for (std::size_t p = 0; p < mask.size(); ++p)
-          {
-            mask[p] = s.Pixels[p] == labels[l] ? 1 : 0;
-          }
-          m_LabelSections[l][k] =
-            CrossSection(s.Pose, mask, lo, { hi[0] - lo[0], hi[1] - lo[1] }, parameters.ChamferMask, farValue);
-        },
-        progress.GetProcessObject());
+      this->ComputeLabelDistances(sections, parameters, farValue, filter, progress.GetProcessObject());
     }
-
     // Guidance between each pair of neighbouring sections: maximal discs of every section, then
     // the disc and point correspondences of each pair (or the centroid-guided contour pairs).
     if (parameters.Method == MethodEnum::CentroidGuided)
     {
-      m_Centroid.resize(nSections - 1);
-      threader->ParallelizeArray(
-        0,
-        nSections - 1,
-        [&](SizeValueType k) {
-          abortCheck();
-          m_Centroid[k] = CentroidGuidedPair(m_Union[k], m_Union[k + 1], parameters.ChamferMask);
-        },
-        nullptr);
-      m_Guidance.Centroid = &m_Centroid;
+      this->ComputeCentroidPairs(parameters, filter);
     }
     else if (parameters.Method != MethodEnum::ShapeBased)
     {
-      MaximalDiscParameters discParameters = parameters.Disc;
-      if (parameters.Method == MethodEnum::DiscGuided1999)
-      {
-        discParameters.External = false; // the earlier method has internal discs only
-      }
-      std::vector<std::vector<CorrespondingDisc>> discs(nSections);
-      std::vector<std::vector<CorrespondingDisc>> discsOfPairAfter(nSections - 1);
-      m_DiscCounts.assign(nSections, { { 0, 0 } });
-      const bool                    aligned = parameters.Method == MethodEnum::DiscGuidedAligned;
-      std::vector<SectionRegions> & regions = m_Regions;
-      regions.resize(aligned || parameters.KeepIntersection ? nSections : 0);
-      threader->ParallelizeArray(
-        0,
-        nSections,
-        [&](SizeValueType k) {
-          abortCheck();
-          const auto & pose = sections[k].Pose;
-          const auto   extracted = ExtractMaximalDiscs(m_Union[k], discParameters);
-          discs[k].reserve(extracted.size());
-          for (const auto & d : extracted)
-          {
-            CorrespondingDisc c;
-            c.Disc = d;
-            if (multiLabel && d.Internal)
-            {
-              const auto i = static_cast<std::size_t>(std::lround(d.Centre[0]));
-              const auto j = static_cast<std::size_t>(std::lround(d.Centre[1]));
-              if (i < pose.Size[0] && j < pose.Size[1])
-              {
-                c.Label = static_cast<unsigned int>(labelIndex(sections[k].Pixels[i + j * pose.Size[0]]) + 1);
-              }
-            }
-            discs[k].push_back(c);
-          }
-          if (!regions.empty())
-          {
-            regions[k] = FindSectionRegions(m_Union[k]);
-            if (multiLabel)
-            {
-              for (auto & region : regions[k].Regions)
-              {
-                std::map<int, std::size_t> votes;
-                for (const auto & p : region.Pixels)
-                {
-                  ++votes[labelIndex(sections[k].Pixels[p[0] + p[1] * pose.Size[0]])];
-                }
-                const auto most = std::max_element(
-                  votes.begin(), votes.end(), [](const auto & x, const auto & y) { return x.second < y.second; });
-                region.StructureLabel = most != votes.end() ? static_cast<unsigned int>(most->first + 1) : 0u;
-              }
-            }
-            if (aligned)
-            {
-              AssignDiscRegions(discs[k], regions[k], pose.Spacing);
-            }
-          }
-          auto & count = m_DiscCounts[k];
-          for (const auto & d : discs[k])
-          {
-            ++count[d.Disc.Internal ? 0 : 1];
-          }
-          // Section k's discs serve two pairs: a copy goes to pair k (its A) and the list
-          // itself, moved, to pair k - 1 (its B); section 0's serves pair 0 alone. One copy per
-          // section instead of two (ours: fewer first touches of new memory).
-          if (k + 1 < nSections)
-          {
-            discsOfPairAfter[k] = k == 0 ? std::move(discs[k]) : discs[k];
-          }
-        },
-        nullptr);
-      const auto kind = parameters.Method == MethodEnum::DiscGuided1999 ? CorrespondenceFieldKind::LocalCentroids
-                                                                        : CorrespondenceFieldKind::PointCorrespondence;
-      m_Correspondences.resize(nSections - 1);
-      m_Bodies.resize(parameters.KeepIntersection ? nSections - 1 : 0);
-      ParallelizeInterleaved(threader, nSections - 1, [&](SizeValueType k) {
-        abortCheck();
-        std::vector<CorrespondingDisc> discsA = std::move(discsOfPairAfter[k]);
-        std::vector<CorrespondingDisc> discsB = std::move(discs[k + 1]);
-        if (!m_Bodies.empty())
-        {
-          m_Bodies[k] =
-            RegionPairs(m_Union[k], regions[k], m_Union[k + 1], regions[k + 1], parameters.IntersectionOverlap);
-        }
-        if (aligned)
-        {
-          const auto matches =
-            MatchRegions(m_Union[k], regions[k], m_Union[k + 1], regions[k + 1], parameters.Alignment);
-          SetAlignmentPriors(discsA, matches, true);
-          SetAlignmentPriors(discsB, matches, false);
-        }
-        m_Correspondences[k] = BuildPairCorrespondence(
-          m_Union[k], m_Union[k + 1], std::move(discsA), std::move(discsB), kind, parameters.BandMarginPixels);
-      });
-      m_Guidance.Correspondence = &m_Correspondences;
-      if (!m_Bodies.empty())
-      {
-        m_Guidance.Regions = &m_Regions;
-        m_Guidance.Bodies = &m_Bodies;
-      }
-      for (const auto & pair : m_Correspondences)
-      {
-        for (const auto * list : { &pair.DiscsA, &pair.DiscsB })
-        {
-          for (const auto & d : *list)
-          {
-            m_Reach = std::max(m_Reach, std::sqrt(section_math::Dot(d.Vector, d.Vector)));
-          }
-        }
-      }
+      std::vector<std::vector<CorrespondingDisc>> discs(sections.size());
+      std::vector<std::vector<CorrespondingDisc>> discsOfPairAfter(sections.size() - 1);
+      this->ComputeDiscsAndRegions(sections, parameters, filter, discs, discsOfPairAfter);
+      this->ComputePairCorrespondences(parameters, filter, discs, discsOfPairAfter);
     }
     m_Guidance.MaximumSlope = std::tan(parameters.MaximumDirectionAngle * 3.14159265358979323846 / 180.0);
     m_Guidance.KeepIntersection = parameters.KeepIntersection;
@@ -430,6 +239,270 @@ public:
   }
 
 private:
+  /** The index of label v in m_Labels, or -1 (background, or a label not interpolated). */
+  int
+  LabelIndex(TLabel v) const
+  {
+    const auto it = std::lower_bound(m_Labels.begin(), m_Labels.end(), v);
+    return v != TLabel{} && it != m_Labels.end() && *it == v ? static_cast<int>(it - m_Labels.begin()) : -1;
+  }
+
+  /** Whether section k annotates label l (a section annotates every label unless told). */
+  static bool
+  Annotated(const SectionList & sections, std::size_t k, std::size_t l)
+  {
+    return sections[k].AnnotatedFor.empty() || sections[k].AnnotatedFor[l] != 0;
+  }
+
+  /** The union's signed distance on every section: the pixels of the labels it annotates. */
+  void
+  ComputeUnionDistances(const SectionList &                    sections,
+                        const SectionInterpolationParameters & parameters,
+                        float                                  farValue,
+                        ProcessObject *                        filter,
+                        ProcessObject *                        progress)
+  {
+    const std::size_t   nSections = sections.size();
+    MultiThreaderBase * threader = filter->GetMultiThreader();
+    m_Union.resize(nSections);
+    threader->ParallelizeArray(
+      0,
+      nSections,
+      [&](SizeValueType k) {
+        ThrowIfAborted(filter);
+        const auto &               s = sections[k];
+        std::vector<unsigned char> mask(s.Pixels.size());
+        for (std::size_t p = 0; p < mask.size(); ++p)
+        {
+          const int l = this->LabelIndex(s.Pixels[p]);
+          mask[p] = l >= 0 && Annotated(sections, k, static_cast<std::size_t>(l)) ? 1 : 0;
+        }
+        m_Union[k] = CrossSection(s.Pose, mask, { 0, 0 }, s.Pose.Size, parameters.ChamferMask, farValue);
+      },
+      progress);
+  }
+
+  /** Each label's signed distance on the sections that annotate it, over the label's box. */
+  void
+  ComputeLabelDistances(const SectionList &                    sections,
+                        const SectionInterpolationParameters & parameters,
+                        float                                  farValue,
+                        ProcessObject *                        filter,
+                        ProcessObject *                        progress)
+  {
+    const std::size_t   nSections = sections.size();
+    MultiThreaderBase * threader = filter->GetMultiThreader();
+    const auto &        labels = m_Labels;
+    // Each label's box: its bounding box over the sections of the same grid size, plus the
+    // margin (our choice: parallel slices of one image share one box per label).
+    using Size2 = std::array<std::size_t, 2>;
+    std::vector<std::map<Size2, std::array<std::size_t, 4>>> boxes(labels.size());
+    for (std::size_t k = 0; k < nSections; ++k)
+    {
+      const auto & s = sections[k];
+      for (std::size_t j = 0, p = 0; j < s.Pose.Size[1]; ++j)
+      {
+        for (std::size_t i = 0; i < s.Pose.Size[0]; ++i, ++p)
+        {
+          const int l = this->LabelIndex(s.Pixels[p]);
+          if (l < 0 || !Annotated(sections, k, static_cast<std::size_t>(l)))
+          {
+            continue;
+          }
+          auto it = boxes[l].find(s.Pose.Size);
+          if (it == boxes[l].end())
+          {
+            it = boxes[l].emplace(s.Pose.Size, std::array<std::size_t, 4>{ i, j, i, j }).first;
+          }
+          auto & b = it->second;
+          b = { std::min(b[0], i), std::min(b[1], j), std::max(b[2], i), std::max(b[3], j) };
+        }
+      }
+    }
+    m_LabelSections.assign(labels.size(), std::vector<CrossSection>(nSections));
+    const std::size_t margin = parameters.SectionMargin;
+    threader->ParallelizeArray(
+      0,
+      labels.size() * nSections,
+      [&](SizeValueType job) {
+        ThrowIfAborted(filter);
+        const std::size_t l = job / nSections;
+        const std::size_t k = job % nSections;
+        const auto &      s = sections[k];
+        const auto        it = boxes[l].find(s.Pose.Size);
+        if (!Annotated(sections, k, l) || it == boxes[l].end())
+        {
+          m_LabelSections[l][k] = CrossSection::Empty(s.Pose, farValue);
+          return;
+        }
+        const auto & b = it->second;
+        const Size2  lo{ b[0] > margin ? b[0] - margin : 0, b[1] > margin ? b[1] - margin : 0 };
+        const Size2  hi{ std::min(s.Pose.Size[0], b[2] + 1 + margin), std::min(s.Pose.Size[1], b[3] + 1 + margin) };
+        std::vector<unsigned char> mask(s.Pixels.size());
+        for (std::size_t p = 0; p < mask.size(); ++p)
+        {
+          mask[p] = s.Pixels[p] == labels[l] ? 1 : 0;
+        }
+        m_LabelSections[l][k] =
+          CrossSection(s.Pose, mask, lo, { hi[0] - lo[0], hi[1] - lo[1] }, parameters.ChamferMask, farValue);
+      },
+      progress);
+  }
+
+  /** Centroid-guided interpolation: the contour pairs of neighbouring sections. */
+  void
+  ComputeCentroidPairs(const SectionInterpolationParameters & parameters, ProcessObject * filter)
+  {
+    const std::size_t   nSections = m_Union.size();
+    MultiThreaderBase * threader = filter->GetMultiThreader();
+    m_Centroid.resize(nSections - 1);
+    threader->ParallelizeArray(
+      0,
+      nSections - 1,
+      [&](SizeValueType k) {
+        ThrowIfAborted(filter);
+        m_Centroid[k] = CentroidGuidedPair(m_Union[k], m_Union[k + 1], parameters.ChamferMask);
+      },
+      nullptr);
+    m_Guidance.Centroid = &m_Centroid;
+  }
+
+  /** The maximal discs of every section (with their labels and, for the aligned method, their
+   * regions) and the disc counts; each section's list goes to its two pairs: `discs[k]` to
+   * pair k - 1 (its B), `discsOfPairAfter[k]` to pair k (its A). */
+  void
+  ComputeDiscsAndRegions(const SectionList &                           sections,
+                         const SectionInterpolationParameters &        parameters,
+                         ProcessObject *                               filter,
+                         std::vector<std::vector<CorrespondingDisc>> & discs,
+                         std::vector<std::vector<CorrespondingDisc>> & discsOfPairAfter)
+  {
+    const std::size_t     nSections = sections.size();
+    MultiThreaderBase *   threader = filter->GetMultiThreader();
+    const bool            multiLabel = m_Labels.size() > 1;
+    MaximalDiscParameters discParameters = parameters.Disc;
+    if (parameters.Method == MethodEnum::DiscGuided1999)
+    {
+      discParameters.External = false; // the earlier method has internal discs only
+    }
+    m_DiscCounts.assign(nSections, { { 0, 0 } });
+    const bool                    aligned = parameters.Method == MethodEnum::DiscGuidedAligned;
+    std::vector<SectionRegions> & regions = m_Regions;
+    regions.resize(aligned || parameters.KeepIntersection ? nSections : 0);
+    threader->ParallelizeArray(
+      0,
+      nSections,
+      [&](SizeValueType k) {
+        ThrowIfAborted(filter);
+        const auto & pose = sections[k].Pose;
+        const auto   extracted = ExtractMaximalDiscs(m_Union[k], discParameters);
+        discs[k].reserve(extracted.size());
+        for (const auto & d : extracted)
+        {
+          CorrespondingDisc c;
+          c.Disc = d;
+          if (multiLabel && d.Internal)
+          {
+            const auto i = static_cast<std::size_t>(std::lround(d.Centre[0]));
+            const auto j = static_cast<std::size_t>(std::lround(d.Centre[1]));
+            if (i < pose.Size[0] && j < pose.Size[1])
+            {
+              c.Label = static_cast<unsigned int>(this->LabelIndex(sections[k].Pixels[i + j * pose.Size[0]]) + 1);
+            }
+          }
+          discs[k].push_back(c);
+        }
+        if (!regions.empty())
+        {
+          regions[k] = FindSectionRegions(m_Union[k]);
+          if (multiLabel)
+          {
+            for (auto & region : regions[k].Regions)
+            {
+              std::map<int, std::size_t> votes;
+              for (const auto & p : region.Pixels)
+              {
+                ++votes[this->LabelIndex(sections[k].Pixels[p[0] + p[1] * pose.Size[0]])];
+              }
+              const auto most = std::max_element(
+                votes.begin(), votes.end(), [](const auto & x, const auto & y) { return x.second < y.second; });
+              region.StructureLabel = most != votes.end() ? static_cast<unsigned int>(most->first + 1) : 0u;
+            }
+          }
+          if (aligned)
+          {
+            AssignDiscRegions(discs[k], regions[k], pose.Spacing);
+          }
+        }
+        auto & count = m_DiscCounts[k];
+        for (const auto & d : discs[k])
+        {
+          ++count[d.Disc.Internal ? 0 : 1];
+        }
+        // Section k's discs serve two pairs: a copy goes to pair k (its A) and the list
+        // itself, moved, to pair k - 1 (its B); section 0's serves pair 0 alone. One copy per
+        // section instead of two (ours: fewer first touches of new memory).
+        if (k + 1 < nSections)
+        {
+          discsOfPairAfter[k] = k == 0 ? std::move(discs[k]) : discs[k];
+        }
+      },
+      nullptr);
+  }
+
+  /** Each pair's correspondence (disc and point correspondences, or local centroids), its
+   * region matches (aligned method) and bodies (KeepIntersection), and the reach of the
+   * largest correspondence. */
+  void
+  ComputePairCorrespondences(const SectionInterpolationParameters &        parameters,
+                             ProcessObject *                               filter,
+                             std::vector<std::vector<CorrespondingDisc>> & discs,
+                             std::vector<std::vector<CorrespondingDisc>> & discsOfPairAfter)
+  {
+    const std::size_t             nSections = m_Union.size();
+    MultiThreaderBase *           threader = filter->GetMultiThreader();
+    const bool                    aligned = parameters.Method == MethodEnum::DiscGuidedAligned;
+    std::vector<SectionRegions> & regions = m_Regions;
+    const auto kind = parameters.Method == MethodEnum::DiscGuided1999 ? CorrespondenceFieldKind::LocalCentroids
+                                                                      : CorrespondenceFieldKind::PointCorrespondence;
+    m_Correspondences.resize(nSections - 1);
+    m_Bodies.resize(parameters.KeepIntersection ? nSections - 1 : 0);
+    ParallelizeInterleaved(threader, nSections - 1, [&](SizeValueType k) {
+      ThrowIfAborted(filter);
+      std::vector<CorrespondingDisc> discsA = std::move(discsOfPairAfter[k]);
+      std::vector<CorrespondingDisc> discsB = std::move(discs[k + 1]);
+      if (!m_Bodies.empty())
+      {
+        m_Bodies[k] =
+          RegionPairs(m_Union[k], regions[k], m_Union[k + 1], regions[k + 1], parameters.IntersectionOverlap);
+      }
+      if (aligned)
+      {
+        const auto matches = MatchRegions(m_Union[k], regions[k], m_Union[k + 1], regions[k + 1], parameters.Alignment);
+        SetAlignmentPriors(discsA, matches, true);
+        SetAlignmentPriors(discsB, matches, false);
+      }
+      m_Correspondences[k] = BuildPairCorrespondence(
+        m_Union[k], m_Union[k + 1], std::move(discsA), std::move(discsB), kind, parameters.BandMarginPixels);
+    });
+    m_Guidance.Correspondence = &m_Correspondences;
+    if (!m_Bodies.empty())
+    {
+      m_Guidance.Regions = &m_Regions;
+      m_Guidance.Bodies = &m_Bodies;
+    }
+    for (const auto & pair : m_Correspondences)
+    {
+      for (const auto * list : { &pair.DiscsA, &pair.DiscsB })
+      {
+        for (const auto & d : *list)
+        {
+          m_Reach = std::max(m_Reach, std::sqrt(section_math::Dot(d.Vector, d.Vector)));
+        }
+      }
+    }
+  }
+
   /** fn(k) for k in [0, n) on the threader's work units, the jobs dealt to the units in turn
    * (ours): ParallelizeArray hands each unit one contiguous run, and neighbouring sections cost
    * alike, so a costly stretch of the stack would land on one unit. */
