@@ -1,0 +1,524 @@
+/*=========================================================================
+ *  DiscGuidedInterpolation: region-correspondence shape-based interpolation.
+ *  Licensed under the Apache License, Version 2.0.
+ *=========================================================================*/
+#include "itkRegionAlignment.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <map>
+#include <utility>
+
+namespace itk
+{
+
+int
+SectionRegions::Nearest(double i, double j, const std::array<double, 2> & spacing) const
+{
+  const int inside = LabelAt(i, j);
+  if (inside >= 0)
+  {
+    return inside;
+  }
+  int    best = -1;
+  double bestD = std::numeric_limits<double>::max();
+  for (std::size_t r = 0; r < Regions.size(); ++r)
+  {
+    // A region whose bounding box is no nearer than the best pixel so far has no nearer pixel.
+    const double bx = std::max({ Regions[r].Lo[0] - i, 0.0, i - Regions[r].Hi[0] }) * spacing[0];
+    const double by = std::max({ Regions[r].Lo[1] - j, 0.0, j - Regions[r].Hi[1] }) * spacing[1];
+    if (bx * bx + by * by >= bestD)
+    {
+      continue;
+    }
+    for (const auto & p : Regions[r].Pixels)
+    {
+      const double dx = (static_cast<double>(p[0]) - i) * spacing[0];
+      const double dy = (static_cast<double>(p[1]) - j) * spacing[1];
+      const double d = dx * dx + dy * dy;
+      if (d < bestD)
+      {
+        bestD = d;
+        best = static_cast<int>(r);
+      }
+    }
+  }
+  return best;
+}
+
+SectionRegions
+FindSectionRegions(const CrossSection & section)
+{
+  SectionRegions result;
+  result.BoxIndex = section.GetBoxIndex();
+  result.BoxSize = section.GetBoxSize();
+  const auto & size = result.BoxSize;
+  result.Label.assign(size[0] * size[1], -1);
+  if (section.IsEmpty())
+  {
+    return result;
+  }
+  // The stack and each region's pixels are gathered in per-thread buffers, and a region keeps
+  // an exactly sized copy (ours, as BandScratch: growing each region's list afresh touched new
+  // pages at every doubling).
+  // The stack holds box coordinates (no division per pixel).
+  thread_local std::vector<std::array<std::size_t, 2>> stack;
+  thread_local std::vector<std::array<std::size_t, 2>> pixels;
+  const float *                                        data = section.GetBoxData();
+  for (std::size_t start = 0; start < result.Label.size(); ++start)
+  {
+    if (result.Label[start] >= 0 || !(data[start] > 0.0f))
+    {
+      continue;
+    }
+    const int     label = static_cast<int>(result.Regions.size());
+    SectionRegion region;
+    region.Lo[0] = region.Lo[1] = std::numeric_limits<double>::max();
+    region.Hi[0] = region.Hi[1] = std::numeric_limits<double>::lowest();
+    stack.assign(1, { start % size[0], start / size[0] });
+    pixels.clear();
+    result.Label[start] = label;
+    while (!stack.empty())
+    {
+      const auto [i, j] = stack.back();
+      stack.pop_back();
+      const std::size_t gi = i + result.BoxIndex[0], gj = j + result.BoxIndex[1];
+      pixels.push_back({ gi, gj });
+      region.Centroid[0] += static_cast<double>(gi);
+      region.Centroid[1] += static_cast<double>(gj);
+      region.Lo[0] = std::min(region.Lo[0], static_cast<double>(gi));
+      region.Lo[1] = std::min(region.Lo[1], static_cast<double>(gj));
+      region.Hi[0] = std::max(region.Hi[0], static_cast<double>(gi));
+      region.Hi[1] = std::max(region.Hi[1], static_cast<double>(gj));
+      for (int dj = -1; dj <= 1; ++dj)
+      {
+        for (int di = -1; di <= 1; ++di)
+        {
+          const long ni = static_cast<long>(i) + di, nj = static_cast<long>(j) + dj;
+          if (ni < 0 || nj < 0 || ni >= static_cast<long>(size[0]) || nj >= static_cast<long>(size[1]))
+          {
+            continue;
+          }
+          const std::size_t q = static_cast<std::size_t>(ni) + static_cast<std::size_t>(nj) * size[0];
+          if (result.Label[q] < 0 && data[q] > 0.0f)
+          {
+            result.Label[q] = label;
+            stack.push_back({ static_cast<std::size_t>(ni), static_cast<std::size_t>(nj) });
+          }
+        }
+      }
+    }
+    region.Pixels.assign(pixels.begin(), pixels.end());
+    region.Centroid[0] /= static_cast<double>(region.Pixels.size());
+    region.Centroid[1] /= static_cast<double>(region.Pixels.size());
+    result.Regions.push_back(std::move(region));
+  }
+  return result;
+}
+
+PixelSet::PixelSet(const std::vector<std::array<long, 2>> & offsets)
+{
+  if (offsets.empty())
+  {
+    return;
+  }
+  std::array<long, 2> hi = offsets.front();
+  m_Lo = offsets.front();
+  for (const auto & o : offsets)
+  {
+    for (unsigned int d = 0; d < 2; ++d)
+    {
+      m_Lo[d] = std::min(m_Lo[d], o[d]);
+      hi[d] = std::max(hi[d], o[d]);
+    }
+  }
+  m_Width = hi[0] - m_Lo[0] + 1;
+  m_Height = hi[1] - m_Lo[1] + 1;
+  m_Bits.assign(static_cast<std::size_t>(m_Width * m_Height), 0);
+  for (const auto & o : offsets)
+  {
+    auto & bit = m_Bits[static_cast<std::size_t>((o[0] - m_Lo[0]) + (o[1] - m_Lo[1]) * m_Width)];
+    m_Size += bit == 0;
+    bit = 1;
+  }
+}
+
+RegionPairs::RegionPairs(const CrossSection &   sectionA,
+                         const SectionRegions & regionsA,
+                         const CrossSection &   sectionB,
+                         const SectionRegions & regionsB,
+                         double                 minimumOverlap)
+{
+  const SectionPairGeometry geometry(sectionA.GetPose(), sectionB.GetPose());
+  const std::size_t         nb = regionsB.Regions.size();
+  // Per region of A, its overlap with each region of B that it meets (counts indexed by B's
+  // region, reset where touched).
+  std::vector<std::size_t> overlap(nb, 0);
+  std::vector<std::size_t> met;
+  for (std::size_t a = 0; a < regionsA.Regions.size(); ++a)
+  {
+    met.clear();
+    for (const auto & p : regionsA.Regions[a].Pixels)
+    {
+      double bi, bj;
+      geometry.AToB(static_cast<double>(p[0]), static_cast<double>(p[1]), bi, bj);
+      const int b = regionsB.LabelAt(bi, bj);
+      if (b >= 0)
+      {
+        if (overlap[static_cast<std::size_t>(b)]++ == 0)
+        {
+          met.push_back(static_cast<std::size_t>(b));
+        }
+      }
+    }
+    std::sort(met.begin(), met.end());
+    const auto & ra = regionsA.Regions[a];
+    for (const std::size_t b : met)
+    {
+      const auto & rb = regionsB.Regions[b];
+      const bool   alike = !(ra.StructureLabel && rb.StructureLabel && ra.StructureLabel != rb.StructureLabel);
+      if (alike && static_cast<double>(overlap[b]) >=
+                     minimumOverlap * static_cast<double>(std::min(ra.Pixels.size(), rb.Pixels.size())))
+      {
+        m_Keys.push_back(Key(a, b, nb)); // in increasing order (a, then b)
+      }
+      overlap[b] = 0;
+    }
+  }
+  m_NB = nb;
+}
+
+void
+AssignDiscRegions(std::vector<CorrespondingDisc> & discs,
+                  const SectionRegions &           regions,
+                  const std::array<double, 2> &    spacing)
+{
+  for (auto & d : discs)
+  {
+    d.Region = regions.Nearest(d.Disc.Centre[0], d.Disc.Centre[1], spacing);
+  }
+}
+
+void
+SetAlignmentPriors(std::vector<CorrespondingDisc> & discs, const std::vector<RegionMatch> & matches, bool towardsB)
+{
+  for (auto & d : discs)
+  {
+    d.Prior = { 0.0, 0.0, 0.0 };
+    for (const auto & m : matches)
+    {
+      if ((towardsB ? m.RegionA : m.RegionB) == d.Region && d.Region >= 0)
+      {
+        d.Prior = towardsB ? m.Translation : section_math::Scale(m.Translation, -1.0);
+      }
+    }
+  }
+}
+
+namespace
+{
+/** The matching of MatchRegions, its tests as methods over the state they share: B's regions
+ * in A's pixel coordinates (centroids, and pixel sets as offsets from the centroid, made for
+ * the regions the tests reach). */
+class RegionMatcher
+{
+public:
+  RegionMatcher(const CrossSection &              sectionA,
+                const SectionRegions &            regionsA,
+                const CrossSection &              sectionB,
+                const SectionRegions &            regionsB,
+                const RegionAlignmentParameters & parameters)
+    : m_SectionA(sectionA)
+    , m_RegionsA(regionsA)
+    , m_SectionB(sectionB)
+    , m_RegionsB(regionsB)
+    , m_Parameters(parameters)
+    , m_PoseA(sectionA.GetPose())
+    , m_Geometry(sectionA.GetPose(), sectionB.GetPose())
+    , m_CentroidB(regionsB.Regions.size())
+    , m_PixelSetsB(regionsB.Regions.size())
+    , m_MadeB(regionsB.Regions.size(), 0)
+    , m_Pixel(std::max(m_PoseA.Spacing[0], m_PoseA.Spacing[1]))
+  {
+    for (std::size_t b = 0; b < m_CentroidB.size(); ++b)
+    {
+      const auto & r = regionsB.Regions[b];
+      m_Geometry.BToA(r.Centroid[0], r.Centroid[1], m_CentroidB[b][0], m_CentroidB[b][1]);
+    }
+  }
+
+  /** Each region of A with its unambiguous, reciprocal, alike partner in B that it does not
+   * already overlap much, where a translation aligns their distance maps clearly better. */
+  std::vector<RegionMatch>
+  Match()
+  {
+    std::vector<RegionMatch> matches;
+    for (std::size_t a = 0; a < m_RegionsA.Regions.size(); ++a)
+    {
+      const int b = this->Partner(a, true);
+      if (b < 0 || this->Partner(static_cast<std::size_t>(b), false) != static_cast<int>(a) ||
+          this->OverlapAsTheyLie(a, static_cast<std::size_t>(b)) >= m_Parameters.MaximumOverlapForPrior)
+      {
+        continue;
+      }
+      RegionMatch m;
+      if (this->Align(a, static_cast<std::size_t>(b), m))
+      {
+        matches.push_back(m);
+      }
+    }
+    return matches;
+  }
+
+private:
+  /** A pixel of a region: its distance, and its projection onto the other section. */
+  struct PixelSample
+  {
+    double Value, I, J;
+  };
+
+  const PixelSet &
+  PixelsB(std::size_t b)
+  {
+    if (!m_MadeB[b])
+    {
+      const auto &                     r = m_RegionsB.Regions[b];
+      std::vector<std::array<long, 2>> offsets;
+      offsets.reserve(r.Pixels.size());
+      for (const auto & p : r.Pixels)
+      {
+        double ai, aj;
+        m_Geometry.BToA(static_cast<double>(p[0]), static_cast<double>(p[1]), ai, aj);
+        offsets.push_back({ std::lround(ai - m_CentroidB[b][0]), std::lround(aj - m_CentroidB[b][1]) });
+      }
+      m_PixelSetsB[b] = PixelSet(offsets);
+      m_MadeB[b] = 1;
+    }
+    return m_PixelSetsB[b];
+  }
+
+  /** The distance of the centroids of region a of A and region b of B (mm, in A's plane). */
+  double
+  Distance(std::size_t a, std::size_t b) const
+  {
+    const double dx = (m_CentroidB[b][0] - m_RegionsA.Regions[a].Centroid[0]) * m_PoseA.Spacing[0];
+    const double dy = (m_CentroidB[b][1] - m_RegionsA.Regions[a].Centroid[1]) * m_PoseA.Spacing[1];
+    return std::sqrt(dx * dx + dy * dy);
+  }
+
+  /** The overlap of a region of A with a region of B as they lie (B projected onto A), as a
+   * fraction of the larger. */
+  double
+  OverlapAsTheyLie(std::size_t a, std::size_t b)
+  {
+    const auto &     ra = m_RegionsA.Regions[a];
+    const PixelSet & setB = this->PixelsB(b);
+    std::size_t      overlap = 0;
+    const long       ox = std::lround(m_CentroidB[b][0]), oy = std::lround(m_CentroidB[b][1]);
+    const double     fx = m_CentroidB[b][0] - static_cast<double>(ox), fy = m_CentroidB[b][1] - static_cast<double>(oy);
+    for (const auto & p : ra.Pixels)
+    {
+      const std::array<long, 2> key{ std::lround(static_cast<double>(p[0]) - static_cast<double>(ox) - fx),
+                                     std::lround(static_cast<double>(p[1]) - static_cast<double>(oy) - fy) };
+      overlap += setB.Contains(key);
+    }
+    return static_cast<double>(overlap) / static_cast<double>(std::max(ra.Pixels.size(), setB.Size()));
+  }
+
+  /** Same structure, compatible areas, and the smaller mostly inside the larger once their
+   * centroids coincide. */
+  bool
+  Alike(std::size_t a, std::size_t b)
+  {
+    const auto & ra = m_RegionsA.Regions[a];
+    const auto & rb = m_RegionsB.Regions[b];
+    if (ra.StructureLabel && rb.StructureLabel && ra.StructureLabel != rb.StructureLabel)
+    {
+      return false;
+    }
+    const double     areaA = static_cast<double>(ra.Pixels.size());
+    const PixelSet & setB = this->PixelsB(b);
+    const double     areaB = static_cast<double>(setB.Size());
+    if (areaA > m_Parameters.MaximumAreaRatio * areaB || areaB > m_Parameters.MaximumAreaRatio * areaA)
+    {
+      return false;
+    }
+    std::size_t overlap = 0;
+    for (const auto & p : ra.Pixels)
+    {
+      const std::array<long, 2> key{ std::lround(static_cast<double>(p[0]) - ra.Centroid[0]),
+                                     std::lround(static_cast<double>(p[1]) - ra.Centroid[1]) };
+      overlap += setB.Contains(key);
+    }
+    return static_cast<double>(overlap) >= m_Parameters.MinimumAlignedOverlap * std::min(areaA, areaB);
+  }
+
+  /** The unambiguous nearest alike partner of a region of A (fromA) or of B, or -1. */
+  int
+  Partner(std::size_t self, bool fromA)
+  {
+    const std::size_t n = fromA ? m_RegionsB.Regions.size() : m_RegionsA.Regions.size();
+    int               best = -1;
+    double            d1 = std::numeric_limits<double>::max(), d2 = std::numeric_limits<double>::max();
+    for (std::size_t o = 0; o < n; ++o)
+    {
+      const double d = fromA ? this->Distance(self, o) : this->Distance(o, self);
+      if (d < d1)
+      {
+        d2 = d1;
+        d1 = d;
+        best = static_cast<int>(o);
+      }
+      else if (d < d2)
+      {
+        d2 = d;
+      }
+    }
+    if (best < 0 || d2 < m_Parameters.AmbiguityRatio * d1 + m_Pixel)
+    {
+      return -1;
+    }
+    const bool ok =
+      fromA ? this->Alike(self, static_cast<std::size_t>(best)) : this->Alike(static_cast<std::size_t>(best), self);
+    return ok ? best : -1;
+  }
+
+  /** The translation (pixels of A, from the centroids') that best aligns the distance maps
+   * of the pair; false unless it aligns them clearly better than no translation. */
+  bool
+  Align(std::size_t a, std::size_t b, RegionMatch & match) const
+  {
+    // Disagreement of the two distance maps over both regions with B moved by (ti, tj) pixels
+    // of A: |D_A(p) - D_B(p + t)| on A's pixels, |D_B(q) - D_A(q - t)| on B's. What does not
+    // depend on t is computed once: each pixel's own distance, and its projection (affine, so
+    // p + t projects to the projection of p plus the projection's steps times t).
+    const auto &             ra = m_RegionsA.Regions[a];
+    const auto &             rb = m_RegionsB.Regions[b];
+    std::vector<PixelSample> onA(ra.Pixels.size()), onB(rb.Pixels.size());
+    for (std::size_t k = 0; k < ra.Pixels.size(); ++k)
+    {
+      const double i = static_cast<double>(ra.Pixels[k][0]), j = static_cast<double>(ra.Pixels[k][1]);
+      m_Geometry.AToB(i, j, onA[k].I, onA[k].J);
+      onA[k].Value = m_SectionA.Sample(i, j);
+    }
+    for (std::size_t k = 0; k < rb.Pixels.size(); ++k)
+    {
+      const double i = static_cast<double>(rb.Pixels[k][0]), j = static_cast<double>(rb.Pixels[k][1]);
+      m_Geometry.BToA(i, j, onB[k].I, onB[k].J);
+      onB[k].Value = m_SectionB.Sample(i, j);
+    }
+    const auto   projection = m_Geometry.AToBSteps();
+    auto         cost = [&](double ti, double tj) { return this->Cost(onA, onB, projection, ti, tj); };
+    const double ti0 = m_CentroidB[b][0] - ra.Centroid[0];
+    const double tj0 = m_CentroidB[b][1] - ra.Centroid[1];
+    double       ti, tj;
+    const double best = SearchTranslation(cost, ti0, tj0, ti, tj);
+    if (!(best < m_Parameters.MinimumImprovement * cost(0.0, 0.0)))
+    {
+      return false;
+    }
+    match.RegionA = static_cast<int>(a);
+    match.RegionB = static_cast<int>(b);
+    match.Translation = SectionPairGeometry::ToPhysicalVector(m_PoseA, ti, tj);
+    return true;
+  }
+
+  /** The mean disagreement on A's pixels plus that on B's, B moved by (ti, tj) pixels of A. */
+  template <typename TSteps>
+  double
+  Cost(const std::vector<PixelSample> & onA,
+       const std::vector<PixelSample> & onB,
+       const TSteps &                   projection,
+       double                           ti,
+       double                           tj) const
+  {
+    const auto & stepI = projection.StepI;
+    const auto & stepJ = projection.StepJ;
+    const double bi = ti * stepI[0] + tj * stepJ[0], bj = ti * stepI[1] + tj * stepJ[1];
+    double       sum = 0.0;
+    for (const auto & s : onA)
+    {
+      sum += std::abs(s.Value - m_SectionB.Sample(s.I + bi, s.J + bj)) / static_cast<double>(onA.size());
+    }
+    for (const auto & s : onB)
+    {
+      sum += std::abs(s.Value - m_SectionA.Sample(s.I - ti, s.J - tj)) / static_cast<double>(onB.size());
+    }
+    return sum;
+  }
+
+  /** Local search from (ti0, tj0) on a quarter-pixel lattice, by steps of 1, 1/2 and 1/4
+   * pixel, each lattice point's cost computed once: the best translation and its cost. */
+  template <typename TCost>
+  static double
+  SearchTranslation(TCost && cost, double ti0, double tj0, double & ti, double & tj)
+  {
+    std::map<std::pair<long, long>, double> costs;
+    auto                                    costAt = [&](long qi, long qj) {
+      const auto it = costs.find({ qi, qj });
+      if (it != costs.end())
+      {
+        return it->second;
+      }
+      const double c = cost(ti0 + 0.25 * static_cast<double>(qi), tj0 + 0.25 * static_cast<double>(qj));
+      costs.emplace(std::make_pair(qi, qj), c);
+      return c;
+    };
+    long   qi = 0, qj = 0;
+    double best = costAt(0, 0);
+    for (long step = 4; step >= 1; step /= 2)
+    {
+      for (bool moved = true; moved;)
+      {
+        moved = false;
+        for (const auto & d : { std::array<long, 2>{ 1, 0 },
+                                std::array<long, 2>{ -1, 0 },
+                                std::array<long, 2>{ 0, 1 },
+                                std::array<long, 2>{ 0, -1 } })
+        {
+          const double c = costAt(qi + step * d[0], qj + step * d[1]);
+          if (c < best - 1e-9)
+          {
+            best = c;
+            qi += step * d[0];
+            qj += step * d[1];
+            moved = true;
+          }
+        }
+      }
+    }
+    ti = ti0 + 0.25 * static_cast<double>(qi);
+    tj = tj0 + 0.25 * static_cast<double>(qj);
+    return best;
+  }
+
+  const CrossSection &               m_SectionA;
+  const SectionRegions &             m_RegionsA;
+  const CrossSection &               m_SectionB;
+  const SectionRegions &             m_RegionsB;
+  const RegionAlignmentParameters &  m_Parameters;
+  const SectionPose &                m_PoseA;
+  const SectionPairGeometry          m_Geometry;
+  std::vector<std::array<double, 2>> m_CentroidB;
+  std::vector<PixelSet>              m_PixelSetsB;
+  std::vector<char>                  m_MadeB;
+  const double                       m_Pixel;
+};
+} // namespace
+
+std::vector<RegionMatch>
+MatchRegions(const CrossSection &              sectionA,
+             const SectionRegions &            regionsA,
+             const CrossSection &              sectionB,
+             const SectionRegions &            regionsB,
+             const RegionAlignmentParameters & parameters)
+{
+  if (regionsA.Regions.empty() || regionsB.Regions.empty())
+  {
+    return {};
+  }
+  return RegionMatcher(sectionA, regionsA, sectionB, regionsB, parameters).Match();
+}
+
+} // namespace itk
