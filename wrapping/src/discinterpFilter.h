@@ -60,20 +60,20 @@ RunFilter(const typename itk::Image<TPixel, 3>::Pointer & image,
           const SectionInput<TPixel> *                    sectionInput = nullptr)
 {
   using ImageType = itk::Image<TPixel, 3>;
-  using Filter = itk::DiscGuidedInterpolationImageFilter<ImageType>;
-  auto filter = Filter::New();
-  dgi::ConfigureFilter(filter.GetPointer(), options, labels, image.GetPointer(), sectionInput);
-  auto observer = itk::CStyleCommand::New();
+  dgi::InterpolationPipeline<ImageType> pipeline(options, labels, image.GetPointer(), sectionInput);
+  const auto &                          filter = pipeline.Dense;
+  auto                                  observer = itk::CStyleCommand::New();
   observer->SetCallback(&OnProgress);
   observer->SetClientData(&state);
-  filter->AddObserver(itk::ProgressEvent(), observer);
+  state.RunProgress = [&pipeline](const itk::ProcessObject * process) { return pipeline.Progress(process); };
+  pipeline.AddObserver(itk::ProgressEvent(), observer);
   try
   {
-    filter->Update();
+    pipeline.Update();
   }
   catch (const itk::MemoryAllocationError &)
   {
-    throw py::value_error(dgi::MemoryLimitMessage(filter.GetPointer(), options, "copies", "memory_limit_mb"));
+    throw py::value_error(dgi::MemoryLimitMessage(pipeline, options, "copies", "memory_limit_mb"));
   }
   catch (const itk::ProcessAborted &)
   {
@@ -102,7 +102,7 @@ RunFilter(const typename itk::Image<TPixel, 3>::Pointer & image,
   if (options.Surfaces)
   {
     const auto &                  used = filter->GetUsedLabels();
-    const auto &                  surfaces = filter->GetSurfaces();
+    const auto &                  surfaces = pipeline.GetSurfaces();
     const auto &                  spacing = result.Image->GetSpacing();
     const double                  voxel = spacing[0] * spacing[1] * spacing[2];
     std::map<TPixel, std::size_t> counts;

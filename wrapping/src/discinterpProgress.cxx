@@ -19,7 +19,7 @@ OnProgress(itk::Object * caller, const itk::EventObject &, void * data)
     process->AbortGenerateDataOn();
     return;
   }
-  const float            p = process->GetProgress();
+  const float            p = state->RunProgress ? state->RunProgress(process) : process->GetProgress();
   py::gil_scoped_acquire gil;
   if (PyErr_CheckSignals() != 0)
   {

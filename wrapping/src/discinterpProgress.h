@@ -9,9 +9,12 @@
 #include "itkEventObject.h"
 #include "itkObject.h"
 
+#include "itkProcessObject.h"
+
 #include <pybind11/pybind11.h>
 
 #include <memory>
+#include <functional>
 #include <mutex>
 #include <stdexcept>
 
@@ -35,6 +38,9 @@ struct ProgressState
   float                                  Last = -1.0f;
   bool                                   Cancelled = false;
   std::unique_ptr<py::error_already_set> Pending; // raised by the callback, or KeyboardInterrupt
+  /** The progress of the whole run at a progress event of one of its filters (empty: that
+   * filter's own progress). */
+  std::function<float(const itk::ProcessObject *)> RunProgress;
 };
 
 /** The filter's progress observer (itk::CStyleCommand, client data a ProgressState): aborts the
