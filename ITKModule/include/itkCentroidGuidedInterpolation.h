@@ -22,12 +22,11 @@ namespace itk
  * Contours (8-connected regions) of the two sections are put in correspondence by overlap
  * (every overlapping pair corresponds, so a branching contour pairs with each branch); a
  * contour that overlaps none pairs with the nearest such contour of the other section when
- * that choice is reciprocal. The paper set correspondences by hand; ours is automatic (our
- * choice, documented). Each pair is interpolated on its own: the two contours' centroids are
- * aligned and their bounding boxes scaled to a common size (independently along each in-plane
- * axis), the contours' own signed distances are interpolated in that moving frame, and the
- * results of all pairs are OR-ed (the maximum of their distances). A contour without a partner
- * is interpolated against an empty section. */
+ * that choice is reciprocal. The paper set correspondences by hand; here they are automatic, so
+ * that the baseline runs on any map without a user. Each pair is interpolated on its own: the two contours' centroids
+ * are aligned and their bounding boxes scaled to a common size (independently along each in-plane axis), the contours'
+ * own signed distances are interpolated in that moving frame, and the results of all pairs are OR-ed (the maximum of
+ * their distances). A contour without a partner is interpolated against an empty section. */
 class CentroidGuidedPair
 {
 public:

@@ -169,9 +169,9 @@ ExtractSliceMask(const TImage * image, unsigned int axis, IndexValueType slice, 
  * \brief A planar cross-section: its pose and its signed distance field (mm, positive inside).
  *
  * The distance field covers a box of the section grid (the whole grid, or a crop that holds
- * every object pixel plus a margin). Outside the box the far-point rule applies (our choice,
- * the paper defers it): the value at the nearest point of the box minus the in-plane distance
- * to that point. An empty section is far outside everywhere (-FarValue).
+ * every object pixel plus a margin). Outside the box the far-point rule applies (the paper
+ * defers this to an earlier paper; the rule keeps the field monotone away from the object): the value at the nearest
+ * point of the box minus the in-plane distance to that point. An empty section is far outside everywhere (-FarValue).
  * \ingroup DiscGuidedInterpolation
  */
 class CrossSection

@@ -141,7 +141,7 @@ struct CorrespondingDisc
   double             WeightSum{ 0.0 };
   bool               Corresponds{ false }; // has a correspondence (or, with alignment, a prior)
   /** The label at the disc's centre for internal discs of a multi-label map (0: unknown, or an
-   * external disc). Internal discs of two different labels do not correspond (our choice: two
+   * external disc). Internal discs of two different labels do not correspond (two
    * structures that touch, or follow each other along the stack like vertebrae, are not one
    * object moving). */
   unsigned int Label{ 0 };
@@ -163,7 +163,7 @@ FieldForKind(const CrossSection & section, bool internal, double i, double j)
  * discs only and external with external. All lengths are measured in plane A, B's discs
  * projected onto it along the average normal.
  *
- * With alignment priors (our extension, `priorA` per disc of A towards B, `priorB` per disc of B
+ * With alignment priors (an extension of the paper, `priorA` per disc of A towards B, `priorB` per disc of B
  * towards A; empty for the paper's method) the coverage errors of a pair are measured after
  * moving B by the pair's mean prior s: l = (b - s) - a, d_b = D_A(b - s), d_a = D_B(a + s); the
  * vector of equation 1 stays the true l_ab = b - a. Far but aligned regions then correspond,
@@ -474,7 +474,7 @@ CombinePointCorrespondence(double             wInt,
  * for C_ext (the transcription swaps these two coefficients; the prose says the external weight
  * rises towards an external disc). l_int, l_ext: the weighted mean chamfer lengths from p to
  * the discs' centres (equation 5). On the contour both weigh 1/2. Where only external discs
- * correspond, C_int is taken as zero (our choice). */
+ * correspond, C_int is taken as zero. */
 inline section_math::Vec3
 PointCorrespondence(const std::vector<CorrespondingDisc> & discs,
                     const ChamferMetric<2> &               metric,
@@ -641,7 +641,7 @@ public:
   }
 
 private:
-  /** The loop runs in single precision (our choice): the division in it costs half as much
+  /** The loop runs in single precision: the division in it costs half as much
    * as in double, the pair's loop twice as fast, and the fields are stored as float anyway. Sums
    * over a few hundred discs differ from the double ones by about 1e-6 of the vectors. */
   using Real = float;
@@ -853,7 +853,7 @@ private:
   std::vector<section_math::Vec3>        m_OrderedOut;
 };
 
-/** Local centroid of a section's internal discs at pixel p (our reading of the earlier
+/** Local centroid of a section's internal discs at pixel p (reading the earlier
  * disc-guided method, paper figure 4a): the mean of the disc centres (physical) with the
  * weights of equations 6-7. False where the section has no internal disc. */
 inline bool
@@ -941,7 +941,7 @@ struct BandBound
       return false;
     }
     // The maximum is at most max(a, b) + Slack / 4 (t (1 - t) <= 1/4): well below zero, the
-    // exact test, which divides, is not needed (ours, for speed; the margin is far above the
+    // exact test, which divides, is not needed (for speed; the margin is far above the
     // rounding of the exact test, so both answer alike).
     if (std::max(a, b) + 0.25 * Slack < 1e-9 * (a + b - Slack))
     {
@@ -1097,7 +1097,7 @@ FindBand(const SectionPose &        self,
   return CorrespondenceField(lo, { hi[0] - lo[0], hi[1] - lo[1] }, zero);
 }
 
-/** The band pixels of FindBand, kept per thread from one field to the next (ours, for speed):
+/** The band pixels of FindBand, kept per thread from one field to the next (for speed):
  * made afresh for each of a run's fields they kept landing on new pages, and a first run in a
  * fresh process pays a page fault for each new page (some microseconds on a virtual
  * machine). */
@@ -1131,7 +1131,7 @@ FillBand(const SectionPose &        self,
 }
 
 /** The point correspondence of `self` (equations 4-7 from its discs) on its band, in runs of
- * 256 band pixels (ours, for speed: long enough for the vectorised loop, which on a
+ * 256 band pixels (for speed: long enough for the vectorised loop, which on a
  * small section's short rows spent much of its time in its scalar remainder, and short enough for
  * its sums to stay in the first-level cache). */
 inline CorrespondenceField

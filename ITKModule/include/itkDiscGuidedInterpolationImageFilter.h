@@ -35,8 +35,8 @@ struct LabelOccupancy;
  *
  * - Slice axis: SliceAxis = -1 (default) detects the axis along which the annotated slices are
  *   separated (the axis whose annotated slices fill the smallest fraction of their span).
- * - Annotated slices: by default, the slices holding a voxel of a label (our choice, as the
- *   notes say); or an explicit list for all labels (SetAnnotatedSlices) or per label
+ * - Annotated slices: by default, the slices holding a voxel of a label (what a user drew);
+ *   or an explicit list for all labels (SetAnnotatedSlices) or per label
  *   (SetLabelAnnotatedSlices). A listed slice may be empty, which caps the object there.
  *   Adjacent annotated slices are fine.
  * - Labels: by default every non-zero label present; SetLabels restricts to some. Voxels of
@@ -51,9 +51,9 @@ struct LabelOccupancy;
  *   have no labelled voxel on the neighbouring slices along that axis (at least two such slices
  *   on at least two axes). Each axis's slices are interpolated as their own sequence; at each
  *   voxel the sequences' distances are averaged with weights inversely proportional to the
- *   square of the distance to each one's nearer section (EvaluateSequences; our rule: the notes suggest the
- *   maximum, which measured worse, as the union of the reconstructions), and the annotated
- *   slices keep their voxels.
+ *   square of the distance to each one's nearer section (EvaluateSequences: an orientation counts
+ *   the more, the nearer its sections; the maximum, the union of the reconstructions, lets a
+ *   far orientation overgrow a near one), and the annotated slices keep their voxels.
  *
  * Oriented cross-sections (freehand 3-D ultrasound, oblique annotations): instead of a label
  * map, give single-slice images (size 1 along one axis, any direction cosines) in sweep order
@@ -62,10 +62,10 @@ struct LabelOccupancy;
  * LPS). They take the same code path as the slices of a label map (SectionInterpolator): the
  * neighbour pair of each point from the signed plane distances, weights from the two distances
  * along the average normal, the correspondence-guided direction with its slope across the planes
- * bounded (MaximumDirectionAngle). Normals are made consistent along the sweep (our choice:
- * each section's normal is flipped to agree with the previous one, and all of them so that the
- * sweep advances along them); sections that are all parallel are sorted by position. Parallel
- * sections give bit for bit the labels of the same slices in a label map.
+ * bounded (MaximumDirectionAngle). Normals are made consistent along the sweep (so that
+ * neighbouring sections face the same way: each section's normal is flipped to agree with the previous one, and all of
+ * them so that the sweep advances along them); sections that are all parallel are sorted by position. Parallel sections
+ * give bit for bit the labels of the same slices in a label map.
  *
  * The output has the input's (or the reference's) geometry and the input's pixel type. Errors
  * (an empty map, a single annotated slice, a label absent from the map, invalid geometry,
@@ -162,7 +162,7 @@ public:
   itkGetEnumMacro(ChamferMask, ChamferMaskEnum);
 
   /** Margin in pixels around a label's bounding box within which its section distances are
-   * computed where several labels are interpolated (our choice; beyond it the far-point rule
+   * computed where several labels are interpolated (beyond it the far-point rule
    * approximates them). The union's distances always cover the whole slice. Default 16. */
   itkSetMacro(SectionMargin, unsigned int);
   itkGetConstMacro(SectionMargin, unsigned int);
@@ -316,7 +316,7 @@ public:
 
   /** Disc-guided methods: a point inside both neighbouring sections (along the plain
    * interpolation direction) stays inside, whatever the correspondence, where its two regions
-   * are one body: the same structure, overlapping by half the smaller (ours; a moving convex
+   * are one body: the same structure, overlapping by half the smaller (a moving convex
    * body keeps that intersection). Default on. */
   itkSetMacro(KeepIntersection, bool);
   itkGetConstMacro(KeepIntersection, bool);

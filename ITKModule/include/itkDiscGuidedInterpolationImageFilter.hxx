@@ -189,7 +189,7 @@ SectionThinAxis(const TImage * image, unsigned int k)
 
 /** Annotated slices along each axis of a map annotated on slices of more than one orientation:
  * along axis a, the slices holding at least `minimumVoxels` voxels of the labels most of which
- * have no labelled voxel on the neighbouring slices along a (our rule). */
+ * have no labelled voxel on the neighbouring slices along a. */
 template <typename TImage>
 std::array<std::vector<IndexValueType>, 3>
 DetectSlicesPerAxis(const TImage *                                  image,
@@ -339,7 +339,7 @@ DetectSliceAxis(const TImage *                                  image,
                 const LabelOccupancy<TImage> &                  occupancy,
                 const std::vector<typename TImage::PixelType> & labels)
 {
-  // Our choice: the axis whose occupied slices fill the smallest fraction of their span
+  // The axis whose occupied slices fill the smallest fraction of their span
   // (annotations leave empty slices between them); ties go to the coarser spacing, then to
   // the higher axis (axial for the usual image orientation).
   const auto & spacing = image->GetSpacing();

@@ -22,7 +22,7 @@ public:
    * DiscGuided1999: local centroids of internal maximal discs (paper figure 4a).
    * DiscGuided: disc correspondence with internal and external maximal discs (the paper's
    * new method). DiscGuidedAligned: DiscGuided whose disc correspondences are measured after a
-   * region-level alignment of the two sections (our extension, itkRegionAlignment.h). */
+   * region-level alignment of the two sections (an extension of the paper, itkRegionAlignment.h). */
   enum class Method : uint8_t
   {
     ShapeBased = 0,

@@ -88,7 +88,7 @@ DiscGuidedInterpolationSurfaceFilter<TLabelImage>::GenerateData()
     this->CheckLatticeMemory(frame, labelLattice, l);
     const BCCLattice & lattice = labelLattice.Lattice;
     LargeArray<float>  values(lattice.NumberOfCorners() + lattice.NumberOfCentres()); // every point written below
-    // Ours (speed; SparseSurfaceSampling): the surface of a label lies where its dense label
+    // For speed (SparseSurfaceSampling): the surface of a label lies where its dense label
     // map has a boundary. The output grid is cut into blocks of `block` voxels; blocks holding
     // or touching a boundary of the label, and their neighbours, are "evaluated"; a lattice
     // point in any other block takes the block's side (inside or outside) without evaluating

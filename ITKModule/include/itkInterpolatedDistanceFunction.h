@@ -226,7 +226,7 @@ public:
 
   /** Rounds to a multiple of 2^-24, so that the rounding noise of the physical-space round
    * trip (about 1e-13) cannot decide a tie: a voxel grid that is only rotated or shifted
-   * gives the same labels (our choice). */
+   * gives the same labels. */
   static double
   Quantize(double v)
   {
@@ -273,7 +273,7 @@ InterpolateAlongRay(const SectionSequence::Ray & ray, const CrossSection & a, co
  * The moved direction (b - a + c) must not run nearly parallel to the planes (notes,
  * "Non-parallel sections"): where the part of c across the plain direction exceeds
  * `maximumSlope` times the gap between the planes along the ray (for a fan, the gap shrinks
- * towards its axis), c is shortened to that slope (our choice: shortened rather than dropped,
+ * towards its axis), c is shortened to that slope (shortened rather than dropped,
  * so the result stays continuous). */
 inline section_math::Vec3
 MovingVector(const SectionSequence::Ray & ray,
@@ -326,14 +326,12 @@ struct InterpolationGuidance
   const std::vector<CentroidGuidedPair> * Centroid{ nullptr };
   /** Largest slope of the correspondence across the plain ray (MovingVector). */
   double MaximumSlope{ std::numeric_limits<double>::infinity() };
-  /** With a correspondence: a point inside both sections along the plain ray is inside (ours).
+  /** With a correspondence: a point inside both sections along the plain ray is inside.
    * A convex body that moves keeps the intersection of any two of its positions in every
    * position between them; the correspondence, which moves each plane's samples apart by t c
-   * and (1 - t) c, could push such a point out where the sections change shape, which plain
-   * shape-based interpolation never does (measured on the vertebrae at k=2, where a vertebra
-   * shrinks by half between two sections: 1085 voxels of one slice inside both sections and the
-   * truth came out background; test/data/vb-seg_crop_z61-63.nii.gz). The interpolated distance
-   * is max(moved, min(d_A, d_B)).
+   * and (1 - t) c, could push such a point out where the sections change shape (a vertebra that
+   * shrinks by half between two sections; test/data/vb-seg_crop_z61-63.nii.gz), which plain
+   * shape-based interpolation never does. The interpolated distance is max(moved, min(d_A, d_B)).
    * Only where the point's regions on A and B are one body (Bodies): two bodies side by side
    * whose sections move towards each other overlap across the gap, and filling that lens would
    * join them. Needs Regions and Bodies. */
@@ -351,19 +349,17 @@ struct InterpolationGuidance
  * than one label, each label's sections on the same poses. Inside the union (interpolated
  * union distance >= 0) a point takes the label with the largest interpolated distance (the
  * first on ties); elsewhere background. Labels that touch or tile a region therefore leave no
- * gaps and no overlaps (the notes' lesson 2: interpolate the union, then assign labels inside
- * it), and a label missing from one section fades out towards the middle of the gap. The labels
+ * gaps and no overlaps (the union is interpolated first, and labels are assigned inside it),
+ * and a label missing from one section fades out towards the middle of the gap. The labels
  * follow the union's correspondence (the same moved ray); with the centroid-guided method,
  * whose pairs move contours separately, they are assigned along the plain ray.
  *
- * A point exactly on the zero level is inside (our choice). With the zero level half a pixel
- * from the pixels on either side, such ties are frequent where t is a binary fraction: a
- * boundary that moves by one pixel between two sections passes through the middle voxels of an
- * even gap. Counted outside, they shrank every method; counted inside, the thin tilted tube at
- * every 4th slice went from Dice 0.958 to 0.970 (default method), 0.969 to 0.982 (centroid) and
- * 0.778 to 0.806 (shape), and shape-based cut the thin skull of headsq at k=4 into 7 pieces
- * instead of 29. A section's own pixels are reproduced either way (their distances are at
- * least half a pixel from 0).
+ * A point exactly on the zero level is inside. With the zero level half a pixel from the
+ * pixels on either side, such ties are frequent where t is a binary fraction: a boundary that
+ * moves by one pixel between two sections passes through the middle voxels of an even gap, and
+ * counting those outside shrinks every method and breaks thin structures into pieces
+ * (doc/methods.md, "Distance conventions"). A section's own pixels are reproduced either way
+ * (their distances are at least half a pixel from 0).
  * \ingroup DiscGuidedInterpolation
  */
 template <typename TLabel>
@@ -573,7 +569,7 @@ public:
 
 private:
   /** True where the ray's point is outside whatever the correspondence moves its samples to, so
-   * that the label (background) needs no moved samples (ours, for speed; the same labels). The
+   * that the label (background) needs no moved samples (for speed; the same labels). The
    * samples move by at most t |c| on A and (1 - t) |c| on B, and a section's distance changes by
    * at most its Lipschitz bound L per mm, so the moved value is at most the plain one plus
    * t (1 - t) |c| (L_A + L_B). Tried first with the pair's reach for |c| (no field read), then,

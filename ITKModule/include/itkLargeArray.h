@@ -42,7 +42,7 @@ AdviseHugePages(void * data, std::size_t bytes)
  * \brief A fixed-size, uninitialised array for large transient buffers (the surface lattice's
  * values, the mesh regulariser's tables), of trivially copyable elements.
  *
- * Ours (speed): first touching a page of fresh memory costs a page fault, and on virtual
+ * For speed: first touching a page of fresh memory costs a page fault, and on virtual
  * machines a fault can cost over 10 microseconds: a 60 MB lattice then takes 0.2 s before a
  * value is written. Buffers of 2 MB and more are therefore aligned to 2 MB and offered to the
  * kernel's transparent huge pages (madvise; where the system enables them), which fault

@@ -131,11 +131,10 @@ struct MarchingTetrahedraParameters
    * (degrees) or flatten it: no fold-over, no self-intersection made locally. */
   double MaximumNormalChangeDegrees{ 80.0 };
   /** Place each edge crossing by one step of regula falsi on the function itself, where the
-   * caller gives it (ours): the linear crossing of the two lattice values lies inside the zero
+   * caller gives it: the linear crossing of the two lattice values lies inside the zero
    * level wherever the distance is concave across it, as on any convex part, so the plain
-   * crossings shrink a surface (measured on MRIcrop at every 4th slice: all labels' meshes 2.9%
-   * below their voxels with linear crossings, 2.3% with the step). The step keeps the crossing
-   * on its edge, so the mesh's topology is unchanged. */
+   * crossings shrink a surface (doc/methods.md, "Surfaces"). The step keeps the crossing on its
+   * edge, so the mesh's topology is unchanged. */
   bool RefineCrossings{ true };
 };
 

@@ -25,12 +25,13 @@ struct MaximalDisc
   bool   Internal{ true };
 };
 
-/** Parameters of the disc selection rule (our choice; the paper uses "a sub-set of the peaks
- * and ridges" of the distance transform and defers the rule to an unavailable paper). */
+/** Parameters of the disc selection rule. The paper uses "a sub-set of the peaks and ridges"
+ * of the distance transform and defers the rule to another paper; this rule keeps large,
+ * well-spread discs and drops those that pixelation and far gaps create (doc/methods.md). */
 struct MaximalDiscParameters
 {
   /** Candidates with a radius below this many pixels (of the finer spacing) are dropped: the
-   * half-pixel discs of a pixelated boundary dilute the correspondence (notes, lesson 7). */
+   * half-pixel discs of a pixelated boundary dilute the correspondence. */
   double MinimumRadiusPixels{ 1.0 };
   /** A candidate is kept only if its centre lies outside CoverageFactor x radius of every disc
    * kept so far (candidates taken in decreasing radius). */
@@ -46,14 +47,9 @@ struct MaximalDiscParameters
    * dropped: a wide gap between far-apart objects says nothing about how they correspond, and
    * its huge discs, which move a lot between sections, would drag the contours' correspondence
    * (equation 4 gives external discs half the weight on the contour). Gaps, holes and
-   * concavities of the objects' own scale are kept. 0 keeps all.
-   * 1.5 (ours, measured; it was 2): on the vertebrae at every 2nd slice, the bay between the
-   * two processes where a vertebral arch begins (sections z=187 and 189 of label 2) held an
-   * external disc 1.5 to 2 times the section's largest internal one; its correspondence
-   * dragged the field of the whole arch, and the slice between lost the arch's middle. Over
-   * the benchmark's 236 rows of the default method (the maps and the 160^3 and 256^3
-   * phantoms, k = 2..8), 1.5 changed 70 by at most 0.003 of Dice, 47 up and 22 down, and no
-   * phantom's component count. */
+   * concavities of the objects' own scale are kept. 0 keeps all. The default 1.5 drops the
+   * disc of a bay between two processes of a bone, which is about that much larger than the
+   * bone's own discs and would drag the whole bone (doc/methods.md, "Maximal discs"). */
   double MaximumExternalRadiusRatio{ 1.5 };
 };
 
@@ -63,7 +59,7 @@ struct MaximalDiscParameters
  * such that DT(q) >= DT(p) + w(p, q) (the disc at q would contain the disc at p), with the ridge
  * tolerance of MaximalDiscParameters. Internal discs come from the positive part, external
  * discs from the negated negative part. External discs are gathered within the bounding box of
- * the section's object (our reading of "limited by the size of the distance transformed
+ * the section's object (reading "limited by the size of the distance transformed
  * area": gaps, holes and concavities lie inside it). Pixels outside the section's box take the
  * far-point rule, under which no border pixel is ever a candidate: the corners do not become
  * huge external discs (notes, lesson 6).
@@ -88,7 +84,7 @@ ExtractMaximalDiscs(const CrossSection & section, const MaximalDiscParameters & 
   std::array<std::size_t, 2> lo, hi;
   section.GetObjectBox(lo, hi);
   const double keep = 1.0 - parameters.RidgeTolerance;
-  // Candidates per kind, kept per thread from one section to the next (ours, as BandScratch:
+  // Candidates per kind, kept per thread from one section to the next (as BandScratch:
   // fewer first touches of new pages).
   thread_local std::array<std::vector<MaximalDisc>, 2> candidates;
   candidates[0].clear();
@@ -158,7 +154,7 @@ ExtractMaximalDiscs(const CrossSection & section, const MaximalDiscParameters & 
     const std::size_t first = discs.size();
     // Discs below the minimum radius are kept only where no kept disc is near (within its
     // coverage plus twice the minimum radius): a region too small for any larger disc, such as
-    // a tube's thin end, still gets one disc and so can correspond (our choice).
+    // a tube's thin end, still gets one disc and so can correspond.
     for (const auto & c : list)
     {
       const bool small = c.Radius < minimumRadius;
@@ -168,7 +164,7 @@ ExtractMaximalDiscs(const CrossSection & section, const MaximalDiscParameters & 
         const double dx = (c.Centre[0] - discs[k].Centre[0]) * spacing[0];
         const double dy = (c.Centre[1] - discs[k].Centre[1]) * spacing[1];
         const double reach = parameters.CoverageFactor * discs[k].Radius + (small ? 2.0 * minimumRadius : 0.0);
-        // The square root only near the edge of the reach (the test is sqrt < reach; ours, for
+        // The square root only near the edge of the reach (the test is sqrt < reach; for
         // speed: most candidates are far from most discs).
         const double squared = dx * dx + dy * dy;
         const double reach2 = reach * reach;

@@ -26,7 +26,7 @@ struct SectionRegion
   double                                  Lo[2]{ 0.0, 0.0 }; // bounding box, pixel coordinates
   double                                  Hi[2]{ 0.0, 0.0 };
   /** The most frequent label of the region's pixels in a multi-label map (0: unknown). Regions
-   * of two different labels are not matched (our choice, as for discs: different structures
+   * of two different labels are not matched (as for discs: different structures
    * are not one object moving). */
   unsigned int StructureLabel{ 0 };
 };
@@ -61,7 +61,7 @@ struct SectionRegions
 SectionRegions
 FindSectionRegions(const CrossSection & section);
 
-/** Parameters of the region matching of the alignment extension (our choice). */
+/** Parameters of the region matching of the alignment extension. */
 struct RegionAlignmentParameters
 {
   /** Two regions can match only if their areas differ by less than this factor... */
@@ -119,7 +119,7 @@ struct RegionMatch
   section_math::Vec3 Translation{ { 0.0, 0.0, 0.0 } };
 };
 
-/** Region-level alignment of two neighbouring sections (our extension beyond the paper): each
+/** Region-level alignment of two neighbouring sections (an extension beyond the paper): each
  * region of A is matched with the region of B that has a compatible area and shape (the smaller
  * mostly inside the larger once their centroids are aligned), is the nearest such region, is unambiguously nearer than
  * any other region of B, and reciprocally, and does not already overlap it much. The translation that best aligns the
@@ -132,7 +132,7 @@ MatchRegions(const CrossSection &              sectionA,
              const SectionRegions &            regionsB,
              const RegionAlignmentParameters & parameters = RegionAlignmentParameters());
 
-/** The pairs of regions of two neighbouring sections that are one body as they lie (ours, for
+/** The pairs of regions of two neighbouring sections that are one body as they lie (for
  * InterpolationGuidance::KeepIntersection): of like structure (as MatchRegions), and
  * overlapping, A's pixels projected onto B, by at least `minimumOverlap` of the smaller. Two bodies side
  * by side whose sections each move towards the other's overlap a little (a lens); a body that

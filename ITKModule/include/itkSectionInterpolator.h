@@ -37,12 +37,13 @@ struct SectionInterpolationParameters
   MaximalDiscParameters     Disc;
   RegionAlignmentParameters Alignment;
   double                    BandMarginPixels{ 2.0 };
-  /** Largest angle in degrees between the moved interpolation direction and the plain one (the
-   * notes' constraint near-parallel to a plane; our choice, see InterpolationGuidance). */
+  /** Largest angle in degrees between the moved interpolation direction and the plain one: a
+   * correspondence nearly parallel to the planes would join far-apart parts of the sections
+   * (see InterpolationGuidance). */
   double MaximumDirectionAngle{ 80.0 };
   /** A point inside both sections along the plain ray stays inside where its two regions are
    * one body, overlapping by at least IntersectionOverlap of the smaller (InterpolationGuidance,
-   * RegionPairs; ours). */
+   * RegionPairs). */
   bool   KeepIntersection{ true };
   double IntersectionOverlap{ 0.5 };
 };
@@ -294,7 +295,7 @@ private:
     MultiThreaderBase * threader = filter->GetMultiThreader();
     const auto &        labels = m_Labels;
     // Each label's box: its bounding box over the sections of the same grid size, plus the
-    // margin (our choice: parallel slices of one image share one box per label).
+    // margin (parallel slices of one image share one box per label).
     using Size2 = std::array<std::size_t, 2>;
     std::vector<std::map<Size2, std::array<std::size_t, 4>>> boxes(labels.size());
     for (std::size_t k = 0; k < nSections; ++k)
@@ -441,7 +442,7 @@ private:
         }
         // Section k's discs serve two pairs: a copy goes to pair k (its A) and the list
         // itself, moved, to pair k - 1 (its B); section 0's serves pair 0 alone. One copy per
-        // section instead of two (ours: fewer first touches of new memory).
+        // section instead of two: fewer first touches of new memory.
         if (k + 1 < nSections)
         {
           discsOfPairAfter[k] = k == 0 ? std::move(discs[k]) : discs[k];
@@ -504,7 +505,7 @@ private:
   }
 
   /** fn(k) for k in [0, n) on the threader's work units, the jobs dealt to the units in turn
-   * (ours): ParallelizeArray hands each unit one contiguous run, and neighbouring sections cost
+   *: ParallelizeArray hands each unit one contiguous run, and neighbouring sections cost
    * alike, so a costly stretch of the stack would land on one unit. */
   template <typename TFunction>
   static void
@@ -541,10 +542,10 @@ private:
 
 /** Several sequences over one volume (a label map annotated along more than one axis): at x,
  * each sequence whose sections span x gives its interpolated distance d_q, weighted by the
- * inverse square of x's distance to the nearer of its two sections (our rule: an orientation is
- * trusted the more, the nearer its nearest section; measured on real maps, it beats the
- * notes' maximum, which is the union of the reconstructions, and the inverse distance; on a section of one sequence,
- * that section alone decides, so every annotated slice is reproduced). The label inside comes from the nearest sequence
+ * inverse square of x's distance to the nearer of its two sections (an orientation is trusted
+ * the more, the nearer its nearest section; the maximum, the union of the reconstructions,
+ * lets a far orientation overgrow a near one; doc/methods.md). On a section of one sequence,
+ * that section alone decides, so every annotated slice is reproduced. The label inside comes from the nearest sequence
  * that puts x inside. Returns the label; `distance` receives the combined distance (-infinity where no sequence spans
  * x). */
 template <typename TLabel>

@@ -54,7 +54,7 @@ operator<<(std::ostream & out, const SignedChamferDistanceImageFilterEnums::Mask
  * Euclidean length in millimetres times the ratio that Borgefors' integer mask gives that step
  * against its Euclidean length in pixels (4/3 : sqrt 2 for a 3-4 diagonal). For isotropic
  * spacing this is Borgefors' mask exactly; for anisotropic spacing it keeps axis steps exact
- * (our choice; the paper works on isotropic pixels).
+ * (the paper works on isotropic pixels).
  *
  * The same metric also measures a vector, which is the paper's "chamfer(l)" of equation 3.
  * \ingroup DiscGuidedInterpolation

@@ -60,7 +60,7 @@ FindSectionRegions(const CrossSection & section)
     return result;
   }
   // The stack and each region's pixels are gathered in per-thread buffers, and a region keeps
-  // an exactly sized copy (ours, as BandScratch: growing each region's list afresh touched new
+  // an exactly sized copy (as BandScratch: growing each region's list afresh touched new
   // pages at every doubling).
   // The stack holds box coordinates (no division per pixel).
   thread_local std::vector<std::array<std::size_t, 2>> stack;
