@@ -66,48 +66,57 @@ RequestOf(const Options & options)
   return request;
 }
 
-/** Writes the surfaces and the JSON report of a finished run. */
+/** The number of voxels of each label in the dense map. */
+template <typename TImage>
+std::map<typename TImage::PixelType, std::size_t>
+LabelVoxelCounts(const TImage * output)
+{
+  using LabelType = typename TImage::PixelType;
+  std::map<LabelType, std::size_t> counts;
+  const LabelType *                p = output->GetBufferPointer();
+  const std::size_t                n = output->GetBufferedRegion().GetNumberOfPixels();
+  for (std::size_t i = 0; i < n; ++i)
+  {
+    if (p[i] != LabelType{})
+    {
+      ++counts[p[i]];
+    }
+  }
+  return counts;
+}
+
+/** Writes each label's surface (--surface; name-label<L>.ext with several labels); returns the
+ * files written. */
 template <typename TPipeline>
-void
-WriteSurfacesAndReport(const TPipeline & pipeline, const Options & options, double seconds)
+std::vector<std::string>
+WriteSurfaceFiles(const TPipeline & pipeline, const Options & options)
+{
+  std::vector<std::string> surfaceFiles;
+  if (options.surface.empty())
+  {
+    return surfaceFiles;
+  }
+  const auto & labels = pipeline.Dense->GetUsedLabels();
+  const auto & surfaces = pipeline.GetSurfaces();
+  for (std::size_t l = 0; l < surfaces.size(); ++l)
+  {
+    const std::string path =
+      labels.size() == 1 ? options.surface : dgi::LabelSurfacePath(options.surface, static_cast<long long>(labels[l]));
+    dgi::WriteSurface(surfaces[l], path);
+    surfaceFiles.push_back(path);
+  }
+  return surfaceFiles;
+}
+
+/** The report's run description: tool, files, method, section layout, parameters, timings and
+ * memory. */
+template <typename TPipeline>
+nlohmann::json
+RunReport(const TPipeline & pipeline, const Options & options, double seconds)
 {
   using TFilter = typename TPipeline::DenseFilter;
   const TFilter * filter = pipeline.Dense.GetPointer();
-  using LabelType = typename TFilter::LabelType;
-  const auto *                     output = filter->GetOutput();
-  const auto &                     labels = filter->GetUsedLabels();
-  const auto &                     spacing = output->GetSpacing();
-  const double                     voxel = spacing[0] * spacing[1] * spacing[2];
-  std::map<LabelType, std::size_t> counts;
-  {
-    const LabelType * p = output->GetBufferPointer();
-    const std::size_t n = output->GetBufferedRegion().GetNumberOfPixels();
-    for (std::size_t i = 0; i < n; ++i)
-    {
-      if (p[i] != LabelType{})
-      {
-        ++counts[p[i]];
-      }
-    }
-  }
-  std::vector<std::string> surfaceFiles;
-  if (!options.surface.empty())
-  {
-    const auto & surfaces = pipeline.GetSurfaces();
-    for (std::size_t l = 0; l < surfaces.size(); ++l)
-    {
-      const std::string path = labels.size() == 1
-                                 ? options.surface
-                                 : dgi::LabelSurfacePath(options.surface, static_cast<long long>(labels[l]));
-      dgi::WriteSurface(surfaces[l], path);
-      surfaceFiles.push_back(path);
-    }
-  }
-  if (options.report.empty())
-  {
-    return;
-  }
-  nlohmann::json report;
+  nlohmann::json  report;
   report["tool"] = "DiscGuidedInterpolation";
   report["version"] = DGI_VERSION;
   if (options.sections.empty())
@@ -156,6 +165,20 @@ WriteSurfacesAndReport(const TPipeline & pipeline, const Options & options, doub
     discs.push_back({ { "internal", c[0] }, { "external", c[1] } });
   }
   report["maximal_discs_per_section"] = discs;
+  return report;
+}
+
+/** The report's entry of each label: voxels and volume, and its surface's size, volume and
+ * topology. */
+template <typename TPipeline>
+nlohmann::json
+LabelReports(const TPipeline & pipeline, const std::vector<std::string> & surfaceFiles)
+{
+  const auto *   output = pipeline.Dense->GetOutput();
+  const auto &   labels = pipeline.Dense->GetUsedLabels();
+  const auto &   spacing = output->GetSpacing();
+  const double   voxel = spacing[0] * spacing[1] * spacing[2];
+  auto           counts = LabelVoxelCounts(output);
   nlohmann::json perLabel = nlohmann::json::array();
   for (std::size_t l = 0; l < labels.size(); ++l)
   {
@@ -180,7 +203,21 @@ WriteSurfacesAndReport(const TPipeline & pipeline, const Options & options, doub
     }
     perLabel.push_back(entry);
   }
-  report["labels"] = perLabel;
+  return perLabel;
+}
+
+/** Writes the surfaces and the JSON report of a finished run. */
+template <typename TPipeline>
+void
+WriteSurfacesAndReport(const TPipeline & pipeline, const Options & options, double seconds)
+{
+  const std::vector<std::string> surfaceFiles = WriteSurfaceFiles(pipeline, options);
+  if (options.report.empty())
+  {
+    return;
+  }
+  nlohmann::json report = RunReport(pipeline, options, seconds);
+  report["labels"] = LabelReports(pipeline, surfaceFiles);
   dgi::WriteAtomically(options.report, [&report](const std::string & path) {
     std::ofstream out(path);
     out << report.dump(2) << std::endl;
@@ -212,22 +249,11 @@ LabelsOfType(const std::vector<long long> & values)
   return labels;
 }
 
-/** Interpolates a label image of pixel type TPixel, or (image null) the oriented sections. */
-template <typename TPixel>
-typename itk::Image<TPixel, 3>::Pointer
-Interpolate(const typename itk::Image<TPixel, 3>::Pointer &              image,
-            const Options &                                              options,
-            const std::vector<typename itk::Image<TPixel, 3>::Pointer> & sections = {},
-            const itk::ImageBase<3> *                                    reference = nullptr)
+/** A signal aborts the run at its next progress event (the filter then throws ProcessAborted). */
+template <typename TPipeline>
+void
+ObserveInterrupts(TPipeline & pipeline)
 {
-  using ImageType = itk::Image<TPixel, 3>;
-  using Pipeline = dgi::InterpolationPipeline<ImageType>;
-  const dgi::InterpolationRequest request = RequestOf(options);
-  dgi::SectionInputs<ImageType>   sectionInputs{ sections, reference, options.spacing };
-  Pipeline                        pipeline(
-    request, LabelsOfType<TPixel>(options.labels), image.GetPointer(), image ? nullptr : &sectionInputs);
-  const auto & filter = pipeline.Dense;
-  // A signal aborts the filter at its next progress event (it then throws ProcessAborted).
   auto interrupt = itk::CStyleCommand::New();
   interrupt->SetCallback([](itk::Object * caller, const itk::EventObject &, void *) {
     if (dgi::InterruptSignal() != 0)
@@ -236,34 +262,44 @@ Interpolate(const typename itk::Image<TPixel, 3>::Pointer &              image,
     }
   });
   pipeline.AddObserver(itk::ProgressEvent(), interrupt);
-  // Progress for long runs, in the form the Slicer execution model reads on stdout.
+}
+
+/** Progress for long runs, in the form the Slicer execution model reads on stdout. */
+template <typename TPipeline>
+void
+ObserveProgress(TPipeline & pipeline)
+{
   auto observer = itk::CStyleCommand::New();
-  if (options.progress)
-  {
-    observer->SetClientData(&pipeline);
-    observer->SetCallback([](itk::Object * caller, const itk::EventObject & event, void * data) {
-      const auto * process = static_cast<itk::ProcessObject *>(caller);
-      const auto * run = static_cast<const Pipeline *>(data);
-      if (itk::StartEvent().CheckEvent(&event) && process == run->Dense.GetPointer())
-      {
-        std::cout << "<filter-start><filter-name>DiscGuidedInterpolation</filter-name>"
-                     "<filter-comment>interpolating the label map</filter-comment></filter-start>"
-                  << std::endl;
-      }
-      else if (itk::ProgressEvent().CheckEvent(&event))
-      {
-        std::cout << "<filter-progress>" << run->Progress(process) << "</filter-progress>" << std::endl;
-      }
-      else if (itk::EndEvent().CheckEvent(&event) && process == run->Last())
-      {
-        std::cout << "<filter-end><filter-name>DiscGuidedInterpolation</filter-name></filter-end>" << std::endl;
-      }
-    });
-    pipeline.AddObserver(itk::StartEvent(), observer);
-    pipeline.AddObserver(itk::ProgressEvent(), observer);
-    pipeline.AddObserver(itk::EndEvent(), observer);
-  }
-  const auto start = std::chrono::steady_clock::now();
+  observer->SetClientData(&pipeline);
+  observer->SetCallback([](itk::Object * caller, const itk::EventObject & event, void * data) {
+    const auto * process = static_cast<itk::ProcessObject *>(caller);
+    const auto * run = static_cast<const TPipeline *>(data);
+    if (itk::StartEvent().CheckEvent(&event) && process == run->Dense.GetPointer())
+    {
+      std::cout << "<filter-start><filter-name>DiscGuidedInterpolation</filter-name>"
+                   "<filter-comment>interpolating the label map</filter-comment></filter-start>"
+                << std::endl;
+    }
+    else if (itk::ProgressEvent().CheckEvent(&event))
+    {
+      std::cout << "<filter-progress>" << run->Progress(process) << "</filter-progress>" << std::endl;
+    }
+    else if (itk::EndEvent().CheckEvent(&event) && process == run->Last())
+    {
+      std::cout << "<filter-end><filter-name>DiscGuidedInterpolation</filter-name></filter-end>" << std::endl;
+    }
+  });
+  pipeline.AddObserver(itk::StartEvent(), observer);
+  pipeline.AddObserver(itk::ProgressEvent(), observer);
+  pipeline.AddObserver(itk::EndEvent(), observer);
+}
+
+/** Runs the pipeline; its failures (memory, a signal, ITK's exceptions) become InputError or
+ * the interruption. */
+template <typename TPipeline>
+void
+RunPipeline(TPipeline & pipeline, const dgi::InterpolationRequest & request)
+{
   try
   {
     pipeline.Update();
@@ -283,37 +319,77 @@ Interpolate(const typename itk::Image<TPixel, 3>::Pointer &              image,
     throw dgi::InputError(dgi::OneLine(e.GetDescription()));
   }
   dgi::ThrowIfInterrupted();
+}
+
+/** Prints the mean and the largest number of maximal discs per section (--debug-dir). */
+void
+PrintDiscCounts(const std::vector<std::array<std::size_t, 2>> & counts)
+{
+  if (counts.empty())
+  {
+    return;
+  }
+  std::size_t internal = 0, external = 0, most = 0;
+  for (const auto & c : counts)
+  {
+    internal += c[0];
+    external += c[1];
+    most = std::max(most, c[0] + c[1]);
+  }
+  std::cout << "Maximal discs per section: " << static_cast<double>(internal) / counts.size() << " internal, "
+            << static_cast<double>(external) / counts.size() << " external on average, at most " << most << " ("
+            << counts.size() << " sections)" << std::endl;
+}
+
+/** --debug-dir: the correspondence pictures, the sections with the first surface, the disc
+ * counts. */
+template <typename TPipeline>
+void
+WriteDebugOutputs(const TPipeline & pipeline, const Options & options)
+{
+  const auto & filter = pipeline.Dense;
+  const auto   files =
+    dgi::WriteCorrespondencePictures(options.debugDir, filter->GetSections(), filter->GetPairCorrespondences());
+  if (!pipeline.GetSurfaces().empty() && !filter->GetSections().empty())
+  {
+    // The sections and the first label's surface together (the fan of an ultrasound sweep).
+    const std::string picture = (std::filesystem::path(options.debugDir) / "sections-and-surface.png").string();
+    dgi::WriteSectionsAndSurfacePicture(picture, filter->GetSections(), pipeline.GetSurfaces()[0]);
+    std::cout << "Wrote " << picture << std::endl;
+  }
+  std::cout << "Wrote " << files.size() << " correspondence pictures to " << options.debugDir
+            << (files.empty() ? " (none: the method has no disc correspondence)" : "") << std::endl;
+  PrintDiscCounts(filter->GetDiscCounts());
+}
+
+/** Interpolates a label image of pixel type TPixel, or (image null) the oriented sections. */
+template <typename TPixel>
+typename itk::Image<TPixel, 3>::Pointer
+Interpolate(const typename itk::Image<TPixel, 3>::Pointer &              image,
+            const Options &                                              options,
+            const std::vector<typename itk::Image<TPixel, 3>::Pointer> & sections = {},
+            const itk::ImageBase<3> *                                    reference = nullptr)
+{
+  using ImageType = itk::Image<TPixel, 3>;
+  using Pipeline = dgi::InterpolationPipeline<ImageType>;
+  const dgi::InterpolationRequest request = RequestOf(options);
+  dgi::SectionInputs<ImageType>   sectionInputs{ sections, reference, options.spacing };
+  Pipeline                        pipeline(
+    request, LabelsOfType<TPixel>(options.labels), image.GetPointer(), image ? nullptr : &sectionInputs);
+  ObserveInterrupts(pipeline);
+  if (options.progress)
+  {
+    ObserveProgress(pipeline);
+  }
+  const auto start = std::chrono::steady_clock::now();
+  RunPipeline(pipeline, request);
   if (!options.debugDir.empty())
   {
-    const auto files =
-      dgi::WriteCorrespondencePictures(options.debugDir, filter->GetSections(), filter->GetPairCorrespondences());
-    if (!pipeline.GetSurfaces().empty() && !filter->GetSections().empty())
-    {
-      // The sections and the first label's surface together (the fan of an ultrasound sweep).
-      const std::string picture = (std::filesystem::path(options.debugDir) / "sections-and-surface.png").string();
-      dgi::WriteSectionsAndSurfacePicture(picture, filter->GetSections(), pipeline.GetSurfaces()[0]);
-      std::cout << "Wrote " << picture << std::endl;
-    }
-    std::cout << "Wrote " << files.size() << " correspondence pictures to " << options.debugDir
-              << (files.empty() ? " (none: the method has no disc correspondence)" : "") << std::endl;
-    const auto & counts = filter->GetDiscCounts();
-    if (!counts.empty())
-    {
-      std::size_t internal = 0, external = 0, most = 0;
-      for (const auto & c : counts)
-      {
-        internal += c[0];
-        external += c[1];
-        most = std::max(most, c[0] + c[1]);
-      }
-      std::cout << "Maximal discs per section: " << static_cast<double>(internal) / counts.size() << " internal, "
-                << static_cast<double>(external) / counts.size() << " external on average, at most " << most << " ("
-                << counts.size() << " sections)" << std::endl;
-    }
+    WriteDebugOutputs(pipeline, options);
   }
   WriteSurfacesAndReport(
     pipeline, options, std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
-  return filter->GetOutput();
+  return pipeline.Dense->GetOutput();
 }
 
 template <typename TPixel>

@@ -19,58 +19,60 @@
 namespace dgi
 {
 
-CommandLineOptions
-ParseCommandLine(int argc, char * argv[])
+namespace
 {
-  TCLAP::CmdLine cmd("Dense label map from a sparsely annotated one by region-correspondence (maximal disc "
-                     "guided) shape-based interpolation.",
-                     ' ',
-                     DGI_VERSION,
-                     true);
-  cmd.setExceptionHandling(false);
-  TCLAP::ValueArg<std::string> method("",
-                                      "method",
-                                      "Interpolation method: shape (plain shape-based), centroid (centroid-guided), "
-                                      "disc-1999 (local centroids of internal discs), disc (disc correspondence, "
-                                      "internal and external discs), disc-aligned (disc correspondence after a "
-                                      "region-level alignment). Default: disc-aligned.",
-                                      false,
-                                      "disc-aligned",
-                                      "shape|centroid|disc-1999|disc|disc-aligned",
-                                      cmd);
-  TCLAP::ValueArg<std::string> axis("",
-                                    "axis",
-                                    "Axis along which the annotated slices are stacked (index axis of the image), or "
-                                    "auto to detect it. Default: auto.",
-                                    false,
-                                    "auto",
-                                    "auto|0|1|2",
-                                    cmd);
-  TCLAP::ValueArg<std::string> labels("",
-                                      "labels",
-                                      "Labels to interpolate (default: every non-zero label). Voxels "
-                                      "of other labels are kept as they are.",
-                                      false,
-                                      "",
-                                      "L,..",
-                                      cmd);
-  TCLAP::ValueArg<std::string> slices("",
-                                      "slices",
-                                      "Annotated slice indices along the axis (default: the slices holding a label). "
-                                      "A listed empty slice caps the object.",
-                                      false,
-                                      "",
-                                      "I,..",
-                                      cmd);
-  TCLAP::ValueArg<std::string> debugDir("",
-                                        "debug-dir",
-                                        "Write PNG pictures of section pairs, their maximal discs, disc "
-                                        "correspondences and point-correspondence field into this folder.",
-                                        false,
-                                        "",
-                                        "DIR",
-                                        cmd);
-  TCLAP::ValueArg<std::string> surface(
+/** The tool's command line as TCLAP declares it: the parser and every argument, registered with
+ * it in this order (the order --help lists them in). */
+struct Arguments
+{
+  TCLAP::CmdLine cmd{ "Dense label map from a sparsely annotated one by region-correspondence (maximal disc "
+                      "guided) shape-based interpolation.",
+                      ' ',
+                      DGI_VERSION,
+                      true };
+  TCLAP::ValueArg<std::string> method{ "",
+                                       "method",
+                                       "Interpolation method: shape (plain shape-based), centroid (centroid-guided), "
+                                       "disc-1999 (local centroids of internal discs), disc (disc correspondence, "
+                                       "internal and external discs), disc-aligned (disc correspondence after a "
+                                       "region-level alignment). Default: disc-aligned.",
+                                       false,
+                                       "disc-aligned",
+                                       "shape|centroid|disc-1999|disc|disc-aligned",
+                                       cmd };
+  TCLAP::ValueArg<std::string> axis{ "",
+                                     "axis",
+                                     "Axis along which the annotated slices are stacked (index axis of the image), or "
+                                     "auto to detect it. Default: auto.",
+                                     false,
+                                     "auto",
+                                     "auto|0|1|2",
+                                     cmd };
+  TCLAP::ValueArg<std::string> labels{ "",
+                                       "labels",
+                                       "Labels to interpolate (default: every non-zero label). Voxels "
+                                       "of other labels are kept as they are.",
+                                       false,
+                                       "",
+                                       "L,..",
+                                       cmd };
+  TCLAP::ValueArg<std::string> slices{ "",
+                                       "slices",
+                                       "Annotated slice indices along the axis (default: the slices holding a label). "
+                                       "A listed empty slice caps the object.",
+                                       false,
+                                       "",
+                                       "I,..",
+                                       cmd };
+  TCLAP::ValueArg<std::string> debugDir{ "",
+                                         "debug-dir",
+                                         "Write PNG pictures of section pairs, their maximal discs, disc "
+                                         "correspondences and point-correspondence field into this folder.",
+                                         false,
+                                         "",
+                                         "DIR",
+                                         cmd };
+  TCLAP::ValueArg<std::string> surface{
     "",
     "surface",
     "Write the closed surface (regularised marching tetrahedra on a BCC lattice) to this model file: .vtk, "
@@ -78,32 +80,37 @@ ParseCommandLine(int argc, char * argv[])
     false,
     "",
     "FILE",
-    cmd);
-  TCLAP::ValueArg<double> surfaceSpacing(
+    cmd
+  };
+  TCLAP::ValueArg<double> surfaceSpacing{
     "",
     "surface-spacing",
     "Cell size of the surface lattice in mm (default, and 0: the finest input spacing).",
     false,
     0.0,
     "MM",
-    cmd);
-  TCLAP::SwitchArg plainSurface(
-    "", "plain-surface", "Plain marching tetrahedra, without regularisation (for comparison).", cmd, false);
-  TCLAP::ValueArg<std::string> report("",
-                                      "report",
-                                      "Write a JSON report: per label voxel volume, mesh volume, triangles; "
-                                      "method, parameters and timings.",
-                                      false,
-                                      "",
-                                      "FILE.json",
-                                      cmd);
-  TCLAP::SwitchArg             progress("",
-                            "progress",
-                            "Print progress on stdout as <filter-progress> lines (the Slicer execution model's form).",
-                            cmd,
-                            false);
-  TCLAP::ValueArg<int> threads("", "threads", "Number of threads (default, and 0: all cores).", false, 0, "N", cmd);
-  TCLAP::ValueArg<long long> memoryLimit(
+    cmd
+  };
+  TCLAP::SwitchArg             plainSurface{ "",
+                                 "plain-surface",
+                                 "Plain marching tetrahedra, without regularisation (for comparison).",
+                                 cmd,
+                                 false };
+  TCLAP::ValueArg<std::string> report{ "",
+                                       "report",
+                                       "Write a JSON report: per label voxel volume, mesh volume, triangles; "
+                                       "method, parameters and timings.",
+                                       false,
+                                       "",
+                                       "FILE.json",
+                                       cmd };
+  TCLAP::SwitchArg             progress{ "",
+                             "progress",
+                             "Print progress on stdout as <filter-progress> lines (the Slicer execution model's form).",
+                             cmd,
+                             false };
+  TCLAP::ValueArg<int> threads{ "", "threads", "Number of threads (default, and 0: all cores).", false, 0, "N", cmd };
+  TCLAP::ValueArg<long long> memoryLimit{
     "",
     "memory-limit",
     "Refuse a run whose estimated memory (input, output, sections, distance and correspondence fields, surface "
@@ -112,8 +119,9 @@ ParseCommandLine(int argc, char * argv[])
     false,
     0,
     "MB",
-    cmd);
-  TCLAP::ValueArg<std::string> sections(
+    cmd
+  };
+  TCLAP::ValueArg<std::string> sections{
     "",
     "sections",
     "Oriented cross-sections instead of a label map: a text file naming single-slice images (size 1 along one "
@@ -125,25 +133,35 @@ ParseCommandLine(int argc, char * argv[])
     false,
     "",
     "LIST",
-    cmd);
-  TCLAP::ValueArg<std::string> reference(
-    "", "reference", "With --sections: the output grid is this image's (its geometry only).", false, "", "IMAGE", cmd);
-  TCLAP::ValueArg<double>               spacing("",
-                                  "spacing",
-                                  "With --sections: the output grid is the sections' bounding box (LPS axes) at "
-                                                "this isotropic spacing in mm (0: not given).",
-                                  false,
-                                  0.0,
-                                  "MM",
-                                  cmd);
-  TCLAP::UnlabeledMultiArg<std::string> files(
+    cmd
+  };
+  TCLAP::ValueArg<std::string> reference{
+    "", "reference", "With --sections: the output grid is this image's (its geometry only).", false, "", "IMAGE", cmd
+  };
+  TCLAP::ValueArg<double>               spacing{ "",
+                                   "spacing",
+                                   "With --sections: the output grid is the sections' bounding box (LPS axes) at "
+                                                 "this isotropic spacing in mm (0: not given).",
+                                   false,
+                                   0.0,
+                                   "MM",
+                                   cmd };
+  TCLAP::UnlabeledMultiArg<std::string> files{
     "files",
     "INPUT OUTPUT: the sparse label map (.nrrd, .nii, .nii.gz, .mha, .mhd) and the dense label map to write (same "
     "formats); with --sections, OUTPUT only.",
     false,
     "INPUT OUTPUT",
-    cmd);
-  // TCLAP would take an unknown option for a file name: name it instead.
+    cmd
+  };
+
+  Arguments() { cmd.setExceptionHandling(false); }
+};
+
+/** Throws on an option TCLAP does not know, which it would otherwise take for a file name. */
+void
+RefuseUnknownOptions(TCLAP::CmdLine & cmd, int argc, char * argv[])
+{
   for (int i = 1; i < argc; ++i)
   {
     const std::string arg = argv[i];
@@ -165,10 +183,70 @@ ParseCommandLine(int argc, char * argv[])
       }
     }
   }
-  cmd.parse(argc, argv);
+}
 
-  CommandLineOptions             options;
-  const std::vector<std::string> positional = files.getValue();
+/** The --sections mode: OUTPUT (after an optional reference file) and one output grid, and no
+ * label-map option. */
+void
+CheckSectionsMode(const Arguments & args, const std::string & second, CommandLineOptions & options)
+{
+  // With --sections the last positional argument is the output; a first one (as Slicer
+  // passes its required input volume) is the reference grid.
+  if (!second.empty())
+  {
+    if (args.reference.isSet())
+    {
+      throw InputError("with --sections give the output grid once: --reference " + args.reference.getValue() +
+                       " or the file " + options.input + ", not both");
+    }
+    options.reference = options.input;
+    options.output = second;
+  }
+  else
+  {
+    options.output = options.input;
+  }
+  options.input.clear();
+  if (options.output.empty())
+  {
+    throw InputError("missing the output file OUTPUT, where to write the dense label map");
+  }
+  // --spacing 0 means not given (Slicer passes every number, at its default when unset).
+  const bool spacingGiven = args.spacing.isSet() && options.spacing != 0.0;
+  if (options.reference.empty() == !spacingGiven)
+  {
+    throw InputError("--sections needs the output grid: give --reference IMAGE or --spacing MM (one of them)");
+  }
+  if (spacingGiven && !(options.spacing > 0.0 && std::isfinite(options.spacing)))
+  {
+    throw InputError("--spacing must be a positive number of mm; got " + std::to_string(options.spacing));
+  }
+  if (args.slices.isSet() || args.axis.isSet())
+  {
+    throw InputError("--slices and --axis apply to a label map, not to --sections");
+  }
+}
+
+/** The label-map mode: INPUT and OUTPUT, and no --sections option. */
+void
+CheckLabelMapMode(const Arguments & args, const CommandLineOptions & options)
+{
+  if (args.reference.isSet() || (args.spacing.isSet() && options.spacing != 0.0))
+  {
+    throw InputError("--reference and --spacing apply to --sections; a label map's output has its own grid");
+  }
+  if (options.input.empty() || options.output.empty())
+  {
+    throw InputError(options.input.empty() ? "missing INPUT and OUTPUT (see --help)"
+                                           : "missing the output file OUTPUT, where to write the dense label map");
+  }
+}
+
+/** The file arguments and the sections' grid, by the mode (label map or --sections). */
+void
+ReadFiles(const Arguments & args, CommandLineOptions & options)
+{
+  const std::vector<std::string> positional = args.files.getValue();
   if (positional.size() > 2)
   {
     throw InputError("too many file arguments (" + std::to_string(positional.size()) +
@@ -177,60 +255,24 @@ ParseCommandLine(int argc, char * argv[])
   options.input = positional.size() > 0 ? positional[0] : "";
   const std::string second = positional.size() > 1 ? positional[1] : "";
   options.output = second;
-  options.sections = sections.getValue();
-  options.reference = reference.getValue();
-  options.spacing = spacing.getValue();
-  if (sections.isSet())
+  options.sections = args.sections.getValue();
+  options.reference = args.reference.getValue();
+  options.spacing = args.spacing.getValue();
+  if (args.sections.isSet())
   {
-    // With --sections the last positional argument is the output; a first one (as Slicer
-    // passes its required input volume) is the reference grid.
-    if (!second.empty())
-    {
-      if (reference.isSet())
-      {
-        throw InputError("with --sections give the output grid once: --reference " + reference.getValue() +
-                         " or the file " + options.input + ", not both");
-      }
-      options.reference = options.input;
-      options.output = second;
-    }
-    else
-    {
-      options.output = options.input;
-    }
-    options.input.clear();
-    if (options.output.empty())
-    {
-      throw InputError("missing the output file OUTPUT, where to write the dense label map");
-    }
-    // --spacing 0 means not given (Slicer passes every number, at its default when unset).
-    const bool spacingGiven = spacing.isSet() && options.spacing != 0.0;
-    if (options.reference.empty() == !spacingGiven)
-    {
-      throw InputError("--sections needs the output grid: give --reference IMAGE or --spacing MM (one of them)");
-    }
-    if (spacingGiven && !(options.spacing > 0.0 && std::isfinite(options.spacing)))
-    {
-      throw InputError("--spacing must be a positive number of mm; got " + std::to_string(options.spacing));
-    }
-    if (slices.isSet() || axis.isSet())
-    {
-      throw InputError("--slices and --axis apply to a label map, not to --sections");
-    }
+    CheckSectionsMode(args, second, options);
   }
   else
   {
-    if (reference.isSet() || (spacing.isSet() && options.spacing != 0.0))
-    {
-      throw InputError("--reference and --spacing apply to --sections; a label map's output has its own grid");
-    }
-    if (options.input.empty() || options.output.empty())
-    {
-      throw InputError(options.input.empty() ? "missing INPUT and OUTPUT (see --help)"
-                                             : "missing the output file OUTPUT, where to write the dense label map");
-    }
+    CheckLabelMapMode(args, options);
   }
-  options.method = method.getValue();
+}
+
+/** What to interpolate and how: --method, --axis, --labels and --slices. */
+void
+ReadInterpolation(const Arguments & args, CommandLineOptions & options)
+{
+  options.method = args.method.getValue();
   {
     MethodEnum m;
     if (!MethodFromName(options.method, m))
@@ -238,7 +280,7 @@ ParseCommandLine(int argc, char * argv[])
       throw InputError("--method must be one of " + MethodNameList() + "; got '" + options.method + "'");
     }
   }
-  const std::string a = axis.getValue();
+  const std::string a = args.axis.getValue();
   if (a == "auto")
   {
     options.axis = -1;
@@ -251,24 +293,30 @@ ParseCommandLine(int argc, char * argv[])
   {
     throw InputError("--axis must be auto, 0, 1 or 2; got '" + a + "'");
   }
-  if (labels.isSet())
+  if (args.labels.isSet())
   {
-    options.labels = ParseIntegerList(labels.getValue(), "--labels");
+    options.labels = ParseIntegerList(args.labels.getValue(), "--labels");
   }
-  if (slices.isSet())
+  if (args.slices.isSet())
   {
-    options.slices = ParseIntegerList(slices.getValue(), "--slices");
+    options.slices = ParseIntegerList(args.slices.getValue(), "--slices");
     if (options.axis < 0)
     {
       throw InputError("--slices needs --axis: slice indices are along one axis");
     }
   }
-  options.debugDir = debugDir.getValue();
-  options.progress = progress.getValue();
-  options.surface = surface.getValue();
-  options.surfaceSpacing = surfaceSpacing.getValue();
-  options.plainSurface = plainSurface.getValue();
-  options.report = report.getValue();
+}
+
+/** What to write besides the dense map: --debug-dir, --progress, the surfaces and the report. */
+void
+ReadOutputs(const Arguments & args, CommandLineOptions & options)
+{
+  options.debugDir = args.debugDir.getValue();
+  options.progress = args.progress.getValue();
+  options.surface = args.surface.getValue();
+  options.surfaceSpacing = args.surfaceSpacing.getValue();
+  options.plainSurface = args.plainSurface.getValue();
+  options.report = args.report.getValue();
   if (!(options.surfaceSpacing >= 0.0 && std::isfinite(options.surfaceSpacing)))
   {
     throw InputError("--surface-spacing must be a positive number of mm, or 0 for the finest input spacing; got " +
@@ -279,25 +327,47 @@ ParseCommandLine(int argc, char * argv[])
     throw InputError("--surface " + options.surface +
                      " has an unsupported extension; use .vtk, .vtp, .stl, .obj or .ply");
   }
-  options.threads = threads.getValue();
+}
+
+/** The machine's share: --threads and --memory-limit (its default from the physical memory). */
+void
+ReadResources(const Arguments & args, CommandLineOptions & options)
+{
+  options.threads = args.threads.getValue();
   if (options.threads < 0 || options.threads > static_cast<int>(ITK_MAX_THREADS))
   {
     throw InputError("--threads must be between 1 and " + std::to_string(ITK_MAX_THREADS) +
                      ", or 0 for all cores; got " + std::to_string(options.threads));
   }
-  if (memoryLimit.getValue() < 0 || memoryLimit.getValue() > (1ll << 40))
+  const long long memoryLimit = args.memoryLimit.getValue();
+  if (memoryLimit < 0 || memoryLimit > (1ll << 40))
   {
     throw InputError("--memory-limit must be a number of megabytes between 1 and 2^40, or 0 for 80% of the "
                      "physical memory; got " +
-                     std::to_string(memoryLimit.getValue()));
+                     std::to_string(memoryLimit));
   }
-  options.memoryLimit = memoryLimit.getValue() > 0
-                          ? static_cast<unsigned long long>(memoryLimit.getValue()) << 20
+  options.memoryLimit = memoryLimit > 0
+                          ? static_cast<unsigned long long>(memoryLimit) << 20
                           : static_cast<unsigned long long>(0.8 * static_cast<double>(PhysicalMemoryBytes()));
   if (options.memoryLimit == 0)
   {
     options.memoryLimit = ~0ull; // physical memory unknown: no limit
   }
+}
+} // namespace
+
+CommandLineOptions
+ParseCommandLine(int argc, char * argv[])
+{
+  Arguments args;
+  RefuseUnknownOptions(args.cmd, argc, argv);
+  args.cmd.parse(argc, argv);
+  // The checks in the order the messages were always given: files and mode first.
+  CommandLineOptions options;
+  ReadFiles(args, options);
+  ReadInterpolation(args, options);
+  ReadOutputs(args, options);
+  ReadResources(args, options);
   return options;
 }
 
