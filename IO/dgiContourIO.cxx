@@ -230,6 +230,207 @@ ReadXMLPolyLines(const std::string & path)
   }
   return lines;
 }
+
+/** The points of line cell c, the closing point (a repeat of the first) dropped; it must be
+ * closed within closeTolerance and hold three distinct points. */
+std::vector<Vec3>
+ContourPoints(const PolyLines & input, std::size_t c, double closeTolerance, const std::string & name)
+{
+  const std::size_t pointCount = input.Points.size();
+  std::vector<Vec3> points;
+  for (auto k = input.Lines.Offsets[c]; k < input.Lines.Offsets[c + 1]; ++k)
+  {
+    const std::int64_t id = input.Lines.Connectivity[static_cast<std::size_t>(k)];
+    if (id < 0 || static_cast<std::uint64_t>(id) >= pointCount)
+    {
+      throw InputError(name + " refers to point " + std::to_string(id) + " of " + std::to_string(pointCount));
+    }
+    const Vec3 & p = input.Points[static_cast<std::size_t>(id)];
+    if (!std::isfinite(p[0]) || !std::isfinite(p[1]) || !std::isfinite(p[2]))
+    {
+      throw InputError(name + " has a point that is not finite");
+    }
+    points.push_back(p);
+  }
+  if (points.size() >= 2)
+  {
+    const Vec3   d = Sub(points.front(), points.back());
+    const double gap = std::sqrt(Dot(d, d));
+    if (gap > closeTolerance)
+    {
+      throw InputError(name + " is not closed: its ends are " + std::to_string(gap) + " mm apart");
+    }
+    if (gap <= 1e-9 * (1.0 + std::sqrt(Dot(points.front(), points.front()))))
+    {
+      points.pop_back();
+    }
+  }
+  if (points.size() < 3)
+  {
+    throw InputError(name + " has fewer than three distinct points");
+  }
+  return points;
+}
+
+/** A contour's plane: its unit normal and its centre (the mean of its points). */
+struct Plane
+{
+  Vec3 Normal{ 0, 0, 0 }, Centre{ 0, 0, 0 };
+};
+
+/** The normal of a contour whose loops cancel in Newell's sum (a figure eight): the plane from
+ * the farthest point from the first and the farthest from their line. */
+Vec3
+WidestNormal(const std::vector<Vec3> & points)
+{
+  std::size_t far = 0, wide = 0;
+  for (std::size_t k = 0; k < points.size(); ++k)
+  {
+    const Vec3 r = Sub(points[k], points[0]);
+    if (Dot(r, r) > Dot(Sub(points[far], points[0]), Sub(points[far], points[0])))
+    {
+      far = k;
+    }
+  }
+  const Vec3 axis = Sub(points[far], points[0]);
+  double     best = 0.0;
+  for (std::size_t k = 0; k < points.size(); ++k)
+  {
+    const Vec3   c = Cross(axis, Sub(points[k], points[0]));
+    const double area = Dot(c, c);
+    if (area > best)
+    {
+      best = area;
+      wide = k;
+    }
+  }
+  return Cross(axis, Sub(points[wide], points[0]));
+}
+
+/** The contour's plane by Newell's method (WidestNormal where it cancels); throws on collinear
+ * points. */
+Plane
+ContourPlane(const std::vector<Vec3> & points, const std::string & name)
+{
+  Plane  plane;
+  Vec3 & normal = plane.Normal;
+  Vec3 & centre = plane.Centre;
+  for (std::size_t k = 0; k < points.size(); ++k)
+  {
+    const Vec3 & a = points[k];
+    const Vec3 & b = points[(k + 1) % points.size()];
+    normal[0] += (a[1] - b[1]) * (a[2] + b[2]);
+    normal[1] += (a[2] - b[2]) * (a[0] + b[0]);
+    normal[2] += (a[0] - b[0]) * (a[1] + b[1]);
+    for (unsigned int r = 0; r < 3; ++r)
+    {
+      centre[r] += a[r] / static_cast<double>(points.size());
+    }
+  }
+  double length = std::sqrt(Dot(normal, normal));
+  double extent = 0.0;
+  for (const auto & p : points)
+  {
+    const Vec3 r = Sub(p, points[0]);
+    extent = std::max(extent, Dot(r, r));
+  }
+  if (!(length > 1e-9 * extent))
+  {
+    normal = WidestNormal(points);
+    length = std::sqrt(Dot(normal, normal));
+    if (!(length > 1e-9 * extent))
+    {
+      throw InputError(name + " encloses no area (its points are collinear)");
+    }
+  }
+  for (auto & v : normal)
+  {
+    v /= length;
+  }
+  return plane;
+}
+
+/** Throws if a point lies farther than planeTolerance from the contour's plane. */
+void
+CheckPlanar(const std::vector<Vec3> & points, const Plane & plane, double planeTolerance, const std::string & name)
+{
+  double off = 0.0;
+  for (const auto & p : points)
+  {
+    off = std::max(off, std::abs(Dot(Sub(p, plane.Centre), plane.Normal)));
+  }
+  if (off > planeTolerance)
+  {
+    throw InputError(name + " is not planar: a point lies " + std::to_string(off) + " mm off its plane");
+  }
+}
+
+/** Line cell c's label (1 without a label array); an integer from 1 to 65535. */
+double
+ContourLabel(const PolyLines & input, std::size_t c, const std::string & name)
+{
+  double label = 1.0;
+  if (input.FirstLine + c < input.Labels.size())
+  {
+    label = input.Labels[input.FirstLine + c];
+  }
+  if (!(label >= 1.0) || label > 65535.0 || label != std::round(label))
+  {
+    throw InputError(name + " has label " + std::to_string(label) + "; labels must be integers from 1 to 65535");
+  }
+  return label;
+}
+
+/** A new section on the plane: origin at the centre, in-plane axes U and V. */
+ContourSection
+SectionOnPlane(const Plane & plane)
+{
+  ContourSection s;
+  const Vec3 &   normal = plane.Normal;
+  const Vec3     helper = std::abs(normal[0]) < 0.9 ? Vec3{ 1, 0, 0 } : Vec3{ 0, 1, 0 };
+  Vec3           u = Cross(helper, normal);
+  const double   lu = std::sqrt(Dot(u, u));
+  for (auto & v : u)
+  {
+    v /= lu;
+  }
+  s.U = u;
+  s.V = Cross(normal, u);
+  for (unsigned int r = 0; r < 3; ++r)
+  {
+    s.Origin[r] = plane.Centre[r];
+  }
+  return s;
+}
+
+/** The points in the section's plane coordinates; throws if the polygon intersects itself. */
+std::vector<std::array<double, 2>>
+FlatSimpleContour(const std::vector<Vec3> & points, const ContourSection & s, const std::string & name)
+{
+  std::vector<std::array<double, 2>> flat;
+  for (const auto & p : points)
+  {
+    const Vec3 r = Sub(p, s.Origin);
+    flat.push_back({ Dot(r, s.U), Dot(r, s.V) });
+  }
+  const std::size_t n = flat.size();
+  for (std::size_t a = 0; a < n; ++a)
+  {
+    for (std::size_t b = a + 2; b < n; ++b)
+    {
+      if (a == 0 && b == n - 1)
+      {
+        continue; // neighbours through the closing segment
+      }
+      if (SegmentsCross(flat[a], flat[(a + 1) % n], flat[b], flat[(b + 1) % n]))
+      {
+        throw InputError(name + " intersects itself (segments " + std::to_string(a) + " and " + std::to_string(b) +
+                         ")");
+      }
+    }
+  }
+  return flat;
+}
 } // namespace
 
 bool
@@ -252,167 +453,28 @@ ReadContourSections(const std::string & path, double spacing)
   {
     throw InputError("contour file " + path + " holds no polylines (expected VTK polydata with closed planar lines)");
   }
-  const std::size_t           pointCount = input.Points.size();
   std::vector<ContourSection> sections;
   Vec3                        lastNormal{};
   double                      lastOffset = 0.0;
   for (std::size_t c = 0; c < input.Lines.Count(); ++c)
   {
-    const std::string name = path + ": contour " + std::to_string(c);
-    std::vector<Vec3> points;
-    for (auto k = input.Lines.Offsets[c]; k < input.Lines.Offsets[c + 1]; ++k)
-    {
-      const std::int64_t id = input.Lines.Connectivity[static_cast<std::size_t>(k)];
-      if (id < 0 || static_cast<std::uint64_t>(id) >= pointCount)
-      {
-        throw InputError(name + " refers to point " + std::to_string(id) + " of " + std::to_string(pointCount));
-      }
-      const Vec3 & p = input.Points[static_cast<std::size_t>(id)];
-      if (!std::isfinite(p[0]) || !std::isfinite(p[1]) || !std::isfinite(p[2]))
-      {
-        throw InputError(name + " has a point that is not finite");
-      }
-      points.push_back(p);
-    }
-    if (points.size() >= 2)
-    {
-      const Vec3   d = Sub(points.front(), points.back());
-      const double gap = std::sqrt(Dot(d, d));
-      if (gap > closeTolerance)
-      {
-        throw InputError(name + " is not closed: its ends are " + std::to_string(gap) + " mm apart");
-      }
-      if (gap <= 1e-9 * (1.0 + std::sqrt(Dot(points.front(), points.front()))))
-      {
-        points.pop_back();
-      }
-    }
-    if (points.size() < 3)
-    {
-      throw InputError(name + " has fewer than three distinct points");
-    }
-    // Plane by Newell's method.
-    Vec3 normal{ 0, 0, 0 }, centre{ 0, 0, 0 };
-    for (std::size_t k = 0; k < points.size(); ++k)
-    {
-      const Vec3 & a = points[k];
-      const Vec3 & b = points[(k + 1) % points.size()];
-      normal[0] += (a[1] - b[1]) * (a[2] + b[2]);
-      normal[1] += (a[2] - b[2]) * (a[0] + b[0]);
-      normal[2] += (a[0] - b[0]) * (a[1] + b[1]);
-      for (unsigned int r = 0; r < 3; ++r)
-      {
-        centre[r] += a[r] / static_cast<double>(points.size());
-      }
-    }
-    double length = std::sqrt(Dot(normal, normal));
-    double extent = 0.0;
-    for (const auto & p : points)
-    {
-      const Vec3 r = Sub(p, points[0]);
-      extent = std::max(extent, Dot(r, r));
-    }
-    if (!(length > 1e-9 * extent))
-    {
-      // Loops of opposite turn cancel in Newell's sum (a figure eight): the plane from the
-      // farthest point from the first and the farthest from their line.
-      std::size_t far = 0, wide = 0;
-      for (std::size_t k = 0; k < points.size(); ++k)
-      {
-        const Vec3 r = Sub(points[k], points[0]);
-        if (Dot(r, r) > Dot(Sub(points[far], points[0]), Sub(points[far], points[0])))
-        {
-          far = k;
-        }
-      }
-      const Vec3 axis = Sub(points[far], points[0]);
-      double     best = 0.0;
-      for (std::size_t k = 0; k < points.size(); ++k)
-      {
-        const Vec3   c = Cross(axis, Sub(points[k], points[0]));
-        const double area = Dot(c, c);
-        if (area > best)
-        {
-          best = area;
-          wide = k;
-        }
-      }
-      normal = Cross(axis, Sub(points[wide], points[0]));
-      length = std::sqrt(Dot(normal, normal));
-      if (!(length > 1e-9 * extent))
-      {
-        throw InputError(name + " encloses no area (its points are collinear)");
-      }
-    }
-    for (auto & v : normal)
-    {
-      v /= length;
-    }
-    double off = 0.0;
-    for (const auto & p : points)
-    {
-      off = std::max(off, std::abs(Dot(Sub(p, centre), normal)));
-    }
-    if (off > planeTolerance)
-    {
-      throw InputError(name + " is not planar: a point lies " + std::to_string(off) + " mm off its plane");
-    }
-    double label = 1.0;
-    if (input.FirstLine + c < input.Labels.size())
-    {
-      label = input.Labels[input.FirstLine + c];
-    }
-    if (!(label >= 1.0) || label > 65535.0 || label != std::round(label))
-    {
-      throw InputError(name + " has label " + std::to_string(label) + "; labels must be integers from 1 to 65535");
-    }
+    const std::string       name = path + ": contour " + std::to_string(c);
+    const std::vector<Vec3> points = ContourPoints(input, c, closeTolerance, name);
+    const Plane             plane = ContourPlane(points, name);
+    CheckPlanar(points, plane, planeTolerance, name);
+    const double label = ContourLabel(input, c, name);
     // Same plane as the previous contour: the same section.
-    const double offset = Dot(normal, centre);
-    const bool   same = !sections.empty() && std::abs(std::abs(Dot(normal, lastNormal)) - 1.0) < 1e-6 &&
-                      std::abs(Dot(lastNormal, centre) - lastOffset) <= planeTolerance;
+    const double offset = Dot(plane.Normal, plane.Centre);
+    const bool   same = !sections.empty() && std::abs(std::abs(Dot(plane.Normal, lastNormal)) - 1.0) < 1e-6 &&
+                      std::abs(Dot(lastNormal, plane.Centre) - lastOffset) <= planeTolerance;
     if (!same)
     {
-      ContourSection s;
-      const Vec3     helper = std::abs(normal[0]) < 0.9 ? Vec3{ 1, 0, 0 } : Vec3{ 0, 1, 0 };
-      Vec3           u = Cross(helper, normal);
-      const double   lu = std::sqrt(Dot(u, u));
-      for (auto & v : u)
-      {
-        v /= lu;
-      }
-      s.U = u;
-      s.V = Cross(normal, u);
-      for (unsigned int r = 0; r < 3; ++r)
-      {
-        s.Origin[r] = centre[r];
-      }
-      sections.push_back(s);
-      lastNormal = normal;
+      sections.push_back(SectionOnPlane(plane));
+      lastNormal = plane.Normal;
       lastOffset = offset;
     }
-    ContourSection &                   s = sections.back();
-    std::vector<std::array<double, 2>> flat;
-    for (const auto & p : points)
-    {
-      const Vec3 r = Sub(p, s.Origin);
-      flat.push_back({ Dot(r, s.U), Dot(r, s.V) });
-    }
-    const std::size_t n = flat.size();
-    for (std::size_t a = 0; a < n; ++a)
-    {
-      for (std::size_t b = a + 2; b < n; ++b)
-      {
-        if (a == 0 && b == n - 1)
-        {
-          continue; // neighbours through the closing segment
-        }
-        if (SegmentsCross(flat[a], flat[(a + 1) % n], flat[b], flat[(b + 1) % n]))
-        {
-          throw InputError(name + " intersects itself (segments " + std::to_string(a) + " and " + std::to_string(b) +
-                           ")");
-        }
-      }
-    }
+    ContourSection & s = sections.back();
+    auto             flat = FlatSimpleContour(points, s, name);
     s.Labels.push_back(static_cast<unsigned long>(label));
     s.Contours.push_back(std::move(flat));
   }

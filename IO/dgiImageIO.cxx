@@ -71,8 +71,11 @@ ComponentName(itk::IOComponentEnum type)
   return itk::ImageIOBase::GetComponentTypeAsString(type);
 }
 
-ImageHeader
-ReadLabelMapHeader(const std::string & path, const std::string & role, bool checkVoxelCount)
+namespace
+{
+/** Throws unless the path is a non-empty file (the reader's own messages are vaguer). */
+void
+CheckImageFile(const std::string & path, const std::string & role)
 {
   std::error_code ec;
   if (!fs::exists(path, ec))
@@ -87,9 +90,14 @@ ReadLabelMapHeader(const std::string & path, const std::string & role, bool chec
   {
     throw InputError(role + " file is empty: " + path);
   }
-  ImageHeader    header;
-  CaptureConsole console;
-  header.Path = path;
+}
+
+/** Finds ITK's reader for the file and reads its header (ITK's first console line, captured,
+ * goes into the message). */
+void
+FindReaderAndReadHeader(ImageHeader & header, const std::string & role, const CaptureConsole & console)
+{
+  const std::string & path = header.Path;
   header.IO = itk::ImageIOFactory::CreateImageIO(path.c_str(), itk::IOFileModeEnum::ReadMode);
   if (!header.IO)
   {
@@ -107,6 +115,14 @@ ReadLabelMapHeader(const std::string & path, const std::string & role, bool chec
     throw InputError("cannot read the header of " + role + " " + path + ": " + OneLine(e.GetDescription()) +
                      (detail.empty() ? "" : " (" + OneLine(detail) + ")"));
   }
+}
+
+/** A label map's voxels: 3-D (trailing axes of size 1 dropped), one component, integer or
+ * floating-point. */
+void
+CheckVoxelKind(ImageHeader & header, const std::string & role)
+{
+  const std::string & path = header.Path;
   header.Dimension = header.IO->GetNumberOfDimensions();
   // Trailing axes of size 1 (a 4-D NIfTI with one volume) are accepted as 3-D.
   unsigned int dimension = header.Dimension;
@@ -135,6 +151,14 @@ ReadLabelMapHeader(const std::string & path, const std::string & role, bool chec
     throw InputError(role + " " + path + " has pixel type " + ComponentName(header.ComponentType) +
                      "; a label map needs integer (or integer-valued float) pixels");
   }
+}
+
+/** Size, spacing, origin and direction of the three axes: voxels on every axis, positive finite
+ * spacing, finite origin, an orthonormal direction matrix. */
+void
+ReadGeometry(ImageHeader & header, const std::string & role)
+{
+  const std::string & path = header.Path;
   for (unsigned int d = 0; d < 3; ++d)
   {
     header.Size.push_back(header.IO->GetDimensions(d));
@@ -174,77 +198,119 @@ ReadLabelMapHeader(const std::string & path, const std::string & role, bool chec
       }
     }
   }
-  // An uncompressed NIfTI file shorter than its header promises (ITK would read it silently).
+}
+
+/** An uncompressed NIfTI file shorter than its header promises (ITK would read it silently). */
+void
+CheckNiftiLength(const ImageHeader & header, const std::string & role)
+{
+  const std::string & path = header.Path;
+  const std::string   lower = Lower(path);
+  std::error_code     sizeError;
+  const auto          fileSize = fs::file_size(path, sizeError);
+  if (!sizeError && EndsWithIgnoringCase(lower, ".nii") &&
+      static_cast<double>(fileSize) < 348.0 + static_cast<double>(header.IO->GetImageSizeInBytes()))
   {
-    const std::string lower = Lower(path);
-    std::error_code   sizeError;
-    const auto        fileSize = fs::file_size(path, sizeError);
-    if (!sizeError && EndsWithIgnoringCase(lower, ".nii") &&
-        static_cast<double>(fileSize) < 348.0 + static_cast<double>(header.IO->GetImageSizeInBytes()))
+    std::ostringstream m;
+    m << role << " " << path << " is truncated: " << fileSize << " bytes, but its header announces "
+      << header.IO->GetImageSizeInBytes() << " bytes of voxels";
+    throw InputError(m.str());
+  }
+}
+
+/** What a MetaImage header says of its pixel data, and how many bytes of it the files hold
+ * (Available -1: unknown, as for a file list or a pattern). */
+struct MetaImageData
+{
+  bool   Compressed = false;
+  double Available = -1.0;
+  bool   SizeError = false;
+};
+
+MetaImageData
+ReadMetaImageData(const std::string & path)
+{
+  std::ifstream in(path, std::ios::binary);
+  std::string   line;
+  MetaImageData data;
+  std::string   dataFile;
+  std::size_t   lines = 0;
+  while (dataFile.empty() && ++lines < 1000 && std::getline(in, line))
+  {
+    const auto eq = line.find('=');
+    if (eq == std::string::npos)
     {
-      std::ostringstream m;
-      m << role << " " << path << " is truncated: " << fileSize << " bytes, but its header announces "
-        << header.IO->GetImageSizeInBytes() << " bytes of voxels";
-      throw InputError(m.str());
+      continue;
+    }
+    auto trim = [](std::string t) {
+      const auto a = t.find_first_not_of(" \t\r");
+      const auto b = t.find_last_not_of(" \t\r");
+      return a == std::string::npos ? std::string() : t.substr(a, b - a + 1);
+    };
+    const std::string key = trim(line.substr(0, eq));
+    const std::string value = trim(line.substr(eq + 1));
+    if (key == "CompressedData")
+    {
+      data.Compressed = Lower(value) == "true";
+    }
+    else if (key == "ElementDataFile")
+    {
+      dataFile = value;
     }
   }
-  // An uncompressed MetaImage whose pixel data is shorter than its header promises (ITK reads
-  // it silently, the missing voxels zero).
-  if (EndsWithIgnoringCase(path, ".mha") || EndsWithIgnoringCase(path, ".mhd"))
+  std::error_code sizeError;
+  if (dataFile == "LOCAL" && in)
   {
-    std::ifstream in(path, std::ios::binary);
-    std::string   line;
-    bool          compressed = false;
-    std::string   dataFile;
-    std::size_t   lines = 0;
-    while (dataFile.empty() && ++lines < 1000 && std::getline(in, line))
+    const auto offset = static_cast<double>(in.tellg());
+    data.Available = static_cast<double>(fs::file_size(path, sizeError)) - offset;
+  }
+  else if (!dataFile.empty() && dataFile != "LIST" && dataFile.find('%') == std::string::npos &&
+           dataFile.find(' ') == std::string::npos)
+  {
+    const fs::path file = fs::path(path).parent_path() / dataFile;
+    if (fs::is_regular_file(file, sizeError))
     {
-      const auto eq = line.find('=');
-      if (eq == std::string::npos)
-      {
-        continue;
-      }
-      auto trim = [](std::string t) {
-        const auto a = t.find_first_not_of(" \t\r");
-        const auto b = t.find_last_not_of(" \t\r");
-        return a == std::string::npos ? std::string() : t.substr(a, b - a + 1);
-      };
-      const std::string key = trim(line.substr(0, eq));
-      const std::string value = trim(line.substr(eq + 1));
-      if (key == "CompressedData")
-      {
-        compressed = Lower(value) == "true";
-      }
-      else if (key == "ElementDataFile")
-      {
-        dataFile = value;
-      }
-    }
-    double          available = -1.0;
-    std::error_code sizeError;
-    if (dataFile == "LOCAL" && in)
-    {
-      const auto offset = static_cast<double>(in.tellg());
-      available = static_cast<double>(fs::file_size(path, sizeError)) - offset;
-    }
-    else if (!dataFile.empty() && dataFile != "LIST" && dataFile.find('%') == std::string::npos &&
-             dataFile.find(' ') == std::string::npos)
-    {
-      const fs::path data = fs::path(path).parent_path() / dataFile;
-      if (fs::is_regular_file(data, sizeError))
-      {
-        available = static_cast<double>(fs::file_size(data, sizeError));
-      }
-    }
-    const double needed = static_cast<double>(header.IO->GetImageSizeInBytes());
-    if (!compressed && !sizeError && available >= 0.0 && available < needed)
-    {
-      std::ostringstream m;
-      m << role << " " << path << " is truncated: " << static_cast<unsigned long long>(available)
-        << " bytes of pixel data, but its header announces " << static_cast<unsigned long long>(needed) << " bytes";
-      throw InputError(m.str());
+      data.Available = static_cast<double>(fs::file_size(file, sizeError));
     }
   }
+  data.SizeError = static_cast<bool>(sizeError);
+  return data;
+}
+
+/** An uncompressed MetaImage whose pixel data is shorter than its header promises (ITK reads
+ * it silently, the missing voxels zero). */
+void
+CheckMetaImageLength(const ImageHeader & header, const std::string & role)
+{
+  const std::string & path = header.Path;
+  if (!EndsWithIgnoringCase(path, ".mha") && !EndsWithIgnoringCase(path, ".mhd"))
+  {
+    return;
+  }
+  const MetaImageData data = ReadMetaImageData(path);
+  const double        needed = static_cast<double>(header.IO->GetImageSizeInBytes());
+  if (!data.Compressed && !data.SizeError && data.Available >= 0.0 && data.Available < needed)
+  {
+    std::ostringstream m;
+    m << role << " " << path << " is truncated: " << static_cast<unsigned long long>(data.Available)
+      << " bytes of pixel data, but its header announces " << static_cast<unsigned long long>(needed) << " bytes";
+    throw InputError(m.str());
+  }
+}
+} // namespace
+
+ImageHeader
+ReadLabelMapHeader(const std::string & path, const std::string & role, bool checkVoxelCount)
+{
+  CheckImageFile(path, role);
+  ImageHeader    header;
+  CaptureConsole console; // ITK's and its libraries' messages while the header is read and checked
+  header.Path = path;
+  FindReaderAndReadHeader(header, role, console);
+  CheckVoxelKind(header, role);
+  ReadGeometry(header, role);
+  CheckNiftiLength(header, role);
+  CheckMetaImageLength(header, role);
   if (checkVoxelCount)
   {
     CheckVoxelCount(header, role);

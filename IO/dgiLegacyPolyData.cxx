@@ -421,77 +421,116 @@ private:
   {
     if (type.Of == Kind::String)
     {
-      if (m_Binary)
-      {
-        Fail(block + " holds strings, which this reader does not take in BINARY files");
-      }
-      Line(); // the rest of the header line; then one string a line
-      for (std::uint64_t k = 0; k < count; ++k)
-      {
-        if (m_Pos >= m_Text.size())
-        {
-          Short(block, what, false);
-        }
-        Line();
-      }
-      return;
+      SkipStrings(count, block, what);
     }
+    else if (m_Binary)
+    {
+      ReadBinaryValues(count, type, block, what, sink);
+    }
+    else
+    {
+      ReadTextValues(count, type, block, what, sink);
+    }
+  }
+
+  /** Strings (ASCII only): one a line after the header line; their values are not kept. */
+  void
+  SkipStrings(std::uint64_t count, const std::string & block, const std::string & what)
+  {
     if (m_Binary)
     {
-      Line();
-      const auto *        bytes = reinterpret_cast<const unsigned char *>(m_Text.data());
-      const std::uint64_t needed = type.Of == Kind::Bit ? (count + 7) / 8 : count * type.Bytes;
-      if (needed > Remaining())
+      Fail(block + " holds strings, which this reader does not take in BINARY files");
+    }
+    Line(); // the rest of the header line; then one string a line
+    for (std::uint64_t k = 0; k < count; ++k)
+    {
+      if (m_Pos >= m_Text.size())
       {
         Short(block, what, false);
       }
-      for (std::uint64_t k = 0; k < count; ++k)
-      {
-        if (type.Of == Kind::Bit)
-        {
-          const int bit = (bytes[m_Pos + k / 8] >> (7 - k % 8)) & 1;
-          sink(k, static_cast<double>(bit), static_cast<std::int64_t>(bit));
-          continue;
-        }
-        std::uint64_t raw = 0; // big-endian
-        for (std::size_t b = 0; b < type.Bytes; ++b)
-        {
-          raw = (raw << 8) | bytes[m_Pos + k * type.Bytes + b];
-        }
-        if (type.Of == Kind::Float)
-        {
-          double v = 0.0;
-          if (type.Bytes == 4)
-          {
-            const auto r32 = static_cast<std::uint32_t>(raw);
-            float      f = 0.0f;
-            std::memcpy(&f, &r32, sizeof f);
-            v = f;
-          }
-          else
-          {
-            std::memcpy(&v, &raw, sizeof v);
-          }
-          sink(k, v, 0);
-        }
-        else if (type.Of == Kind::Unsigned)
-        {
-          sink(k,
-               static_cast<double>(raw),
-               raw > static_cast<std::uint64_t>(std::numeric_limits<std::int64_t>::max())
-                 ? std::numeric_limits<std::int64_t>::max()
-                 : static_cast<std::int64_t>(raw));
-        }
-        else
-        {
-          const unsigned     shift = static_cast<unsigned>(64 - 8 * type.Bytes);
-          const std::int64_t v = static_cast<std::int64_t>(raw << shift) >> shift; // sign-extended
-          sink(k, static_cast<double>(v), v);
-        }
-      }
-      m_Pos += static_cast<std::size_t>(needed);
-      return;
+      Line();
     }
+  }
+
+  /** BINARY values after the current line: big-endian, bits packed from the high bit. */
+  template <typename Sink>
+  void
+  ReadBinaryValues(std::uint64_t       count,
+                   const ValueType &   type,
+                   const std::string & block,
+                   const std::string & what,
+                   Sink &&             sink)
+  {
+    Line();
+    const auto *        bytes = reinterpret_cast<const unsigned char *>(m_Text.data());
+    const std::uint64_t needed = type.Of == Kind::Bit ? (count + 7) / 8 : count * type.Bytes;
+    if (needed > Remaining())
+    {
+      Short(block, what, false);
+    }
+    for (std::uint64_t k = 0; k < count; ++k)
+    {
+      if (type.Of == Kind::Bit)
+      {
+        const int bit = (bytes[m_Pos + k / 8] >> (7 - k % 8)) & 1;
+        sink(k, static_cast<double>(bit), static_cast<std::int64_t>(bit));
+        continue;
+      }
+      std::uint64_t raw = 0; // big-endian
+      for (std::size_t b = 0; b < type.Bytes; ++b)
+      {
+        raw = (raw << 8) | bytes[m_Pos + k * type.Bytes + b];
+      }
+      if (type.Of == Kind::Float)
+      {
+        sink(k, BinaryFloat(raw, type.Bytes), 0);
+      }
+      else if (type.Of == Kind::Unsigned)
+      {
+        sink(k,
+             static_cast<double>(raw),
+             raw > static_cast<std::uint64_t>(std::numeric_limits<std::int64_t>::max())
+               ? std::numeric_limits<std::int64_t>::max()
+               : static_cast<std::int64_t>(raw));
+      }
+      else
+      {
+        const unsigned     shift = static_cast<unsigned>(64 - 8 * type.Bytes);
+        const std::int64_t v = static_cast<std::int64_t>(raw << shift) >> shift; // sign-extended
+        sink(k, static_cast<double>(v), v);
+      }
+    }
+    m_Pos += static_cast<std::size_t>(needed);
+  }
+
+  /** The float or double whose bits are `raw` (its low 4 bytes for a float). */
+  static double
+  BinaryFloat(std::uint64_t raw, std::size_t bytes)
+  {
+    double v = 0.0;
+    if (bytes == 4)
+    {
+      const auto r32 = static_cast<std::uint32_t>(raw);
+      float      f = 0.0f;
+      std::memcpy(&f, &r32, sizeof f);
+      v = f;
+    }
+    else
+    {
+      std::memcpy(&v, &raw, sizeof v);
+    }
+    return v;
+  }
+
+  /** ASCII values, one a token: numbers, or integers in the type's range (bits 0 or 1). */
+  template <typename Sink>
+  void
+  ReadTextValues(std::uint64_t       count,
+                 const ValueType &   type,
+                 const std::string & block,
+                 const std::string & what,
+                 Sink &&             sink)
+  {
     for (std::uint64_t k = 0; k < count; ++k)
     {
       const std::string t = Token();
@@ -757,55 +796,21 @@ private:
       const std::string block = "a " + Upper(key) + " block of the " + section;
       if (key == "scalars")
       {
-        // SCALARS name type [components], then LOOKUP_TABLE name.
-        const std::string line = Line();
-        std::size_t       at = 0;
-        auto              word_ = [&]() {
-          while (at < line.size() && IsSpace(line[at]))
-            ++at;
-          const std::size_t s = at;
-          while (at < line.size() && !IsSpace(line[at]))
-            ++at;
-          return line.substr(s, at - s);
-        };
-        const std::string name = word_(), typeName = word_(), componentsWord = word_();
-        ValueType         type;
-        if (name.empty() || !FindType(Lower(typeName), type))
-        {
-          Fail(block + " needs a name and a type this reader takes");
-        }
-        std::int64_t components = 1;
-        if (!componentsWord.empty() && (!ParseInteger(componentsWord, components) || components < 1 || components > 4))
-        {
-          Fail(block + " has a component count that is not 1 to 4: \"" + Printable(componentsWord) + "\"");
-        }
-        Expect("lookup_table", block);
-        if (Token().empty())
-        {
-          Fail(block + "'s LOOKUP_TABLE has no name");
-        }
-        ReadArray(name, n, static_cast<std::uint64_t>(components), type, block, first(0));
+        ReadScalars(n, block, [&]() { return first(0); });
       }
       else if (key == "color_scalars")
       {
         const std::string   name = Token();
         const std::uint64_t components = Count(block + "'s value count");
-        ReadArray(name,
-                  n,
-                  components,
-                  m_Binary ? ValueType{ Kind::Unsigned, 1 } : ValueType{ Kind::Float, 8 },
-                  block,
-                  first(0),
-                  true);
+        ReadArray(name, n, components, ColourType(), block, first(0), true);
       }
       else if (key == "lookup_table")
       {
         Token();
         const std::uint64_t size = Count(block + "'s size");
-        ReadArray("", size, 4, m_Binary ? ValueType{ Kind::Unsigned, 1 } : ValueType{ Kind::Float, 8 }, block, nullptr);
+        ReadArray("", size, 4, ColourType(), block, nullptr);
       }
-      else if (key == "vectors" || key == "normals" || key == "tensors" || key == "tensors6" || key == "global_ids" ||
-               key == "pedigree_ids" || key == "edge_flags")
+      else if (AttributeKind(key) > 0)
       {
         const std::string   name = Token();
         const ValueType     type = Type(Upper(key), false);
@@ -813,13 +818,7 @@ private:
                                          : key == "tensors"                   ? 9
                                          : key == "tensors6"                  ? 6
                                                                               : 1;
-        const int           kind = key == "vectors"                        ? 1
-                                   : key == "normals"                      ? 2
-                                   : key == "tensors" || key == "tensors6" ? 3
-                                   : key == "global_ids"                   ? 5
-                                   : key == "pedigree_ids"                 ? 6
-                                                                           : 7;
-        ReadArray(name, n, components, type, block, first(kind));
+        ReadArray(name, n, components, type, block, first(AttributeKind(key)));
       }
       else if (key == "texture_coordinates")
       {
@@ -841,6 +840,62 @@ private:
         Fail("unknown keyword \"" + Printable(word) + "\" in the " + section);
       }
     }
+  }
+
+  /** The type of COLOR_SCALARS and LOOKUP_TABLE values: bytes in BINARY, numbers 0..1 in ASCII. */
+  ValueType
+  ColourType() const
+  {
+    return m_Binary ? ValueType{ Kind::Unsigned, 1 } : ValueType{ Kind::Float, 8 };
+  }
+
+  /** The attribute kind (VTK's index, for keeping the first of each) of the keywords that are a
+   * name, a type and then the values; 0 for other keywords. */
+  static int
+  AttributeKind(const std::string & key)
+  {
+    return key == "vectors"                        ? 1
+           : key == "normals"                      ? 2
+           : key == "tensors" || key == "tensors6" ? 3
+           : key == "global_ids"                   ? 5
+           : key == "pedigree_ids"                 ? 6
+           : key == "edge_flags"                   ? 7
+                                                   : 0;
+  }
+
+  /** SCALARS name type [components], then LOOKUP_TABLE name, then the values; target() says
+   * where to keep them once the header line is read. */
+  template <typename Target>
+  void
+  ReadScalars(std::uint64_t n, const std::string & block, Target && target)
+  {
+    const std::string line = Line();
+    std::size_t       at = 0;
+    auto              word_ = [&]() {
+      while (at < line.size() && IsSpace(line[at]))
+        ++at;
+      const std::size_t s = at;
+      while (at < line.size() && !IsSpace(line[at]))
+        ++at;
+      return line.substr(s, at - s);
+    };
+    const std::string name = word_(), typeName = word_(), componentsWord = word_();
+    ValueType         type;
+    if (name.empty() || !FindType(Lower(typeName), type))
+    {
+      Fail(block + " needs a name and a type this reader takes");
+    }
+    std::int64_t components = 1;
+    if (!componentsWord.empty() && (!ParseInteger(componentsWord, components) || components < 1 || components > 4))
+    {
+      Fail(block + " has a component count that is not 1 to 4: \"" + Printable(componentsWord) + "\"");
+    }
+    Expect("lookup_table", block);
+    if (Token().empty())
+    {
+      Fail(block + "'s LOOKUP_TABLE has no name");
+    }
+    ReadArray(name, n, static_cast<std::uint64_t>(components), type, block, target());
   }
 };
 } // namespace

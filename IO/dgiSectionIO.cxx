@@ -27,28 +27,17 @@ Trim(const std::string & s)
   const auto last = s.find_last_not_of(" \t\r\n");
   return s.substr(first, last - first + 1);
 }
-} // namespace
 
-bool
-IsTrackedSequenceFile(const std::string & path)
-{
-  return EndsWithIgnoringCase(path, ".seq.mha") || EndsWithIgnoringCase(path, ".seq.mhd") ||
-         EndsWithIgnoringCase(path, ".seq.nrrd");
-}
+using Fields = std::map<std::string, std::string>;
 
-std::vector<TrackedFrame>
-ReadTrackedFrames(const std::string & path, std::size_t frames)
+/** The sequence header's key = value fields: up to ElementDataFile (MetaImage) or the first
+ * blank line (NRRD, where a field is key:=value); at most 16 MB. */
+Fields
+ReadSequenceFields(std::istream & in, const std::string & path, bool nrrd)
 {
-  std::ifstream in(path, std::ios::binary);
-  if (!in)
-  {
-    throw InputError("cannot open the sequence file " + path);
-  }
-  const bool nrrd = EndsWithIgnoringCase(path, ".seq.nrrd");
-  // Header lines: up to ElementDataFile (MetaImage) or the first blank line (NRRD); at most 16 MB.
-  std::map<std::string, std::string> fields;
-  std::string                        line;
-  std::size_t                        read = 0;
+  Fields      fields;
+  std::string line;
+  std::size_t read = 0;
   while (std::getline(in, line))
   {
     read += line.size() + 1;
@@ -74,10 +63,19 @@ ReadTrackedFrames(const std::string & path, std::size_t frames)
     }
     fields[key] = value;
   }
-  // Keys Seq_Frame<digits>_<name>Transform. Parsed by hand: std::regex recurses per character
-  // and overflows the stack on a long key (a 30 kB header line crashed it).
-  std::map<std::string, std::set<std::size_t>> byName;
-  const std::string                            head = "Seq_Frame", tail = "Transform";
+  return fields;
+}
+
+using FramesByTransform = std::map<std::string, std::set<std::size_t>>;
+
+/** The frames given for each transform name, from the keys Seq_Frame<digits>_<name>Transform.
+ * Parsed by hand: std::regex recurses per character and overflows the stack on a long key (a
+ * 30 kB header line crashed it). */
+FramesByTransform
+FrameTransforms(const Fields & fields, const std::string & path)
+{
+  FramesByTransform byName;
+  const std::string head = "Seq_Frame", tail = "Transform";
   for (const auto & f : fields)
   {
     const std::string & key = f.first;
@@ -103,6 +101,14 @@ ReadTrackedFrames(const std::string & path, std::size_t frames)
     }
     byName[key.substr(digits + 1, key.size() - tail.size() - digits - 1)].insert(frame);
   }
+  return byName;
+}
+
+/** The transform that places the images: ImageToReference, else the only one given for every
+ * frame. */
+std::string
+PlacingTransform(const FramesByTransform & byName, std::size_t frames, const std::string & path)
+{
   std::string name;
   if (byName.count("ImageToReference"))
   {
@@ -128,6 +134,14 @@ ReadTrackedFrames(const std::string & path, std::size_t frames)
     throw InputError(path + ": no frame transform found (expected fields Seq_Frame0000_ImageToReferenceTransform = "
                             "16 numbers)");
   }
+  return name;
+}
+
+/** Each frame's matrix of the named transform (16 finite numbers, affine), frames whose status
+ * is not OK left out. */
+std::vector<TrackedFrame>
+FrameMatrices(const Fields & fields, const std::string & name, std::size_t frames, const std::string & path)
+{
   std::vector<TrackedFrame> result;
   for (std::size_t k = 0; k < frames; ++k)
   {
@@ -164,7 +178,31 @@ ReadTrackedFrames(const std::string & path, std::size_t frames)
     }
     result.push_back(frame);
   }
-  for (const auto & f : byName[name])
+  return result;
+}
+} // namespace
+
+bool
+IsTrackedSequenceFile(const std::string & path)
+{
+  return EndsWithIgnoringCase(path, ".seq.mha") || EndsWithIgnoringCase(path, ".seq.mhd") ||
+         EndsWithIgnoringCase(path, ".seq.nrrd");
+}
+
+std::vector<TrackedFrame>
+ReadTrackedFrames(const std::string & path, std::size_t frames)
+{
+  std::ifstream in(path, std::ios::binary);
+  if (!in)
+  {
+    throw InputError("cannot open the sequence file " + path);
+  }
+  const Fields                    fields = ReadSequenceFields(in, path, EndsWithIgnoringCase(path, ".seq.nrrd"));
+  const FramesByTransform         byName = FrameTransforms(fields, path);
+  const std::string               name = PlacingTransform(byName, frames, path);
+  const std::vector<TrackedFrame> result = FrameMatrices(fields, name, frames, path);
+  // A transform for a frame the image does not hold: the header and the image disagree.
+  for (const auto & f : byName.at(name))
   {
     if (f >= frames)
     {
