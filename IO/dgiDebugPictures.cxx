@@ -77,128 +77,135 @@ Rgb(unsigned char r, unsigned char g, unsigned char b)
   p[2] = b;
   return p;
 }
-} // namespace
 
-std::vector<std::string>
-WriteCorrespondencePictures(const std::string &                          folder,
-                            const std::vector<itk::CrossSection> &       sections,
-                            const std::vector<itk::PairCorrespondence> & pairs,
-                            std::size_t                                  maximum)
+/** Writes a picture as PNG (through a temporary file, as every output). */
+void
+WritePicture(const std::string & path, const Picture * picture)
 {
-  std::vector<std::string> written;
-  if (pairs.empty() || sections.size() != pairs.size() + 1)
-  {
-    return written;
-  }
-  std::error_code ec;
-  std::filesystem::create_directories(folder, ec);
-  if (!std::filesystem::is_directory(folder, ec))
-  {
-    throw InputError("cannot create the debug folder " + folder);
-  }
-  const std::size_t count = std::min(maximum, pairs.size());
-  for (std::size_t n = 0; n < count; ++n)
-  {
-    const std::size_t k = count == pairs.size() ? n : n * (pairs.size() - 1) / std::max<std::size_t>(1, count - 1);
-    const auto &      a = sections[k];
-    const auto &      b = sections[k + 1];
-    const auto &      pose = a.GetPose();
-    const itk::SectionPairGeometry geometry(a.GetPose(), b.GetPose());
-    Canvas                         canvas;
-    canvas.scale = std::max(1.0, std::floor(640.0 / std::max(pose.Size[0], pose.Size[1])));
-    canvas.width = static_cast<long>(pose.Size[0] * canvas.scale);
-    canvas.height = static_cast<long>(pose.Size[1] * canvas.scale);
-    canvas.image = Picture::New();
-    canvas.image->SetRegions(Picture::SizeType{
-      { static_cast<itk::SizeValueType>(canvas.width), static_cast<itk::SizeValueType>(canvas.height) } });
-    canvas.image->Allocate();
-    for (long y = 0; y < canvas.height; ++y)
-    {
-      for (long x = 0; x < canvas.width; ++x)
-      {
-        const double i = (x + 0.5) / canvas.scale - 0.5, j = (y + 0.5) / canvas.scale - 0.5;
-        double       bi, bj;
-        geometry.AToB(i, j, bi, bj);
-        const bool inA = a.Sample(std::round(i), std::round(j)) > 0.0;
-        const bool inB = b.Sample(std::round(bi), std::round(bj)) > 0.0;
-        canvas.image->SetPixel({ { x, y } }, Rgb(inB ? 170 : 35, 35, inA ? 190 : 35));
-      }
-    }
-    const auto & pair = pairs[k];
-    // Point-correspondence field of A, on a coarse grid.
-    const double grid = std::max(2.0, std::round(std::max(pose.Size[0], pose.Size[1]) / 40.0));
-    if (!pair.OnA.IsEmpty())
-    {
-      for (double j = 0; j < pose.Size[1]; j += grid)
-      {
-        for (double i = 0; i < pose.Size[0]; i += grid)
-        {
-          const auto v = pair.OnA.Sample(i, j);
-          double     di, dj;
-          itk::SectionPairGeometry::ToPixelVector(pose, v, di, dj);
-          if (std::hypot(di, dj) > 0.05)
-          {
-            canvas.Arrow(i, j, i + di, j + dj, Rgb(230, 60, 230));
-          }
-        }
-      }
-    }
-    for (const auto & d : pair.DiscsB)
-    {
-      double ci, cj;
-      geometry.BToA(d.Disc.Centre[0], d.Disc.Centre[1], ci, cj);
-      canvas.Circle(ci,
-                    cj,
-                    d.Disc.Radius / pose.Spacing[0],
-                    d.Disc.Radius / pose.Spacing[1],
-                    d.Disc.Internal ? Rgb(240, 220, 40) : Rgb(245, 140, 30));
-    }
-    for (const auto & d : pair.DiscsA)
-    {
-      canvas.Circle(d.Disc.Centre[0],
-                    d.Disc.Centre[1],
-                    d.Disc.Radius / pose.Spacing[0],
-                    d.Disc.Radius / pose.Spacing[1],
-                    d.Disc.Internal ? Rgb(60, 230, 240) : Rgb(60, 220, 80));
-      if (d.Corresponds)
-      {
-        double di, dj;
-        itk::SectionPairGeometry::ToPixelVector(pose, d.Vector, di, dj);
-        canvas.Arrow(
-          d.Disc.Centre[0], d.Disc.Centre[1], d.Disc.Centre[0] + di, d.Disc.Centre[1] + dj, Rgb(255, 255, 255));
-      }
-    }
-    char name[64];
-    std::snprintf(name, sizeof(name), "pair-%03zu.png", k);
-    const std::string path = (std::filesystem::path(folder) / name).string();
-    WriteAtomically(path, [&canvas](const std::string & p) {
-      auto writer = itk::ImageFileWriter<Picture>::New();
-      writer->SetFileName(p);
-      writer->SetInput(canvas.image);
-      writer->Update();
-    });
-    written.push_back(path);
-  }
-  return written;
+  WriteAtomically(path, [picture](const std::string & file) {
+    auto writer = itk::ImageFileWriter<Picture>::New();
+    writer->SetFileName(file);
+    writer->SetInput(picture);
+    writer->Update();
+  });
 }
 
-void
-WriteSectionsAndSurfacePicture(const std::string &                    path,
-                               const std::vector<itk::CrossSection> & sections,
-                               const itk::TriangleMesh &              surface,
-                               unsigned int                           size)
+/** A canvas for section A of a pair: about 640 pixels wide, a whole number of pixels per
+ * section pixel. */
+Canvas
+PairCanvas(const itk::SectionPose & pose)
 {
-  using Vec3 = itk::section_math::Vec3;
-  using itk::section_math::Dot;
-  // The view: looking along -view, with screen axes right and up.
-  auto normalised = [](Vec3 v) {
-    const double l = std::sqrt(Dot(v, v));
-    return Vec3{ { v[0] / l, v[1] / l, v[2] / l } };
-  };
-  auto cross = [](const Vec3 & a, const Vec3 & b) {
-    return Vec3{ { a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0] } };
-  };
-  // Outline points of every section (object pixels with a background 4-neighbour).
+  Canvas canvas;
+  canvas.scale = std::max(1.0, std::floor(640.0 / std::max(pose.Size[0], pose.Size[1])));
+  canvas.width = static_cast<long>(pose.Size[0] * canvas.scale);
+  canvas.height = static_cast<long>(pose.Size[1] * canvas.scale);
+  canvas.image = Picture::New();
+  canvas.image->SetRegions(Picture::SizeType{
+    { static_cast<itk::SizeValueType>(canvas.width), static_cast<itk::SizeValueType>(canvas.height) } });
+  canvas.image->Allocate();
+  return canvas;
+}
+
+/** The two sections' objects on A's plane: A blue, B (mapped onto A) red, both magenta. */
+void
+DrawOverlap(Canvas &                         canvas,
+            const itk::CrossSection &        a,
+            const itk::CrossSection &        b,
+            const itk::SectionPairGeometry & geometry)
+{
+  for (long y = 0; y < canvas.height; ++y)
+  {
+    for (long x = 0; x < canvas.width; ++x)
+    {
+      const double i = (x + 0.5) / canvas.scale - 0.5, j = (y + 0.5) / canvas.scale - 0.5;
+      double       bi, bj;
+      geometry.AToB(i, j, bi, bj);
+      const bool inA = a.Sample(std::round(i), std::round(j)) > 0.0;
+      const bool inB = b.Sample(std::round(bi), std::round(bj)) > 0.0;
+      canvas.image->SetPixel({ { x, y } }, Rgb(inB ? 170 : 35, 35, inA ? 190 : 35));
+    }
+  }
+}
+
+/** The point-correspondence field of A, as arrows on a coarse grid. */
+void
+DrawField(Canvas & canvas, const itk::PairCorrespondence & pair, const itk::SectionPose & pose)
+{
+  const double grid = std::max(2.0, std::round(std::max(pose.Size[0], pose.Size[1]) / 40.0));
+  if (pair.OnA.IsEmpty())
+  {
+    return;
+  }
+  for (double j = 0; j < pose.Size[1]; j += grid)
+  {
+    for (double i = 0; i < pose.Size[0]; i += grid)
+    {
+      const auto v = pair.OnA.Sample(i, j);
+      double     di, dj;
+      itk::SectionPairGeometry::ToPixelVector(pose, v, di, dj);
+      if (std::hypot(di, dj) > 0.05)
+      {
+        canvas.Arrow(i, j, i + di, j + dj, Rgb(230, 60, 230));
+      }
+    }
+  }
+}
+
+/** The maximal discs of B (mapped onto A) and of A, and the correspondence vector of each of A's
+ * corresponding discs. */
+void
+DrawDiscs(Canvas &                         canvas,
+          const itk::PairCorrespondence &  pair,
+          const itk::SectionPose &         pose,
+          const itk::SectionPairGeometry & geometry)
+{
+  for (const auto & d : pair.DiscsB)
+  {
+    double ci, cj;
+    geometry.BToA(d.Disc.Centre[0], d.Disc.Centre[1], ci, cj);
+    canvas.Circle(ci,
+                  cj,
+                  d.Disc.Radius / pose.Spacing[0],
+                  d.Disc.Radius / pose.Spacing[1],
+                  d.Disc.Internal ? Rgb(240, 220, 40) : Rgb(245, 140, 30));
+  }
+  for (const auto & d : pair.DiscsA)
+  {
+    canvas.Circle(d.Disc.Centre[0],
+                  d.Disc.Centre[1],
+                  d.Disc.Radius / pose.Spacing[0],
+                  d.Disc.Radius / pose.Spacing[1],
+                  d.Disc.Internal ? Rgb(60, 230, 240) : Rgb(60, 220, 80));
+    if (d.Corresponds)
+    {
+      double di, dj;
+      itk::SectionPairGeometry::ToPixelVector(pose, d.Vector, di, dj);
+      canvas.Arrow(
+        d.Disc.Centre[0], d.Disc.Centre[1], d.Disc.Centre[0] + di, d.Disc.Centre[1] + dj, Rgb(255, 255, 255));
+    }
+  }
+}
+
+using Vec3 = itk::section_math::Vec3;
+using itk::section_math::Dot;
+
+Vec3
+Normalised(Vec3 v)
+{
+  const double l = std::sqrt(Dot(v, v));
+  return Vec3{ { v[0] / l, v[1] / l, v[2] / l } };
+}
+
+Vec3
+Cross(const Vec3 & a, const Vec3 & b)
+{
+  return Vec3{ { a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0] } };
+}
+
+/** Outline points of every section (object pixels with a background 4-neighbour), physical. */
+std::vector<std::vector<Vec3>>
+SectionOutlines(const std::vector<itk::CrossSection> & sections)
+{
   std::vector<std::vector<Vec3>> outlines(sections.size());
   for (std::size_t k = 0; k < sections.size(); ++k)
   {
@@ -224,8 +231,20 @@ WriteSectionsAndSurfacePicture(const std::string &                    path,
       }
     }
   }
-  // The view direction: oblique to the sweep (the mean section normal) so that the planes are
-  // seen at an angle; LPS: up is +S.
+  return outlines;
+}
+
+/** The view: looking along -View, with screen axes Right and Up. */
+struct ViewAxes
+{
+  Vec3 Normal, View, Right, Up;
+};
+
+/** The view direction: oblique to the sweep (the mean section normal) so that the planes are
+ * seen at an angle; LPS: up is +S. */
+ViewAxes
+ObliqueView(const std::vector<itk::CrossSection> & sections)
+{
   Vec3 normal{ { 0, 0, 0 } };
   for (const auto & s : sections)
   {
@@ -235,74 +254,100 @@ WriteSectionsAndSurfacePicture(const std::string &                    path,
   {
     normal = { { 0, 0, 1 } };
   }
-  normal = normalised(normal);
+  normal = Normalised(normal);
   const Vec3 helper = std::abs(normal[0]) < 0.9 ? Vec3{ { 1, 0, 0 } } : Vec3{ { 0, 1, 0 } };
-  const Vec3 side = normalised(cross(normal, helper));
+  const Vec3 side = Normalised(Cross(normal, helper));
   const Vec3 view =
-    normalised(itk::section_math::Add(itk::section_math::Scale(normal, 0.5), side)); // towards the viewer
-  const Vec3 right = normalised(cross(normal, view));
-  const Vec3 up = cross(view, right);
-  // Screen extent from the surface and the outlines.
-  double lo[2] = { 1e300, 1e300 }, hi[2] = { -1e300, -1e300 };
-  auto   grow = [&](const Vec3 & x) {
-    const double u = Dot(x, right), v = Dot(x, up);
-    lo[0] = std::min(lo[0], u);
-    hi[0] = std::max(hi[0], u);
-    lo[1] = std::min(lo[1], v);
-    hi[1] = std::max(hi[1], v);
-  };
+    Normalised(itk::section_math::Add(itk::section_math::Scale(normal, 0.5), side)); // towards the viewer
+  const Vec3 right = Normalised(Cross(normal, view));
+  const Vec3 up = Cross(view, right);
+  return { normal, view, right, up };
+}
+
+/** Where the view puts a point on the picture: its extent fits the surface and the outlines. */
+struct Screen
+{
+  ViewAxes Of;
+  double   Lo[2] = { 1e300, 1e300 }, Hi[2] = { -1e300, -1e300 };
+  double   Margin = 0.0, Scale = 1.0;
+  long     Width = 0, Height = 0;
+
+  void
+  Grow(const Vec3 & x)
+  {
+    const double u = Dot(x, Of.Right), v = Dot(x, Of.Up);
+    Lo[0] = std::min(Lo[0], u);
+    Hi[0] = std::max(Hi[0], u);
+    Lo[1] = std::min(Lo[1], v);
+    Hi[1] = std::max(Hi[1], v);
+  }
+  void
+  Project(const Vec3 & x, double & px, double & py, double & depth) const
+  {
+    px = (Dot(x, Of.Right) - Lo[0] + Margin) * Scale;
+    py = (Hi[1] + Margin - Dot(x, Of.Up)) * Scale;
+    depth = Dot(x, Of.View); // larger: nearer the viewer
+  }
+};
+
+/** The screen `size` pixels wide that shows the surface and the outlines, with a margin. */
+Screen
+FitScreen(const ViewAxes &                       view,
+          const itk::TriangleMesh &              surface,
+          const std::vector<std::vector<Vec3>> & outlines,
+          unsigned int                           size,
+          const std::string &                    path)
+{
+  Screen screen;
+  screen.Of = view;
   for (const auto & p : surface.Points)
   {
-    grow(p);
+    screen.Grow(p);
   }
   for (const auto & o : outlines)
   {
     for (const auto & p : o)
     {
-      grow(p);
+      screen.Grow(p);
     }
   }
+  const double * lo = screen.Lo;
+  const double * hi = screen.Hi;
   if (!(hi[0] > lo[0]) || !(hi[1] > lo[1]))
   {
     throw InputError("nothing to draw in " + path + ": no surface and no section outline");
   }
-  const double margin = 0.04 * std::max(hi[0] - lo[0], hi[1] - lo[1]);
-  const double scale = (size - 1) / (hi[0] - lo[0] + 2 * margin);
-  const long   width = static_cast<long>(size);
-  const long   height = static_cast<long>(std::ceil((hi[1] - lo[1] + 2 * margin) * scale)) + 1;
-  auto         screen = [&](const Vec3 & x, double & px, double & py, double & depth) {
-    px = (Dot(x, right) - lo[0] + margin) * scale;
-    py = (hi[1] + margin - Dot(x, up)) * scale;
-    depth = Dot(x, view); // larger: nearer the viewer
-  };
-  std::vector<double> zbuffer(static_cast<std::size_t>(width * height), -1e300);
-  auto                picture = Picture::New();
-  Picture::RegionType region;
-  region.SetSize({ { static_cast<itk::SizeValueType>(width), static_cast<itk::SizeValueType>(height) } });
-  picture->SetRegions(region);
-  picture->Allocate();
-  Pixel background;
-  background.Set(255, 255, 255);
-  picture->FillBuffer(background);
-  // The surface: flat-shaded triangles, a light from the viewer's upper left.
-  const Vec3 light = normalised(itk::section_math::Add(
-    view, itk::section_math::Add(itk::section_math::Scale(up, 0.5), itk::section_math::Scale(right, -0.3))));
+  screen.Margin = 0.04 * std::max(hi[0] - lo[0], hi[1] - lo[1]);
+  screen.Scale = (size - 1) / (hi[0] - lo[0] + 2 * screen.Margin);
+  screen.Width = static_cast<long>(size);
+  screen.Height = static_cast<long>(std::ceil((hi[1] - lo[1] + 2 * screen.Margin) * screen.Scale)) + 1;
+  return screen;
+}
+
+/** The surface: flat-shaded triangles, a light from the viewer's upper left, depth-buffered. */
+void
+DrawSurface(Picture * picture, std::vector<double> & zbuffer, const Screen & screen, const itk::TriangleMesh & surface)
+{
+  const ViewAxes & v = screen.Of;
+  const Vec3       light = Normalised(itk::section_math::Add(
+    v.View, itk::section_math::Add(itk::section_math::Scale(v.Up, 0.5), itk::section_math::Scale(v.Right, -0.3))));
+  const long       width = screen.Width, height = screen.Height;
   for (const auto & t : surface.Triangles)
   {
     const Vec3 & a = surface.Points[t[0]];
     const Vec3 & b = surface.Points[t[1]];
     const Vec3 & c = surface.Points[t[2]];
-    Vec3         n = cross(itk::section_math::Sub(b, a), itk::section_math::Sub(c, a));
+    Vec3         n = Cross(itk::section_math::Sub(b, a), itk::section_math::Sub(c, a));
     if (!(Dot(n, n) > 0.0))
     {
       continue;
     }
-    n = normalised(n);
+    n = Normalised(n);
     const double shade = 0.25 + 0.7 * std::max(0.0, Dot(n, light));
     double       x[3], y[3], z[3];
-    screen(a, x[0], y[0], z[0]);
-    screen(b, x[1], y[1], z[1]);
-    screen(c, x[2], y[2], z[2]);
+    screen.Project(a, x[0], y[0], z[0]);
+    screen.Project(b, x[1], y[1], z[1]);
+    screen.Project(c, x[2], y[2], z[2]);
     const double area = (x[1] - x[0]) * (y[2] - y[0]) - (x[2] - x[0]) * (y[1] - y[0]);
     if (std::abs(area) < 1e-12)
     {
@@ -337,23 +382,34 @@ WriteSectionsAndSurfacePicture(const std::string &                    path,
       }
     }
   }
-  // The outlines over it: full colour in front of (or on) the surface, dimmed behind it.
-  // An outline point lies on the surface up to the sections' pixel size: within two pixels it
-  // counts as in front; dots of about a section pixel so that an outline reads as a line.
-  double sectionPixel = 0.0;
+}
+
+/** The outlines over the surface: full colour in front of (or on) it, dimmed behind it; blue
+ * to red along the sweep.
+ * An outline point lies on the surface up to the sections' pixel size: within two pixels it
+ * counts as in front; dots of about a section pixel so that an outline reads as a line. */
+void
+DrawOutlines(Picture *                              picture,
+             const std::vector<double> &            zbuffer,
+             const Screen &                         screen,
+             const std::vector<itk::CrossSection> & sections,
+             const std::vector<std::vector<Vec3>> & outlines)
+{
+  const long width = screen.Width, height = screen.Height;
+  double     sectionPixel = 0.0;
   for (const auto & sec : sections)
   {
     sectionPixel = std::max({ sectionPixel, sec.GetPose().Spacing[0], sec.GetPose().Spacing[1] });
   }
   const double pixelDepth = 2.0 * sectionPixel;
-  const long   dot = std::max(2L, std::lround(0.7 * sectionPixel * scale));
+  const long   dot = std::max(2L, std::lround(0.7 * sectionPixel * screen.Scale));
   for (std::size_t k = 0; k < outlines.size(); ++k)
   {
     const double f = outlines.size() > 1 ? static_cast<double>(k) / static_cast<double>(outlines.size() - 1) : 0.0;
     for (const auto & x : outlines[k])
     {
       double px, py, depth;
-      screen(x, px, py, depth);
+      screen.Project(x, px, py, depth);
       const long ix = static_cast<long>(px), iy = static_cast<long>(py);
       if (ix < 0 || iy < 0 || ix >= width || iy >= height)
       {
@@ -379,12 +435,68 @@ WriteSectionsAndSurfacePicture(const std::string &                    path,
       }
     }
   }
-  WriteAtomically(path, [&picture](const std::string & file) {
-    auto writer = itk::ImageFileWriter<Picture>::New();
-    writer->SetFileName(file);
-    writer->SetInput(picture);
-    writer->Update();
-  });
+}
+} // namespace
+
+std::vector<std::string>
+WriteCorrespondencePictures(const std::string &                          folder,
+                            const std::vector<itk::CrossSection> &       sections,
+                            const std::vector<itk::PairCorrespondence> & pairs,
+                            std::size_t                                  maximum)
+{
+  std::vector<std::string> written;
+  if (pairs.empty() || sections.size() != pairs.size() + 1)
+  {
+    return written;
+  }
+  std::error_code ec;
+  std::filesystem::create_directories(folder, ec);
+  if (!std::filesystem::is_directory(folder, ec))
+  {
+    throw InputError("cannot create the debug folder " + folder);
+  }
+  const std::size_t count = std::min(maximum, pairs.size());
+  for (std::size_t n = 0; n < count; ++n)
+  {
+    // At most `maximum` pairs, spread evenly along the sweep.
+    const std::size_t k = count == pairs.size() ? n : n * (pairs.size() - 1) / std::max<std::size_t>(1, count - 1);
+    const auto &      a = sections[k];
+    const auto &      b = sections[k + 1];
+    const auto &      pose = a.GetPose();
+    const itk::SectionPairGeometry geometry(a.GetPose(), b.GetPose());
+    Canvas                         canvas = PairCanvas(pose);
+    DrawOverlap(canvas, a, b, geometry);
+    DrawField(canvas, pairs[k], pose);
+    DrawDiscs(canvas, pairs[k], pose, geometry);
+    char name[64];
+    std::snprintf(name, sizeof(name), "pair-%03zu.png", k);
+    const std::string path = (std::filesystem::path(folder) / name).string();
+    WritePicture(path, canvas.image);
+    written.push_back(path);
+  }
+  return written;
+}
+
+void
+WriteSectionsAndSurfacePicture(const std::string &                    path,
+                               const std::vector<itk::CrossSection> & sections,
+                               const itk::TriangleMesh &              surface,
+                               unsigned int                           size)
+{
+  const auto          outlines = SectionOutlines(sections);
+  const Screen        screen = FitScreen(ObliqueView(sections), surface, outlines, size, path);
+  std::vector<double> zbuffer(static_cast<std::size_t>(screen.Width * screen.Height), -1e300);
+  auto                picture = Picture::New();
+  Picture::RegionType region;
+  region.SetSize({ { static_cast<itk::SizeValueType>(screen.Width), static_cast<itk::SizeValueType>(screen.Height) } });
+  picture->SetRegions(region);
+  picture->Allocate();
+  Pixel background;
+  background.Set(255, 255, 255);
+  picture->FillBuffer(background);
+  DrawSurface(picture, zbuffer, screen, surface);
+  DrawOutlines(picture, zbuffer, screen, sections, outlines);
+  WritePicture(path, picture);
 }
 
 } // namespace dgi
