@@ -280,6 +280,19 @@ private:
                 float *              values,
                 std::size_t &        evaluatedPoints);
 
+  /** Writes a row of the lattice's values (row j of layer k, of corners or of centres): capped by
+   * the signed distance to the label map's box, which closes objects that touch the grid's
+   * border half a voxel beyond its last voxels, and forced outside on the lattice's two outer
+   * layers, where the tetrahedra end. */
+  void
+  StoreRow(const Frame &              frame,
+           const LabelLattice &       labelLattice,
+           bool                       centre,
+           std::size_t                j,
+           std::size_t                k,
+           const std::vector<float> & row,
+           float *                    values) const;
+
   double                       m_SurfaceSpacing{ 0.0 };
   MarchingTetrahedraParameters m_SurfaceParameters;
   bool                         m_SparseSurfaceSampling{ true };

@@ -465,35 +465,55 @@ DiscGuidedInterpolationSurfaceFilter<TLabelImage>::SampleLattice(const Frame &  
           }
           first = last;
         }
-        for (std::size_t i = 0; i < ni; ++i)
-        {
-          float v = row[i];
-          // The grid's border closes objects that touch it half a voxel beyond the last
-          // voxels, where their voxels end (the far-point rule would extend them): the
-          // field is capped by the signed distance to the grid's box.
-          const double u[3] = { lo[0] + (i + off) * h, lo[1] + (j + off) * h, lo[2] + (k + off) * h };
-          double       box = std::numeric_limits<double>::max();
-          for (unsigned int d = 0; d < 3; ++d)
-          {
-            box = std::min({ box, u[d] + 0.5 * spacing[d], (static_cast<double>(size[d]) - 0.5) * spacing[d] - u[d] });
-          }
-          v = std::min(v, static_cast<float>(box));
-          // Two layers of corners and of centres: the tetrahedra end at the outer cells'
-          // centres, whose faces reach the second layer of corners.
-          const bool border =
-            i < 2 || j < 2 || k < 2 || i + 2 >= ni || j + 2 >= nj || k + 2 >= (centre ? n[2] - 1 : n[2]);
-          if (border || !std::isfinite(v))
-          {
-            v = std::min(std::isfinite(v) ? v : -static_cast<float>(h), -static_cast<float>(h));
-          }
-          values[centre ? lattice.CentreId(i, j, k) : lattice.CornerId(i, j, k)] = v;
-        }
+        this->StoreRow(frame, labelLattice, centre, j, k, row, values);
       }
       evaluated += count;
     },
     nullptr);
   evaluatedPoints = evaluated;
   return !disagreed;
+}
+
+template <typename TLabelImage>
+void
+DiscGuidedInterpolationSurfaceFilter<TLabelImage>::StoreRow(const Frame &              frame,
+                                                            const LabelLattice &       labelLattice,
+                                                            bool                       centre,
+                                                            std::size_t                j,
+                                                            std::size_t                k,
+                                                            const std::vector<float> & row,
+                                                            float *                    values) const
+{
+  const auto &       spacing = frame.Spacing;
+  const auto &       size = frame.Size;
+  const double       h = frame.Cell;
+  const BCCLattice & lattice = labelLattice.Lattice;
+  const auto &       lo = labelLattice.Lo;
+  const auto &       n = lattice.Size;
+  const std::size_t  ni = centre ? n[0] - 1 : n[0], nj = centre ? n[1] - 1 : n[1];
+  const double       off = centre ? 0.5 : 0.0;
+  for (std::size_t i = 0; i < ni; ++i)
+  {
+    float v = row[i];
+    // The grid's border closes objects that touch it half a voxel beyond the last
+    // voxels, where their voxels end (the far-point rule would extend them): the
+    // field is capped by the signed distance to the grid's box.
+    const double u[3] = { lo[0] + (i + off) * h, lo[1] + (j + off) * h, lo[2] + (k + off) * h };
+    double       box = std::numeric_limits<double>::max();
+    for (unsigned int d = 0; d < 3; ++d)
+    {
+      box = std::min({ box, u[d] + 0.5 * spacing[d], (static_cast<double>(size[d]) - 0.5) * spacing[d] - u[d] });
+    }
+    v = std::min(v, static_cast<float>(box));
+    // Two layers of corners and of centres: the tetrahedra end at the outer cells'
+    // centres, whose faces reach the second layer of corners.
+    const bool border = i < 2 || j < 2 || k < 2 || i + 2 >= ni || j + 2 >= nj || k + 2 >= (centre ? n[2] - 1 : n[2]);
+    if (border || !std::isfinite(v))
+    {
+      v = std::min(std::isfinite(v) ? v : -static_cast<float>(h), -static_cast<float>(h));
+    }
+    values[centre ? lattice.CentreId(i, j, k) : lattice.CornerId(i, j, k)] = v;
+  }
 }
 
 template <typename TLabelImage>

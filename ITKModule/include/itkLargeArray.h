@@ -12,31 +12,13 @@
 #include <type_traits>
 #include <utility>
 
-#if defined(__linux__)
-#  include <sys/mman.h>
-#endif
-
 namespace itk
 {
 
 /** Offers the whole 2 MB pages inside [data, data + bytes) to transparent huge pages, for a
  * large buffer allocated but not yet written (see LargeArray). Advice only; a no-op elsewhere. */
-inline void
-AdviseHugePages(void * data, std::size_t bytes)
-{
-#if defined(__linux__) && defined(MADV_HUGEPAGE)
-  constexpr std::size_t huge = std::size_t{ 1 } << 21;
-  const auto            begin = (reinterpret_cast<std::uintptr_t>(data) + huge - 1) / huge * huge;
-  const auto            end = (reinterpret_cast<std::uintptr_t>(data) + bytes) / huge * huge;
-  if (end > begin)
-  {
-    madvise(reinterpret_cast<void *>(begin), end - begin, MADV_HUGEPAGE);
-  }
-#else
-  (void)data;
-  (void)bytes;
-#endif
-}
+void
+AdviseHugePages(void * data, std::size_t bytes);
 
 /** \class LargeArray
  * \brief A fixed-size, uninitialised array for large transient buffers (the surface lattice's
