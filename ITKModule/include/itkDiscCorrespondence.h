@@ -1164,6 +1164,37 @@ FillBandWithPointCorrespondence(const SectionPose &                    self,
   }
   return field;
 }
+/** One section of a pair as the earlier method's local centroids read it: its pose, distances,
+ * discs, chamfer metric and mu. */
+struct PairSide
+{
+  const SectionPose &                    Pose;
+  const CrossSection &                   Section;
+  const std::vector<CorrespondingDisc> & Discs;
+  const ChamferMetric<2> &               Metric;
+  double                                 Mu;
+};
+
+/** The earlier method's correspondence at pixel (i, j) of `self`: c(p) = LC_other(p_other) -
+ * LC_self(p), its in-plane part; zero where either local centroid is undefined. */
+inline section_math::Vec3
+LocalCentroidVector(const PairSide &           self,
+                    const PairSide &           other,
+                    const section_math::Vec3 & direction,
+                    double                     i,
+                    double                     j)
+{
+  double oi, oj;
+  SectionPairGeometry::Project(self.Pose, other.Pose, direction, i, j, oi, oj);
+  section_math::Vec3 own, theirs;
+  if (!LocalCentroid(self.Discs, self.Pose, self.Metric, self.Mu, i, j, self.Section.Sample(i, j), own) ||
+      !LocalCentroid(other.Discs, other.Pose, other.Metric, other.Mu, oi, oj, other.Section.Sample(oi, oj), theirs))
+  {
+    return section_math::Vec3{ 0.0, 0.0, 0.0 };
+  }
+  const section_math::Vec3 d = section_math::Sub(theirs, own);
+  return section_math::Sub(d, section_math::Scale(self.Pose.Normal, section_math::Dot(d, self.Pose.Normal)));
+}
 } // namespace correspondence_detail
 
 /** Builds the fields of a pair from the discs (with their priors, if any, already set):
@@ -1220,94 +1251,30 @@ BuildPairCorrespondence(const CrossSection &           sectionA,
   }
   else
   {
-    // c(p) = LC_B(p_B) - LC_A(p), in-plane part, on A; the opposite on B.
-    auto vector = [&](const SectionPose &                    self,
-                      const SectionPose &                    other,
-                      const CrossSection &                   selfSection,
-                      const CrossSection &                   otherSection,
-                      const std::vector<CorrespondingDisc> & selfDiscs,
-                      const std::vector<CorrespondingDisc> & otherDiscs,
-                      const ChamferMetric<2> &               selfMetric,
-                      const ChamferMetric<2> &               otherMetric,
-                      double                                 selfMu,
-                      double                                 otherMu,
-                      double                                 i,
-                      double                                 j) {
-      double oi, oj;
-      SectionPairGeometry::Project(self, other, direction, i, j, oi, oj);
-      section_math::Vec3 own, theirs;
-      if (!LocalCentroid(selfDiscs, self, selfMetric, selfMu, i, j, selfSection.Sample(i, j), own) ||
-          !LocalCentroid(otherDiscs, other, otherMetric, otherMu, oi, oj, otherSection.Sample(oi, oj), theirs))
-      {
-        return section_math::Vec3{ 0.0, 0.0, 0.0 };
-      }
-      const section_math::Vec3 d = section_math::Sub(theirs, own);
-      return section_math::Sub(d, section_math::Scale(self.Normal, section_math::Dot(d, self.Normal)));
-    };
-    double reach = 0.0;
+    const correspondence_detail::PairSide a{ poseA, sectionA, discsA, metricA, muA };
+    const correspondence_detail::PairSide b{ poseB, sectionB, discsB, metricB, muB };
+    double                                reach = 0.0;
     for (const auto & d : discsA)
     {
-      const auto v = vector(poseA,
-                            poseB,
-                            sectionA,
-                            sectionB,
-                            discsA,
-                            discsB,
-                            metricA,
-                            metricB,
-                            muA,
-                            muB,
-                            d.Disc.Centre[0],
-                            d.Disc.Centre[1]);
+      const auto v = correspondence_detail::LocalCentroidVector(a, b, direction, d.Disc.Centre[0], d.Disc.Centre[1]);
       reach = std::max(reach, std::sqrt(section_math::Dot(v, v)) + d.Disc.Radius);
     }
     for (const auto & d : discsB)
     {
-      const auto v = vector(poseB,
-                            poseA,
-                            sectionB,
-                            sectionA,
-                            discsB,
-                            discsA,
-                            metricB,
-                            metricA,
-                            muB,
-                            muA,
-                            d.Disc.Centre[0],
-                            d.Disc.Centre[1]);
+      const auto v = correspondence_detail::LocalCentroidVector(b, a, direction, d.Disc.Centre[0], d.Disc.Centre[1]);
       reach = std::max(reach, std::sqrt(section_math::Dot(v, v)) + d.Disc.Radius);
     }
     if (reach > 0.0)
     {
       result.OnA = correspondence_detail::FillBand(
         poseA, poseB, direction, sectionA, sectionB, bandBound(reach), [&](std::size_t i, std::size_t j) {
-          return vector(poseA,
-                        poseB,
-                        sectionA,
-                        sectionB,
-                        discsA,
-                        discsB,
-                        metricA,
-                        metricB,
-                        muA,
-                        muB,
-                        static_cast<double>(i),
-                        static_cast<double>(j));
+          return correspondence_detail::LocalCentroidVector(
+            a, b, direction, static_cast<double>(i), static_cast<double>(j));
         });
       result.OnB = correspondence_detail::FillBand(
         poseB, poseA, direction, sectionB, sectionA, bandBound(reach), [&](std::size_t i, std::size_t j) {
-          return vector(poseB,
-                        poseA,
-                        sectionB,
-                        sectionA,
-                        discsB,
-                        discsA,
-                        metricB,
-                        metricA,
-                        muB,
-                        muA,
-                        static_cast<double>(i),
-                        static_cast<double>(j));
+          return correspondence_detail::LocalCentroidVector(
+            b, a, direction, static_cast<double>(i), static_cast<double>(j));
         });
     }
   }
