@@ -93,7 +93,7 @@ WritePicture(const std::string & path, const Picture * picture)
 /** A canvas for section A of a pair: about 640 pixels wide, a whole number of pixels per
  * section pixel. */
 Canvas
-PairCanvas(const itk::SectionPose & pose)
+PairCanvas(const dgi::SectionPose & pose)
 {
   Canvas canvas;
   canvas.scale = std::max(1.0, std::floor(640.0 / std::max(pose.Size[0], pose.Size[1])));
@@ -109,9 +109,9 @@ PairCanvas(const itk::SectionPose & pose)
 /** The two sections' objects on A's plane: A blue, B (mapped onto A) red, both magenta. */
 void
 DrawOverlap(Canvas &                         canvas,
-            const itk::CrossSection &        a,
-            const itk::CrossSection &        b,
-            const itk::SectionPairGeometry & geometry)
+            const dgi::CrossSection &        a,
+            const dgi::CrossSection &        b,
+            const dgi::SectionPairGeometry & geometry)
 {
   for (long y = 0; y < canvas.height; ++y)
   {
@@ -129,7 +129,7 @@ DrawOverlap(Canvas &                         canvas,
 
 /** The point-correspondence field of A, as arrows on a coarse grid. */
 void
-DrawField(Canvas & canvas, const itk::PairCorrespondence & pair, const itk::SectionPose & pose)
+DrawField(Canvas & canvas, const dgi::PairCorrespondence & pair, const dgi::SectionPose & pose)
 {
   const double grid = std::max(2.0, std::round(std::max(pose.Size[0], pose.Size[1]) / 40.0));
   if (pair.OnA.IsEmpty())
@@ -142,7 +142,7 @@ DrawField(Canvas & canvas, const itk::PairCorrespondence & pair, const itk::Sect
     {
       const auto v = pair.OnA.Sample(i, j);
       double     di, dj;
-      itk::SectionPairGeometry::ToPixelVector(pose, v, di, dj);
+      dgi::SectionPairGeometry::ToPixelVector(pose, v, di, dj);
       if (std::hypot(di, dj) > 0.05)
       {
         canvas.Arrow(i, j, i + di, j + dj, Rgb(230, 60, 230));
@@ -155,9 +155,9 @@ DrawField(Canvas & canvas, const itk::PairCorrespondence & pair, const itk::Sect
  * corresponding discs. */
 void
 DrawDiscs(Canvas &                         canvas,
-          const itk::PairCorrespondence &  pair,
-          const itk::SectionPose &         pose,
-          const itk::SectionPairGeometry & geometry)
+          const dgi::PairCorrespondence &  pair,
+          const dgi::SectionPose &         pose,
+          const dgi::SectionPairGeometry & geometry)
 {
   for (const auto & d : pair.DiscsB)
   {
@@ -179,15 +179,15 @@ DrawDiscs(Canvas &                         canvas,
     if (d.Corresponds)
     {
       double di, dj;
-      itk::SectionPairGeometry::ToPixelVector(pose, d.Vector, di, dj);
+      dgi::SectionPairGeometry::ToPixelVector(pose, d.Vector, di, dj);
       canvas.Arrow(
         d.Disc.Centre[0], d.Disc.Centre[1], d.Disc.Centre[0] + di, d.Disc.Centre[1] + dj, Rgb(255, 255, 255));
     }
   }
 }
 
-using Vec3 = itk::section_math::Vec3;
-using itk::section_math::Dot;
+using Vec3 = dgi::section_math::Vec3;
+using dgi::section_math::Dot;
 
 Vec3
 Normalised(Vec3 v)
@@ -204,7 +204,7 @@ Cross(const Vec3 & a, const Vec3 & b)
 
 /** Outline points of every section (object pixels with a background 4-neighbour), physical. */
 std::vector<std::vector<Vec3>>
-SectionOutlines(const std::vector<itk::CrossSection> & sections)
+SectionOutlines(const std::vector<dgi::CrossSection> & sections)
 {
   std::vector<std::vector<Vec3>> outlines(sections.size());
   for (std::size_t k = 0; k < sections.size(); ++k)
@@ -243,12 +243,12 @@ struct ViewAxes
 /** The view direction: oblique to the sweep (the mean section normal) so that the planes are
  * seen at an angle; LPS: up is +S. */
 ViewAxes
-ObliqueView(const std::vector<itk::CrossSection> & sections)
+ObliqueView(const std::vector<dgi::CrossSection> & sections)
 {
   Vec3 normal{ { 0, 0, 0 } };
   for (const auto & s : sections)
   {
-    normal = itk::section_math::Add(normal, s.GetPose().Normal);
+    normal = dgi::section_math::Add(normal, s.GetPose().Normal);
   }
   if (!(Dot(normal, normal) > 0.0))
   {
@@ -258,7 +258,7 @@ ObliqueView(const std::vector<itk::CrossSection> & sections)
   const Vec3 helper = std::abs(normal[0]) < 0.9 ? Vec3{ { 1, 0, 0 } } : Vec3{ { 0, 1, 0 } };
   const Vec3 side = Normalised(Cross(normal, helper));
   const Vec3 view =
-    Normalised(itk::section_math::Add(itk::section_math::Scale(normal, 0.5), side)); // towards the viewer
+    Normalised(dgi::section_math::Add(dgi::section_math::Scale(normal, 0.5), side)); // towards the viewer
   const Vec3 right = Normalised(Cross(normal, view));
   const Vec3 up = Cross(view, right);
   return { normal, view, right, up };
@@ -293,7 +293,7 @@ struct Screen
 /** The screen `size` pixels wide that shows the surface and the outlines, with a margin. */
 Screen
 FitScreen(const ViewAxes &                       view,
-          const itk::TriangleMesh &              surface,
+          const dgi::TriangleMesh &              surface,
           const std::vector<std::vector<Vec3>> & outlines,
           unsigned int                           size,
           const std::string &                    path)
@@ -326,18 +326,18 @@ FitScreen(const ViewAxes &                       view,
 
 /** The surface: flat-shaded triangles, a light from the viewer's upper left, depth-buffered. */
 void
-DrawSurface(Picture * picture, std::vector<double> & zbuffer, const Screen & screen, const itk::TriangleMesh & surface)
+DrawSurface(Picture * picture, std::vector<double> & zbuffer, const Screen & screen, const dgi::TriangleMesh & surface)
 {
   const ViewAxes & v = screen.Of;
-  const Vec3       light = Normalised(itk::section_math::Add(
-    v.View, itk::section_math::Add(itk::section_math::Scale(v.Up, 0.5), itk::section_math::Scale(v.Right, -0.3))));
+  const Vec3       light = Normalised(dgi::section_math::Add(
+    v.View, dgi::section_math::Add(dgi::section_math::Scale(v.Up, 0.5), dgi::section_math::Scale(v.Right, -0.3))));
   const long       width = screen.Width, height = screen.Height;
   for (const auto & t : surface.Triangles)
   {
     const Vec3 & a = surface.Points[t[0]];
     const Vec3 & b = surface.Points[t[1]];
     const Vec3 & c = surface.Points[t[2]];
-    Vec3         n = Cross(itk::section_math::Sub(b, a), itk::section_math::Sub(c, a));
+    Vec3         n = Cross(dgi::section_math::Sub(b, a), dgi::section_math::Sub(c, a));
     if (!(Dot(n, n) > 0.0))
     {
       continue;
@@ -392,7 +392,7 @@ void
 DrawOutlines(Picture *                              picture,
              const std::vector<double> &            zbuffer,
              const Screen &                         screen,
-             const std::vector<itk::CrossSection> & sections,
+             const std::vector<dgi::CrossSection> & sections,
              const std::vector<std::vector<Vec3>> & outlines)
 {
   const long width = screen.Width, height = screen.Height;
@@ -440,8 +440,8 @@ DrawOutlines(Picture *                              picture,
 
 std::vector<std::string>
 WriteCorrespondencePictures(const std::string &                          folder,
-                            const std::vector<itk::CrossSection> &       sections,
-                            const std::vector<itk::PairCorrespondence> & pairs,
+                            const std::vector<dgi::CrossSection> &       sections,
+                            const std::vector<dgi::PairCorrespondence> & pairs,
                             std::size_t                                  maximum)
 {
   std::vector<std::string> written;
@@ -463,7 +463,7 @@ WriteCorrespondencePictures(const std::string &                          folder,
     const auto &      a = sections[k];
     const auto &      b = sections[k + 1];
     const auto &      pose = a.GetPose();
-    const itk::SectionPairGeometry geometry(a.GetPose(), b.GetPose());
+    const dgi::SectionPairGeometry geometry(a.GetPose(), b.GetPose());
     Canvas                         canvas = PairCanvas(pose);
     DrawOverlap(canvas, a, b, geometry);
     DrawField(canvas, pairs[k], pose);
@@ -479,8 +479,8 @@ WriteCorrespondencePictures(const std::string &                          folder,
 
 void
 WriteSectionsAndSurfacePicture(const std::string &                    path,
-                               const std::vector<itk::CrossSection> & sections,
-                               const itk::TriangleMesh &              surface,
+                               const std::vector<dgi::CrossSection> & sections,
+                               const dgi::TriangleMesh &              surface,
                                unsigned int                           size)
 {
   const auto          outlines = SectionOutlines(sections);

@@ -20,8 +20,8 @@ namespace dgi
  * vector); the point-correspondence field of A magenta arrows on a coarse grid. */
 std::vector<std::string>
 WriteCorrespondencePictures(const std::string &                          folder,
-                            const std::vector<itk::CrossSection> &       sections,
-                            const std::vector<itk::PairCorrespondence> & pairs,
+                            const std::vector<dgi::CrossSection> &       sections,
+                            const std::vector<dgi::PairCorrespondence> & pairs,
                             std::size_t                                  maximum = 12);
 
 /** Writes a picture of the sections and the reconstructed surface seen together from an oblique
@@ -32,8 +32,8 @@ WriteCorrespondencePictures(const std::string &                          folder,
  * machine lacks: this small rasteriser needs none. */
 void
 WriteSectionsAndSurfacePicture(const std::string &                    path,
-                               const std::vector<itk::CrossSection> & sections,
-                               const itk::TriangleMesh &              surface,
+                               const std::vector<dgi::CrossSection> & sections,
+                               const dgi::TriangleMesh &              surface,
                                unsigned int                           size = 800);
 
 } // namespace dgi

@@ -114,7 +114,7 @@ void
 ConfigureSurfaceFilter(TFilter * filter, const InterpolationRequest & request)
 {
   filter->SetSurfaceSpacing(request.SurfaceSpacing);
-  itk::MarchingTetrahedraParameters surfaceParameters;
+  dgi::MarchingTetrahedraParameters surfaceParameters;
   surfaceParameters.Regularise = request.Regularise;
   filter->SetSurfaceParameters(surfaceParameters);
   if (request.Threads > 0)
@@ -213,10 +213,10 @@ public:
   }
 
   /** The surfaces of the run (none without them), in the order of the used labels. */
-  const std::vector<itk::TriangleMesh> &
+  const std::vector<dgi::TriangleMesh> &
   GetSurfaces() const
   {
-    static const std::vector<itk::TriangleMesh> none;
+    static const std::vector<dgi::TriangleMesh> none;
     return Surfaces ? Surfaces->GetSurfaces() : none;
   }
 

@@ -33,7 +33,7 @@ Extension(const std::string & path)
 } // namespace
 
 vtkSmartPointer<vtkPolyData>
-ToPolyData(const itk::TriangleMesh & mesh)
+ToPolyData(const dgi::TriangleMesh & mesh)
 {
   auto points = vtkSmartPointer<vtkPoints>::New();
   points->SetDataTypeToDouble();
@@ -82,7 +82,7 @@ LabelSurfacePath(const std::string & path, long long label)
 }
 
 void
-WriteSurface(const itk::TriangleMesh & mesh, const std::string & path)
+WriteSurface(const dgi::TriangleMesh & mesh, const std::string & path)
 {
   if (!IsModelFile(path))
   {

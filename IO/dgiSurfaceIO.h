@@ -1,4 +1,4 @@
-// Surfaces for VTK and Slicer users: an itk::TriangleMesh as vtkPolyData, and model files
+// Surfaces for VTK and Slicer users: an dgi::TriangleMesh as vtkPolyData, and model files
 // (.vtk, .vtp, .stl, .obj, .ply) written through VTK's writers in LPS coordinates with the
 // coordinate-system header Slicer reads ("SPACE=LPS").
 #ifndef dgiSurfaceIO_h
@@ -17,7 +17,7 @@ namespace dgi
 
 /** The mesh as vtkPolyData: points (physical LPS mm) and triangles, with point normals. */
 vtkSmartPointer<vtkPolyData>
-ToPolyData(const itk::TriangleMesh & mesh);
+ToPolyData(const dgi::TriangleMesh & mesh);
 
 /** True for the model extensions we write: .vtk, .vtp, .stl, .obj, .ply (any case). */
 bool
@@ -25,7 +25,7 @@ IsModelFile(const std::string & path);
 
 /** Writes the mesh by extension, atomically (no partial file on error). Throws InputError. */
 void
-WriteSurface(const itk::TriangleMesh & mesh, const std::string & path);
+WriteSurface(const dgi::TriangleMesh & mesh, const std::string & path);
 
 /** The file name for label `label` of a multi-label run: "name.ext" becomes
  * "name-label<label>.ext" (".vtk.gz"-style double extensions are not used by these formats). */

@@ -12,7 +12,7 @@
 #include <limits>
 #include <vector>
 
-namespace itk
+namespace dgi
 {
 
 /** \class CentroidGuidedPair
@@ -34,10 +34,10 @@ public:
 
   CentroidGuidedPair() = default;
 
-  CentroidGuidedPair(const CrossSection &                        sectionA,
-                     const CrossSection &                        sectionB,
-                     SignedChamferDistanceImageFilterEnums::Mask mask,
-                     unsigned int                                marginPixels = 2)
+  CentroidGuidedPair(const CrossSection &                             sectionA,
+                     const CrossSection &                             sectionB,
+                     itk::SignedChamferDistanceImageFilterEnums::Mask mask,
+                     unsigned int                                     marginPixels = 2)
     : m_FarValue(sectionA.GetFarValue())
   {
     const auto &              poseA = sectionA.GetPose();
@@ -228,6 +228,6 @@ private:
   float                m_FarValue{ 0.0f };
 };
 
-} // namespace itk
+} // namespace dgi
 
 #endif

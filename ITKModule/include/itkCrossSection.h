@@ -13,7 +13,7 @@
 #include <cstddef>
 #include <vector>
 
-namespace itk
+namespace dgi
 {
 
 /** 3-vector helpers used by the section and distance-function code. */
@@ -90,7 +90,7 @@ struct SectionPose
  * the two other image axes in increasing order, the normal points along increasing `axis`. */
 template <typename TImage>
 SectionPose
-MakeSlicePose(const TImage * image, unsigned int axis, IndexValueType slice)
+MakeSlicePose(const TImage * image, unsigned int axis, itk::IndexValueType slice)
 {
   static_assert(TImage::ImageDimension == 3, "slices are taken from 3-D images");
   const auto &               region = image->GetLargestPossibleRegion();
@@ -128,7 +128,7 @@ MakeSlicePose(const TImage * image, unsigned int axis, IndexValueType slice)
  * MakeSlicePose (first in-plane index fastest), each mapped by `map`. */
 template <typename TImage, typename TMap>
 auto
-ExtractSlice(const TImage * image, unsigned int axis, IndexValueType slice, TMap map)
+ExtractSlice(const TImage * image, unsigned int axis, itk::IndexValueType slice, TMap map)
   -> std::vector<decltype(map(typename TImage::PixelType{}))>
 {
   const auto & region = image->GetBufferedRegion();
@@ -159,7 +159,7 @@ ExtractSlice(const TImage * image, unsigned int axis, IndexValueType slice, TMap
  * holds, as a mask on the section grid of MakeSlicePose (first in-plane index fastest). */
 template <typename TImage, typename TPredicate>
 std::vector<unsigned char>
-ExtractSliceMask(const TImage * image, unsigned int axis, IndexValueType slice, TPredicate inside)
+ExtractSliceMask(const TImage * image, unsigned int axis, itk::IndexValueType slice, TPredicate inside)
 {
   return ExtractSlice(
     image, axis, slice, [&inside](typename TImage::PixelType v) -> unsigned char { return inside(v) ? 1 : 0; });
@@ -177,7 +177,7 @@ ExtractSliceMask(const TImage * image, unsigned int axis, IndexValueType slice, 
 class CrossSection
 {
 public:
-  using MaskEnum = SignedChamferDistanceImageFilterEnums::Mask;
+  using MaskEnum = itk::SignedChamferDistanceImageFilterEnums::Mask;
 
   CrossSection() = default;
 
@@ -425,6 +425,6 @@ private:
   bool                       m_Empty{ true };
 };
 
-} // namespace itk
+} // namespace dgi
 
 #endif

@@ -25,7 +25,7 @@
 #  define DGI_ALWAYS_INLINE inline
 #endif
 
-namespace itk
+namespace dgi
 {
 
 /** \class SectionPairGeometry
@@ -177,7 +177,7 @@ ComputeDiscCorrespondences(const SectionPairGeometry &      geometry,
 {
   const SectionPose &    poseA = geometry.GetA();
   const SectionPose &    poseB = geometry.GetB();
-  const ChamferMetric<2> metric(SignedChamferDistanceImageFilterEnums::Mask::Chamfer34, poseA.Spacing);
+  const ChamferMetric<2> metric(itk::SignedChamferDistanceImageFilterEnums::Mask::Chamfer34, poseA.Spacing);
   const double           pixel = std::min(poseA.Spacing[0], poseA.Spacing[1]);
   const double           mu = pixel * pixel; // square of the chamfer length of one pixel
 
@@ -1213,8 +1213,8 @@ BuildPairCorrespondence(const CrossSection &           sectionA,
   const SectionPose &       poseB = sectionB.GetPose();
   const SectionPairGeometry geometry(poseA, poseB);
   const section_math::Vec3  direction = section_math::Add(poseA.Normal, poseB.Normal);
-  const ChamferMetric<2>    metricA(SignedChamferDistanceImageFilterEnums::Mask::Chamfer34, poseA.Spacing);
-  const ChamferMetric<2>    metricB(SignedChamferDistanceImageFilterEnums::Mask::Chamfer34, poseB.Spacing);
+  const ChamferMetric<2>    metricA(itk::SignedChamferDistanceImageFilterEnums::Mask::Chamfer34, poseA.Spacing);
+  const ChamferMetric<2>    metricB(itk::SignedChamferDistanceImageFilterEnums::Mask::Chamfer34, poseB.Spacing);
   const double              muA = std::pow(std::min(poseA.Spacing[0], poseA.Spacing[1]), 2);
   const double              muB = std::pow(std::min(poseB.Spacing[0], poseB.Spacing[1]), 2);
   const double              margin =
@@ -1284,7 +1284,7 @@ BuildPairCorrespondence(const CrossSection &           sectionA,
   return result;
 }
 
-} // namespace itk
+} // namespace dgi
 
 #undef DGI_DISPATCH_AVX2
 #undef DGI_ALWAYS_INLINE

@@ -38,7 +38,7 @@ public:
   using Pointer = SmartPointer<Self>;
   using ConstPointer = SmartPointer<const Self>;
   using LabelType = TLabel;
-  using InterpolatorType = SectionInterpolator<TLabel>;
+  using InterpolatorType = dgi::SectionInterpolator<TLabel>;
   using LabelListType = std::vector<TLabel>;
 
   itkNewMacro(Self);

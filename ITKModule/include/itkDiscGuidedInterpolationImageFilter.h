@@ -170,12 +170,12 @@ public:
   /** Selection rule of the maximal discs (minimum radius, coverage factor, external discs on
    * or off). DiscGuided1999 uses internal discs only, whatever this says. */
   void
-  SetDiscParameters(const MaximalDiscParameters & parameters)
+  SetDiscParameters(const dgi::MaximalDiscParameters & parameters)
   {
     m_DiscParameters = parameters;
     this->Modified();
   }
-  const MaximalDiscParameters &
+  const dgi::MaximalDiscParameters &
   GetDiscParameters() const
   {
     return m_DiscParameters;
@@ -183,12 +183,12 @@ public:
 
   /** Region matching of DiscGuidedAligned. */
   void
-  SetAlignmentParameters(const RegionAlignmentParameters & parameters)
+  SetAlignmentParameters(const dgi::RegionAlignmentParameters & parameters)
   {
     m_AlignmentParameters = parameters;
     this->Modified();
   }
-  const RegionAlignmentParameters &
+  const dgi::RegionAlignmentParameters &
   GetAlignmentParameters() const
   {
     return m_AlignmentParameters;
@@ -229,12 +229,12 @@ public:
 
   /** Intermediates of the last update (filled with KeepIntermediates on): the union's sections
    * in sweep order and, for the disc-guided methods, one correspondence per pair of neighbours. */
-  const std::vector<CrossSection> &
+  const std::vector<dgi::CrossSection> &
   GetSections() const
   {
     return m_KeptSections;
   }
-  const std::vector<PairCorrespondence> &
+  const std::vector<dgi::PairCorrespondence> &
   GetPairCorrespondences() const
   {
     return m_KeptCorrespondences;
@@ -386,9 +386,9 @@ protected:
   PrintSelf(std::ostream & os, Indent indent) const override;
 
 private:
-  using SectionType = AnnotatedSection<LabelType>;
+  using SectionType = dgi::AnnotatedSection<LabelType>;
   using SectionSequenceType = std::vector<SectionType>;
-  using InterpolatorType = SectionInterpolator<LabelType>;
+  using InterpolatorType = dgi::SectionInterpolator<LabelType>;
 
   // The passes of GenerateData, in their order.
 
@@ -443,13 +443,13 @@ private:
   CheckMemoryOfRun(const std::vector<SectionSequenceType> & sequences, const LabelListType & labels);
 
   MethodEnum                              m_Method{ MethodEnum::DiscGuidedAligned };
-  MaximalDiscParameters                   m_DiscParameters;
-  RegionAlignmentParameters               m_AlignmentParameters;
+  dgi::MaximalDiscParameters              m_DiscParameters;
+  dgi::RegionAlignmentParameters          m_AlignmentParameters;
   double                                  m_BandMarginPixels{ 2.0 };
   bool                                    m_KeepIntermediates{ false };
   bool                                    m_KeepDistanceFunction{ false };
-  std::vector<CrossSection>               m_KeptSections;
-  std::vector<PairCorrespondence>         m_KeptCorrespondences;
+  std::vector<dgi::CrossSection>          m_KeptSections;
+  std::vector<dgi::PairCorrespondence>    m_KeptCorrespondences;
   std::vector<std::array<std::size_t, 2>> m_DiscCounts;
   int                                     m_SliceAxis{ -1 };
   int                                     m_UsedSliceAxis{ -1 };

@@ -108,16 +108,16 @@ template <typename TImage>
 std::vector<typename TImage::PixelType>
 ExtractSliceValues(const TImage * image, unsigned int axis, IndexValueType slice)
 {
-  return ExtractSlice(image, axis, slice, [](typename TImage::PixelType v) { return v; });
+  return dgi::ExtractSlice(image, axis, slice, [](typename TImage::PixelType v) { return v; });
 }
 
 /** The slice `slice` across `axis` of an image as a section: its pose, its labels, its thickness. */
 template <typename TImage>
-AnnotatedSection<typename TImage::PixelType>
+dgi::AnnotatedSection<typename TImage::PixelType>
 SliceSection(const TImage * image, unsigned int axis, IndexValueType slice)
 {
-  AnnotatedSection<typename TImage::PixelType> section;
-  section.Pose = MakeSlicePose(image, axis, slice);
+  dgi::AnnotatedSection<typename TImage::PixelType> section;
+  section.Pose = dgi::MakeSlicePose(image, axis, slice);
   section.Pixels = ExtractSliceValues(image, axis, slice);
   section.Thickness = image->GetSpacing()[axis];
   return section;
@@ -462,12 +462,12 @@ DiscGuidedInterpolationImageFilter<TLabelImage>::GenerateOutputInformation()
   }
   // The sections' bounding box in LPS: every pixel's extent in its plane and half the
   // section's thickness across it.
-  section_math::Vec3 lo{
+  dgi::section_math::Vec3 lo{
     { std::numeric_limits<double>::max(), std::numeric_limits<double>::max(), std::numeric_limits<double>::max() }
   };
-  section_math::Vec3 hi{ { std::numeric_limits<double>::lowest(),
-                           std::numeric_limits<double>::lowest(),
-                           std::numeric_limits<double>::lowest() } };
+  dgi::section_math::Vec3 hi{ { std::numeric_limits<double>::lowest(),
+                                std::numeric_limits<double>::lowest(),
+                                std::numeric_limits<double>::lowest() } };
   for (unsigned int k = 0; k < m_NumberOfSections; ++k)
   {
     const LabelImageType * section = this->GetSection(k);
@@ -553,7 +553,8 @@ DiscGuidedInterpolationImageFilter<TLabelImage>::GenerateData()
   {
     // Every voxel is written below; a large map faults in 2 MB pages where the system allows.
     LabelImageType * output = this->GetOutput();
-    AdviseHugePages(output->GetBufferPointer(), output->GetBufferedRegion().GetNumberOfPixels() * sizeof(LabelType));
+    dgi::AdviseHugePages(output->GetBufferPointer(),
+                         output->GetBufferedRegion().GetNumberOfPixels() * sizeof(LabelType));
   }
 
   // The interpolation of each sequence: distances, discs, correspondences, label function.
@@ -564,7 +565,7 @@ DiscGuidedInterpolationImageFilter<TLabelImage>::GenerateData()
   {
     sequenceList.push_back(interpolator.get());
   }
-  ThrowIfAborted(this);
+  dgi::ThrowIfAborted(this);
 
   this->SampleDenseMap(sequenceList, input, labels);
   if (input && m_UsedSectionLayout == SectionLayoutEnum::SlicesAlongSeveralAxes)
@@ -747,7 +748,7 @@ DiscGuidedInterpolationImageFilter<TLabelImage>::InterpolateSequences(std::vecto
                                                                       bool                               fromLabelMap)
   -> std::vector<std::unique_ptr<InterpolatorType>>
 {
-  SectionInterpolationParameters parameters;
+  dgi::SectionInterpolationParameters parameters;
   parameters.Method = m_Method;
   parameters.ChamferMask = m_ChamferMask;
   parameters.SectionMargin = m_SectionMargin;
@@ -803,11 +804,11 @@ DiscGuidedInterpolationImageFilter<TLabelImage>::SampleDenseMap(
     };
   };
   auto sample = [&](const RegionType & region) {
-    SampleRowsOnImageGrid(
+    dgi::SampleRowsOnImageGrid(
       output,
       region,
-      [&](const section_math::Vec3 &                 x0,
-          const section_math::Vec3 &                 dx,
+      [&](const dgi::section_math::Vec3 &            x0,
+          const dgi::section_math::Vec3 &            dx,
           const typename LabelImageType::IndexType & index,
           SizeValueType                              n,
           LabelType *                                out) {
@@ -822,8 +823,8 @@ DiscGuidedInterpolationImageFilter<TLabelImage>::SampleDenseMap(
           if (!keep(s))
           {
             double d;
-            out[s] = EvaluateSequences(
-              interpolators, section_math::Add(x0, section_math::Scale(dx, static_cast<double>(s))), d);
+            out[s] = dgi::EvaluateSequences(
+              interpolators, dgi::section_math::Add(x0, dgi::section_math::Scale(dx, static_cast<double>(s))), d);
           }
         }
       },
@@ -841,7 +842,7 @@ DiscGuidedInterpolationImageFilter<TLabelImage>::SampleDenseMap(
     block.SetSize(ImageDimension - 1, end - begin);
     this->GetMultiThreader()->template ParallelizeImageRegion<ImageDimension>(block, sample, nullptr);
     this->UpdateProgress(0.4f + 0.6f * static_cast<float>(b + 1) / static_cast<float>(blocks));
-    ThrowIfAborted(this);
+    dgi::ThrowIfAborted(this);
   }
 }
 
@@ -891,10 +892,10 @@ DiscGuidedInterpolationImageFilter<TLabelImage>::CheckOutputHoldsTheObject() con
 template <typename TLabelImage>
 auto
 DiscGuidedInterpolationImageFilter<TLabelImage>::OrientedSections(LabelListType & labels)
-  -> std::vector<AnnotatedSection<LabelType>>
+  -> std::vector<dgi::AnnotatedSection<LabelType>>
 {
-  using Section = AnnotatedSection<LabelType>;
-  using section_math::Dot;
+  using Section = dgi::AnnotatedSection<LabelType>;
+  using dgi::section_math::Dot;
   std::vector<Section> sections;
   std::set<LabelType>  present;
   for (unsigned int k = 0; k < m_NumberOfSections; ++k)
@@ -947,9 +948,10 @@ DiscGuidedInterpolationImageFilter<TLabelImage>::OrientedSections(LabelListType 
 
 template <typename TLabelImage>
 std::vector<std::size_t>
-DiscGuidedInterpolationImageFilter<TLabelImage>::SweepOrder(std::vector<AnnotatedSection<LabelType>> & sections) const
+DiscGuidedInterpolationImageFilter<TLabelImage>::SweepOrder(
+  std::vector<dgi::AnnotatedSection<LabelType>> & sections) const
 {
-  using section_math::Dot;
+  using dgi::section_math::Dot;
   // Consistent normals along the sweep. All parallel: sorted by position along the first
   // normal (stable), every normal that one. Otherwise: each normal agrees with the previous one,
   // and all flip together so that the sweep advances along them.
@@ -964,14 +966,14 @@ DiscGuidedInterpolationImageFilter<TLabelImage>::SweepOrder(std::vector<Annotate
   {
     order[k] = k;
   }
-  auto centre = [](const SectionPose & pose) {
+  auto centre = [](const dgi::SectionPose & pose) {
     return pose.ToPhysical(0.5 * (static_cast<double>(pose.Size[0]) - 1.0),
                            0.5 * (static_cast<double>(pose.Size[1]) - 1.0));
   };
   if (parallel)
   {
-    const section_math::Vec3 n = n0;
-    std::vector<double>      height(sections.size());
+    const dgi::section_math::Vec3 n = n0;
+    std::vector<double>           height(sections.size());
     for (std::size_t k = 0; k < sections.size(); ++k)
     {
       sections[k].Pose.Normal = n;
@@ -997,7 +999,7 @@ DiscGuidedInterpolationImageFilter<TLabelImage>::SweepOrder(std::vector<Annotate
       const auto & previous = sections[k - 1].Pose.Normal;
       if (Dot(n, previous) < 0.0)
       {
-        n = section_math::Scale(n, -1.0);
+        n = dgi::section_math::Scale(n, -1.0);
       }
       const double c = Dot(n, previous);
       if (c < 0.5)
@@ -1018,7 +1020,7 @@ DiscGuidedInterpolationImageFilter<TLabelImage>::SweepOrder(std::vector<Annotate
     {
       for (auto & s : sections)
       {
-        s.Pose.Normal = section_math::Scale(s.Pose.Normal, -1.0);
+        s.Pose.Normal = dgi::section_math::Scale(s.Pose.Normal, -1.0);
       }
     }
   }
@@ -1028,8 +1030,8 @@ DiscGuidedInterpolationImageFilter<TLabelImage>::SweepOrder(std::vector<Annotate
 template <typename TLabelImage>
 void
 DiscGuidedInterpolationImageFilter<TLabelImage>::CheckMemoryOfRun(
-  const std::vector<std::vector<AnnotatedSection<LabelType>>> & sequences,
-  const LabelListType &                                         labels)
+  const std::vector<std::vector<dgi::AnnotatedSection<LabelType>>> & sequences,
+  const LabelListType &                                              labels)
 {
   const double label = sizeof(LabelType);
   // The inputs (held by the caller throughout) and the output image.

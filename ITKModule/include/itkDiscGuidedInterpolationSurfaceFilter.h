@@ -29,7 +29,7 @@ public:
   using Superclass = DataObject;
   using Pointer = SmartPointer<Self>;
   using ConstPointer = SmartPointer<const Self>;
-  using MeshListType = std::vector<TriangleMesh>;
+  using MeshListType = std::vector<dgi::TriangleMesh>;
 
   itkNewMacro(Self);
   itkTypeMacro(DiscGuidedInterpolationSurfaces, DataObject);
@@ -103,7 +103,7 @@ public:
   using LabelImageType = TLabelImage;
   using LabelType = typename TLabelImage::PixelType;
   using DistanceType = DiscGuidedInterpolatedDistance<LabelType>;
-  using MeshListType = std::vector<TriangleMesh>;
+  using MeshListType = std::vector<dgi::TriangleMesh>;
   using MeshListObjectType = DiscGuidedInterpolationSurfaces;
   using MemoryEstimate = DiscGuidedInterpolationMemoryEstimate;
 
@@ -140,12 +140,12 @@ public:
 
   /** Marching tetrahedra's parameters (regularisation on or off, merge guard, refinement). */
   void
-  SetSurfaceParameters(const MarchingTetrahedraParameters & parameters)
+  SetSurfaceParameters(const dgi::MarchingTetrahedraParameters & parameters)
   {
     m_SurfaceParameters = parameters;
     this->Modified();
   }
-  const MarchingTetrahedraParameters &
+  const dgi::MarchingTetrahedraParameters &
   GetSurfaceParameters() const
   {
     return m_SurfaceParameters;
@@ -218,7 +218,7 @@ protected:
   PrintSelf(std::ostream & os, Indent indent) const override;
 
 private:
-  using Vec3 = section_math::Vec3;
+  using Vec3 = dgi::section_math::Vec3;
 
   /** The lattice's frame: the label map's grid (first voxel, axes, spacing, size), the cell,
    * and how far the interpolated objects reach beyond their sections. */
@@ -237,9 +237,9 @@ private:
   /** A label's lattice and its box in frame coordinates (mm along the axes from the origin). */
   struct LabelLattice
   {
-    BCCLattice Lattice;
-    Vec3       Lo;
-    Vec3       Hi;
+    dgi::BCCLattice Lattice;
+    Vec3            Lo;
+    Vec3            Hi;
   };
 
   /** The blocks of the label map that SampleLattice evaluates: their size and count per axis,
@@ -293,16 +293,16 @@ private:
            const std::vector<float> & row,
            float *                    values) const;
 
-  double                       m_SurfaceSpacing{ 0.0 };
-  MarchingTetrahedraParameters m_SurfaceParameters;
-  bool                         m_SparseSurfaceSampling{ true };
-  SizeValueType                m_MemoryBudget{ 0 };
-  SizeValueType                m_EstimatedMemory{ 0 };
-  MemoryEstimate               m_MemoryEstimate;
-  SizeValueType                m_SurfaceLatticePoints{ 0 };
-  SizeValueType                m_SurfaceEvaluatedPoints{ 0 };
-  std::vector<LabelType>       m_Labels;
-  MeshListType                 m_Meshes; // the meshes of the update in progress
+  double                            m_SurfaceSpacing{ 0.0 };
+  dgi::MarchingTetrahedraParameters m_SurfaceParameters;
+  bool                              m_SparseSurfaceSampling{ true };
+  SizeValueType                     m_MemoryBudget{ 0 };
+  SizeValueType                     m_EstimatedMemory{ 0 };
+  MemoryEstimate                    m_MemoryEstimate;
+  SizeValueType                     m_SurfaceLatticePoints{ 0 };
+  SizeValueType                     m_SurfaceEvaluatedPoints{ 0 };
+  std::vector<LabelType>            m_Labels;
+  MeshListType                      m_Meshes; // the meshes of the update in progress
 };
 
 } // namespace itk

@@ -86,8 +86,8 @@ DiscGuidedInterpolationSurfaceFilter<TLabelImage>::GenerateData()
       continue;
     }
     this->CheckLatticeMemory(frame, labelLattice, l);
-    const BCCLattice & lattice = labelLattice.Lattice;
-    LargeArray<float>  values(lattice.NumberOfCorners() + lattice.NumberOfCentres()); // every point written below
+    const dgi::BCCLattice & lattice = labelLattice.Lattice;
+    dgi::LargeArray<float>  values(lattice.NumberOfCorners() + lattice.NumberOfCentres()); // every point written below
     // For speed (SparseSurfaceSampling): the surface of a label lies where its dense label
     // map has a boundary. The output grid is cut into blocks of `block` voxels; blocks holding
     // or touching a boundary of the label, and their neighbours, are "evaluated"; a lattice
@@ -106,26 +106,26 @@ DiscGuidedInterpolationSurfaceFilter<TLabelImage>::GenerateData()
     m_SurfaceEvaluatedPoints += evaluated;
     m_SurfaceLatticePoints += values.size();
     this->UpdateProgress((static_cast<float>(l) + 0.6f) / static_cast<float>(nLabels));
-    ThrowIfAborted(this);
+    dgi::ThrowIfAborted(this);
     const auto & interpolators = distance->GetSequences();
     const auto & spacing = frame.Spacing;
     const auto & size = frame.Size;
     // The function the lattice samples, for the crossings' refinement: the label's distance
     // capped by the signed distance to the grid's box (as above).
-    const auto function = [&](const section_math::Vec3 & x) {
-      double                   v = interpolators.size() == 1
-                                     ? interpolators[0]->GetFunction().SurfaceDistance(x, l, interpolators[0]->GetCap())
-                                     : SurfaceDistanceOfSequences(interpolators, x, l);
-      const section_math::Vec3 r = section_math::Sub(x, frame.Origin);
+    const auto function = [&](const dgi::section_math::Vec3 & x) {
+      double                        v = interpolators.size() == 1
+                                          ? interpolators[0]->GetFunction().SurfaceDistance(x, l, interpolators[0]->GetCap())
+                                          : dgi::SurfaceDistanceOfSequences(interpolators, x, l);
+      const dgi::section_math::Vec3 r = dgi::section_math::Sub(x, frame.Origin);
       for (unsigned int d = 0; d < 3; ++d)
       {
-        const double u = section_math::Dot(r, frame.Axes[d]);
+        const double u = dgi::section_math::Dot(r, frame.Axes[d]);
         v = std::min({ v, u + 0.5 * spacing[d], (static_cast<double>(size[d]) - 0.5) * spacing[d] - u });
       }
       return v;
     };
     m_Meshes.push_back(
-      MarchingTetrahedra(lattice, values.data(), m_SurfaceParameters, this->GetMultiThreader(), function));
+      dgi::MarchingTetrahedra(lattice, values.data(), m_SurfaceParameters, this->GetMultiThreader(), function));
     this->UpdateProgress(static_cast<float>(l + 1) / static_cast<float>(nLabels));
   }
   this->GetOutput()->Set(std::move(m_Meshes));
@@ -194,10 +194,10 @@ DiscGuidedInterpolationSurfaceFilter<TLabelImage>::MakeLabelLattice(const Frame 
   {
     return false;
   }
-  const double h = frame.Cell;
-  const auto & spacing = frame.Spacing;
-  const auto & size = frame.Size;
-  BCCLattice & lattice = result.Lattice;
+  const double      h = frame.Cell;
+  const auto &      spacing = frame.Spacing;
+  const auto &      size = frame.Size;
+  dgi::BCCLattice & lattice = result.Lattice;
   lattice.Spacing = h;
   lattice.Axes = frame.Axes;
   for (unsigned int d = 0; d < 3; ++d)
@@ -225,8 +225,8 @@ DiscGuidedInterpolationSurfaceFilter<TLabelImage>::CheckLatticeMemory(const Fram
                                                                       const LabelLattice & labelLattice,
                                                                       std::size_t          l)
 {
-  const BCCLattice & lattice = labelLattice.Lattice;
-  const double       h = frame.Cell;
+  const dgi::BCCLattice & lattice = labelLattice.Lattice;
+  const double            h = frame.Cell;
   // Lattice point ids are 32-bit, and each point holds a float: refuse what cannot be held.
   const double points = 2.0 * static_cast<double>(lattice.Size[0]) * static_cast<double>(lattice.Size[1]) *
                         static_cast<double>(lattice.Size[2]);
@@ -380,7 +380,7 @@ DiscGuidedInterpolationSurfaceFilter<TLabelImage>::SampleLattice(const Frame &  
   const auto &                       spacing = frame.Spacing;
   const auto &                       size = frame.Size;
   const double                       h = frame.Cell;
-  const BCCLattice &                 lattice = labelLattice.Lattice;
+  const dgi::BCCLattice &            lattice = labelLattice.Lattice;
   const auto &                       lo = labelLattice.Lo;
   const auto &                       n = lattice.Size;
   const std::array<std::size_t, 3> & block = blocks.Size;
@@ -397,7 +397,7 @@ DiscGuidedInterpolationSurfaceFilter<TLabelImage>::SampleLattice(const Frame &  
     0,
     2 * n[2],
     [&](SizeValueType job) {
-      ThrowIfAborted(this);
+      dgi::ThrowIfAborted(this);
       const bool        centre = job >= n[2];
       const std::size_t k = centre ? job - n[2] : job;
       if (centre && k + 1 >= n[2])
@@ -406,7 +406,7 @@ DiscGuidedInterpolationSurfaceFilter<TLabelImage>::SampleLattice(const Frame &  
       }
       const std::size_t         ni = centre ? n[0] - 1 : n[0], nj = centre ? n[1] - 1 : n[1];
       const double              off = centre ? 0.5 : 0.0;
-      const auto                dx = section_math::Scale(lattice.Axes[0], lattice.Spacing);
+      const auto                dx = dgi::section_math::Scale(lattice.Axes[0], lattice.Spacing);
       std::vector<float>        row(ni);
       std::vector<std::uint8_t> kind(ni, 4); // the block state of each point of the row
       std::size_t               count = 0;
@@ -417,7 +417,7 @@ DiscGuidedInterpolationSurfaceFilter<TLabelImage>::SampleLattice(const Frame &  
       };
       for (std::size_t j = 0; j < nj; ++j)
       {
-        const section_math::Vec3 x0 = lattice.Position(off, j + off, k + off);
+        const dgi::section_math::Vec3 x0 = lattice.Position(off, j + off, k + off);
         if (!everywhere)
         {
           const std::size_t by = blockOf(lo[1] + (j + off) * h, 1), bz = blockOf(lo[2] + (k + off) * h, 2);
@@ -440,7 +440,8 @@ DiscGuidedInterpolationSurfaceFilter<TLabelImage>::SampleLattice(const Frame &  
           {
             ++last;
           }
-          const section_math::Vec3 xs = section_math::Add(x0, section_math::Scale(dx, static_cast<double>(first)));
+          const dgi::section_math::Vec3 xs =
+            dgi::section_math::Add(x0, dgi::section_math::Scale(dx, static_cast<double>(first)));
           if (interpolators.size() == 1)
           {
             interpolators[0]->GetFunction().SurfaceDistanceRow(
@@ -450,8 +451,8 @@ DiscGuidedInterpolationSurfaceFilter<TLabelImage>::SampleLattice(const Frame &  
           {
             for (std::size_t i = first; i < last; ++i)
             {
-              row[i] = static_cast<float>(SurfaceDistanceOfSequences(
-                interpolators, section_math::Add(x0, section_math::Scale(dx, static_cast<double>(i))), l));
+              row[i] = static_cast<float>(dgi::SurfaceDistanceOfSequences(
+                interpolators, dgi::section_math::Add(x0, dgi::section_math::Scale(dx, static_cast<double>(i))), l));
             }
           }
           count += last - first;
@@ -484,14 +485,14 @@ DiscGuidedInterpolationSurfaceFilter<TLabelImage>::StoreRow(const Frame &       
                                                             const std::vector<float> & row,
                                                             float *                    values) const
 {
-  const auto &       spacing = frame.Spacing;
-  const auto &       size = frame.Size;
-  const double       h = frame.Cell;
-  const BCCLattice & lattice = labelLattice.Lattice;
-  const auto &       lo = labelLattice.Lo;
-  const auto &       n = lattice.Size;
-  const std::size_t  ni = centre ? n[0] - 1 : n[0], nj = centre ? n[1] - 1 : n[1];
-  const double       off = centre ? 0.5 : 0.0;
+  const auto &            spacing = frame.Spacing;
+  const auto &            size = frame.Size;
+  const double            h = frame.Cell;
+  const dgi::BCCLattice & lattice = labelLattice.Lattice;
+  const auto &            lo = labelLattice.Lo;
+  const auto &            n = lattice.Size;
+  const std::size_t       ni = centre ? n[0] - 1 : n[0], nj = centre ? n[1] - 1 : n[1];
+  const double            off = centre ? 0.5 : 0.0;
   for (std::size_t i = 0; i < ni; ++i)
   {
     float v = row[i];

@@ -8,16 +8,16 @@
 #include "itkCrossSection.h"
 #include "itkProcessObject.h"
 
-namespace itk
+namespace dgi
 {
 
 /** Throws ProcessAborted when `filter`'s abort flag is set (a progress observer's cancel). */
 inline void
-ThrowIfAborted(const ProcessObject * filter)
+ThrowIfAborted(const itk::ProcessObject * filter)
 {
   if (filter && filter->GetAbortGenerateData())
   {
-    ProcessAborted e(__FILE__, __LINE__);
+    itk::ProcessAborted e(__FILE__, __LINE__);
     e.SetDescription(std::string(filter->GetNameOfClass()) + ": aborted by the user");
     throw e;
   }
@@ -36,7 +36,7 @@ void
 SampleRowsOnImageGrid(TImage *                            image,
                       const typename TImage::RegionType & region,
                       TRowFunction                        fn,
-                      const ProcessObject *               filter)
+                      const itk::ProcessObject *          filter)
 {
   static_assert(TImage::ImageDimension == 3, "the grid sampler works on 3-D images");
   using IndexType = typename TImage::IndexType;
@@ -54,13 +54,13 @@ SampleRowsOnImageGrid(TImage *                            image,
   const section_math::Vec3 dx{ m[0][0], m[1][0], m[2][0] };
   const auto               n = region.GetSize(0);
   IndexType                index = region.GetIndex();
-  for (SizeValueType k = 0; k < region.GetSize(2); ++k)
+  for (itk::SizeValueType k = 0; k < region.GetSize(2); ++k)
   {
-    index[2] = region.GetIndex(2) + static_cast<IndexValueType>(k);
-    for (SizeValueType j = 0; j < region.GetSize(1); ++j)
+    index[2] = region.GetIndex(2) + static_cast<itk::IndexValueType>(k);
+    for (itk::SizeValueType j = 0; j < region.GetSize(1); ++j)
     {
       ThrowIfAborted(filter);
-      index[1] = region.GetIndex(1) + static_cast<IndexValueType>(j);
+      index[1] = region.GetIndex(1) + static_cast<itk::IndexValueType>(j);
       index[0] = region.GetIndex(0);
       section_math::Vec3 x0;
       for (unsigned int r = 0; r < 3; ++r)
@@ -72,6 +72,6 @@ SampleRowsOnImageGrid(TImage *                            image,
   }
 }
 
-} // namespace itk
+} // namespace dgi
 
 #endif

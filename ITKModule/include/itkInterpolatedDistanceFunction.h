@@ -14,7 +14,7 @@
 #include <limits>
 #include <vector>
 
-namespace itk
+namespace dgi
 {
 
 /** \class SectionSequence
@@ -705,6 +705,6 @@ private:
   InterpolationGuidance                          m_Guidance;
 };
 
-} // namespace itk
+} // namespace dgi
 
 #endif

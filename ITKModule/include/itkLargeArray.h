@@ -12,7 +12,7 @@
 #include <type_traits>
 #include <utility>
 
-namespace itk
+namespace dgi
 {
 
 /** Offers the whole 2 MB pages inside [data, data + bytes) to transparent huge pages, for a
@@ -150,6 +150,6 @@ private:
   std::size_t m_Size{ 0 };
 };
 
-} // namespace itk
+} // namespace dgi
 
 #endif

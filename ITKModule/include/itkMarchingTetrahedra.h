@@ -25,7 +25,7 @@
 // The declarations of the surface extraction; the code that is not a template is compiled in
 // ITKModule/src/itkMarchingTetrahedra.cxx (library DiscGuidedInterpolationFilters).
 
-namespace itk
+namespace dgi
 {
 
 /** \class TriangleMesh
@@ -145,12 +145,12 @@ namespace marching_detail
  * number of threads. */
 template <typename TFunction>
 void
-ForEachJob(MultiThreaderBase * threader, std::size_t n, TFunction && fn)
+ForEachJob(itk::MultiThreaderBase * threader, std::size_t n, TFunction && fn)
 {
   if (threader != nullptr && n > 1)
   {
     threader->ParallelizeArray(
-      0, n, [&fn](SizeValueType job) { fn(static_cast<std::size_t>(job)); }, nullptr);
+      0, n, [&fn](itk::SizeValueType job) { fn(static_cast<std::size_t>(job)); }, nullptr);
     return;
   }
   for (std::size_t job = 0; job < n; ++job)
@@ -208,7 +208,7 @@ public:
               const BCCLattice &                 lattice,
               double                             maximumNormalChangeDegrees,
               double                             minimumArea,
-              MultiThreaderBase *                threader);
+              itk::MultiThreaderBase *           threader);
 
   /** The passes: MergeSlabs, RemoveSlivers, Compact. */
   void
@@ -288,7 +288,7 @@ private:
   const BCCLattice &                 m_Lattice;
   double                             m_CosLimit;
   double                             m_MinimumArea;
-  MultiThreaderBase *                m_Threader;
+  itk::MultiThreaderBase *           m_Threader;
   LargeArray<std::uint32_t>          m_Start; // each vertex's own triangles: m_Flat[m_Start[v] ..]
   LargeArray<std::uint32_t>          m_Flat;
   LargeArray<std::uint32_t>          m_Next; // the vertex whose list follows v's in its chain
@@ -323,7 +323,7 @@ TriangleMesh
 MarchingTetrahedra(const BCCLattice &                   lattice,
                    const float *                        values,
                    const MarchingTetrahedraParameters & parameters = MarchingTetrahedraParameters(),
-                   MultiThreaderBase *                  threader = nullptr,
+                   itk::MultiThreaderBase *             threader = nullptr,
                    const std::function<double(const section_math::Vec3 &)> & function = {});
 
 /** The same, from values held in a vector (one per lattice point, corners then centres).
@@ -332,18 +332,18 @@ TriangleMesh
 MarchingTetrahedra(const BCCLattice &                   lattice,
                    const std::vector<float> &           values,
                    const MarchingTetrahedraParameters & parameters = MarchingTetrahedraParameters(),
-                   MultiThreaderBase *                  threader = nullptr,
+                   itk::MultiThreaderBase *             threader = nullptr,
                    const std::function<double(const section_math::Vec3 &)> & function = {});
 
 /** The mesh as an itk::Mesh of triangle cells (for ITK pipelines, itk::MeshFileWriter and
  * the like): points in physical LPS coordinates, cells in the mesh's outward orientation.
  * \ingroup DiscGuidedInterpolation */
-template <typename TMesh = Mesh<double, 3>>
+template <typename TMesh = itk::Mesh<double, 3>>
 typename TMesh::Pointer
 MakeITKMesh(const TriangleMesh & surface)
 {
   using CellType = typename TMesh::CellType;
-  using TriangleType = TriangleCell<CellType>;
+  using TriangleType = itk::TriangleCell<CellType>;
   auto mesh = TMesh::New();
   mesh->GetPoints()->Reserve(surface.Points.size());
   for (std::size_t i = 0; i < surface.Points.size(); ++i)
@@ -368,6 +368,6 @@ MakeITKMesh(const TriangleMesh & surface)
   return mesh;
 }
 
-} // namespace itk
+} // namespace dgi
 
 #endif

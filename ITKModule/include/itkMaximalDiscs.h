@@ -12,7 +12,7 @@
 #include <cmath>
 #include <vector>
 
-namespace itk
+namespace dgi
 {
 
 /** A maximal disc of a cross-section (paper 3.2.3): its centre in pixel coordinates of the
@@ -77,7 +77,7 @@ ExtractMaximalDiscs(const CrossSection & section, const MaximalDiscParameters & 
   const auto &           size = section.GetBoxSize();
   const auto &           index = section.GetBoxIndex();
   const auto &           spacing = section.GetPose().Spacing;
-  const ChamferMetric<2> metric(SignedChamferDistanceImageFilterEnums::Mask::Chamfer34, spacing);
+  const ChamferMetric<2> metric(itk::SignedChamferDistanceImageFilterEnums::Mask::Chamfer34, spacing);
   const double           minimumRadius = parameters.MinimumRadiusPixels * std::min(spacing[0], spacing[1]);
 
   // The object's bounding box (box coordinates), where external discs are gathered.
@@ -181,6 +181,6 @@ ExtractMaximalDiscs(const CrossSection & section, const MaximalDiscParameters & 
   return discs;
 }
 
-} // namespace itk
+} // namespace dgi
 
 #endif

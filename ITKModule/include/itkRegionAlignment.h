@@ -15,7 +15,7 @@
 #include <utility>
 #include <vector>
 
-namespace itk
+namespace dgi
 {
 
 /** A connected region (8-connected pixels inside the object) of a section. */
@@ -183,6 +183,6 @@ AssignDiscRegions(std::vector<CorrespondingDisc> & discs,
 void
 SetAlignmentPriors(std::vector<CorrespondingDisc> & discs, const std::vector<RegionMatch> & matches, bool towardsB);
 
-} // namespace itk
+} // namespace dgi
 
 #endif

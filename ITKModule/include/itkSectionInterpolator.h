@@ -22,15 +22,17 @@
 #include <ostream>
 #include <vector>
 
-namespace itk
+namespace dgi
 {
 
 /** Everything that decides how a sequence of sections is interpolated. */
 struct SectionInterpolationParameters
 {
-  using MethodEnum = DiscGuidedInterpolationImageFilterEnums::Method;
-  MethodEnum                                  Method{ MethodEnum::DiscGuidedAligned };
-  SignedChamferDistanceImageFilterEnums::Mask ChamferMask{ SignedChamferDistanceImageFilterEnums::Mask::Chamfer34 };
+  using MethodEnum = itk::DiscGuidedInterpolationImageFilterEnums::Method;
+  MethodEnum                                       Method{ MethodEnum::DiscGuidedAligned };
+  itk::SignedChamferDistanceImageFilterEnums::Mask ChamferMask{
+    itk::SignedChamferDistanceImageFilterEnums::Mask::Chamfer34
+  };
   /** Margin in pixels around a label's bounding box within which its section distances are
    * computed where several labels are interpolated. */
   unsigned int              SectionMargin{ 16 };
@@ -79,7 +81,7 @@ class SectionInterpolator
 {
 public:
   using Vec3 = section_math::Vec3;
-  using MethodEnum = DiscGuidedInterpolationImageFilterEnums::Method;
+  using MethodEnum = itk::DiscGuidedInterpolationImageFilterEnums::Method;
   using SectionList = std::vector<AnnotatedSection<TLabel>>;
 
   SectionInterpolator(const SectionInterpolator &) = delete;
@@ -93,7 +95,7 @@ public:
   SectionInterpolator(const SectionList &                    sections,
                       const std::vector<TLabel> &            labels,
                       const SectionInterpolationParameters & parameters,
-                      ProcessObject *                        filter,
+                      itk::ProcessObject *                   filter,
                       float                                  progressBegin,
                       float                                  progressEnd)
     : m_Labels(labels)
@@ -112,12 +114,12 @@ public:
     const bool  multiLabel = labels.size() > 1;
     const float span = progressEnd - progressBegin;
     {
-      ProgressTransformer progress(progressBegin, progressBegin + span * (multiLabel ? 0.375f : 0.75f), filter);
+      itk::ProgressTransformer progress(progressBegin, progressBegin + span * (multiLabel ? 0.375f : 0.75f), filter);
       this->ComputeUnionDistances(sections, parameters, farValue, filter, progress.GetProcessObject());
     }
     if (multiLabel)
     {
-      ProgressTransformer progress(progressBegin + span * 0.375f, progressBegin + span * 0.75f, filter);
+      itk::ProgressTransformer progress(progressBegin + span * 0.375f, progressBegin + span * 0.75f, filter);
       this->ComputeLabelDistances(sections, parameters, farValue, filter, progress.GetProcessObject());
     }
     // Guidance between each pair of neighbouring sections: maximal discs of every section, then
@@ -260,16 +262,16 @@ private:
   ComputeUnionDistances(const SectionList &                    sections,
                         const SectionInterpolationParameters & parameters,
                         float                                  farValue,
-                        ProcessObject *                        filter,
-                        ProcessObject *                        progress)
+                        itk::ProcessObject *                   filter,
+                        itk::ProcessObject *                   progress)
   {
-    const std::size_t   nSections = sections.size();
-    MultiThreaderBase * threader = filter->GetMultiThreader();
+    const std::size_t        nSections = sections.size();
+    itk::MultiThreaderBase * threader = filter->GetMultiThreader();
     m_Union.resize(nSections);
     threader->ParallelizeArray(
       0,
       nSections,
-      [&](SizeValueType k) {
+      [&](itk::SizeValueType k) {
         ThrowIfAborted(filter);
         const auto &               s = sections[k];
         std::vector<unsigned char> mask(s.Pixels.size());
@@ -288,12 +290,12 @@ private:
   ComputeLabelDistances(const SectionList &                    sections,
                         const SectionInterpolationParameters & parameters,
                         float                                  farValue,
-                        ProcessObject *                        filter,
-                        ProcessObject *                        progress)
+                        itk::ProcessObject *                   filter,
+                        itk::ProcessObject *                   progress)
   {
-    const std::size_t   nSections = sections.size();
-    MultiThreaderBase * threader = filter->GetMultiThreader();
-    const auto &        labels = m_Labels;
+    const std::size_t        nSections = sections.size();
+    itk::MultiThreaderBase * threader = filter->GetMultiThreader();
+    const auto &             labels = m_Labels;
     // Each label's box: its bounding box over the sections of the same grid size, plus the
     // margin (parallel slices of one image share one box per label).
     using Size2 = std::array<std::size_t, 2>;
@@ -325,7 +327,7 @@ private:
     threader->ParallelizeArray(
       0,
       labels.size() * nSections,
-      [&](SizeValueType job) {
+      [&](itk::SizeValueType job) {
         ThrowIfAborted(filter);
         const std::size_t l = job / nSections;
         const std::size_t k = job % nSections;
@@ -352,15 +354,15 @@ private:
 
   /** Centroid-guided interpolation: the contour pairs of neighbouring sections. */
   void
-  ComputeCentroidPairs(const SectionInterpolationParameters & parameters, ProcessObject * filter)
+  ComputeCentroidPairs(const SectionInterpolationParameters & parameters, itk::ProcessObject * filter)
   {
-    const std::size_t   nSections = m_Union.size();
-    MultiThreaderBase * threader = filter->GetMultiThreader();
+    const std::size_t        nSections = m_Union.size();
+    itk::MultiThreaderBase * threader = filter->GetMultiThreader();
     m_Centroid.resize(nSections - 1);
     threader->ParallelizeArray(
       0,
       nSections - 1,
-      [&](SizeValueType k) {
+      [&](itk::SizeValueType k) {
         ThrowIfAborted(filter);
         m_Centroid[k] = CentroidGuidedPair(m_Union[k], m_Union[k + 1], parameters.ChamferMask);
       },
@@ -374,14 +376,14 @@ private:
   void
   ComputeDiscsAndRegions(const SectionList &                           sections,
                          const SectionInterpolationParameters &        parameters,
-                         ProcessObject *                               filter,
+                         itk::ProcessObject *                          filter,
                          std::vector<std::vector<CorrespondingDisc>> & discs,
                          std::vector<std::vector<CorrespondingDisc>> & discsOfPairAfter)
   {
-    const std::size_t     nSections = sections.size();
-    MultiThreaderBase *   threader = filter->GetMultiThreader();
-    const bool            multiLabel = m_Labels.size() > 1;
-    MaximalDiscParameters discParameters = parameters.Disc;
+    const std::size_t        nSections = sections.size();
+    itk::MultiThreaderBase * threader = filter->GetMultiThreader();
+    const bool               multiLabel = m_Labels.size() > 1;
+    MaximalDiscParameters    discParameters = parameters.Disc;
     if (parameters.Method == MethodEnum::DiscGuided1999)
     {
       discParameters.External = false; // the earlier method has internal discs only
@@ -393,7 +395,7 @@ private:
     threader->ParallelizeArray(
       0,
       nSections,
-      [&](SizeValueType k) {
+      [&](itk::SizeValueType k) {
         ThrowIfAborted(filter);
         const auto & pose = sections[k].Pose;
         const auto   extracted = ExtractMaximalDiscs(m_Union[k], discParameters);
@@ -456,19 +458,19 @@ private:
    * largest correspondence. */
   void
   ComputePairCorrespondences(const SectionInterpolationParameters &        parameters,
-                             ProcessObject *                               filter,
+                             itk::ProcessObject *                          filter,
                              std::vector<std::vector<CorrespondingDisc>> & discs,
                              std::vector<std::vector<CorrespondingDisc>> & discsOfPairAfter)
   {
     const std::size_t             nSections = m_Union.size();
-    MultiThreaderBase *           threader = filter->GetMultiThreader();
+    itk::MultiThreaderBase *      threader = filter->GetMultiThreader();
     const bool                    aligned = parameters.Method == MethodEnum::DiscGuidedAligned;
     std::vector<SectionRegions> & regions = m_Regions;
     const auto kind = parameters.Method == MethodEnum::DiscGuided1999 ? CorrespondenceFieldKind::LocalCentroids
                                                                       : CorrespondenceFieldKind::PointCorrespondence;
     m_Correspondences.resize(nSections - 1);
     m_Bodies.resize(parameters.KeepIntersection ? nSections - 1 : 0);
-    ParallelizeInterleaved(threader, nSections - 1, [&](SizeValueType k) {
+    ParallelizeInterleaved(threader, nSections - 1, [&](itk::SizeValueType k) {
       ThrowIfAborted(filter);
       std::vector<CorrespondingDisc> discsA = std::move(discsOfPairAfter[k]);
       std::vector<CorrespondingDisc> discsB = std::move(discs[k + 1]);
@@ -509,17 +511,17 @@ private:
    * alike, so a costly stretch of the stack would land on one unit. */
   template <typename TFunction>
   static void
-  ParallelizeInterleaved(MultiThreaderBase * threader, std::size_t n, TFunction fn)
+  ParallelizeInterleaved(itk::MultiThreaderBase * threader, std::size_t n, TFunction fn)
   {
     const std::size_t units =
       std::max<std::size_t>(1, std::min<std::size_t>(n, static_cast<std::size_t>(threader->GetNumberOfWorkUnits())));
     threader->ParallelizeArray(
       0,
       units,
-      [&](SizeValueType u) {
+      [&](itk::SizeValueType u) {
         for (std::size_t k = static_cast<std::size_t>(u); k < n; k += units)
         {
-          fn(static_cast<SizeValueType>(k));
+          fn(static_cast<itk::SizeValueType>(k));
         }
       },
       nullptr);
@@ -617,6 +619,6 @@ SurfaceDistanceOfSequences(const std::vector<const SectionInterpolator<TLabel> *
   return weights > 0.0 ? sum / weights : outside;
 }
 
-} // namespace itk
+} // namespace dgi
 
 #endif

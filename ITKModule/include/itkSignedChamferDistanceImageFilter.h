@@ -47,6 +47,11 @@ operator<<(std::ostream & out, const SignedChamferDistanceImageFilterEnums::Mask
   return out << "Unknown";
 }
 
+} // namespace itk
+
+namespace dgi
+{
+
 /** \class ChamferMetric
  * \brief Neighbour offsets and their weights in physical units for a chamfer mask.
  *
@@ -63,7 +68,7 @@ template <unsigned int VDimension>
 class ChamferMetric
 {
 public:
-  using MaskEnum = SignedChamferDistanceImageFilterEnums::Mask;
+  using MaskEnum = itk::SignedChamferDistanceImageFilterEnums::Mask;
   using OffsetType = std::array<int, VDimension>;
 
   struct Step
@@ -149,6 +154,11 @@ SignedChamferTransform(const unsigned char *                       inside,
                        const ChamferMetric<VDimension> &           metric,
                        float                                       farValue,
                        float *                                     out);
+
+} // namespace dgi
+
+namespace itk
+{
 
 /** \class SignedChamferDistanceImageFilter
  * \brief Signed Borgefors chamfer distance in physical units, positive inside.

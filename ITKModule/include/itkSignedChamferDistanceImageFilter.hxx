@@ -15,7 +15,7 @@
 #include <cmath>
 #include <limits>
 
-namespace itk
+namespace dgi
 {
 
 namespace chamfer_detail
@@ -23,9 +23,13 @@ namespace chamfer_detail
 // Borgefors' integer weight of a step (by its number of non-zero components and its
 // largest component) and the integer weight of an axis step.
 inline bool
-IntegerWeight(SignedChamferDistanceImageFilterEnums::Mask mask, int nonZero, int maxAbs, double & weight, double & axis)
+IntegerWeight(itk::SignedChamferDistanceImageFilterEnums::Mask mask,
+              int                                              nonZero,
+              int                                              maxAbs,
+              double &                                         weight,
+              double &                                         axis)
 {
-  using M = SignedChamferDistanceImageFilterEnums::Mask;
+  using M = itk::SignedChamferDistanceImageFilterEnums::Mask;
   switch (mask)
   {
     case M::Chamfer34:
@@ -355,6 +359,11 @@ SignedChamferTransform(const unsigned char *                       inside,
   }
 }
 
+} // namespace dgi
+
+namespace itk
+{
+
 template <typename TInputImage, typename TOutputImage>
 SignedChamferDistanceImageFilter<TInputImage, TOutputImage>::SignedChamferDistanceImageFilter()
   : m_Mask(ImageDimension == 3 ? MaskEnum::Chamfer345 : MaskEnum::Chamfer34)
@@ -375,13 +384,13 @@ SignedChamferDistanceImageFilter<TInputImage, TOutputImage>::VerifyPreconditions
     {
       itkExceptionMacro("Slice axis " << m_SliceAxis << " is not an axis of a 3-D image (0, 1 or 2).");
     }
-    if (!ChamferMetric<2>::IsValidFor(m_Mask))
+    if (!dgi::ChamferMetric<2>::IsValidFor(m_Mask))
     {
       itkExceptionMacro("Chamfer mask " << m_Mask
                                         << " is not a 2-D mask; slice-wise mode takes Chamfer34 or Chamfer5711.");
     }
   }
-  else if (!ChamferMetric<ImageDimension>::IsValidFor(m_Mask))
+  else if (!dgi::ChamferMetric<ImageDimension>::IsValidFor(m_Mask))
   {
     itkExceptionMacro("Chamfer mask " << m_Mask << " is not defined for " << ImageDimension
                                       << "-D images (2-D: Chamfer34, Chamfer5711; 3-D: Chamfer345).");
@@ -456,8 +465,8 @@ SignedChamferDistanceImageFilter<TInputImage, TOutputImage>::GenerateData()
       sp[d] = spacing[d];
     }
     ProgressTransformer progress(0.0f, 1.0f, this);
-    SignedChamferTransform<ImageDimension>(
-      mask.data(), sz, ChamferMetric<ImageDimension>(m_Mask, sp), farValue, result.data());
+    dgi::SignedChamferTransform<ImageDimension>(
+      mask.data(), sz, dgi::ChamferMetric<ImageDimension>(m_Mask, sp), farValue, result.data());
   }
   else
   {
@@ -479,7 +488,7 @@ SignedChamferDistanceImageFilter<TInputImage, TOutputImage>::GenerateData()
     }
     const std::array<std::size_t, 2> sz2{ static_cast<std::size_t>(size[in[0]]),
                                           static_cast<std::size_t>(size[in[1]]) };
-    const ChamferMetric<2>           metric(m_Mask, { spacing[in[0]], spacing[in[1]] });
+    const dgi::ChamferMetric<2>      metric(m_Mask, { spacing[in[0]], spacing[in[1]] });
     const float                      farValue2 = static_cast<float>(
       m_FarValue > 0.0 ? m_FarValue
                                             : std::sqrt(std::pow(sz2[0] * spacing[in[0]], 2) + std::pow(sz2[1] * spacing[in[1]], 2)));
@@ -498,7 +507,7 @@ SignedChamferDistanceImageFilter<TInputImage, TOutputImage>::GenerateData()
             m2[i + j * sz2[0]] = mask[base + i * stride[in[0]] + j * stride[in[1]]];
           }
         }
-        SignedChamferTransform<2>(m2.data(), sz2, metric, farValue2, d2.data());
+        dgi::SignedChamferTransform<2>(m2.data(), sz2, metric, farValue2, d2.data());
         for (std::size_t j = 0; j < sz2[1]; ++j)
         {
           for (std::size_t i = 0; i < sz2[0]; ++i)

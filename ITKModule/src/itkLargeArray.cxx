@@ -8,7 +8,7 @@
 #  include <sys/mman.h>
 #endif
 
-namespace itk
+namespace dgi
 {
 
 void
@@ -28,4 +28,4 @@ AdviseHugePages(void * data, std::size_t bytes)
 #endif
 }
 
-} // namespace itk
+} // namespace dgi

@@ -11,7 +11,7 @@
 #include <map>
 #include <utility>
 
-namespace itk
+namespace dgi
 {
 
 double
@@ -132,7 +132,7 @@ Regulariser::Regulariser(TriangleMesh &                     mesh,
                          const BCCLattice &                 lattice,
                          double                             maximumNormalChangeDegrees,
                          double                             minimumArea,
-                         MultiThreaderBase *                threader)
+                         itk::MultiThreaderBase *           threader)
   : m_Mesh(mesh)
   , m_Owner(owner)
   , m_Lattice(lattice)
@@ -676,7 +676,7 @@ public:
   MarchingTetrahedraAlgorithm(const BCCLattice &                                        lattice,
                               const float *                                             values,
                               const MarchingTetrahedraParameters &                      parameters,
-                              MultiThreaderBase *                                       threader,
+                              itk::MultiThreaderBase *                                  threader,
                               const std::function<double(const section_math::Vec3 &)> & function)
     : m_Lattice(lattice)
     , m_Values(values)
@@ -1189,7 +1189,7 @@ private:
   const BCCLattice &                                        m_Lattice;
   const float *                                             m_Values;
   const MarchingTetrahedraParameters &                      m_Parameters;
-  MultiThreaderBase *                                       m_Threader;
+  itk::MultiThreaderBase *                                  m_Threader;
   const std::function<double(const section_math::Vec3 &)> & m_Function;
   const bool                                                m_Refine;
   const std::size_t                                         m_N0, m_N1, m_N2; // corners per axis
@@ -1208,7 +1208,7 @@ TriangleMesh
 MarchingTetrahedra(const BCCLattice &                                        lattice,
                    const float *                                             values,
                    const MarchingTetrahedraParameters &                      parameters,
-                   MultiThreaderBase *                                       threader,
+                   itk::MultiThreaderBase *                                  threader,
                    const std::function<double(const section_math::Vec3 &)> & function)
 {
   const auto & size = lattice.Size;
@@ -1223,7 +1223,7 @@ TriangleMesh
 MarchingTetrahedra(const BCCLattice &                                        lattice,
                    const std::vector<float> &                                values,
                    const MarchingTetrahedraParameters &                      parameters,
-                   MultiThreaderBase *                                       threader,
+                   itk::MultiThreaderBase *                                  threader,
                    const std::function<double(const section_math::Vec3 &)> & function)
 {
   if (values.size() != static_cast<std::size_t>(lattice.NumberOfCorners()) + lattice.NumberOfCentres())
@@ -1235,4 +1235,4 @@ MarchingTetrahedra(const BCCLattice &                                        lat
   return MarchingTetrahedra(lattice, values.data(), parameters, threader, function);
 }
 
-} // namespace itk
+} // namespace dgi

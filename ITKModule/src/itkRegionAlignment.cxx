@@ -10,7 +10,7 @@
 #include <map>
 #include <utility>
 
-namespace itk
+namespace dgi
 {
 
 int
@@ -521,4 +521,4 @@ MatchRegions(const CrossSection &              sectionA,
   return RegionMatcher(sectionA, regionsA, sectionB, regionsB, parameters).Match();
 }
 
-} // namespace itk
+} // namespace dgi

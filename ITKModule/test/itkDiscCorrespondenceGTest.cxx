@@ -16,10 +16,10 @@
 
 namespace
 {
-using itk::CorrespondingDisc;
-using itk::CrossSection;
-using itk::MaximalDisc;
-using itk::SectionPose;
+using dgi::CorrespondingDisc;
+using dgi::CrossSection;
+using dgi::MaximalDisc;
+using dgi::SectionPose;
 using LabelImage = dgi::phantom::LabelImage;
 using Filter = itk::DiscGuidedInterpolationImageFilter<LabelImage>;
 using Method = Filter::MethodEnum;
@@ -67,10 +67,10 @@ Section(const SectionPose &                        pose,
 }
 
 std::vector<CorrespondingDisc>
-Discs(const CrossSection & s, itk::MaximalDiscParameters parameters = itk::MaximalDiscParameters())
+Discs(const CrossSection & s, dgi::MaximalDiscParameters parameters = dgi::MaximalDiscParameters())
 {
   std::vector<CorrespondingDisc> out;
-  for (const auto & d : itk::ExtractMaximalDiscs(s, parameters))
+  for (const auto & d : dgi::ExtractMaximalDiscs(s, parameters))
   {
     CorrespondingDisc c;
     c.Disc = d;
@@ -111,7 +111,7 @@ Evaluate(const LabelImage * truth, unsigned int k, Method method, LabelImage::Pi
 TEST(MaximalDiscs, OneDiscForADisc)
 {
   const auto s = Section(Pose(64, 64, 0), { { 31.0, 32.0, 15.0 } });
-  const auto discs = itk::ExtractMaximalDiscs(s);
+  const auto discs = dgi::ExtractMaximalDiscs(s);
   ASSERT_GE(discs.size(), 1u);
   // The largest disc sits at the centre with the radius of the outline (15.5 with the
   // half-pixel zero level), within the 3-4 mask's bound (-5.7% on the diagonals) and half a
@@ -132,7 +132,7 @@ TEST(MaximalDiscs, OneDiscForADisc)
 TEST(MaximalDiscs, ChainAlongABarAndExternalDiscsInAGap)
 {
   // A bar 40 x 8: a chain of discs of radius about 4 along its axis.
-  const auto  bar = itk::ExtractMaximalDiscs(Section(Pose(64, 32, 0), {}, { { 10, 12, 50, 20 } }));
+  const auto  bar = dgi::ExtractMaximalDiscs(Section(Pose(64, 32, 0), {}, { { 10, 12, 50, 20 } }));
   std::size_t internal = 0;
   for (const auto & d : bar)
   {
@@ -147,7 +147,7 @@ TEST(MaximalDiscs, ChainAlongABarAndExternalDiscsInAGap)
   EXPECT_LE(internal, 16u);
   // Two blobs side by side with a 6-pixel gap at its narrowest: external discs on the gap's
   // midline, the narrowest (radius about 3) at the blobs' level, wider ones above and below.
-  const auto pair = itk::ExtractMaximalDiscs(Section(Pose(64, 48, 0), { { 20, 24, 10 }, { 46, 24, 10 } }));
+  const auto pair = dgi::ExtractMaximalDiscs(Section(Pose(64, 48, 0), { { 20, 24, 10 }, { 46, 24, 10 } }));
   double     narrowest = 1e9, narrowestY = 0;
   for (const auto & d : pair)
   {
@@ -175,9 +175,9 @@ TEST(MaximalDiscs, TensOfDiscsOnRealSlices)
   std::size_t        total = 0, slices = 0, most = 0;
   for (itk::IndexValueType z = 10; z < 90; z += 10)
   {
-    const auto mask = itk::ExtractSliceMask(skull, 2, z, [](unsigned char v) { return v != 0; });
-    const auto pose = itk::MakeSlicePose(skull, 2, z);
-    const auto n = itk::ExtractMaximalDiscs(CrossSection(pose, mask, { 0, 0 }, pose.Size, Chamfer34, 1000.0f)).size();
+    const auto mask = dgi::ExtractSliceMask(skull, 2, z, [](unsigned char v) { return v != 0; });
+    const auto pose = dgi::MakeSlicePose(skull, 2, z);
+    const auto n = dgi::ExtractMaximalDiscs(CrossSection(pose, mask, { 0, 0 }, pose.Size, Chamfer34, 1000.0f)).size();
     total += n;
     most = std::max(most, n);
     ++slices;
@@ -192,10 +192,10 @@ TEST(DiscCorrespondence, TranslatedDiscGivesTheTranslation)
   // corresponds, and c_a is l_ab itself; c_b is its opposite.
   const auto                     a = Section(Pose(64, 64, 0.0, 0.5), { { 30, 32, 10 } });
   const auto                     b = Section(Pose(64, 64, 4.0, 0.5), { { 34, 32, 10 } });
-  const itk::SectionPairGeometry geometry(a.GetPose(), b.GetPose());
+  const dgi::SectionPairGeometry geometry(a.GetPose(), b.GetPose());
   auto                           da = Discs(a);
   auto                           db = Discs(b);
-  itk::ComputeDiscCorrespondences(geometry, a, b, da, db);
+  dgi::ComputeDiscCorrespondences(geometry, a, b, da, db);
   ASSERT_TRUE(da[0].Corresponds);
   EXPECT_NEAR(da[0].Vector[0], 2.0, 1e-9); // 4 pixels of 0.5 mm
   EXPECT_NEAR(da[0].Vector[1], 0.0, 1e-9);
@@ -208,12 +208,12 @@ TEST(DiscCorrespondence, IdenticalSectionsGiveZeroCorrespondence)
   const auto shape = std::vector<std::array<double, 3>>{ { 20, 20, 8 }, { 40, 26, 6 } };
   const auto a = Section(Pose(64, 48, 0.0), shape, { { 14, 30, 46, 36 } });
   const auto b = Section(Pose(64, 48, 3.0), shape, { { 14, 30, 46, 36 } });
-  auto pair = itk::BuildPairCorrespondence(a, b, Discs(a), Discs(b), itk::CorrespondenceFieldKind::PointCorrespondence);
+  auto pair = dgi::BuildPairCorrespondence(a, b, Discs(a), Discs(b), dgi::CorrespondenceFieldKind::PointCorrespondence);
   for (const auto & d : pair.DiscsA)
   {
     if (d.Corresponds)
     {
-      EXPECT_LT(std::sqrt(itk::section_math::Dot(d.Vector, d.Vector)), 0.5)
+      EXPECT_LT(std::sqrt(dgi::section_math::Dot(d.Vector, d.Vector)), 0.5)
         << d.Disc.Centre[0] << "," << d.Disc.Centre[1];
     }
   }
@@ -225,7 +225,7 @@ TEST(DiscCorrespondence, IdenticalSectionsGiveZeroCorrespondence)
       if (a.Sample(i, j) > -1.0)
       {
         const auto v = pair.OnA.Sample(i, j);
-        ASSERT_LT(std::sqrt(itk::section_math::Dot(v, v)), 0.5) << i << "," << j;
+        ASSERT_LT(std::sqrt(dgi::section_math::Dot(v, v)), 0.5) << i << "," << j;
       }
     }
   }
@@ -240,17 +240,17 @@ TEST(DiscCorrespondence, ConverseErrorCutsOffACoveredPair)
   const auto                     a = Section(Pose(80, 40, 0.0), { { 40, 20, 10 } });
   const auto                     b1 = Section(Pose(80, 40, 3.0), { { 33, 20, 2.5 } });
   const auto                     b12 = Section(Pose(80, 40, 3.0), { { 33, 20, 2.5 }, { 41, 20, 2.5 } });
-  const itk::SectionPairGeometry g(a.GetPose(), b1.GetPose());
-  itk::MaximalDiscParameters     internalOnly;
+  const dgi::SectionPairGeometry g(a.GetPose(), b1.GetPose());
+  dgi::MaximalDiscParameters     internalOnly;
   internalOnly.External = false;
   auto da1 = Discs(a, internalOnly), db1 = Discs(b1, internalOnly);
-  itk::ComputeDiscCorrespondences(g, a, b1, da1, db1);
+  dgi::ComputeDiscCorrespondences(g, a, b1, da1, db1);
   ASSERT_EQ(da1.size(), 1u);
   ASSERT_EQ(db1.size(), 1u);
   EXPECT_TRUE(db1[0].Corresponds);
   EXPECT_NEAR(db1[0].Vector[0], 7.0, 1e-9); // from b1 to a
   auto da2 = Discs(a, internalOnly), db2 = Discs(b12, internalOnly);
-  itk::ComputeDiscCorrespondences(g, a, b12, da2, db2);
+  dgi::ComputeDiscCorrespondences(g, a, b12, da2, db2);
   ASSERT_EQ(db2.size(), 2u);
   const auto & left = db2[0].Disc.Centre[0] < db2[1].Disc.Centre[0] ? db2[0] : db2[1];
   const auto & right = db2[0].Disc.Centre[0] < db2[1].Disc.Centre[0] ? db2[1] : db2[0];
@@ -262,7 +262,7 @@ TEST(DiscCorrespondence, ConverseErrorCutsOffACoveredPair)
 TEST(PointCorrespondence, LimitsOfEquation4)
 {
   // One internal disc with vector (1, 0, 0) and one external disc with vector (0, 1, 0).
-  const itk::ChamferMetric<2>    metric(Chamfer34, { 1.0, 1.0 });
+  const dgi::ChamferMetric<2>    metric(Chamfer34, { 1.0, 1.0 });
   std::vector<CorrespondingDisc> discs(2);
   discs[0].Disc = MaximalDisc{ { 10.0, 10.0 }, 5.0, true };
   discs[0].Vector = { 1.0, 0.0, 0.0 };
@@ -272,34 +272,34 @@ TEST(PointCorrespondence, LimitsOfEquation4)
   discs[1].Corresponds = true;
   const double mu = 1.0;
   // On the contour (d_p = 0): both means weigh 1/2.
-  auto c = itk::PointCorrespondence(discs, metric, mu, 20.0, 10.0, 0.0);
+  auto c = dgi::PointCorrespondence(discs, metric, mu, 20.0, 10.0, 0.0);
   EXPECT_NEAR(c[0], 0.5, 1e-12);
   EXPECT_NEAR(c[1], 0.5, 1e-12);
   // At the internal disc's centre (d_p = r, l_int = 0): internal weight 1... up to the far
   // external disc's share of l_int (zero here: only one internal disc).
-  c = itk::PointCorrespondence(discs, metric, mu, 10.0, 10.0, 5.0);
+  c = dgi::PointCorrespondence(discs, metric, mu, 10.0, 10.0, 5.0);
   EXPECT_NEAR(c[0], 1.0, 1e-12);
   EXPECT_NEAR(c[1], 0.0, 1e-12);
   // At the external disc's centre (d_p = -r, l_ext = 0): external weight 1.
-  c = itk::PointCorrespondence(discs, metric, mu, 30.0, 10.0, -5.0);
+  c = dgi::PointCorrespondence(discs, metric, mu, 30.0, 10.0, -5.0);
   EXPECT_NEAR(c[0], 0.0, 1e-12);
   EXPECT_NEAR(c[1], 1.0, 1e-12);
   // Inside, the internal weight (l_int + 2 d) / (2 (l_int + d)) rises from 1/2 towards 1.
-  c = itk::PointCorrespondence(discs, metric, mu, 12.0, 10.0, 3.0);
+  c = dgi::PointCorrespondence(discs, metric, mu, 12.0, 10.0, 3.0);
   EXPECT_GT(c[0], 0.5);
   EXPECT_LT(c[0], 1.0);
   EXPECT_NEAR(c[0] + c[1], 1.0, 1e-12);
   // Far outside, the external weight tends to 1 (l_ext bounded, d_p -> -infinity).
-  c = itk::PointCorrespondence(discs, metric, mu, 30.0, 10.0, -500.0);
+  c = dgi::PointCorrespondence(discs, metric, mu, 30.0, 10.0, -500.0);
   EXPECT_GT(c[1], 0.99);
   // No external disc in correspondence: the internal mean (first case of equation 4).
   discs[1].Corresponds = false;
-  c = itk::PointCorrespondence(discs, metric, mu, 25.0, 30.0, -7.0);
+  c = dgi::PointCorrespondence(discs, metric, mu, 25.0, 30.0, -7.0);
   EXPECT_NEAR(c[0], 1.0, 1e-12);
   EXPECT_NEAR(c[1], 0.0, 1e-12);
   // No disc in correspondence at all: zero.
   discs[0].Corresponds = false;
-  c = itk::PointCorrespondence(discs, metric, mu, 25.0, 30.0, -7.0);
+  c = dgi::PointCorrespondence(discs, metric, mu, 25.0, 30.0, -7.0);
   EXPECT_EQ(c[0], 0.0);
 }
 
@@ -313,7 +313,7 @@ TEST(PointCorrespondence, RowsAgreeWithThePixelByPixelSums)
   std::uniform_real_distribution<double> coordinate(0.0, 200.0), radius(0.5, 12.0), vector(-20.0, 20.0);
   for (const std::array<double, 2> spacing : { std::array<double, 2>{ 1.0, 1.0 }, std::array<double, 2>{ 0.34, 0.9 } })
   {
-    const itk::ChamferMetric<2>    metric(Chamfer34, spacing);
+    const dgi::ChamferMetric<2>    metric(Chamfer34, spacing);
     const double                   mu = std::pow(std::min(spacing[0], spacing[1]), 2);
     std::vector<CorrespondingDisc> discs(400);
     for (std::size_t k = 0; k < discs.size(); ++k)
@@ -322,20 +322,20 @@ TEST(PointCorrespondence, RowsAgreeWithThePixelByPixelSums)
       discs[k].Vector = { vector(random), vector(random), vector(random) };
       discs[k].Corresponds = k % 7 != 0;
     }
-    itk::PointCorrespondenceRows rows(discs, metric, mu);
+    dgi::PointCorrespondenceRows rows(discs, metric, mu);
     std::vector<double>          is, dp;
     for (std::size_t i = 0; i < 200; i += 3)
     {
       is.push_back(static_cast<double>(i));
       dp.push_back(i % 9 == 0 ? 0.0 : std::fmod(static_cast<double>(i) * 0.37, 30.0) - 15.0); // mm, -15..15
     }
-    std::vector<itk::section_math::Vec3> out(is.size());
+    std::vector<dgi::section_math::Vec3> out(is.size());
     for (const double j : { 0.0, 57.0, 133.0 })
     {
       rows.Evaluate(is.data(), j, dp.data(), is.size(), out.data());
       for (std::size_t p = 0; p < is.size(); ++p)
       {
-        const auto expected = itk::PointCorrespondence(discs, metric, mu, is[p], j, dp[p]);
+        const auto expected = dgi::PointCorrespondence(discs, metric, mu, is[p], j, dp[p]);
         for (unsigned int c = 0; c < 3; ++c)
         {
           EXPECT_NEAR(out[p][c], expected[c], 1e-4) << "pixel " << is[p] << ", " << j << " component " << c;
@@ -367,12 +367,12 @@ TEST(PointCorrespondence, RowsAgreeWithThePixelByPixelSums)
     }
     ASSERT_GT(insideCount, 0u);
     ASSERT_LT(insideCount, runD.size());
-    std::vector<itk::section_math::Vec3> run(runI.size());
+    std::vector<dgi::section_math::Vec3> run(runI.size());
     rows.EvaluatePartitioned(runI.data(), runJ.data(), runD.data(), insideCount, runI.size(), run.data());
     for (std::size_t q = 0; q < runI.size(); ++q)
     {
       const double                         i = runI[q], d = runD[q];
-      std::vector<itk::section_math::Vec3> single(1);
+      std::vector<dgi::section_math::Vec3> single(1);
       rows.Evaluate(&i, runJ[q], &d, 1, single.data());
       for (unsigned int c = 0; c < 3; ++c)
       {
@@ -393,7 +393,7 @@ TEST(PointCorrespondence, TheBandTestAgreesWithItsExactForm)
   std::size_t                            inside = 0, outside = 0;
   for (int n = 0; n < 200000; ++n)
   {
-    const itk::correspondence_detail::BandBound bound{ n % 10 == 0 ? 0.0 : slack(random), n % 3 == 0 ? 0.0 : 2.0 };
+    const dgi::correspondence_detail::BandBound bound{ n % 10 == 0 ? 0.0 : slack(random), n % 3 == 0 ? 0.0 : 2.0 };
     double                                      dSelf = value(random), dOther = value(random);
     if (n % 2 == 0 && bound.Slack > 0.0)
     {
@@ -420,20 +420,20 @@ TEST(PointCorrespondence, ZeroCorrespondenceIsShapeBasedBitForBit)
   // The same sections with and without an all-zero correspondence field: identical distances.
   std::vector<SectionPose>   poses{ Pose(40, 40, 0.0), Pose(40, 40, 5.0) };
   std::vector<CrossSection>  sections{ Section(poses[0], { { 15, 20, 7 } }), Section(poses[1], { { 24, 18, 9 } }) };
-  const itk::SectionSequence sequence(poses);
-  std::vector<itk::PairCorrespondence> zero(1);
-  zero[0].OnA = itk::CorrespondenceField({ 0, 0 }, { 40, 40 });
-  zero[0].OnB = itk::CorrespondenceField({ 0, 0 }, { 40, 40 });
-  itk::InterpolationGuidance guidance;
+  const dgi::SectionSequence sequence(poses);
+  std::vector<dgi::PairCorrespondence> zero(1);
+  zero[0].OnA = dgi::CorrespondenceField({ 0, 0 }, { 40, 40 });
+  zero[0].OnB = dgi::CorrespondenceField({ 0, 0 }, { 40, 40 });
+  dgi::InterpolationGuidance guidance;
   guidance.Correspondence = &zero;
-  const itk::InterpolatedLabelFunction<unsigned char> plain(&sequence, &sections, { 1 }, nullptr);
-  const itk::InterpolatedLabelFunction<unsigned char> guided(&sequence, &sections, { 1 }, nullptr, guidance);
+  const dgi::InterpolatedLabelFunction<unsigned char> plain(&sequence, &sections, { 1 }, nullptr);
+  const dgi::InterpolatedLabelFunction<unsigned char> guided(&sequence, &sections, { 1 }, nullptr, guidance);
   std::mt19937                                        rng(1);
   std::uniform_real_distribution<double>              u(0.0, 40.0), z(0.0, 5.0);
   for (int n = 0; n < 20000; ++n)
   {
-    const itk::section_math::Vec3 x{ u(rng), u(rng), z(rng) };
-    itk::SectionSequence::Ray     r1, r2;
+    const dgi::section_math::Vec3 x{ u(rng), u(rng), z(rng) };
+    dgi::SectionSequence::Ray     r1, r2;
     const double                  d1 = plain.UnionDistance(x, r1);
     const double                  d2 = guided.UnionDistance(x, r2);
     ASSERT_EQ(d1, d2);
@@ -536,17 +536,17 @@ struct DiscAndBarPair
     , Sequence(Poses)
     , Pairs(1)
   {
-    Pairs[0] = itk::BuildPairCorrespondence(Sections[0],
+    Pairs[0] = dgi::BuildPairCorrespondence(Sections[0],
                                             Sections[1],
                                             Discs(Sections[0]),
                                             Discs(Sections[1]),
-                                            itk::CorrespondenceFieldKind::PointCorrespondence);
+                                            dgi::CorrespondenceFieldKind::PointCorrespondence);
   }
 
   std::vector<SectionPose>             Poses;
   std::vector<CrossSection>            Sections;
-  itk::SectionSequence                 Sequence;
-  std::vector<itk::PairCorrespondence> Pairs;
+  dgi::SectionSequence                 Sequence;
+  std::vector<dgi::PairCorrespondence> Pairs;
 };
 
 TEST(PointCorrespondence, RowsSkipOnlyWhatIsOutside)
@@ -556,9 +556,9 @@ TEST(PointCorrespondence, RowsSkipOnlyWhatIsOutside)
   // disc has moved 7 pixels and whose bar 2.
   DiscAndBarPair pair({ 18, 20, 8 }, { 50, 5, 70, 12 }, { 25, 21, 8 }, { 52, 6, 72, 13 });
   ASSERT_GT(pair.Pairs[0].Reach, 3.0);
-  itk::InterpolationGuidance guidance;
+  dgi::InterpolationGuidance guidance;
   guidance.Correspondence = &pair.Pairs;
-  const itk::InterpolatedLabelFunction<unsigned char> function(
+  const dgi::InterpolatedLabelFunction<unsigned char> function(
     &pair.Sequence, &pair.Sections, { 1 }, nullptr, guidance);
   std::size_t inside = 0;
   for (double z = 0.5; z < 8.0; z += 0.5)
@@ -587,15 +587,15 @@ TEST(PointCorrespondence, TheBandHoldsEveryPointThatCanBeInside)
   const auto &                         poses = pair.Poses;
   const auto &                         sections = pair.Sections;
   const auto &                         sequence = pair.Sequence;
-  std::vector<itk::PairCorrespondence> banded = pair.Pairs;
+  std::vector<dgi::PairCorrespondence> banded = pair.Pairs;
   ASSERT_GT(banded[0].Reach, 3.0);
-  std::vector<itk::PairCorrespondence>        whole = banded;
-  const itk::section_math::Vec3               direction = itk::section_math::Add(poses[0].Normal, poses[1].Normal);
-  const itk::ChamferMetric<2>                 metric(Chamfer34, poses[0].Spacing);
-  const itk::correspondence_detail::BandBound everywhere{ 0.0, 1.0e9 };
-  whole[0].OnA = itk::correspondence_detail::FillBandWithPointCorrespondence(
+  std::vector<dgi::PairCorrespondence>        whole = banded;
+  const dgi::section_math::Vec3               direction = dgi::section_math::Add(poses[0].Normal, poses[1].Normal);
+  const dgi::ChamferMetric<2>                 metric(Chamfer34, poses[0].Spacing);
+  const dgi::correspondence_detail::BandBound everywhere{ 0.0, 1.0e9 };
+  whole[0].OnA = dgi::correspondence_detail::FillBandWithPointCorrespondence(
     poses[0], poses[1], direction, sections[0], sections[1], everywhere, banded[0].DiscsA, metric, 1.0);
-  whole[0].OnB = itk::correspondence_detail::FillBandWithPointCorrespondence(
+  whole[0].OnB = dgi::correspondence_detail::FillBandWithPointCorrespondence(
     poses[1], poses[0], direction, sections[1], sections[0], everywhere, banded[0].DiscsB, metric, 1.0);
   whole[0].Reach = 0.5 * (whole[0].OnA.GetMaximumLength() + whole[0].OnB.GetMaximumLength());
   // The band leaves out much of the sections, and the fields agree on it.
@@ -618,12 +618,12 @@ TEST(PointCorrespondence, TheBandHoldsEveryPointThatCanBeInside)
     }
   }
   EXPECT_GT(outsideBand, 800u);
-  itk::InterpolationGuidance bandedGuidance, wholeGuidance;
+  dgi::InterpolationGuidance bandedGuidance, wholeGuidance;
   bandedGuidance.Correspondence = &banded;
   wholeGuidance.Correspondence = &whole;
-  const itk::InterpolatedLabelFunction<unsigned char> bandedFunction(
+  const dgi::InterpolatedLabelFunction<unsigned char> bandedFunction(
     &sequence, &sections, { 1 }, nullptr, bandedGuidance);
-  const itk::InterpolatedLabelFunction<unsigned char> wholeFunction(
+  const dgi::InterpolatedLabelFunction<unsigned char> wholeFunction(
     &sequence, &sections, { 1 }, nullptr, wholeGuidance);
   std::size_t inside = 0;
   for (double z = 0.25; z < 8.0; z += 0.25)
@@ -662,13 +662,13 @@ TEST(RegionAlignment, MatchesShiftedTubeSectionsButNotABranching)
   const CrossSection a(pa, ma, { 0, 0 }, pa.Size, Chamfer34, 1000.0f);
   const CrossSection b(pb, mb, { 0, 0 }, pb.Size, Chamfer34, 1000.0f);
   const CrossSection c(pb, mc, { 0, 0 }, pb.Size, Chamfer34, 1000.0f);
-  const auto         m = itk::MatchRegions(a, itk::FindSectionRegions(a), b, itk::FindSectionRegions(b));
+  const auto         m = dgi::MatchRegions(a, dgi::FindSectionRegions(a), b, dgi::FindSectionRegions(b));
   ASSERT_EQ(m.size(), 1u);
   EXPECT_NEAR(m[0].Translation[0], 22.0, 0.5);
   EXPECT_NEAR(m[0].Translation[1], 0.0, 0.5);
   // One region facing two alike at the same distance (a branching): no prior.
   const CrossSection trunk = Section(pa, { { 30, 20, 5 } });
-  EXPECT_TRUE(itk::MatchRegions(trunk, itk::FindSectionRegions(trunk), c, itk::FindSectionRegions(c)).empty());
+  EXPECT_TRUE(dgi::MatchRegions(trunk, dgi::FindSectionRegions(trunk), c, dgi::FindSectionRegions(c)).empty());
 }
 
 TEST(DiscGuidedMethods, APointInsideBothSectionsStaysInside)

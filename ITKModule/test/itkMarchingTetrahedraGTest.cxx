@@ -35,7 +35,7 @@ using dgi::phantom::Shape;
 
 struct Result
 {
-  std::vector<itk::TriangleMesh> surfaces;
+  std::vector<dgi::TriangleMesh> surfaces;
   std::vector<std::size_t>       voxels; // per used label
   double                         voxelVolume = 0.0;
 };
@@ -53,7 +53,7 @@ Extract(const LabelImage * truth, unsigned int k, bool regularise = true, double
   filter->SetSliceAxis(2);
   auto surfaceFilter = SurfacesOf(filter);
   surfaceFilter->SetSurfaceSpacing(spacing);
-  itk::MarchingTetrahedraParameters p;
+  dgi::MarchingTetrahedraParameters p;
   p.Regularise = regularise;
   p.RefineCrossings = refine;
   surfaceFilter->SetSurfaceParameters(p);
@@ -78,7 +78,7 @@ Extract(const LabelImage * truth, unsigned int k, bool regularise = true, double
 }
 
 void
-ExpectClosedManifold(const itk::TriangleMesh & mesh, long euler)
+ExpectClosedManifold(const dgi::TriangleMesh & mesh, long euler)
 {
   const auto t = mesh.ComputeTopology(1e-10);
   EXPECT_GT(mesh.Triangles.size(), 100u);
@@ -105,7 +105,7 @@ TEST(Surfaces, AsAnITKMesh)
 {
   const auto truth = dgi::phantom::Rasterise(Shape::Sphere, 32);
   const auto r = Extract(truth, 1);
-  const auto mesh = itk::MakeITKMesh(r.surfaces[0]);
+  const auto mesh = dgi::MakeITKMesh(r.surfaces[0]);
   EXPECT_EQ(mesh->GetNumberOfPoints(), r.surfaces[0].Points.size());
   EXPECT_EQ(mesh->GetNumberOfCells(), r.surfaces[0].Triangles.size());
   itk::Mesh<double, 3>::CellAutoPointer cell;
@@ -225,7 +225,7 @@ TEST(Surfaces, DeterministicAcrossThreadsWithTheDefaultMethod)
   const auto truth = dgi::phantom::Rasterise(Shape::TwoBodiesTwoLabels, 48);
   auto       sparse = dgi::phantom::DeepCopy(truth.GetPointer());
   dgi::phantom::KeepEveryKthSlice(sparse.GetPointer(), 2, 4);
-  std::vector<itk::TriangleMesh> meshes[2];
+  std::vector<dgi::TriangleMesh> meshes[2];
   LabelImage::Pointer            images[2];
   for (int run = 0; run < 2; ++run)
   {
@@ -272,7 +272,7 @@ TEST(Surfaces, SparseSamplingGivesTheMeshesOfSamplingEverywhere)
     const auto truth = dgi::phantom::Rasterise(c.shape, c.size);
     auto       sparse = dgi::phantom::DeepCopy(truth.GetPointer());
     dgi::phantom::KeepEveryKthSlice(sparse.GetPointer(), 2, c.every);
-    std::vector<itk::TriangleMesh> meshes[2];
+    std::vector<dgi::TriangleMesh> meshes[2];
     itk::SizeValueType             evaluated[2], points[2];
     for (int run = 0; run < 2; ++run)
     {

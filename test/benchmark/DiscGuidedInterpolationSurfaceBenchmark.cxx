@@ -29,8 +29,8 @@
 //   label       the interpolated label (the default phantoms have one, label 1)
 //   extractor   regularised-mt, plain-mt (the filter's), vtk-discrete-flying-edges
 //   triangles, vertices   of the mesh (VTK: its output points, all used)
-//   volume_mm3  enclosed volume by the divergence theorem (itk::TriangleMesh::Volume(); the
-//               VTK output is converted to an itk::TriangleMesh for this and what follows)
+//   volume_mm3  enclosed volume by the divergence theorem (dgi::TriangleMesh::Volume(); the
+//               VTK output is converted to an dgi::TriangleMesh for this and what follows)
 //   vol_vs_voxels_pct   100 (volume / (voxels of the label in the dense map x voxel volume) - 1)
 //   closed      yes when ComputeTopology() finds no edge that is not shared by exactly two
 //               triangles (BadEdges == 0), else no
@@ -164,12 +164,12 @@ ShareAsVtkImage(const LabelImage * image)
   return vtkImage;
 }
 
-/** vtkPolyData triangles as an itk::TriangleMesh (same point ids). Non-triangle cells are
+/** vtkPolyData triangles as an dgi::TriangleMesh (same point ids). Non-triangle cells are
  * rejected: vtkDiscreteFlyingEdges3D makes triangles only. */
-itk::TriangleMesh
+dgi::TriangleMesh
 ToTriangleMesh(vtkPolyData * polyData)
 {
-  itk::TriangleMesh mesh;
+  dgi::TriangleMesh mesh;
   vtkPoints *       points = polyData->GetPoints();
   const vtkIdType   n = points ? points->GetNumberOfPoints() : 0;
   mesh.Points.resize(static_cast<std::size_t>(n));
@@ -254,7 +254,7 @@ Header()
 }
 
 Row
-Measure(const itk::TriangleMesh & mesh, double voxelVolume, double seconds)
+Measure(const dgi::TriangleMesh & mesh, double voxelVolume, double seconds)
 {
   Row r;
   r.Triangles = mesh.Triangles.size();
@@ -299,7 +299,7 @@ RunFilter(const LabelImage * sparse, Filter::MethodEnum method, double surfaceSp
   run.Surfaces->SetDistance(run.Dense->GetDistanceOutput());
   run.Surfaces->SetNumberOfWorkUnits(static_cast<itk::ThreadIdType>(threads));
   run.Surfaces->SetSurfaceSpacing(surfaceSpacing);
-  itk::MarchingTetrahedraParameters parameters;
+  dgi::MarchingTetrahedraParameters parameters;
   parameters.Regularise = regularise;
   run.Surfaces->SetSurfaceParameters(parameters);
   const auto start = std::chrono::steady_clock::now();
