@@ -37,118 +37,7 @@ public:
   CentroidGuidedPair(const CrossSection &                             sectionA,
                      const CrossSection &                             sectionB,
                      itk::SignedChamferDistanceImageFilterEnums::Mask mask,
-                     unsigned int                                     marginPixels = 2)
-    : m_FarValue(sectionA.GetFarValue())
-  {
-    const auto &              poseA = sectionA.GetPose();
-    const auto &              poseB = sectionB.GetPose();
-    const SectionPairGeometry geometry(poseA, poseB);
-    const SectionRegions      ra = FindSectionRegions(sectionA);
-    const SectionRegions      rb = FindSectionRegions(sectionB);
-    auto contour = [&](const CrossSection & section, const SectionRegions & regions, std::size_t r) {
-      Contour                    c;
-      const auto &               region = regions.Regions[r];
-      const auto &               pose = section.GetPose();
-      std::vector<unsigned char> mask2(pose.Size[0] * pose.Size[1], 0);
-      for (const auto & p : region.Pixels)
-      {
-        mask2[p[0] + p[1] * pose.Size[0]] = 1;
-      }
-      std::array<std::size_t, 2> lo, hi;
-      for (unsigned int d = 0; d < 2; ++d)
-      {
-        lo[d] = static_cast<std::size_t>(region.Lo[d]) > marginPixels
-                  ? static_cast<std::size_t>(region.Lo[d]) - marginPixels
-                  : 0;
-        hi[d] = std::min<std::size_t>(pose.Size[d], static_cast<std::size_t>(region.Hi[d]) + 1 + marginPixels);
-      }
-      c.Field = CrossSection(pose, mask2, lo, { hi[0] - lo[0], hi[1] - lo[1] }, mask, section.GetFarValue());
-      c.Centroid = pose.ToPhysical(region.Centroid[0], region.Centroid[1]);
-      for (unsigned int d = 0; d < 2; ++d)
-      {
-        c.Extent[d] = (region.Hi[d] - region.Lo[d] + 1.0) * pose.Spacing[d];
-      }
-      return c;
-    };
-    std::vector<Contour> ca, cb;
-    for (std::size_t r = 0; r < ra.Regions.size(); ++r)
-    {
-      ca.push_back(contour(sectionA, ra, r));
-    }
-    for (std::size_t r = 0; r < rb.Regions.size(); ++r)
-    {
-      cb.push_back(contour(sectionB, rb, r));
-    }
-    // Overlap of A's regions with B's projected onto A.
-    std::vector<std::vector<char>> overlap(ca.size(), std::vector<char>(cb.size(), 0));
-    for (std::size_t b = 0; b < cb.size(); ++b)
-    {
-      for (const auto & p : rb.Regions[b].Pixels)
-      {
-        double ai, aj;
-        geometry.BToA(static_cast<double>(p[0]), static_cast<double>(p[1]), ai, aj);
-        const int a = ra.LabelAt(ai, aj);
-        if (a >= 0)
-        {
-          overlap[a][b] = 1;
-        }
-      }
-    }
-    std::vector<char> pairedA(ca.size(), 0), pairedB(cb.size(), 0);
-    for (std::size_t a = 0; a < ca.size(); ++a)
-    {
-      for (std::size_t b = 0; b < cb.size(); ++b)
-      {
-        if (overlap[a][b])
-        {
-          m_Pairs.push_back({ ca[a], cb[b] });
-          pairedA[a] = pairedB[b] = 1;
-        }
-      }
-    }
-    auto nearest = [](const Contour & c, const std::vector<Contour> & others, const std::vector<char> & paired) {
-      int    best = -1;
-      double bestD = std::numeric_limits<double>::max();
-      for (std::size_t o = 0; o < others.size(); ++o)
-      {
-        const Vec3   d = section_math::Sub(others[o].Centroid, c.Centroid);
-        const double dd = section_math::Dot(d, d);
-        if (!paired[o] && dd < bestD)
-        {
-          bestD = dd;
-          best = static_cast<int>(o);
-        }
-      }
-      return best;
-    };
-    for (std::size_t a = 0; a < ca.size(); ++a)
-    {
-      if (pairedA[a])
-      {
-        continue;
-      }
-      const int b = nearest(ca[a], cb, pairedB);
-      if (b >= 0 && nearest(cb[b], ca, pairedA) == static_cast<int>(a))
-      {
-        m_Pairs.push_back({ ca[a], cb[b] });
-        pairedA[a] = pairedB[b] = 1;
-      }
-    }
-    for (std::size_t a = 0; a < ca.size(); ++a)
-    {
-      if (!pairedA[a])
-      {
-        m_AloneA.push_back(ca[a]);
-      }
-    }
-    for (std::size_t b = 0; b < cb.size(); ++b)
-    {
-      if (!pairedB[b])
-      {
-        m_AloneB.push_back(cb[b]);
-      }
-    }
-  }
+                     unsigned int                                     marginPixels = 2);
 
   std::size_t
   GetNumberOfPairs() const
@@ -215,6 +104,29 @@ private:
     Contour A;
     Contour B;
   };
+
+  /** The contours of a section: each region's own signed distance on its bounding box
+   * grown by `marginPixels`, its centroid and its extent. */
+  static std::vector<Contour>
+  MakeContours(const CrossSection &                             section,
+               const SectionRegions &                           regions,
+               itk::SignedChamferDistanceImageFilterEnums::Mask mask,
+               unsigned int                                     marginPixels);
+  /** Every pair of contours that overlap (B's projected onto A), A's in increasing order and
+   * then B's; marks the paired contours. */
+  void
+  PairOverlapping(const std::vector<Contour> &           ca,
+                  const std::vector<Contour> &           cb,
+                  const std::vector<std::vector<char>> & overlap,
+                  std::vector<char> &                    pairedA,
+                  std::vector<char> &                    pairedB);
+  /** An unpaired contour of A with the nearest unpaired contour of B (centroid distance),
+   * where that choice is reciprocal. */
+  void
+  PairNearestReciprocal(const std::vector<Contour> & ca,
+                        const std::vector<Contour> & cb,
+                        std::vector<char> &          pairedA,
+                        std::vector<char> &          pairedB);
 
   static Vec3
   ProjectOnto(const SectionPose & pose, const Vec3 & x)

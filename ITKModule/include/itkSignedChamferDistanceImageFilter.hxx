@@ -220,107 +220,87 @@ ChamferMetric<VDimension>::GeneralLength(const std::array<double, VDimension> & 
   return length;
 }
 
-template <unsigned int VDimension>
-void
-SignedChamferTransform(const unsigned char *                       inside,
-                       const std::array<std::size_t, VDimension> & size,
-                       const ChamferMetric<VDimension> &           metric,
-                       float                                       farValue,
-                       float *                                     out)
+namespace chamfer_detail
 {
-  std::size_t                            n = 1;
-  std::array<std::ptrdiff_t, VDimension> stride;
-  for (unsigned int d = 0; d < VDimension; ++d)
-  {
-    stride[d] = static_cast<std::ptrdiff_t>(n);
-    n *= size[d];
-  }
-  if (n == 0)
-  {
-    return;
-  }
+/** A chamfer mask laid over a buffer of `size` (first index fastest): its steps as buffer
+ * offsets, split into those visited before a pixel in raster order (`Backward`) and after it
+ * (`Forward`; the mask is symmetric), and the raster walks that test them against the
+ * buffer's bounds. */
+template <unsigned int VDimension>
+class RasterMask
+{
+public:
+  using Coordinate = std::array<std::size_t, VDimension>;
+
   struct LinearStep
   {
     std::array<int, VDimension> offset;
     std::ptrdiff_t              linear;
     float                       weight;
   };
-  std::vector<LinearStep> backward; // neighbours visited before the pixel in raster order
-  std::vector<LinearStep> forward;  // and after it (the mask is symmetric)
-  std::vector<LinearStep> all;
-  for (const auto & s : metric.GetSteps())
-  {
-    LinearStep ls{ s.offset, 0, static_cast<float>(s.weight) };
-    for (unsigned int d = 0; d < VDimension; ++d)
-    {
-      ls.linear += s.offset[d] * stride[d];
-    }
-    all.push_back(ls);
-    (ls.linear < 0 ? backward : forward).push_back(ls);
-  }
-  auto inBounds = [&size](const std::array<std::size_t, VDimension> & c, const std::array<int, VDimension> & o) {
-    for (unsigned int d = 0; d < VDimension; ++d)
-    {
-      const std::ptrdiff_t x = static_cast<std::ptrdiff_t>(c[d]) + o[d];
-      if (x < 0 || x >= static_cast<std::ptrdiff_t>(size[d]))
-      {
-        return false;
-      }
-    }
-    return true;
-  };
-  auto advance = [&size](std::array<std::size_t, VDimension> & c) {
-    for (unsigned int d = 0; d < VDimension; ++d)
-    {
-      if (++c[d] < size[d])
-      {
-        return;
-      }
-      c[d] = 0;
-    }
-  };
-  auto retreat = [&size](std::array<std::size_t, VDimension> & c) {
-    for (unsigned int d = 0; d < VDimension; ++d)
-    {
-      if (c[d] > 0)
-      {
-        --c[d];
-        return;
-      }
-      c[d] = size[d] - 1;
-    }
-  };
 
-  constexpr float inf = std::numeric_limits<float>::infinity();
-  // Two distances: to the nearest boundary crossing, seeded on inside pixels (din) and on
-  // outside pixels (dout). A pixel next to a pixel of the other class is seeded with half the
-  // step between them: the zero level lies halfway.
-  std::vector<float>                  din(n, inf);
-  std::vector<float>                  dout(n, inf);
-  std::array<std::size_t, VDimension> c{};
-  for (std::size_t p = 0; p < n; ++p, advance(c))
+  RasterMask(const Coordinate & size, const ChamferMetric<VDimension> & metric)
+    : m_Size(size)
   {
-    const unsigned char cls = inside[p] != 0;
-    float               seed = inf;
-    for (const auto & s : all)
+    std::array<std::ptrdiff_t, VDimension> stride;
+    for (unsigned int d = 0; d < VDimension; ++d)
     {
-      if (inBounds(c, s.offset) && (inside[p + s.linear] != 0) != cls)
-      {
-        seed = std::min(seed, 0.5f * s.weight);
-      }
+      stride[d] = static_cast<std::ptrdiff_t>(m_Pixels);
+      m_Pixels *= size[d];
     }
-    (cls ? din : dout)[p] = seed;
+    for (const auto & s : metric.GetSteps())
+    {
+      LinearStep ls{ s.offset, 0, static_cast<float>(s.weight) };
+      for (unsigned int d = 0; d < VDimension; ++d)
+      {
+        ls.linear += s.offset[d] * stride[d];
+      }
+      m_All.push_back(ls);
+      (ls.linear < 0 ? m_Backward : m_Forward).push_back(ls);
+    }
   }
-  // Two raster passes propagate each seed set over the whole image (no obstacles: the
-  // nearest crossing is reached before leaving the class).
-  auto propagate = [&](std::vector<float> & dist) {
-    std::array<std::size_t, VDimension> q{};
-    for (std::size_t p = 0; p < n; ++p, advance(q))
+
+  std::size_t
+  GetNumberOfPixels() const
+  {
+    return m_Pixels;
+  }
+
+  /** Seeds the two distances to the nearest boundary crossing: on inside pixels (`din`) and
+   * on outside pixels (`dout`), a pixel next to a pixel of the other class gets half the
+   * step between them (the zero level lies halfway); every other pixel keeps infinity. */
+  void
+  Seed(const unsigned char * inside, std::vector<float> & din, std::vector<float> & dout) const
+  {
+    Coordinate c{};
+    for (std::size_t p = 0; p < m_Pixels; ++p, this->Advance(c))
+    {
+      const unsigned char cls = inside[p] != 0;
+      float               seed = std::numeric_limits<float>::infinity();
+      for (const auto & s : m_All)
+      {
+        if (this->InBounds(c, s.offset) && (inside[p + s.linear] != 0) != cls)
+        {
+          seed = std::min(seed, 0.5f * s.weight);
+        }
+      }
+      (cls ? din : dout)[p] = seed;
+    }
+  }
+
+  /** Two raster passes, forwards with the backward steps and backwards with the forward
+   * ones, propagate a seed set over the whole buffer (no obstacles: the nearest crossing is
+   * reached before leaving the class). */
+  void
+  Propagate(std::vector<float> & dist) const
+  {
+    Coordinate q{};
+    for (std::size_t p = 0; p < m_Pixels; ++p, this->Advance(q))
     {
       float v = dist[p];
-      for (const auto & s : backward)
+      for (const auto & s : m_Backward)
       {
-        if (inBounds(q, s.offset))
+        if (this->InBounds(q, s.offset))
         {
           v = std::min(v, dist[p + s.linear] + s.weight);
         }
@@ -329,23 +309,90 @@ SignedChamferTransform(const unsigned char *                       inside,
     }
     for (unsigned int d = 0; d < VDimension; ++d)
     {
-      q[d] = size[d] - 1;
+      q[d] = m_Size[d] - 1;
     }
-    for (std::size_t k = n; k-- > 0; retreat(q))
+    for (std::size_t k = m_Pixels; k-- > 0; this->Retreat(q))
     {
       float v = dist[k];
-      for (const auto & s : forward)
+      for (const auto & s : m_Forward)
       {
-        if (inBounds(q, s.offset))
+        if (this->InBounds(q, s.offset))
         {
           v = std::min(v, dist[k + s.linear] + s.weight);
         }
       }
       dist[k] = v;
     }
-  };
-  propagate(din);
-  propagate(dout);
+  }
+
+private:
+  bool
+  InBounds(const Coordinate & c, const std::array<int, VDimension> & o) const
+  {
+    for (unsigned int d = 0; d < VDimension; ++d)
+    {
+      const std::ptrdiff_t x = static_cast<std::ptrdiff_t>(c[d]) + o[d];
+      if (x < 0 || x >= static_cast<std::ptrdiff_t>(m_Size[d]))
+      {
+        return false;
+      }
+    }
+    return true;
+  }
+  void
+  Advance(Coordinate & c) const
+  {
+    for (unsigned int d = 0; d < VDimension; ++d)
+    {
+      if (++c[d] < m_Size[d])
+      {
+        return;
+      }
+      c[d] = 0;
+    }
+  }
+  void
+  Retreat(Coordinate & c) const
+  {
+    for (unsigned int d = 0; d < VDimension; ++d)
+    {
+      if (c[d] > 0)
+      {
+        --c[d];
+        return;
+      }
+      c[d] = m_Size[d] - 1;
+    }
+  }
+
+  Coordinate              m_Size;
+  std::size_t             m_Pixels{ 1 };
+  std::vector<LinearStep> m_Backward;
+  std::vector<LinearStep> m_Forward;
+  std::vector<LinearStep> m_All;
+};
+} // namespace chamfer_detail
+
+template <unsigned int VDimension>
+void
+SignedChamferTransform(const unsigned char *                       inside,
+                       const std::array<std::size_t, VDimension> & size,
+                       const ChamferMetric<VDimension> &           metric,
+                       float                                       farValue,
+                       float *                                     out)
+{
+  const chamfer_detail::RasterMask<VDimension> mask(size, metric);
+  const std::size_t                            n = mask.GetNumberOfPixels();
+  if (n == 0)
+  {
+    return;
+  }
+  constexpr float    inf = std::numeric_limits<float>::infinity();
+  std::vector<float> din(n, inf);
+  std::vector<float> dout(n, inf);
+  mask.Seed(inside, din, dout);
+  mask.Propagate(din);
+  mask.Propagate(dout);
   for (std::size_t p = 0; p < n; ++p)
   {
     if (inside[p] != 0)
