@@ -187,19 +187,18 @@ DrawDiscs(Canvas &                         canvas,
 }
 
 using Vec3 = dgi::section_math::Vec3;
-using dgi::section_math::Dot;
 
 Vec3
 Normalised(Vec3 v)
 {
-  const double l = std::sqrt(Dot(v, v));
-  return Vec3{ { v[0] / l, v[1] / l, v[2] / l } };
+  const double l = std::sqrt(v * v);
+  return section_math::MakeVec3(v[0] / l, v[1] / l, v[2] / l);
 }
 
 Vec3
 Cross(const Vec3 & a, const Vec3 & b)
 {
-  return Vec3{ { a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0] } };
+  return section_math::MakeVec3(a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]);
 }
 
 /** Outline points of every section (object pixels with a background 4-neighbour), physical. */
@@ -245,20 +244,19 @@ struct ViewAxes
 ViewAxes
 ObliqueView(const std::vector<dgi::CrossSection> & sections)
 {
-  Vec3 normal{ { 0, 0, 0 } };
+  Vec3 normal = section_math::MakeVec3(0, 0, 0);
   for (const auto & s : sections)
   {
-    normal = dgi::section_math::Add(normal, s.GetPose().Normal);
+    normal = normal + s.GetPose().Normal;
   }
-  if (!(Dot(normal, normal) > 0.0))
+  if (!((normal * normal) > 0.0))
   {
-    normal = { { 0, 0, 1 } };
+    normal = section_math::MakeVec3(0, 0, 1);
   }
   normal = Normalised(normal);
-  const Vec3 helper = std::abs(normal[0]) < 0.9 ? Vec3{ { 1, 0, 0 } } : Vec3{ { 0, 1, 0 } };
+  const Vec3 helper = std::abs(normal[0]) < 0.9 ? section_math::MakeVec3(1, 0, 0) : section_math::MakeVec3(0, 1, 0);
   const Vec3 side = Normalised(Cross(normal, helper));
-  const Vec3 view =
-    Normalised(dgi::section_math::Add(dgi::section_math::Scale(normal, 0.5), side)); // towards the viewer
+  const Vec3 view = Normalised((normal * 0.5) + side); // towards the viewer
   const Vec3 right = Normalised(Cross(normal, view));
   const Vec3 up = Cross(view, right);
   return { normal, view, right, up };
@@ -275,7 +273,7 @@ struct Screen
   void
   Grow(const Vec3 & x)
   {
-    const double u = Dot(x, Of.Right), v = Dot(x, Of.Up);
+    const double u = x * Of.Right, v = x * Of.Up;
     Lo[0] = std::min(Lo[0], u);
     Hi[0] = std::max(Hi[0], u);
     Lo[1] = std::min(Lo[1], v);
@@ -284,9 +282,9 @@ struct Screen
   void
   Project(const Vec3 & x, double & px, double & py, double & depth) const
   {
-    px = (Dot(x, Of.Right) - Lo[0] + Margin) * Scale;
-    py = (Hi[1] + Margin - Dot(x, Of.Up)) * Scale;
-    depth = Dot(x, Of.View); // larger: nearer the viewer
+    px = ((x * Of.Right) - Lo[0] + Margin) * Scale;
+    py = (Hi[1] + Margin - (x * Of.Up)) * Scale;
+    depth = x * Of.View; // larger: nearer the viewer
   }
 };
 
@@ -302,7 +300,7 @@ FitScreen(const ViewAxes &                       view,
   screen.Of = view;
   for (const auto & p : surface.Points)
   {
-    screen.Grow(p);
+    screen.Grow(Vec3(p.data()));
   }
   for (const auto & o : outlines)
   {
@@ -329,21 +327,20 @@ void
 DrawSurface(Picture * picture, std::vector<double> & zbuffer, const Screen & screen, const dgi::TriangleMesh & surface)
 {
   const ViewAxes & v = screen.Of;
-  const Vec3       light = Normalised(dgi::section_math::Add(
-    v.View, dgi::section_math::Add(dgi::section_math::Scale(v.Up, 0.5), dgi::section_math::Scale(v.Right, -0.3))));
+  const Vec3       light = Normalised(v.View + ((v.Up * 0.5) + (v.Right * -0.3)));
   const long       width = screen.Width, height = screen.Height;
   for (const auto & t : surface.Triangles)
   {
-    const Vec3 & a = surface.Points[t[0]];
-    const Vec3 & b = surface.Points[t[1]];
-    const Vec3 & c = surface.Points[t[2]];
-    Vec3         n = Cross(dgi::section_math::Sub(b, a), dgi::section_math::Sub(c, a));
-    if (!(Dot(n, n) > 0.0))
+    const Vec3 a(surface.Points[t[0]].data());
+    const Vec3 b(surface.Points[t[1]].data());
+    const Vec3 c(surface.Points[t[2]].data());
+    Vec3       n = Cross(b - a, c - a);
+    if (!((n * n) > 0.0))
     {
       continue;
     }
     n = Normalised(n);
-    const double shade = 0.25 + 0.7 * std::max(0.0, Dot(n, light));
+    const double shade = 0.25 + 0.7 * std::max(0.0, n * light);
     double       x[3], y[3], z[3];
     screen.Project(a, x[0], y[0], z[0]);
     screen.Project(b, x[1], y[1], z[1]);

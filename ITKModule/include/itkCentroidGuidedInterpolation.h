@@ -56,29 +56,22 @@ public:
       // The moving frame: centroid and extent go linearly from A's contour to B's.
       const Vec3 qa = poseA.ToPhysical(A[0], A[1]);
       const Vec3 qb = poseB.ToPhysical(B[0], B[1]);
-      const Vec3 centre =
-        section_math::Add(section_math::Scale(p.A.Centroid, 1.0 - t), section_math::Scale(p.B.Centroid, t));
-      double uA[2], uB[2];
+      const Vec3 centre = (p.A.Centroid * (1.0 - t)) + (p.B.Centroid * t);
+      double     uA[2], uB[2];
       // Offsets of the point from the moving centroid, in each plane's own axes.
-      const Vec3 ra = section_math::Sub(qa, ProjectOnto(poseA, centre));
-      const Vec3 rb = section_math::Sub(qb, ProjectOnto(poseB, centre));
+      const Vec3 ra = qa - ProjectOnto(poseA, centre);
+      const Vec3 rb = qb - ProjectOnto(poseB, centre);
       for (unsigned int d = 0; d < 2; ++d)
       {
         const double extent = (1.0 - t) * p.A.Extent[d] + t * p.B.Extent[d];
-        uA[d] = section_math::Dot(poseA.Axis[d], ra) / extent;
-        uB[d] = section_math::Dot(poseB.Axis[d], rb) / extent;
+        uA[d] = (poseA.Axis[d] * ra) / extent;
+        uB[d] = (poseB.Axis[d] * rb) / extent;
       }
       double ai, aj, bi, bj;
-      poseA.ToPixel(section_math::Add(p.A.Centroid,
-                                      section_math::Add(section_math::Scale(poseA.Axis[0], uA[0] * p.A.Extent[0]),
-                                                        section_math::Scale(poseA.Axis[1], uA[1] * p.A.Extent[1]))),
-                    ai,
-                    aj);
-      poseB.ToPixel(section_math::Add(p.B.Centroid,
-                                      section_math::Add(section_math::Scale(poseB.Axis[0], uB[0] * p.B.Extent[0]),
-                                                        section_math::Scale(poseB.Axis[1], uB[1] * p.B.Extent[1]))),
-                    bi,
-                    bj);
+      poseA.ToPixel(
+        p.A.Centroid + ((poseA.Axis[0] * (uA[0] * p.A.Extent[0])) + (poseA.Axis[1] * (uA[1] * p.A.Extent[1]))), ai, aj);
+      poseB.ToPixel(
+        p.B.Centroid + ((poseB.Axis[0] * (uB[0] * p.B.Extent[0])) + (poseB.Axis[1] * (uB[1] * p.B.Extent[1]))), bi, bj);
       best = std::max(best, (1.0 - t) * p.A.Field.Sample(ai, aj) + t * p.B.Field.Sample(bi, bj));
     }
     for (const auto & c : m_AloneA)
@@ -131,7 +124,7 @@ private:
   static Vec3
   ProjectOnto(const SectionPose & pose, const Vec3 & x)
   {
-    return section_math::Sub(x, section_math::Scale(pose.Normal, pose.Height(x)));
+    return x - (pose.Normal * pose.Height(x));
   }
 
   std::vector<Pair>    m_Pairs;

@@ -6,6 +6,7 @@
 #define itkCrossSection_h
 
 #include "itkSignedChamferDistanceImageFilter.h"
+#include "itkVector.h"
 
 #include <algorithm>
 #include <array>
@@ -16,29 +17,21 @@
 namespace dgi
 {
 
-/** 3-vector helpers used by the section and distance-function code. */
+/** Physical points and vectors (mm, LPS) of the section and distance-function code: ITK's
+ * vector, whose + and - add and subtract, and whose * scales by a number or, between two
+ * vectors, is the dot product. */
 namespace section_math
 {
-using Vec3 = std::array<double, 3>;
-inline double
-Dot(const Vec3 & a, const Vec3 & b)
-{
-  return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
-}
+using Vec3 = itk::Vector<double, 3>;
+/** The vector (x, y, z) (ITK 5.2's Vector has no list initialisation). */
 inline Vec3
-Sub(const Vec3 & a, const Vec3 & b)
+MakeVec3(double x, double y, double z)
 {
-  return { a[0] - b[0], a[1] - b[1], a[2] - b[2] };
-}
-inline Vec3
-Add(const Vec3 & a, const Vec3 & b)
-{
-  return { a[0] + b[0], a[1] + b[1], a[2] + b[2] };
-}
-inline Vec3
-Scale(const Vec3 & a, double s)
-{
-  return { a[0] * s, a[1] * s, a[2] * s };
+  Vec3 v;
+  v[0] = x;
+  v[1] = y;
+  v[2] = z;
+  return v;
 }
 } // namespace section_math
 
@@ -55,8 +48,8 @@ struct SectionPose
   using Vec3 = section_math::Vec3;
 
   Vec3                       Origin{};
-  std::array<Vec3, 2>        Axis{ { { 1.0, 0.0, 0.0 }, { 0.0, 1.0, 0.0 } } };
-  Vec3                       Normal{ { 0.0, 0.0, 1.0 } };
+  std::array<Vec3, 2>        Axis{ { section_math::MakeVec3(1.0, 0.0, 0.0), section_math::MakeVec3(0.0, 1.0, 0.0) } };
+  Vec3                       Normal{ section_math::MakeVec3(0.0, 0.0, 1.0) };
   std::array<double, 2>      Spacing{ { 1.0, 1.0 } };
   std::array<std::size_t, 2> Size{ { 0, 0 } };
 
@@ -64,25 +57,23 @@ struct SectionPose
   double
   Height(const Vec3 & x) const
   {
-    return section_math::Dot(Normal, section_math::Sub(x, Origin));
+    return Normal * (x - Origin);
   }
 
   /** Continuous pixel coordinates of the orthogonal projection of x onto the plane. */
   void
   ToPixel(const Vec3 & x, double & i, double & j) const
   {
-    const Vec3 r = section_math::Sub(x, Origin);
-    i = section_math::Dot(Axis[0], r) / Spacing[0];
-    j = section_math::Dot(Axis[1], r) / Spacing[1];
+    const Vec3 r = x - Origin;
+    i = (Axis[0] * r) / Spacing[0];
+    j = (Axis[1] * r) / Spacing[1];
   }
 
   /** Physical point of continuous pixel coordinates (i, j). */
   Vec3
   ToPhysical(double i, double j) const
   {
-    return section_math::Add(
-      Origin,
-      section_math::Add(section_math::Scale(Axis[0], i * Spacing[0]), section_math::Scale(Axis[1], j * Spacing[1])));
+    return Origin + ((Axis[0] * (i * Spacing[0])) + (Axis[1] * (j * Spacing[1])));
   }
 };
 

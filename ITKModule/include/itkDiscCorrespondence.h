@@ -28,7 +28,7 @@ public:
   SectionPairGeometry(const SectionPose & a, const SectionPose & b)
     : m_A(a)
     , m_B(b)
-    , m_Direction(section_math::Add(a.Normal, b.Normal))
+    , m_Direction(a.Normal + b.Normal)
   {}
 
   const SectionPose &
@@ -53,9 +53,9 @@ public:
           double &            tj)
   {
     const Vec3   x = from.ToPhysical(i, j);
-    const double c = section_math::Dot(to.Normal, direction);
+    const double c = to.Normal * direction;
     const double s = std::abs(c) > 1e-12 ? to.Height(x) / c : 0.0;
-    to.ToPixel(section_math::Sub(x, section_math::Scale(direction, s)), ti, tj);
+    to.ToPixel(x - (direction * s), ti, tj);
   }
   /** Project is affine in (i, j): its value at pixel (0, 0) and its steps along i and j, for
    * loops over many pixels that step it instead of projecting each. */
@@ -101,15 +101,14 @@ public:
   static Vec3
   ToPhysicalVector(const SectionPose & pose, double di, double dj)
   {
-    return section_math::Add(section_math::Scale(pose.Axis[0], di * pose.Spacing[0]),
-                             section_math::Scale(pose.Axis[1], dj * pose.Spacing[1]));
+    return (pose.Axis[0] * (di * pose.Spacing[0])) + (pose.Axis[1] * (dj * pose.Spacing[1]));
   }
   /** The in-plane part of a physical vector in pixel coordinates of `pose`. */
   static void
   ToPixelVector(const SectionPose & pose, const Vec3 & v, double & di, double & dj)
   {
-    di = section_math::Dot(pose.Axis[0], v) / pose.Spacing[0];
-    dj = section_math::Dot(pose.Axis[1], v) / pose.Spacing[1];
+    di = (pose.Axis[0] * v) / pose.Spacing[0];
+    dj = (pose.Axis[1] * v) / pose.Spacing[1];
   }
 
 private:
@@ -125,8 +124,8 @@ private:
 struct CorrespondingDisc
 {
   MaximalDisc        Disc;
-  section_math::Vec3 Vector{ { 0.0, 0.0, 0.0 } };
-  section_math::Vec3 Prior{ { 0.0, 0.0, 0.0 } };
+  section_math::Vec3 Vector{};
+  section_math::Vec3 Prior{};
   double             WeightSum{ 0.0 };
   bool               Corresponds{ false }; // has a correspondence (or, with alignment, a prior)
   /** The label at the disc's centre for internal discs of a multi-label map (0: unknown, or an
@@ -245,7 +244,7 @@ public:
   Vec3
   Sample(double i, double j) const
   {
-    Vec3 v{ 0.0, 0.0, 0.0 };
+    Vec3 v{};
     if (m_Data.empty())
     {
       return v;
@@ -284,7 +283,7 @@ private:
   Vec3
   At(std::size_t offset) const
   {
-    Vec3 v{ 0.0, 0.0, 0.0 };
+    Vec3 v{};
     for (std::size_t c = 0; c < m_Stride; ++c)
     {
       v[m_Stored[c]] = m_Data[offset + c];

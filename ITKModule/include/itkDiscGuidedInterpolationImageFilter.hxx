@@ -462,12 +462,9 @@ DiscGuidedInterpolationImageFilter<TLabelImage>::GenerateOutputInformation()
   }
   // The sections' bounding box in LPS: every pixel's extent in its plane and half the
   // section's thickness across it.
-  dgi::section_math::Vec3 lo{
-    { std::numeric_limits<double>::max(), std::numeric_limits<double>::max(), std::numeric_limits<double>::max() }
-  };
-  dgi::section_math::Vec3 hi{ { std::numeric_limits<double>::lowest(),
-                                std::numeric_limits<double>::lowest(),
-                                std::numeric_limits<double>::lowest() } };
+  dgi::section_math::Vec3 lo, hi;
+  lo.Fill(std::numeric_limits<double>::max());
+  hi.Fill(std::numeric_limits<double>::lowest());
   for (unsigned int k = 0; k < m_NumberOfSections; ++k)
   {
     const LabelImageType * section = this->GetSection(k);
@@ -823,8 +820,7 @@ DiscGuidedInterpolationImageFilter<TLabelImage>::SampleDenseMap(
           if (!keep(s))
           {
             double d;
-            out[s] = dgi::EvaluateSequences(
-              interpolators, dgi::section_math::Add(x0, dgi::section_math::Scale(dx, static_cast<double>(s))), d);
+            out[s] = dgi::EvaluateSequences(interpolators, x0 + (dx * (static_cast<double>(s))), d);
           }
         }
       },
@@ -895,7 +891,6 @@ DiscGuidedInterpolationImageFilter<TLabelImage>::OrientedSections(LabelListType 
   -> std::vector<dgi::AnnotatedSection<LabelType>>
 {
   using Section = dgi::AnnotatedSection<LabelType>;
-  using dgi::section_math::Dot;
   std::vector<Section> sections;
   std::set<LabelType>  present;
   for (unsigned int k = 0; k < m_NumberOfSections; ++k)
@@ -951,7 +946,6 @@ std::vector<std::size_t>
 DiscGuidedInterpolationImageFilter<TLabelImage>::SweepOrder(
   std::vector<dgi::AnnotatedSection<LabelType>> & sections) const
 {
-  using dgi::section_math::Dot;
   // Consistent normals along the sweep. All parallel: sorted by position along the first
   // normal (stable), every normal that one. Otherwise: each normal agrees with the previous one,
   // and all flip together so that the sweep advances along them.
@@ -959,7 +953,7 @@ DiscGuidedInterpolationImageFilter<TLabelImage>::SweepOrder(
   bool         parallel = true;
   for (const auto & s : sections)
   {
-    parallel = parallel && std::abs(std::abs(Dot(s.Pose.Normal, n0)) - 1.0) <= 1e-9;
+    parallel = parallel && std::abs(std::abs(s.Pose.Normal * n0) - 1.0) <= 1e-9;
   }
   std::vector<std::size_t> order(sections.size());
   for (std::size_t k = 0; k < order.size(); ++k)
@@ -977,7 +971,7 @@ DiscGuidedInterpolationImageFilter<TLabelImage>::SweepOrder(
     for (std::size_t k = 0; k < sections.size(); ++k)
     {
       sections[k].Pose.Normal = n;
-      height[k] = Dot(n, sections[k].Pose.Origin);
+      height[k] = n * sections[k].Pose.Origin;
     }
     std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return height[a] < height[b]; });
     for (std::size_t k = 1; k < order.size(); ++k)
@@ -997,11 +991,11 @@ DiscGuidedInterpolationImageFilter<TLabelImage>::SweepOrder(
     {
       auto &       n = sections[k].Pose.Normal;
       const auto & previous = sections[k - 1].Pose.Normal;
-      if (Dot(n, previous) < 0.0)
+      if ((n * previous) < 0.0)
       {
-        n = dgi::section_math::Scale(n, -1.0);
+        n = n * -1.0;
       }
-      const double c = Dot(n, previous);
+      const double c = n * previous;
       if (c < 0.5)
       {
         itkExceptionMacro("Sections " << k - 1 << " and " << k << " are "
@@ -1020,7 +1014,7 @@ DiscGuidedInterpolationImageFilter<TLabelImage>::SweepOrder(
     {
       for (auto & s : sections)
       {
-        s.Pose.Normal = dgi::section_math::Scale(s.Pose.Normal, -1.0);
+        s.Pose.Normal = s.Pose.Normal * -1.0;
       }
     }
   }

@@ -116,10 +116,10 @@ DiscGuidedInterpolationSurfaceFilter<TLabelImage>::GenerateData()
       double                        v = interpolators.size() == 1
                                           ? interpolators[0]->GetFunction().SurfaceDistance(x, l, interpolators[0]->GetCap())
                                           : dgi::SurfaceDistanceOfSequences(interpolators, x, l);
-      const dgi::section_math::Vec3 r = dgi::section_math::Sub(x, frame.Origin);
+      const dgi::section_math::Vec3 r = x - frame.Origin;
       for (unsigned int d = 0; d < 3; ++d)
       {
-        const double u = dgi::section_math::Dot(r, frame.Axes[d]);
+        const double u = r * frame.Axes[d];
         v = std::min({ v, u + 0.5 * spacing[d], (static_cast<double>(size[d]) - 0.5) * spacing[d] - u });
       }
       return v;
@@ -179,12 +179,8 @@ DiscGuidedInterpolationSurfaceFilter<TLabelImage>::MakeLabelLattice(const Frame 
   // and the caps beyond the end sections, within the label map's box.
   Vec3 & lo = result.Lo;
   Vec3 & hi = result.Hi;
-  lo = {
-    { std::numeric_limits<double>::max(), std::numeric_limits<double>::max(), std::numeric_limits<double>::max() }
-  };
-  hi = { { std::numeric_limits<double>::lowest(),
-           std::numeric_limits<double>::lowest(),
-           std::numeric_limits<double>::lowest() } };
+  lo.Fill(std::numeric_limits<double>::max());
+  hi.Fill(std::numeric_limits<double>::lowest());
   bool any = false;
   for (const auto * interpolator : this->GetDistance()->GetSequences())
   {
@@ -406,7 +402,7 @@ DiscGuidedInterpolationSurfaceFilter<TLabelImage>::SampleLattice(const Frame &  
       }
       const std::size_t         ni = centre ? n[0] - 1 : n[0], nj = centre ? n[1] - 1 : n[1];
       const double              off = centre ? 0.5 : 0.0;
-      const auto                dx = dgi::section_math::Scale(lattice.Axes[0], lattice.Spacing);
+      const auto                dx = lattice.Axes[0] * lattice.Spacing;
       std::vector<float>        row(ni);
       std::vector<std::uint8_t> kind(ni, 4); // the block state of each point of the row
       std::size_t               count = 0;
@@ -440,8 +436,7 @@ DiscGuidedInterpolationSurfaceFilter<TLabelImage>::SampleLattice(const Frame &  
           {
             ++last;
           }
-          const dgi::section_math::Vec3 xs =
-            dgi::section_math::Add(x0, dgi::section_math::Scale(dx, static_cast<double>(first)));
+          const dgi::section_math::Vec3 xs = x0 + (dx * (static_cast<double>(first)));
           if (interpolators.size() == 1)
           {
             interpolators[0]->GetFunction().SurfaceDistanceRow(
@@ -451,8 +446,8 @@ DiscGuidedInterpolationSurfaceFilter<TLabelImage>::SampleLattice(const Frame &  
           {
             for (std::size_t i = first; i < last; ++i)
             {
-              row[i] = static_cast<float>(dgi::SurfaceDistanceOfSequences(
-                interpolators, dgi::section_math::Add(x0, dgi::section_math::Scale(dx, static_cast<double>(i))), l));
+              row[i] = static_cast<float>(
+                dgi::SurfaceDistanceOfSequences(interpolators, x0 + (dx * (static_cast<double>(i))), l));
             }
           }
           count += last - first;

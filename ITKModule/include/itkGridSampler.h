@@ -51,7 +51,7 @@ SampleRowsOnImageGrid(TImage *                            image,
       m[r][c] = direction[r][c] * spacing[c];
     }
   }
-  const section_math::Vec3 dx{ m[0][0], m[1][0], m[2][0] };
+  const section_math::Vec3 dx = section_math::MakeVec3(m[0][0], m[1][0], m[2][0]);
   const auto               n = region.GetSize(0);
   IndexType                index = region.GetIndex();
   for (itk::SizeValueType k = 0; k < region.GetSize(2); ++k)

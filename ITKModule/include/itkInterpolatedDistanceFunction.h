@@ -58,11 +58,11 @@ public:
     for (std::size_t i = 0; i < m_Poses.size(); ++i)
     {
       const auto & n = m_Poses[i].Normal;
-      if (std::abs(section_math::Dot(n, m_Poses[0].Normal) - 1.0) > 1e-12)
+      if (std::abs((n * m_Poses[0].Normal) - 1.0) > 1e-12)
       {
         m_Parallel = false;
       }
-      m_Heights.push_back(section_math::Dot(m_Poses[0].Normal, m_Poses[i].Origin));
+      m_Heights.push_back(m_Poses[0].Normal * m_Poses[i].Origin);
       if (i > 0)
       {
         const double gap = std::abs(m_Poses[i - 1].Height(m_Poses[i].Origin));
@@ -109,7 +109,7 @@ public:
     if (m_Parallel)
     {
       // The bracketing pair is unique up to points on a plane: test it and its neighbours.
-      const double      s = section_math::Dot(m_Poses[0].Normal, x);
+      const double      s = m_Poses[0].Normal * x;
       const auto        it = std::upper_bound(m_Heights.begin(), m_Heights.end(), s);
       const std::size_t k = static_cast<std::size_t>(it - m_Heights.begin());
       first = k >= 2 ? k - 2 : 0;
@@ -145,9 +145,9 @@ public:
     }
     const SectionPose & pa = m_Poses[bestPair];
     const SectionPose & pb = m_Poses[bestPair + 1];
-    const Vec3          d = section_math::Add(pa.Normal, pb.Normal);
-    const double        ca = section_math::Dot(pa.Normal, d);
-    const double        cb = section_math::Dot(pb.Normal, d);
+    const Vec3          d = pa.Normal + pb.Normal;
+    const double        ca = pa.Normal * d;
+    const double        cb = pb.Normal * d;
     if (!(ca > 0.0) || !(cb > 0.0))
     {
       return false; // the two planes face each other: no consistent direction
@@ -156,9 +156,9 @@ public:
     const double sb = bestB / cb; // x - sb d lies on plane B (sb <= 0)
     ray.Pair = bestPair;
     ray.T = sa - sb > 0.0 ? sa / (sa - sb) : 0.0;
-    ray.Gap = (sa - sb) * std::sqrt(section_math::Dot(d, d));
-    pa.ToPixel(section_math::Sub(x, section_math::Scale(d, sa)), ray.A[0], ray.A[1]);
-    pb.ToPixel(section_math::Sub(x, section_math::Scale(d, sb)), ray.B[0], ray.B[1]);
+    ray.Gap = (sa - sb) * std::sqrt(d * d);
+    pa.ToPixel(x - (d * sa), ray.A[0], ray.A[1]);
+    pb.ToPixel(x - (d * sb), ray.B[0], ray.B[1]);
     QuantizeRay(ray);
     return true;
   }
@@ -175,8 +175,8 @@ public:
     {
       return false;
     }
-    const double along = section_math::Dot(m_Poses[0].Normal, dx);
-    if (std::abs(along) > 1e-12 * std::sqrt(section_math::Dot(dx, dx)))
+    const double along = m_Poses[0].Normal * dx;
+    if (std::abs(along) > 1e-12 * std::sqrt(dx * dx))
     {
       return false;
     }
@@ -187,17 +187,17 @@ public:
     // Recompute the unquantized start (ComputeRay quantized it).
     const SectionPose & pa = m_Poses[row.Pair];
     const SectionPose & pb = m_Poses[row.Pair + 1];
-    const Vec3          d = section_math::Add(pa.Normal, pb.Normal);
-    const double        sa = Snap(pa.Height(x0)) / section_math::Dot(pa.Normal, d);
-    const double        sb = Snap(pb.Height(x0)) / section_math::Dot(pb.Normal, d);
+    const Vec3          d = pa.Normal + pb.Normal;
+    const double        sa = Snap(pa.Height(x0)) / (pa.Normal * d);
+    const double        sb = Snap(pb.Height(x0)) / (pb.Normal * d);
     row.T = sa - sb > 0.0 ? sa / (sa - sb) : 0.0;
-    row.Gap = (sa - sb) * std::sqrt(section_math::Dot(d, d));
-    pa.ToPixel(section_math::Sub(x0, section_math::Scale(d, sa)), row.A[0], row.A[1]);
-    pb.ToPixel(section_math::Sub(x0, section_math::Scale(d, sb)), row.B[0], row.B[1]);
-    stepA[0] = section_math::Dot(pa.Axis[0], dx) / pa.Spacing[0];
-    stepA[1] = section_math::Dot(pa.Axis[1], dx) / pa.Spacing[1];
-    stepB[0] = section_math::Dot(pb.Axis[0], dx) / pb.Spacing[0];
-    stepB[1] = section_math::Dot(pb.Axis[1], dx) / pb.Spacing[1];
+    row.Gap = (sa - sb) * std::sqrt(d * d);
+    pa.ToPixel(x0 - (d * sa), row.A[0], row.A[1]);
+    pb.ToPixel(x0 - (d * sb), row.B[0], row.B[1]);
+    stepA[0] = (pa.Axis[0] * dx) / pa.Spacing[0];
+    stepA[1] = (pa.Axis[1] * dx) / pa.Spacing[1];
+    stepB[0] = (pb.Axis[0] * dx) / pb.Spacing[0];
+    stepB[1] = (pb.Axis[1] * dx) / pb.Spacing[1];
     return true;
   }
 
@@ -284,20 +284,20 @@ MovingVector(const SectionSequence::Ray & ray,
 {
   const section_math::Vec3 ca = correspondence.OnA.Sample(ray.A[0], ray.A[1]);
   const section_math::Vec3 cb = correspondence.OnB.Sample(ray.B[0], ray.B[1]);
-  section_math::Vec3       c = section_math::Scale(section_math::Sub(ca, cb), 0.5);
-  const double             cc = section_math::Dot(c, c);
+  section_math::Vec3       c = (ca - cb) * 0.5;
+  const double             cc = c * c;
   // The part across is at most |c|: a vector no longer than the limit needs no more (and
   // neither does a zero vector, nor any vector without a limit, whose square is infinite, or
   // NaN on a zero gap).
   const double limit = maximumSlope * ray.Gap;
   if (cc > limit * limit)
   {
-    const section_math::Vec3 d = section_math::Add(poseA.Normal, poseB.Normal);
-    const double             along = section_math::Dot(c, d);
-    const double             across = std::max(0.0, cc - along * along / section_math::Dot(d, d));
+    const section_math::Vec3 d = poseA.Normal + poseB.Normal;
+    const double             along = c * d;
+    const double             across = std::max(0.0, cc - along * along / (d * d));
     if (across > limit * limit)
     {
-      c = section_math::Scale(c, limit / std::sqrt(across));
+      c = c * (limit / std::sqrt(across));
     }
   }
   return c;
@@ -470,8 +470,7 @@ public:
     }
     for (std::size_t s = 0; s < n; ++s)
     {
-      out[s] = static_cast<float>(
-        this->SurfaceDistance(section_math::Add(x0, section_math::Scale(dx, static_cast<double>(s))), labelIndex, cap));
+      out[s] = static_cast<float>(this->SurfaceDistance(x0 + (dx * (static_cast<double>(s))), labelIndex, cap));
     }
   }
 
@@ -489,7 +488,7 @@ public:
     double             B{ 0.0 };
     bool               Valid{ false };
     bool               HasMoving{ false };
-    section_math::Vec3 Moving{ { 0.0, 0.0, 0.0 } };
+    section_math::Vec3 Moving = section_math::MakeVec3(0.0, 0.0, 0.0);
   };
 
   /** The label at x and the union distance, from a ray already computed for x (`samples`: its
@@ -545,7 +544,7 @@ public:
       {
         continue;
       }
-      const Vec3           x = section_math::Add(x0, section_math::Scale(dx, static_cast<double>(s)));
+      const Vec3           x = x0 + (dx * (static_cast<double>(s)));
       SectionSequence::Ray ray;
       PlainSamples         samples;
       if (!m_Sequence->ComputeRay(x, ray) || this->SurelyOutside(ray, samples))
@@ -601,7 +600,7 @@ private:
     const auto & poses = m_Sequence->GetPoses();
     samples.Moving = MovingVector(ray, correspondence, poses[ray.Pair], poses[ray.Pair + 1], m_Guidance.MaximumSlope);
     samples.HasMoving = true;
-    return outside(std::sqrt(section_math::Dot(samples.Moving, samples.Moving)));
+    return outside(std::sqrt(samples.Moving * samples.Moving));
   }
 
   double

@@ -78,7 +78,9 @@ struct BCCLattice
   using Vec3 = section_math::Vec3;
 
   Vec3                       Origin{};
-  std::array<Vec3, 3>        Axes{ { { 1, 0, 0 }, { 0, 1, 0 }, { 0, 0, 1 } } };
+  std::array<Vec3, 3>        Axes{ { section_math::MakeVec3(1.0, 0.0, 0.0),
+                                     section_math::MakeVec3(0.0, 1.0, 0.0),
+                                     section_math::MakeVec3(0.0, 0.0, 1.0) } };
   double                     Spacing{ 1.0 };
   std::array<std::size_t, 3> Size{ { 0, 0, 0 } }; // corners per axis (cells: Size - 1)
 

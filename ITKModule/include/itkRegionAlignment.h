@@ -116,7 +116,7 @@ struct RegionMatch
 {
   int                RegionA{ -1 };
   int                RegionB{ -1 };
-  section_math::Vec3 Translation{ { 0.0, 0.0, 0.0 } };
+  section_math::Vec3 Translation{};
 };
 
 /** Region-level alignment of two neighbouring sections (an extension beyond the paper): each

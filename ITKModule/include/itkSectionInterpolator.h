@@ -198,10 +198,10 @@ public:
     const auto &                      poses = m_Sequence.GetPoses();
     bool                              any = false;
     auto                              grow = [&](const Vec3 & x) {
-      const Vec3 r = section_math::Sub(x, origin);
+      const Vec3 r = x - origin;
       for (unsigned int d = 0; d < 3; ++d)
       {
-        const double u = section_math::Dot(axes[d], r);
+        const double u = axes[d] * r;
         lo[d] = std::min(lo[d], u);
         hi[d] = std::max(hi[d], u);
       }
@@ -232,7 +232,7 @@ public:
           {
             if (n < poses.size()) // k - 1 wraps to a huge value for k = 0
             {
-              grow(section_math::Sub(x, section_math::Scale(poses[n].Normal, poses[n].Height(x))));
+              grow(x - (poses[n].Normal * poses[n].Height(x)));
             }
           }
         }
@@ -500,7 +500,7 @@ private:
       {
         for (const auto & d : *list)
         {
-          m_Reach = std::max(m_Reach, std::sqrt(section_math::Dot(d.Vector, d.Vector)));
+          m_Reach = std::max(m_Reach, std::sqrt(d.Vector * d.Vector));
         }
       }
     }

@@ -131,8 +131,8 @@ CentroidGuidedPair::PairNearestReciprocal(const std::vector<Contour> & ca,
     double bestD = std::numeric_limits<double>::max();
     for (std::size_t o = 0; o < others.size(); ++o)
     {
-      const Vec3   d = section_math::Sub(others[o].Centroid, c.Centroid);
-      const double dd = section_math::Dot(d, d);
+      const Vec3   d = others[o].Centroid - c.Centroid;
+      const double dd = d * d;
       if (!paired[o] && dd < bestD)
       {
         bestD = dd;

@@ -54,8 +54,8 @@ public:
     , m_AOnB(discsA.size())
     , m_PlainDb(discsB.size())
     , m_PlainDa(discsA.size())
-    , m_SumA(discsA.size(), { 0.0, 0.0, 0.0 })
-    , m_SumB(discsB.size(), { 0.0, 0.0, 0.0 })
+    , m_SumA(discsA.size(), Vec3{})
+    , m_SumB(discsB.size(), Vec3{})
     , m_WeightA(discsA.size(), 0.0)
     , m_WeightB(discsB.size(), 0.0)
   {
@@ -132,7 +132,7 @@ private:
     double sAi = 0.0, sAj = 0.0, sBi = 0.0, sBj = 0.0;
     if (!noPrior)
     {
-      const Vec3 s = section_math::Scale(section_math::Sub(m_DiscsA[ka].Prior, m_DiscsB[kb].Prior), 0.5);
+      const Vec3 s = (m_DiscsA[ka].Prior - m_DiscsB[kb].Prior) * 0.5;
       SectionPairGeometry::ToPixelVector(m_PoseA, s, sAi, sAj);
       SectionPairGeometry::ToPixelVector(m_PoseB, s, sBi, sBj);
     }
@@ -158,8 +158,8 @@ private:
       SectionPairGeometry::ToPhysicalVector(m_PoseA, m_BOnA[kb][0] - a.Centre[0], m_BOnA[kb][1] - a.Centre[1]);
     const Vec3 lba =
       SectionPairGeometry::ToPhysicalVector(m_PoseB, m_AOnB[ka][0] - b.Centre[0], m_AOnB[ka][1] - b.Centre[1]);
-    m_SumA[ka] = section_math::Add(m_SumA[ka], section_math::Scale(lab, w));
-    m_SumB[kb] = section_math::Add(m_SumB[kb], section_math::Scale(lba, w));
+    m_SumA[ka] = m_SumA[ka] + (lab * w);
+    m_SumB[kb] = m_SumB[kb] + (lba * w);
     m_WeightA[ka] += w;
     m_WeightB[kb] += w;
   }
@@ -172,13 +172,13 @@ private:
       discs[k].WeightSum = weights[k];
       if (weights[k] > 0.0)
       {
-        discs[k].Vector = section_math::Scale(sums[k], 1.0 / weights[k]);
+        discs[k].Vector = sums[k] * (1.0 / weights[k]);
         discs[k].Corresponds = true;
       }
       else
       {
         discs[k].Vector = discs[k].Prior;
-        discs[k].Corresponds = section_math::Dot(discs[k].Prior, discs[k].Prior) > 0.0;
+        discs[k].Corresponds = (discs[k].Prior * discs[k].Prior) > 0.0;
       }
     }
   }
@@ -212,13 +212,13 @@ CombinePointCorrespondence(double             wInt,
 {
   if (wExt == 0.0)
   {
-    return wInt > 0.0 ? section_math::Scale(cInt, 1.0 / wInt) : section_math::Vec3{ 0.0, 0.0, 0.0 };
+    return wInt > 0.0 ? (cInt * (1.0 / wInt)) : section_math::Vec3{};
   }
-  cExt = section_math::Scale(cExt, 1.0 / wExt);
+  cExt = cExt * (1.0 / wExt);
   lExt /= wExt;
   if (wInt > 0.0)
   {
-    cInt = section_math::Scale(cInt, 1.0 / wInt);
+    cInt = cInt * (1.0 / wInt);
     lInt /= wInt;
   }
   double alphaInt;
@@ -230,7 +230,7 @@ CombinePointCorrespondence(double             wInt,
   {
     alphaInt = (lExt - dp) > 0.0 ? lExt / (2.0 * (lExt - dp)) : 0.5;
   }
-  return section_math::Add(section_math::Scale(cInt, alphaInt), section_math::Scale(cExt, 1.0 - alphaInt));
+  return (cInt * alphaInt) + (cExt * (1.0 - alphaInt));
 }
 
 /** The sums of pixels [begin, end) over the discs of `table`: their weighted lengths too if
@@ -663,10 +663,10 @@ LocalCentroidVector(const PairSide &           self,
   if (!LocalCentroid(self.Discs, self.Pose, self.Metric, self.Mu, i, j, self.Section.Sample(i, j), own) ||
       !LocalCentroid(other.Discs, other.Pose, other.Metric, other.Mu, oi, oj, other.Section.Sample(oi, oj), theirs))
   {
-    return section_math::Vec3{ 0.0, 0.0, 0.0 };
+    return section_math::Vec3{};
   }
-  const section_math::Vec3 d = section_math::Sub(theirs, own);
-  return section_math::Sub(d, section_math::Scale(self.Pose.Normal, section_math::Dot(d, self.Pose.Normal)));
+  const section_math::Vec3 d = theirs - own;
+  return d - (self.Pose.Normal * (d * self.Pose.Normal));
 }
 } // namespace
 
@@ -691,7 +691,7 @@ PointCorrespondence(const std::vector<CorrespondingDisc> & discs,
                     double                                 dp)
 {
   double             wInt = 0.0, wExt = 0.0, lInt = 0.0, lExt = 0.0;
-  section_math::Vec3 cInt{ 0.0, 0.0, 0.0 }, cExt{ 0.0, 0.0, 0.0 };
+  section_math::Vec3 cInt{}, cExt{};
   for (const auto & d : discs)
   {
     if (!d.Corresponds)
@@ -706,13 +706,13 @@ PointCorrespondence(const std::vector<CorrespondingDisc> & discs,
     {
       wInt += w;
       lInt += w * l;
-      cInt = section_math::Add(cInt, section_math::Scale(d.Vector, w));
+      cInt = cInt + (d.Vector * w);
     }
     else
     {
       wExt += w;
       lExt += w * l;
-      cExt = section_math::Add(cExt, section_math::Scale(d.Vector, w));
+      cExt = cExt + (d.Vector * w);
     }
   }
   return CombinePointCorrespondence(wInt, lInt, cInt, wExt, lExt, cExt, dp);
@@ -850,13 +850,14 @@ PointCorrespondenceRows::EvaluatePartitioned(const double *       is,
   for (std::size_t q = 0; q < n; ++q)
   {
     const bool positive = q < inside;
-    out[q] = CombinePointCorrespondence(in.Weight[q],
-                                        positive ? in.Length[q] : Real{ 0 },
-                                        { in.Sum[0][q], in.Sum[1][q], m_Third ? in.Sum[2][q] : Real{ 0 } },
-                                        ex.Weight[q],
-                                        positive ? Real{ 0 } : ex.Length[q],
-                                        { ex.Sum[0][q], ex.Sum[1][q], m_Third ? ex.Sum[2][q] : Real{ 0 } },
-                                        dp[q]);
+    out[q] =
+      CombinePointCorrespondence(in.Weight[q],
+                                 positive ? in.Length[q] : Real{ 0 },
+                                 section_math::MakeVec3(in.Sum[0][q], in.Sum[1][q], m_Third ? in.Sum[2][q] : Real{ 0 }),
+                                 ex.Weight[q],
+                                 positive ? Real{ 0 } : ex.Length[q],
+                                 section_math::MakeVec3(ex.Sum[0][q], ex.Sum[1][q], m_Third ? ex.Sum[2][q] : Real{ 0 }),
+                                 dp[q]);
   }
 }
 
@@ -967,7 +968,7 @@ BuildPairCorrespondence(const CrossSection &           sectionA,
   const SectionPose &       poseA = sectionA.GetPose();
   const SectionPose &       poseB = sectionB.GetPose();
   const SectionPairGeometry geometry(poseA, poseB);
-  const section_math::Vec3  direction = section_math::Add(poseA.Normal, poseB.Normal);
+  const section_math::Vec3  direction = poseA.Normal + poseB.Normal;
   const ChamferMetric<2>    metricA(itk::SignedChamferDistanceImageFilterEnums::Mask::Chamfer34, poseA.Spacing);
   const ChamferMetric<2>    metricB(itk::SignedChamferDistanceImageFilterEnums::Mask::Chamfer34, poseB.Spacing);
   const double              muA = std::pow(std::min(poseA.Spacing[0], poseA.Spacing[1]), 2);
@@ -991,7 +992,7 @@ BuildPairCorrespondence(const CrossSection &           sectionA,
       {
         if (d.Corresponds)
         {
-          reach = std::max(reach, std::sqrt(section_math::Dot(d.Vector, d.Vector)));
+          reach = std::max(reach, std::sqrt(d.Vector * d.Vector));
         }
       }
     }
@@ -1012,12 +1013,12 @@ BuildPairCorrespondence(const CrossSection &           sectionA,
     for (const auto & d : discsA)
     {
       const auto v = LocalCentroidVector(a, b, direction, d.Disc.Centre[0], d.Disc.Centre[1]);
-      reach = std::max(reach, std::sqrt(section_math::Dot(v, v)) + d.Disc.Radius);
+      reach = std::max(reach, std::sqrt(v * v) + d.Disc.Radius);
     }
     for (const auto & d : discsB)
     {
       const auto v = LocalCentroidVector(b, a, direction, d.Disc.Centre[0], d.Disc.Centre[1]);
-      reach = std::max(reach, std::sqrt(section_math::Dot(v, v)) + d.Disc.Radius);
+      reach = std::max(reach, std::sqrt(v * v) + d.Disc.Radius);
     }
     if (reach > 0.0)
     {

@@ -556,7 +556,7 @@ Below(std::size_t w, std::size_t limit)
 inline Vec3
 PointOnEdge(const Vec3 & xi, const Vec3 & xo, double t)
 {
-  return { xi[0] + t * (xo[0] - xi[0]), xi[1] + t * (xo[1] - xi[1]), xi[2] + t * (xo[2] - xi[2]) };
+  return section_math::MakeVec3(xi[0] + t * (xo[0] - xi[0]), xi[1] + t * (xo[1] - xi[1]), xi[2] + t * (xo[2] - xi[2]));
 }
 
 /** Orientation det(b - a, c - a, d - a) of the tetrahedron of lattice points (a, b, c, d). */
@@ -564,9 +564,9 @@ double
 TetrahedronOrientation(const BCCLattice & lattice, std::uint32_t a, std::uint32_t b, std::uint32_t c, std::uint32_t d)
 {
   const auto pa = lattice.PointPosition(a);
-  const auto u = section_math::Sub(lattice.PointPosition(b), pa);
-  const auto w1 = section_math::Sub(lattice.PointPosition(c), pa);
-  const auto w = section_math::Sub(lattice.PointPosition(d), pa);
+  const auto u = lattice.PointPosition(b) - pa;
+  const auto w1 = lattice.PointPosition(c) - pa;
+  const auto w = lattice.PointPosition(d) - pa;
   return u[0] * (w1[1] * w[2] - w1[2] * w[1]) - u[1] * (w1[0] * w[2] - w1[2] * w[0]) +
          u[2] * (w1[0] * w[1] - w1[1] * w[0]);
 }
@@ -906,7 +906,8 @@ private:
     {
       t = this->RefineCrossing(t, xi, xo, vi, vo);
     }
-    layer.Points.push_back(PointOnEdge(xi, xo, t));
+    const Vec3 x = PointOnEdge(xi, xo, t);
+    layer.Points.push_back({ x[0], x[1], x[2] });
     const std::size_t in = pIn ? p : q, out = pIn ? q : p;
     layer.Owners.push_back(static_cast<std::uint32_t>(t < 0.5 ? in : out));
   }

@@ -205,12 +205,12 @@ SetAlignmentPriors(std::vector<CorrespondingDisc> & discs, const std::vector<Reg
 {
   for (auto & d : discs)
   {
-    d.Prior = { 0.0, 0.0, 0.0 };
+    d.Prior = section_math::Vec3{};
     for (const auto & m : matches)
     {
       if ((towardsB ? m.RegionA : m.RegionB) == d.Region && d.Region >= 0)
       {
-        d.Prior = towardsB ? m.Translation : section_math::Scale(m.Translation, -1.0);
+        d.Prior = towardsB ? m.Translation : (m.Translation * -1.0);
       }
     }
   }

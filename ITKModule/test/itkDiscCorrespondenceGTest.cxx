@@ -30,7 +30,7 @@ SectionPose
 Pose(std::size_t nx, std::size_t ny, double z, double spacing = 1.0)
 {
   SectionPose p;
-  p.Origin = { 0.0, 0.0, z };
+  p.Origin = dgi::section_math::MakeVec3(0.0, 0.0, z);
   p.Size = { nx, ny };
   p.Spacing = { spacing, spacing };
   return p;
@@ -213,8 +213,7 @@ TEST(DiscCorrespondence, IdenticalSectionsGiveZeroCorrespondence)
   {
     if (d.Corresponds)
     {
-      EXPECT_LT(std::sqrt(dgi::section_math::Dot(d.Vector, d.Vector)), 0.5)
-        << d.Disc.Centre[0] << "," << d.Disc.Centre[1];
+      EXPECT_LT(std::sqrt(d.Vector * d.Vector), 0.5) << d.Disc.Centre[0] << "," << d.Disc.Centre[1];
     }
   }
   // Where the point field matters (inside and on the contour) it is (nearly) zero.
@@ -225,7 +224,7 @@ TEST(DiscCorrespondence, IdenticalSectionsGiveZeroCorrespondence)
       if (a.Sample(i, j) > -1.0)
       {
         const auto v = pair.OnA.Sample(i, j);
-        ASSERT_LT(std::sqrt(dgi::section_math::Dot(v, v)), 0.5) << i << "," << j;
+        ASSERT_LT(std::sqrt(v * v), 0.5) << i << "," << j;
       }
     }
   }
@@ -265,10 +264,10 @@ TEST(PointCorrespondence, LimitsOfEquation4)
   const dgi::ChamferMetric<2>    metric(Chamfer34, { 1.0, 1.0 });
   std::vector<CorrespondingDisc> discs(2);
   discs[0].Disc = MaximalDisc{ { 10.0, 10.0 }, 5.0, true };
-  discs[0].Vector = { 1.0, 0.0, 0.0 };
+  discs[0].Vector = dgi::section_math::MakeVec3(1.0, 0.0, 0.0);
   discs[0].Corresponds = true;
   discs[1].Disc = MaximalDisc{ { 30.0, 10.0 }, 5.0, false };
-  discs[1].Vector = { 0.0, 1.0, 0.0 };
+  discs[1].Vector = dgi::section_math::MakeVec3(0.0, 1.0, 0.0);
   discs[1].Corresponds = true;
   const double mu = 1.0;
   // On the contour (d_p = 0): both means weigh 1/2.
@@ -319,7 +318,7 @@ TEST(PointCorrespondence, RowsAgreeWithThePixelByPixelSums)
     for (std::size_t k = 0; k < discs.size(); ++k)
     {
       discs[k].Disc = MaximalDisc{ { coordinate(random), coordinate(random) }, radius(random), k % 3 != 0 };
-      discs[k].Vector = { vector(random), vector(random), vector(random) };
+      discs[k].Vector = dgi::section_math::MakeVec3(vector(random), vector(random), vector(random));
       discs[k].Corresponds = k % 7 != 0;
     }
     dgi::PointCorrespondenceRows rows(discs, metric, mu);
@@ -432,7 +431,7 @@ TEST(PointCorrespondence, ZeroCorrespondenceIsShapeBasedBitForBit)
   std::uniform_real_distribution<double>              u(0.0, 40.0), z(0.0, 5.0);
   for (int n = 0; n < 20000; ++n)
   {
-    const dgi::section_math::Vec3 x{ u(rng), u(rng), z(rng) };
+    const dgi::section_math::Vec3 x = dgi::section_math::MakeVec3(u(rng), u(rng), z(rng));
     dgi::SectionSequence::Ray     r1, r2;
     const double                  d1 = plain.UnionDistance(x, r1);
     const double                  d2 = guided.UnionDistance(x, r2);
@@ -566,11 +565,16 @@ TEST(PointCorrespondence, RowsSkipOnlyWhatIsOutside)
     for (double y = 0.0; y < 40.0; y += 1.0)
     {
       std::vector<unsigned char> row(80, 7);
-      function.EvaluateRow({ 0.0, y, z }, { 1.0, 0.0, 0.0 }, row.size(), row.data(), [](std::size_t) { return false; });
+      function.EvaluateRow(dgi::section_math::MakeVec3(0.0, y, z),
+                           dgi::section_math::MakeVec3(1.0, 0.0, 0.0),
+                           row.size(),
+                           row.data(),
+                           [](std::size_t) { return false; });
       for (std::size_t i = 0; i < row.size(); ++i)
       {
         double d;
-        ASSERT_EQ(row[i], function.Evaluate({ static_cast<double>(i), y, z }, d)) << i << ", " << y << ", " << z;
+        ASSERT_EQ(row[i], function.Evaluate(dgi::section_math::MakeVec3(static_cast<double>(i), y, z), d))
+          << i << ", " << y << ", " << z;
         inside += row[i] != 0;
       }
     }
@@ -590,7 +594,7 @@ TEST(PointCorrespondence, TheBandHoldsEveryPointThatCanBeInside)
   std::vector<dgi::PairCorrespondence> banded = pair.Pairs;
   ASSERT_GT(banded[0].Reach, 3.0);
   std::vector<dgi::PairCorrespondence>        whole = banded;
-  const dgi::section_math::Vec3               direction = dgi::section_math::Add(poses[0].Normal, poses[1].Normal);
+  const dgi::section_math::Vec3               direction = poses[0].Normal + poses[1].Normal;
   const dgi::ChamferMetric<2>                 metric(Chamfer34, poses[0].Spacing);
   const dgi::correspondence_detail::BandBound everywhere{ 0.0, 1.0e9 };
   whole[0].OnA = dgi::correspondence_detail::FillBandWithPointCorrespondence(
@@ -633,8 +637,8 @@ TEST(PointCorrespondence, TheBandHoldsEveryPointThatCanBeInside)
       for (double x = -0.5; x < 80.0; x += 0.75)
       {
         double     db, dw;
-        const auto lb = bandedFunction.Evaluate({ x, y, z }, db);
-        const auto lw = wholeFunction.Evaluate({ x, y, z }, dw);
+        const auto lb = bandedFunction.Evaluate(dgi::section_math::MakeVec3(x, y, z), db);
+        const auto lw = wholeFunction.Evaluate(dgi::section_math::MakeVec3(x, y, z), dw);
         ASSERT_EQ(lb, lw) << x << ", " << y << ", " << z;
         ASSERT_EQ(db >= 0.0, dw >= 0.0) << x << ", " << y << ", " << z;
         inside += lb != 0;
