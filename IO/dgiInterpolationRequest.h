@@ -5,6 +5,7 @@
 #ifndef dgiInterpolationRequest_h
 #define dgiInterpolationRequest_h
 
+#include "dgiInputError.h"
 #include "dgiText.h"
 
 #include "itkDiscGuidedInterpolationImageFilter.h"
@@ -12,6 +13,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -252,6 +254,30 @@ MemoryLimitMessage(const InterpolationPipeline<TImage> & pipeline,
   }
   return MemoryLimitMessage(
     pipeline.EstimatedMemory(), parts, request.HeldBytes, heldName, request.MemoryLimit, option);
+}
+
+/** The labels to interpolate as pixels of TPixel. InputError where a label is 0 (the background)
+ * or one that TPixel cannot hold, named by `option` (the command line's "--labels", Python's
+ * "labels") and `pixelType` (such as "this image's pixel type"). */
+template <typename TPixel>
+std::vector<TPixel>
+LabelsOfType(const std::vector<long long> & values, const std::string & option, const std::string & pixelType)
+{
+  std::vector<TPixel> labels;
+  for (const long long v : values)
+  {
+    if (v == 0)
+    {
+      throw InputError(option + ": label 0 is the background and cannot be interpolated");
+    }
+    if (v < static_cast<long long>(std::numeric_limits<TPixel>::lowest()) ||
+        static_cast<double>(v) > static_cast<double>(std::numeric_limits<TPixel>::max()))
+    {
+      throw InputError(option + ": label " + std::to_string(v) + " cannot occur in " + pixelType);
+    }
+    labels.push_back(static_cast<TPixel>(v));
+  }
+  return labels;
 }
 
 } // namespace dgi

@@ -228,27 +228,6 @@ WriteSurfacesAndReport(const TPipeline & pipeline, const Options & options, doub
   });
 }
 
-template <typename TPixel>
-std::vector<TPixel>
-LabelsOfType(const std::vector<long long> & values)
-{
-  std::vector<TPixel> labels;
-  for (const long long v : values)
-  {
-    if (v == 0)
-    {
-      throw dgi::InputError("--labels: label 0 is the background and cannot be interpolated");
-    }
-    if (v < static_cast<long long>(std::numeric_limits<TPixel>::lowest()) ||
-        static_cast<double>(v) > static_cast<double>(std::numeric_limits<TPixel>::max()))
-    {
-      throw dgi::InputError("--labels: label " + std::to_string(v) + " cannot occur in this image's pixel type");
-    }
-    labels.push_back(static_cast<TPixel>(v));
-  }
-  return labels;
-}
-
 /** A signal aborts the run at its next progress event (the filter then throws ProcessAborted). */
 template <typename TPipeline>
 void
@@ -374,8 +353,10 @@ Interpolate(const typename itk::Image<TPixel, 3>::Pointer &              image,
   using Pipeline = dgi::InterpolationPipeline<ImageType>;
   const dgi::InterpolationRequest request = RequestOf(options);
   dgi::SectionInputs<ImageType>   sectionInputs{ sections, reference, options.spacing };
-  Pipeline                        pipeline(
-    request, LabelsOfType<TPixel>(options.labels), image.GetPointer(), image ? nullptr : &sectionInputs);
+  Pipeline                        pipeline(request,
+                    dgi::LabelsOfType<TPixel>(options.labels, "--labels", "this image's pixel type"),
+                    image.GetPointer(),
+                    image ? nullptr : &sectionInputs);
   ObserveInterrupts(pipeline);
   if (options.progress)
   {

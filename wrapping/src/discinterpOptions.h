@@ -42,27 +42,19 @@ double
 SurfaceSpacing(const py::handle & surfaceSpacing);
 
 /** The labels to interpolate as pixels of TPixel; ValueError for 0 or a label that the array's
- * dtype `dtypeName` cannot hold. */
+ * dtype `dtypeName` cannot hold (dgi::LabelsOfType, which the command line shares). */
 template <typename TPixel>
 std::vector<TPixel>
 LabelsOfType(const std::vector<long long> & values, const std::string & dtypeName)
 {
-  std::vector<TPixel> labels;
-  for (const long long v : values)
+  try
   {
-    if (v == 0)
-    {
-      throw py::value_error("labels: label 0 is the background and cannot be interpolated");
-    }
-    if (v < static_cast<long long>(std::numeric_limits<TPixel>::lowest()) ||
-        static_cast<double>(v) > static_cast<double>(std::numeric_limits<TPixel>::max()))
-    {
-      throw py::value_error("labels: label " + std::to_string(v) + " cannot occur in this array's dtype (" + dtypeName +
-                            ")");
-    }
-    labels.push_back(static_cast<TPixel>(v));
+    return dgi::LabelsOfType<TPixel>(values, "labels", "this array's dtype (" + dtypeName + ")");
   }
-  return labels;
+  catch (const dgi::InputError & e)
+  {
+    throw py::value_error(e.what());
+  }
 }
 
 } // namespace discinterp
