@@ -493,12 +493,15 @@ CliCases()
       noCheck },
     { "RunAboveTheMemoryLimit",
       [](const fs::path & d) {
-        // 16 annotated slices of 256 x 256: about 25 MB of correspondence fields.
-        auto           image = dgi::phantom::Rasterise(Shape::Sphere, { 256, 256, 32 }, { 0.25, 0.25, 2.0 });
+        // 24 annotated slices of 512 x 512: about 110 MB of correspondence fields, far above the
+        // limit, in an image whose header check (the image and its output, 24 MB, plus the
+        // program's resident memory: about 27 MB, 44 MB more under AddressSanitizer) stays well
+        // below it, so that the filter's estimate is the one that refuses.
+        auto           image = dgi::phantom::Rasterise(Shape::Sphere, { 512, 512, 48 }, { 0.25, 0.25, 2.0 });
         dgi::phantom::KeepEveryKthSlice(image.GetPointer(), 2, 2);
         Write(image.GetPointer(), d / "s.nrrd");
       },
-      "s.nrrd out.nrrd --memory-limit 50",
+      "s.nrrd out.nrrd --memory-limit 120",
       1,
       "correspondence fields",
       noCheck },

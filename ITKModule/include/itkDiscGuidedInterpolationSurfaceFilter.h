@@ -11,6 +11,7 @@
 #include "itkProcessObject.h"
 
 #include <array>
+#include <atomic>
 #include <vector>
 
 namespace itk
@@ -258,9 +259,9 @@ private:
   bool
   MakeLabelLattice(const Frame & frame, std::size_t l, LabelLattice & result) const;
 
-  /** Refuses a lattice (and its mesh, with the meshes so far) above the budget. */
+  /** Refuses a lattice (and its mesh, with the meshes of the labels before it) above the budget. */
   void
-  CheckLatticeMemory(const Frame & frame, const LabelLattice & lattice, std::size_t l);
+  CheckLatticeMemory(const Frame & frame, const LabelLattice & lattice, std::size_t l, const MeshListType & meshes);
 
   /** The label map's blocks around label l's boundary: 4 near it, 5 and 6 the ring around
    * them (outside, inside), 0 and 1 skipped (outside, inside). */
@@ -279,6 +280,20 @@ private:
                 bool                 everywhere,
                 float *              values,
                 std::size_t &        evaluatedPoints);
+
+  /** The distance of label l along one lattice row from x0 (`row`, one value a point): points of
+   * skipped blocks (`kind` 0 or 1) get the block's side as -far or far, the others the distance, in
+   * runs. Adds the evaluated points to `count`; sets `disagreed` where a ring point (`kind` 5 or 6)
+   * lies on the other side of its block. */
+  void
+  EvaluateRow(const dgi::BCCLattice &           lattice,
+              const Vec3 &                      x0,
+              const std::vector<std::uint8_t> & kind,
+              std::size_t                       l,
+              float                             far,
+              std::vector<float> &              row,
+              std::size_t &                     count,
+              std::atomic<bool> &               disagreed) const;
 
   /** Writes a row of the lattice's values (row j of layer k, of corners or of centres): capped by
    * the signed distance to the label map's box, which closes objects that touch the grid's
@@ -302,7 +317,6 @@ private:
   SizeValueType                     m_SurfaceLatticePoints{ 0 };
   SizeValueType                     m_SurfaceEvaluatedPoints{ 0 };
   std::vector<LabelType>            m_Labels;
-  MeshListType                      m_Meshes; // the meshes of the update in progress
 };
 
 } // namespace itk

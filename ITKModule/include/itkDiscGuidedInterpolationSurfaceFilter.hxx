@@ -70,7 +70,7 @@ DiscGuidedInterpolationSurfaceFilter<TLabelImage>::GenerateData()
   }
   this->GetMultiThreader()->SetNumberOfWorkUnits(this->GetNumberOfWorkUnits());
   m_Labels = distance->GetLabels();
-  m_Meshes.clear();
+  MeshListType meshes;
   m_EstimatedMemory = 0;
   m_MemoryEstimate = {};
   m_SurfaceEvaluatedPoints = 0;
@@ -82,10 +82,10 @@ DiscGuidedInterpolationSurfaceFilter<TLabelImage>::GenerateData()
     LabelLattice labelLattice;
     if (!this->MakeLabelLattice(frame, l, labelLattice))
     {
-      m_Meshes.emplace_back(); // the label is on no section: no surface
+      meshes.emplace_back(); // the label is on no section: no surface
       continue;
     }
-    this->CheckLatticeMemory(frame, labelLattice, l);
+    this->CheckLatticeMemory(frame, labelLattice, l, meshes);
     const dgi::BCCLattice & lattice = labelLattice.Lattice;
     dgi::LargeArray<float>  values(lattice.NumberOfCorners() + lattice.NumberOfCentres()); // every point written below
     // For speed (SparseSurfaceSampling): the surface of a label lies where its dense label
@@ -124,12 +124,11 @@ DiscGuidedInterpolationSurfaceFilter<TLabelImage>::GenerateData()
       }
       return v;
     };
-    m_Meshes.push_back(
+    meshes.push_back(
       dgi::MarchingTetrahedra(lattice, values.data(), m_SurfaceParameters, this->GetMultiThreader(), function));
     this->UpdateProgress(static_cast<float>(l + 1) / static_cast<float>(nLabels));
   }
-  this->GetOutput()->Set(std::move(m_Meshes));
-  m_Meshes.clear();
+  this->GetOutput()->Set(std::move(meshes));
 }
 
 template <typename TLabelImage>
@@ -219,7 +218,8 @@ template <typename TLabelImage>
 void
 DiscGuidedInterpolationSurfaceFilter<TLabelImage>::CheckLatticeMemory(const Frame &        frame,
                                                                       const LabelLattice & labelLattice,
-                                                                      std::size_t          l)
+                                                                      std::size_t          l,
+                                                                      const MeshListType & meshes)
 {
   const dgi::BCCLattice & lattice = labelLattice.Lattice;
   const double            h = frame.Cell;
@@ -241,7 +241,7 @@ DiscGuidedInterpolationSurfaceFilter<TLabelImage>::CheckLatticeMemory(const Fram
   const double lattice_bytes = 4.0 * points;
   const double mesh_bytes = 300.0 * 3.0 * 2.0 * (a * b + b * c + c * a);
   double       held = 0.0;
-  for (const auto & mesh : m_Meshes)
+  for (const auto & mesh : meshes)
   {
     held += 24.0 * static_cast<double>(mesh.Points.capacity()) + 12.0 * static_cast<double>(mesh.Triangles.capacity());
   }
@@ -372,7 +372,6 @@ DiscGuidedInterpolationSurfaceFilter<TLabelImage>::SampleLattice(const Frame &  
                                                                  float *              values,
                                                                  std::size_t &        evaluatedPoints)
 {
-  const auto &                       interpolators = this->GetDistance()->GetSequences();
   const auto &                       spacing = frame.Spacing;
   const auto &                       size = frame.Size;
   const double                       h = frame.Cell;
@@ -402,7 +401,6 @@ DiscGuidedInterpolationSurfaceFilter<TLabelImage>::SampleLattice(const Frame &  
       }
       const std::size_t         ni = centre ? n[0] - 1 : n[0], nj = centre ? n[1] - 1 : n[1];
       const double              off = centre ? 0.5 : 0.0;
-      const auto                dx = lattice.Axes[0] * lattice.Spacing;
       std::vector<float>        row(ni);
       std::vector<std::uint8_t> kind(ni, 4); // the block state of each point of the row
       std::size_t               count = 0;
@@ -422,45 +420,7 @@ DiscGuidedInterpolationSurfaceFilter<TLabelImage>::SampleLattice(const Frame &  
             kind[i] = state[blockOf(lo[0] + (i + off) * h, 0) + blocksCount[0] * (by + blocksCount[1] * bz)];
           }
         }
-        // Runs of points to evaluate.
-        for (std::size_t first = 0; first < ni;)
-        {
-          if (kind[first] < 2)
-          {
-            row[first] = kind[first] == 1 ? far : -far;
-            ++first;
-            continue;
-          }
-          std::size_t last = first;
-          while (last < ni && kind[last] >= 2)
-          {
-            ++last;
-          }
-          const dgi::section_math::Vec3 xs = x0 + (dx * (static_cast<double>(first)));
-          if (interpolators.size() == 1)
-          {
-            interpolators[0]->GetFunction().SurfaceDistanceRow(
-              xs, dx, last - first, l, interpolators[0]->GetCap(), row.data() + first);
-          }
-          else
-          {
-            for (std::size_t i = first; i < last; ++i)
-            {
-              row[i] = static_cast<float>(
-                dgi::SurfaceDistanceOfSequences(interpolators, x0 + (dx * (static_cast<double>(i))), l));
-            }
-          }
-          count += last - first;
-          for (std::size_t i = first; i < last; ++i)
-          {
-            // Ring points must lie on their block's side (see above).
-            if (kind[i] >= 5 && (row[i] >= 0.0f) != (kind[i] == 6))
-            {
-              disagreed = true;
-            }
-          }
-          first = last;
-        }
+        this->EvaluateRow(lattice, x0, kind, l, far, row, count, disagreed);
         this->StoreRow(frame, labelLattice, centre, j, k, row, values);
       }
       evaluated += count;
@@ -468,6 +428,61 @@ DiscGuidedInterpolationSurfaceFilter<TLabelImage>::SampleLattice(const Frame &  
     nullptr);
   evaluatedPoints = evaluated;
   return !disagreed;
+}
+
+template <typename TLabelImage>
+void
+DiscGuidedInterpolationSurfaceFilter<TLabelImage>::EvaluateRow(const dgi::BCCLattice &           lattice,
+                                                               const Vec3 &                      x0,
+                                                               const std::vector<std::uint8_t> & kind,
+                                                               std::size_t                       l,
+                                                               float                             far,
+                                                               std::vector<float> &              row,
+                                                               std::size_t &                     count,
+                                                               std::atomic<bool> &               disagreed) const
+{
+  const auto &      interpolators = this->GetDistance()->GetSequences();
+  const auto        dx = lattice.Axes[0] * lattice.Spacing;
+  const std::size_t ni = row.size();
+  // Runs of points to evaluate.
+  for (std::size_t first = 0; first < ni;)
+  {
+    if (kind[first] < 2)
+    {
+      row[first] = kind[first] == 1 ? far : -far;
+      ++first;
+      continue;
+    }
+    std::size_t last = first;
+    while (last < ni && kind[last] >= 2)
+    {
+      ++last;
+    }
+    const dgi::section_math::Vec3 xs = x0 + (dx * (static_cast<double>(first)));
+    if (interpolators.size() == 1)
+    {
+      interpolators[0]->GetFunction().SurfaceDistanceRow(
+        xs, dx, last - first, l, interpolators[0]->GetCap(), row.data() + first);
+    }
+    else
+    {
+      for (std::size_t i = first; i < last; ++i)
+      {
+        row[i] =
+          static_cast<float>(dgi::SurfaceDistanceOfSequences(interpolators, x0 + (dx * (static_cast<double>(i))), l));
+      }
+    }
+    count += last - first;
+    for (std::size_t i = first; i < last; ++i)
+    {
+      // Ring points must lie on their block's side (see BlockStates).
+      if (kind[i] >= 5 && (row[i] >= 0.0f) != (kind[i] == 6))
+      {
+        disagreed = true;
+      }
+    }
+    first = last;
+  }
 }
 
 template <typename TLabelImage>
@@ -480,14 +495,14 @@ DiscGuidedInterpolationSurfaceFilter<TLabelImage>::StoreRow(const Frame &       
                                                             const std::vector<float> & row,
                                                             float *                    values) const
 {
-  const auto &            spacing = frame.Spacing;
-  const auto &            size = frame.Size;
-  const double            h = frame.Cell;
+  // The row's extent on the lattice, and its points' frame coordinates (mm from the frame's origin).
   const dgi::BCCLattice & lattice = labelLattice.Lattice;
-  const auto &            lo = labelLattice.Lo;
-  const auto &            n = lattice.Size;
-  const std::size_t       ni = centre ? n[0] - 1 : n[0], nj = centre ? n[1] - 1 : n[1];
+  const std::size_t       ni = row.size();
+  const std::size_t       nj = centre ? lattice.Size[1] - 1 : lattice.Size[1];
+  const std::size_t       nk = centre ? lattice.Size[2] - 1 : lattice.Size[2];
   const double            off = centre ? 0.5 : 0.0;
+  const double            h = frame.Cell;
+  const auto &            lo = labelLattice.Lo;
   for (std::size_t i = 0; i < ni; ++i)
   {
     float v = row[i];
@@ -498,12 +513,13 @@ DiscGuidedInterpolationSurfaceFilter<TLabelImage>::StoreRow(const Frame &       
     double       box = std::numeric_limits<double>::max();
     for (unsigned int d = 0; d < 3; ++d)
     {
-      box = std::min({ box, u[d] + 0.5 * spacing[d], (static_cast<double>(size[d]) - 0.5) * spacing[d] - u[d] });
+      box = std::min(
+        { box, u[d] + 0.5 * frame.Spacing[d], (static_cast<double>(frame.Size[d]) - 0.5) * frame.Spacing[d] - u[d] });
     }
     v = std::min(v, static_cast<float>(box));
     // Two layers of corners and of centres: the tetrahedra end at the outer cells'
     // centres, whose faces reach the second layer of corners.
-    const bool border = i < 2 || j < 2 || k < 2 || i + 2 >= ni || j + 2 >= nj || k + 2 >= (centre ? n[2] - 1 : n[2]);
+    const bool border = i < 2 || j < 2 || k < 2 || i + 2 >= ni || j + 2 >= nj || k + 2 >= nk;
     if (border || !std::isfinite(v))
     {
       v = std::min(std::isfinite(v) ? v : -static_cast<float>(h), -static_cast<float>(h));
