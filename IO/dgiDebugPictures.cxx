@@ -195,12 +195,6 @@ Normalised(Vec3 v)
   return section_math::MakeVec3(v[0] / l, v[1] / l, v[2] / l);
 }
 
-Vec3
-Cross(const Vec3 & a, const Vec3 & b)
-{
-  return section_math::MakeVec3(a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]);
-}
-
 /** Outline points of every section (object pixels with a background 4-neighbour), physical. */
 std::vector<std::vector<Vec3>>
 SectionOutlines(const std::vector<dgi::CrossSection> & sections)
@@ -255,10 +249,10 @@ ObliqueView(const std::vector<dgi::CrossSection> & sections)
   }
   normal = Normalised(normal);
   const Vec3 helper = std::abs(normal[0]) < 0.9 ? section_math::MakeVec3(1, 0, 0) : section_math::MakeVec3(0, 1, 0);
-  const Vec3 side = Normalised(Cross(normal, helper));
+  const Vec3 side = Normalised(itk::CrossProduct(normal, helper));
   const Vec3 view = Normalised((normal * 0.5) + side); // towards the viewer
-  const Vec3 right = Normalised(Cross(normal, view));
-  const Vec3 up = Cross(view, right);
+  const Vec3 right = Normalised(itk::CrossProduct(normal, view));
+  const Vec3 up = itk::CrossProduct(view, right);
   return { normal, view, right, up };
 }
 
@@ -334,7 +328,7 @@ DrawSurface(Picture * picture, std::vector<double> & zbuffer, const Screen & scr
     const Vec3 a(surface.Points[t[0]].data());
     const Vec3 b(surface.Points[t[1]].data());
     const Vec3 c(surface.Points[t[2]].data());
-    Vec3       n = Cross(b - a, c - a);
+    Vec3       n = itk::CrossProduct(b - a, c - a);
     if (!((n * n) > 0.0))
     {
       continue;
