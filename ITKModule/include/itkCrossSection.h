@@ -12,6 +12,7 @@
 #include <array>
 #include <cmath>
 #include <cstddef>
+#include <limits>
 #include <vector>
 
 namespace dgi
@@ -212,6 +213,7 @@ public:
       for (std::size_t i = 0; i < boxSize[0]; ++i)
       {
         const float v = m_Distance[i + j * boxSize[0]];
+        m_MaxDistance = std::max(m_MaxDistance, v);
         if (i + 1 < boxSize[0])
         {
           gi = std::max(gi, static_cast<double>(std::abs(m_Distance[i + 1 + j * boxSize[0]] - v)));
@@ -252,6 +254,12 @@ public:
   GetFarValue() const
   {
     return m_FarValue;
+  }
+  /** The largest distance on the section (its deepest object pixel; -FarValue when empty). */
+  float
+  GetMaxDistance() const
+  {
+    return m_Empty ? -m_FarValue : m_MaxDistance;
   }
   const std::array<std::size_t, 2> &
   GetBoxIndex() const
@@ -412,6 +420,7 @@ private:
   std::array<std::size_t, 2> m_BoxSize{ { 0, 0 } };
   std::vector<float>         m_Distance;
   float                      m_FarValue{ 0.0f };
+  float                      m_MaxDistance{ -std::numeric_limits<float>::infinity() };
   double                     m_Lipschitz{ 1.0 }; // an empty section is constant
   bool                       m_Empty{ true };
 };

@@ -263,6 +263,24 @@ InterpolateAlongRay(const SectionSequence::Ray & ray, const CrossSection & a, co
   return BlendAlongRay(ray, a.SampleOnPixel(ray.A[0], ray.A[1]), b.SampleOnPixel(ray.B[0], ray.B[1]));
 }
 
+/** One label's interpolated distance along a ray. Where the label is absent from one of the two
+ * sections and present on the other, the absent side counts as minus the label's largest
+ * distance on the other section: the label fades out across the gap and its deepest point reaches
+ * zero at mid-gap, so that a label that ends between two annotated sections (or is drawn on one
+ * of them only) keeps its part of the gap instead of leaving the competition at once (the far
+ * value, -FarValue, would end it within a voxel). Elsewhere InterpolateAlongRay. */
+inline double
+InterpolateLabelAlongRay(const SectionSequence::Ray & ray, const CrossSection & a, const CrossSection & b)
+{
+  if (a.IsEmpty() != b.IsEmpty())
+  {
+    const double dA = a.IsEmpty() ? -static_cast<double>(b.GetMaxDistance()) : a.SampleOnPixel(ray.A[0], ray.A[1]);
+    const double dB = b.IsEmpty() ? -static_cast<double>(a.GetMaxDistance()) : b.SampleOnPixel(ray.B[0], ray.B[1]);
+    return BlendAlongRay(ray, dA, dB);
+  }
+  return InterpolateAlongRay(ray, a, b);
+}
+
 /** The vector that moves a ray's two sample points along the correspondence of its pair of
  * sections (notes, "Moving along the correspondence"): the two planes' point correspondences at
  * the ray's points are averaged (B's points back to A: its sign flips), c = (c_A - c_B) / 2, and
@@ -666,7 +684,7 @@ private:
     for (std::size_t l = 0; l < m_Labels.size(); ++l)
     {
       const auto & s = (*m_LabelSections)[l];
-      const double v = InterpolateAlongRay(ray, s[ray.Pair], s[ray.Pair + 1]);
+      const double v = InterpolateLabelAlongRay(ray, s[ray.Pair], s[ray.Pair + 1]);
       if (l == labelIndex)
       {
         own = v;
@@ -687,7 +705,7 @@ private:
     for (std::size_t l = 0; l < m_Labels.size(); ++l)
     {
       const auto & s = (*m_LabelSections)[l];
-      const double v = InterpolateAlongRay(ray, s[ray.Pair], s[ray.Pair + 1]);
+      const double v = InterpolateLabelAlongRay(ray, s[ray.Pair], s[ray.Pair + 1]);
       if (v > bestValue)
       {
         bestValue = v;
