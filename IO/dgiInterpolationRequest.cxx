@@ -53,6 +53,53 @@ MethodName(MethodEnum method)
   return "unknown";
 }
 
+const std::vector<std::pair<std::string, LabelSlicesEnum>> &
+LabelSlicesNames()
+{
+  static const std::vector<std::pair<std::string, LabelSlicesEnum>> names = {
+    { "auto", LabelSlicesEnum::Auto }, { "shared", LabelSlicesEnum::Shared }, { "per-label", LabelSlicesEnum::PerLabel }
+  };
+  return names;
+}
+
+std::string
+LabelSlicesNameList()
+{
+  std::string list;
+  for (const auto & entry : LabelSlicesNames())
+  {
+    list += (list.empty() ? "" : ", ") + entry.first;
+  }
+  return list;
+}
+
+bool
+LabelSlicesFromName(const std::string & name, LabelSlicesEnum & rule)
+{
+  for (const auto & entry : LabelSlicesNames())
+  {
+    if (entry.first == name)
+    {
+      rule = entry.second;
+      return true;
+    }
+  }
+  return false;
+}
+
+std::string
+LabelSlicesName(LabelSlicesEnum rule)
+{
+  for (const auto & entry : LabelSlicesNames())
+  {
+    if (entry.second == rule)
+    {
+      return entry.first;
+    }
+  }
+  return "unknown";
+}
+
 std::string
 MemoryLimitMessage(double                           bytes,
                    const std::vector<std::string> & parts,

@@ -38,10 +38,49 @@ MethodFromName(const std::string & name, MethodEnum & method);
 std::string
 MethodName(MethodEnum method);
 
+using LabelSlicesEnum = itk::DiscGuidedInterpolationImageFilterEnums::LabelSlices;
+
+/** The label-slice rules by the names users type ("auto", "shared", "per-label"). */
+const std::vector<std::pair<std::string, LabelSlicesEnum>> &
+LabelSlicesNames();
+
+/** "auto, shared, per-label": the names for messages. */
+std::string
+LabelSlicesNameList();
+
+/** The rule of a name of LabelSlicesNames; false if there is none. */
+bool
+LabelSlicesFromName(const std::string & name, LabelSlicesEnum & rule);
+
+/** The name of a rule ("per-label"). */
+std::string
+LabelSlicesName(LabelSlicesEnum rule);
+
+/** A warning where a label map's update interpolated nothing: every slice from the first to the
+ * last annotated one along the used axis is annotated, so the output is the input (a dense map,
+ * or an axis given wrongly: numpy's axis 0 is ITK's axis 2). Empty where something was
+ * interpolated, or where the slices were listed (`listed`: adjacent slices given on purpose). */
+template <typename TFilter>
+std::string
+NothingInterpolatedWarning(const TFilter * filter, bool listed)
+{
+  const auto & slices = filter->GetUsedSlices();
+  if (listed || filter->GetUsedSectionLayout() != TFilter::SectionLayoutEnum::SlicesAlongOneAxis || slices.size() < 2 ||
+      slices.back() - slices.front() + 1 != static_cast<itk::IndexValueType>(slices.size()))
+  {
+    return {};
+  }
+  return "every slice from " + std::to_string(slices.front()) + " to " + std::to_string(slices.back()) +
+         " along axis " + std::to_string(filter->GetUsedSliceAxis()) +
+         " is annotated, so nothing was interpolated and the output is the input (is the axis right? ITK's axis 0 is "
+         "the fastest index, numpy's axis 2)";
+}
+
 /** The settings the command line and the Python module both give the filter. */
 struct InterpolationRequest
 {
   MethodEnum             Method = MethodEnum::DiscGuidedAligned;
+  LabelSlicesEnum        LabelSlices = LabelSlicesEnum::Auto;
   int                    Axis = -1; // -1: detect it
   std::vector<long long> Slices;    // empty: detect them
   int                    Threads = 0;
@@ -86,6 +125,7 @@ ConfigureFilter(TFilter *                                               filter,
 {
   filter->SetMethod(request.Method);
   filter->SetSliceAxis(request.Axis);
+  filter->SetLabelSlices(request.LabelSlices);
   filter->SetLabels(labels);
   filter->SetAnnotatedSlices(typename TFilter::SliceListType(request.Slices.begin(), request.Slices.end()));
   if (request.Threads > 0)

@@ -52,6 +52,7 @@ RequestOf(const Options & options)
 {
   dgi::InterpolationRequest request;
   dgi::MethodFromName(options.method, request.Method); // checked by ParseCommandLine
+  dgi::LabelSlicesFromName(options.labelSlices, request.LabelSlices);
   request.Axis = options.axis;
   request.Slices = options.slices;
   request.Threads = options.threads;
@@ -146,6 +147,7 @@ RunReport(const TPipeline & pipeline, const Options & options, double seconds)
       filter->GetUsedSectionLayout() == TFilter::SectionLayoutEnum::OrientedSections ? "oriented" : "several-axes";
   }
   report["annotated_slices"] = filter->GetUsedSlices();
+  report["label_slices"] = dgi::LabelSlicesName(filter->GetUsedLabelSlices());
   const auto & dp = filter->GetDiscParameters();
   report["parameters"] = { { "minimum_disc_radius_pixels", dp.MinimumRadiusPixels },
                            { "disc_coverage_factor", dp.CoverageFactor },
@@ -298,6 +300,11 @@ RunPipeline(TPipeline & pipeline, const dgi::InterpolationRequest & request)
     throw dgi::InputError(dgi::OneLine(e.GetDescription()));
   }
   dgi::ThrowIfInterrupted();
+  const std::string warning = dgi::NothingInterpolatedWarning(pipeline.Dense.GetPointer(), !request.Slices.empty());
+  if (!warning.empty())
+  {
+    std::cerr << "DiscGuidedInterpolation: warning: " << warning << "." << std::endl;
+  }
 }
 
 /** Prints the mean and the largest number of maximal discs per section (--debug-dir). */

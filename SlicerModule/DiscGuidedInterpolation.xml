@@ -74,6 +74,16 @@
       <element>1</element>
       <element>2</element>
     </string-enumeration>
+    <string-enumeration>
+      <name>labelSlices</name>
+      <label>Label slices</label>
+      <longflag>label_slices</longflag>
+      <description><![CDATA[Which slices count as annotated for each label. shared: every slice that holds any label is annotated for every label, and a label absent from it ends there (fading out by mid-gap; tiled atlases, structures drawn together). per-label: each label between its own slices only (the liver drawn on slices 10, 20, 30 and a kidney on 15 and 25). auto: per-label where the labels' own slices interleave, else shared.]]></description>
+      <default>auto</default>
+      <element>auto</element>
+      <element>shared</element>
+      <element>per-label</element>
+    </string-enumeration>
     <integer-vector>
       <name>labels</name>
       <label>Labels</label>

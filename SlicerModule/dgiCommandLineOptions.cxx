@@ -40,6 +40,18 @@ struct Arguments
                                        "disc-aligned",
                                        "shape|centroid|disc-1999|disc|disc-aligned",
                                        cmd };
+  TCLAP::ValueArg<std::string> labelSlices{
+    "",
+    "label-slices",
+    "Which slices of a label map count as annotated for each label: shared (every slice that holds any label "
+    "is annotated for every label; a label absent from it ends there, fading out by mid-gap), per-label (each "
+    "label between its own slices only; labels drawn on different slices are interpolated apart), or auto (per-label "
+    "where the labels' own slices interleave, else shared). Oriented sections annotate every label. Default: auto.",
+    false,
+    "auto",
+    "auto|shared|per-label",
+    cmd
+  };
   TCLAP::ValueArg<std::string> axis{ "",
                                      "axis",
                                      "Axis along which the annotated slices are stacked (index axis of the image), or "
@@ -278,6 +290,15 @@ ReadInterpolation(const Arguments & args, CommandLineOptions & options)
     if (!MethodFromName(options.method, m))
     {
       throw InputError("--method must be one of " + MethodNameList() + "; got '" + options.method + "'");
+    }
+  }
+  options.labelSlices = args.labelSlices.getValue();
+  {
+    LabelSlicesEnum rule;
+    if (!LabelSlicesFromName(options.labelSlices, rule))
+    {
+      throw InputError("--label-slices must be one of " + LabelSlicesNameList() + "; got '" + options.labelSlices +
+                       "'");
     }
   }
   const std::string a = args.axis.getValue();

@@ -16,6 +16,7 @@ struct CommandLineOptions
   std::string            input;
   std::string            output;
   std::string            method;
+  std::string            labelSlices = "auto";
   int                    axis = -1;
   std::vector<long long> labels;
   std::vector<long long> slices;

@@ -243,7 +243,7 @@ struct CliCase
   std::function<void(const fs::path &)> Setup; // writes the inputs into the folder
   std::string                           Arguments;
   int                                   Status;  // expected exit status
-  std::string                           Message; // a fragment of the one line on stderr (failures)
+  std::string                           Message; // a fragment of stderr: its one line (failures), a warning
   std::function<void(const fs::path &)> Check;   // checks the result (successes)
 };
 
@@ -434,7 +434,7 @@ CliCases()
       },
       "full.nrrd out.nrrd --axis 2",
       0,
-      "",
+      "warning: every slice from 6 to 25 along axis 2 is annotated, so nothing was interpolated",
       [](const fs::path & d) {
         EXPECT_TRUE(
           SamePixels(Read<LabelImage>(d / "out.nrrd").GetPointer(), Read<LabelImage>(d / "full.nrrd").GetPointer()));
@@ -751,6 +751,8 @@ TEST_P(BadInputCli, ExpectedOutcome)
   }
   else
   {
+    // A run that succeeds may warn (Message: a fragment of its stderr).
+    EXPECT_NE(r.Err.find(c.Message), std::string::npos) << "expected '" << c.Message << "' in: " << r.Err;
     // The inputs are unchanged; only new files appeared.
     for (const auto & [name, hash] : before)
     {

@@ -44,10 +44,13 @@ public:
   itkNewMacro(Self);
   itkTypeMacro(DiscGuidedInterpolatedDistance, DataObject);
 
-  /** Takes the sequences' interpolations, the sorted labels they interpolate and the memory
-   * estimate of the run that made them (bytes). */
+  /** Takes the sequences' interpolations, the sorted labels they interpolate, how they are
+   * combined and the memory estimate of the run that made them (bytes). */
   void
-  SetSequences(std::vector<std::unique_ptr<InterpolatorType>> sequences, const LabelListType & labels, double runBytes)
+  SetSequences(std::vector<std::unique_ptr<InterpolatorType>> sequences,
+               const LabelListType &                          labels,
+               dgi::SequenceCombination                       combination,
+               double                                         runBytes)
   {
     m_Sequences.clear();
     m_SequenceList.clear();
@@ -57,8 +60,32 @@ public:
       m_Sequences.push_back(std::shared_ptr<const InterpolatorType>(std::move(sequence)));
     }
     m_Labels = labels;
+    m_Combination = combination;
     m_RunBytes = runBytes;
     this->Modified();
+  }
+
+  /** How the sequences are combined (one per orientation, or one per group of labels). */
+  dgi::SequenceCombination
+  GetCombination() const
+  {
+    return m_Combination;
+  }
+
+  /** The surface distance of label `labelIndex` (an index into GetLabels) at x, combined over
+   * the sequences (SurfaceDistanceOfSequences, SurfaceDistanceOfLabelGroups). */
+  double
+  SurfaceDistance(const dgi::section_math::Vec3 & x, std::size_t labelIndex) const
+  {
+    if (m_SequenceList.size() == 1)
+    {
+      return m_SequenceList[0]->GetFunction().SurfaceDistance(x, labelIndex, m_SequenceList[0]->GetCap());
+    }
+    if (m_Combination == dgi::SequenceCombination::LabelGroups)
+    {
+      return dgi::SurfaceDistanceOfLabelGroups(m_SequenceList, x, m_Labels[labelIndex]);
+    }
+    return dgi::SurfaceDistanceOfSequences(m_SequenceList, x, labelIndex);
   }
 
   /** The sequences, in the order in which EvaluateSequences and SurfaceDistanceOfSequences
@@ -96,6 +123,7 @@ public:
     m_Sequences.clear();
     m_SequenceList.clear();
     m_Labels.clear();
+    m_Combination = dgi::SequenceCombination::Orientations;
     m_RunBytes = 0.0;
   }
 
@@ -108,6 +136,7 @@ public:
       m_Sequences = other->m_Sequences;
       m_SequenceList = other->m_SequenceList;
       m_Labels = other->m_Labels;
+      m_Combination = other->m_Combination;
       m_RunBytes = other->m_RunBytes;
     }
   }
@@ -129,6 +158,7 @@ private:
   std::vector<std::shared_ptr<const InterpolatorType>> m_Sequences;
   std::vector<const InterpolatorType *>                m_SequenceList;
   LabelListType                                        m_Labels;
+  dgi::SequenceCombination                             m_Combination{ dgi::SequenceCombination::Orientations };
   double                                               m_RunBytes{ 0.0 };
 };
 

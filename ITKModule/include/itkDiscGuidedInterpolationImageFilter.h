@@ -35,10 +35,17 @@ struct LabelOccupancy;
  *
  * - Slice axis: SliceAxis = -1 (default) detects the axis along which the annotated slices are
  *   separated (the axis whose annotated slices fill the smallest fraction of their span).
- * - Annotated slices: by default, the slices holding a voxel of a label (what a user drew);
+ * - Annotated slices: by default, the slices holding a voxel of any label (what a user drew);
  *   or an explicit list for all labels (SetAnnotatedSlices) or per label
  *   (SetLabelAnnotatedSlices). A listed slice may be empty, which caps the object there.
  *   Adjacent annotated slices are fine.
+ * - Shared or per-label slices (SetLabelSlices): shared, a slice annotated for one label is
+ *   annotated for all, and a label absent from it ends there (fading out by mid-gap, see
+ *   InterpolateLabelAlongRay); per-label, each label is interpolated between its own slices only,
+ *   labels with different slices apart, and where two such groups meet the deeper one wins.
+ *   Auto decides from the map: per-label where the labels' own slices interleave (within the
+ *   span of each label's own slices, more than a fifth of all the annotated slices lack the
+ *   label, summed over the labels), or where per-label lists were given; else shared.
  * - Labels: by default every non-zero label present; SetLabels restricts to some. Voxels of
  *   the other labels are kept as they are; all other voxels are overwritten.
  * - Several labels: the union is interpolated, then each voxel inside it takes the label of
@@ -93,6 +100,7 @@ public:
   using RegionType = typename TLabelImage::RegionType;
   using MethodEnum = DiscGuidedInterpolationImageFilterEnums::Method;
   using SectionLayoutEnum = DiscGuidedInterpolationImageFilterEnums::SectionLayout;
+  using LabelSlicesEnum = DiscGuidedInterpolationImageFilterEnums::LabelSlices;
   using ChamferMaskEnum = SignedChamferDistanceImageFilterEnums::Mask;
   using SliceListType = std::vector<IndexValueType>;
   using LabelListType = std::vector<LabelType>;
@@ -156,6 +164,15 @@ public:
     m_LabelAnnotatedSlices.clear();
     this->Modified();
   }
+
+  /** Which slices of a label map are annotated for each label (slices along one axis): Auto
+   * (default), Shared or PerLabel (DiscGuidedInterpolationImageFilterEnums::LabelSlices). */
+  itkSetEnumMacro(LabelSlices, LabelSlicesEnum);
+  itkGetEnumMacro(LabelSlices, LabelSlicesEnum);
+
+  /** After an update: the rule the annotated slices followed (Shared or PerLabel; Shared for
+   * slices along several axes and for oriented sections, which annotate every label). */
+  itkGetEnumMacro(UsedLabelSlices, LabelSlicesEnum);
 
   /** 2-D chamfer mask of the section distances: Chamfer34 (default, the paper's) or Chamfer5711. */
   itkSetEnumMacro(ChamferMask, ChamferMaskEnum);
@@ -402,11 +419,13 @@ private:
   std::vector<SectionSequenceType>
   LabelMapSequences(const LabelImageType * input, LabelListType & labels);
 
-  /** The annotated slices across the given or detected axis, each with the labels it annotates. */
-  SectionSequenceType
-  OneAxisSequence(const LabelImageType *                                       input,
-                  const interpolation_detail::LabelOccupancy<LabelImageType> & occupancy,
-                  const LabelListType &                                        labels);
+  /** The annotated slices across the given or detected axis: one sequence for all labels (shared
+   * slices), or one per group of labels with the same slices (per-label slices, whose groups
+   * are kept in m_LabelGroups and their labels in m_SequenceLabels). */
+  std::vector<SectionSequenceType>
+  OneAxisSequences(const LabelImageType *                                       input,
+                   const interpolation_detail::LabelOccupancy<LabelImageType> & occupancy,
+                   const LabelListType &                                        labels);
 
   /** The oriented sections in sweep order with consistent normals; fills `labels` if empty. */
   SectionSequenceType
@@ -433,6 +452,11 @@ private:
   void
   RestoreAnnotatedSlices(const LabelImageType * input, const LabelListType & labels);
 
+  /** Per-label slices: each group's labels keep their voxels on the group's own slices (also
+   * those of a group annotated on one slice only, which has no sequence). */
+  void
+  RestoreGroupSlices(const LabelImageType * input);
+
   /** Oriented sections: refuses an output grid that holds none of the object. */
   void
   CheckOutputHoldsTheObject() const;
@@ -458,19 +482,26 @@ private:
   SliceListType                           m_AnnotatedSlices;
   std::map<LabelType, SliceListType>      m_LabelAnnotatedSlices;
   ChamferMaskEnum                         m_ChamferMask{ ChamferMaskEnum::Chamfer34 };
-  unsigned int                            m_SectionMargin{ 16 };
-  SliceListType                           m_UsedSlices;
-  LabelListType                           m_UsedLabels;
-  unsigned int                            m_NumberOfSections{ 0 };
-  double                                  m_OutputSpacing{ 0.0 };
-  double                                  m_MaximumDirectionAngle{ 80.0 };
-  bool                                    m_KeepIntersection{ true };
-  std::array<SliceListType, 3>            m_UsedAxisSlices;
-  SliceListType                           m_UsedSectionOrder;
-  SizeValueType                           m_MemoryBudget{ 0 };
-  SizeValueType                           m_EstimatedMemory{ 0 };
-  MemoryEstimate                          m_MemoryEstimate;
-  double                                  m_RunMemory{ 0.0 }; // the estimate without surfaces
+  LabelSlicesEnum                         m_LabelSlices{ LabelSlicesEnum::Auto };
+  LabelSlicesEnum                         m_UsedLabelSlices{ LabelSlicesEnum::Shared };
+  /** Per-label slices: the groups of labels with the same annotated slices, and the labels of
+   * each sequence (empty: every sequence interpolates every label). */
+  std::vector<std::pair<LabelListType, SliceListType>> m_LabelGroups;
+  std::vector<LabelListType>                           m_SequenceLabels;
+  dgi::SequenceCombination                             m_Combination{ dgi::SequenceCombination::Orientations };
+  unsigned int                                         m_SectionMargin{ 16 };
+  SliceListType                                        m_UsedSlices;
+  LabelListType                                        m_UsedLabels;
+  unsigned int                                         m_NumberOfSections{ 0 };
+  double                                               m_OutputSpacing{ 0.0 };
+  double                                               m_MaximumDirectionAngle{ 80.0 };
+  bool                                                 m_KeepIntersection{ true };
+  std::array<SliceListType, 3>                         m_UsedAxisSlices;
+  SliceListType                                        m_UsedSectionOrder;
+  SizeValueType                                        m_MemoryBudget{ 0 };
+  SizeValueType                                        m_EstimatedMemory{ 0 };
+  MemoryEstimate                                       m_MemoryEstimate;
+  double                                               m_RunMemory{ 0.0 }; // the estimate without surfaces
 };
 
 } // namespace itk

@@ -341,10 +341,26 @@ DetectSliceAxis(const TImage *                                  image,
 {
   // The axis whose occupied slices fill the smallest fraction of their span
   // (annotations leave empty slices between them); ties go to the coarser spacing, then to
-  // the higher axis (axial for the usual image orientation).
+  // the higher axis (axial for the usual image orientation). Labelled voxels on one slice only
+  // along an axis are one annotated slice across that axis, however they lie within it (an
+  // outline with gaps in-plane would otherwise make an in-plane axis look sparse).
   const auto & spacing = image->GetSpacing();
   unsigned int best = 2;
   double       bestFraction = 2.0;
+  for (int axis = 2; axis >= 0; --axis)
+  {
+    std::size_t occupied = 0;
+    for (std::size_t s = 0; s < image->GetLargestPossibleRegion().GetSize()[axis]; ++s)
+    {
+      occupied += std::any_of(labels.begin(), labels.end(), [&](typename TImage::PixelType label) {
+        return occupancy.Occupied[occupancy.Find(label)][axis][s] != 0;
+      });
+    }
+    if (occupied == 1)
+    {
+      return static_cast<unsigned int>(axis);
+    }
+  }
   for (int axis = 2; axis >= 0; --axis)
   {
     std::vector<char> any(image->GetLargestPossibleRegion().GetSize()[axis], 0);
@@ -428,6 +444,43 @@ AnnotatedSlicesPerLabel(const TImage *                                          
     }
   }
   return result;
+}
+/** Shared or per-label slices (see the class documentation). `labelSlices`: each label's own
+ * annotated slices, `slices`: their union. Auto is per-label where per-label lists were given
+ * and differ, or where the labels' own slices interleave: summed over the labels, more than a
+ * fifth of the annotated slices within the span of a label's own slices lack it. Tiled atlases
+ * kept every k-th slice stay far below (our development atlases: at most 2.2%; the frog's
+ * tissues, which end and resume, 11.5%), a liver drawn on slices 10, 20, 30 and a kidney on 15
+ * and 25 are at 3/8. */
+inline DiscGuidedInterpolationImageFilterEnums::LabelSlices
+ChooseLabelSlices(DiscGuidedInterpolationImageFilterEnums::LabelSlices rule,
+                  const std::vector<std::vector<IndexValueType>> &     labelSlices,
+                  const std::vector<IndexValueType> &                  slices,
+                  bool                                                 perLabelListsGiven)
+{
+  using LabelSlicesEnum = DiscGuidedInterpolationImageFilterEnums::LabelSlices;
+  if (rule != LabelSlicesEnum::Auto)
+  {
+    return rule;
+  }
+  if (std::all_of(labelSlices.begin(), labelSlices.end(), [&](const auto & l) { return l == labelSlices[0]; }))
+  {
+    return LabelSlicesEnum::Shared; // the same slices for every label: both rules agree
+  }
+  if (perLabelListsGiven)
+  {
+    return LabelSlicesEnum::PerLabel;
+  }
+  std::size_t inSpan = 0, lacking = 0;
+  for (const auto & own : labelSlices)
+  {
+    const auto first = std::lower_bound(slices.begin(), slices.end(), own.front());
+    const auto last = std::upper_bound(slices.begin(), slices.end(), own.back());
+    const auto n = static_cast<std::size_t>(last - first);
+    inSpan += n;
+    lacking += n - own.size();
+  }
+  return 5 * lacking > inSpan ? LabelSlicesEnum::PerLabel : LabelSlicesEnum::Shared;
 }
 } // namespace interpolation_detail
 
@@ -530,6 +583,10 @@ DiscGuidedInterpolationImageFilter<TLabelImage>::GenerateData()
   m_UsedAxisSlices = {};
   m_UsedSectionOrder.clear();
   m_UsedSlices.clear();
+  m_UsedLabelSlices = LabelSlicesEnum::Shared;
+  m_LabelGroups.clear();
+  m_SequenceLabels.clear();
+  m_Combination = dgi::SequenceCombination::Orientations;
 
   // Sections with poses: the annotated slices of the label map (one sequence, or one per axis
   // for slices along several axes), or the oriented sections.
@@ -569,6 +626,10 @@ DiscGuidedInterpolationImageFilter<TLabelImage>::GenerateData()
   {
     this->RestoreAnnotatedSlices(input, labels);
   }
+  if (input && !m_LabelGroups.empty())
+  {
+    this->RestoreGroupSlices(input);
+  }
   if (!input)
   {
     this->CheckOutputHoldsTheObject();
@@ -591,7 +652,7 @@ DiscGuidedInterpolationImageFilter<TLabelImage>::GenerateData()
   }
   if (m_KeepDistanceFunction)
   {
-    this->GetDistanceOutput()->SetSequences(std::move(interpolators), labels, m_RunMemory);
+    this->GetDistanceOutput()->SetSequences(std::move(interpolators), labels, m_Combination, m_RunMemory);
   }
 }
 
@@ -657,7 +718,7 @@ DiscGuidedInterpolationImageFilter<TLabelImage>::LabelMapSequences(const LabelIm
   }
   if (annotatedAxes < 2)
   {
-    return { this->OneAxisSequence(input, occupancy, labels) };
+    return this->OneAxisSequences(input, occupancy, labels);
   }
   m_UsedSliceAxis = -1;
   m_UsedSectionLayout = SectionLayoutEnum::SlicesAlongSeveralAxes;
@@ -681,16 +742,16 @@ DiscGuidedInterpolationImageFilter<TLabelImage>::LabelMapSequences(const LabelIm
 
 template <typename TLabelImage>
 auto
-DiscGuidedInterpolationImageFilter<TLabelImage>::OneAxisSequence(
+DiscGuidedInterpolationImageFilter<TLabelImage>::OneAxisSequences(
   const LabelImageType *                                       input,
   const interpolation_detail::LabelOccupancy<LabelImageType> & occupancy,
-  const LabelListType &                                        labels) -> SectionSequenceType
+  const LabelListType &                                        labels) -> std::vector<SectionSequenceType>
 {
   const unsigned int axis = m_SliceAxis >= 0 ? static_cast<unsigned int>(m_SliceAxis)
                                              : interpolation_detail::DetectSliceAxis(input, occupancy, labels);
   m_UsedSliceAxis = static_cast<int>(axis);
   m_UsedSectionLayout = SectionLayoutEnum::SlicesAlongOneAxis;
-  const std::vector<SliceListType> labelSlices = interpolation_detail::AnnotatedSlicesPerLabel(
+  std::vector<SliceListType> labelSlices = interpolation_detail::AnnotatedSlicesPerLabel(
     input, occupancy, labels, axis, m_AnnotatedSlices, m_LabelAnnotatedSlices);
   for (std::size_t l = 0; l < labels.size(); ++l)
   {
@@ -720,22 +781,56 @@ DiscGuidedInterpolationImageFilter<TLabelImage>::OneAxisSequence(
   }
   m_UsedSlices = slices;
   m_UsedAxisSlices[axis] = slices;
-  SectionSequenceType sections;
-  for (const IndexValueType s : slices)
+  m_UsedLabelSlices =
+    interpolation_detail::ChooseLabelSlices(m_LabelSlices, labelSlices, slices, !m_LabelAnnotatedSlices.empty());
+  // The groups of labels with the same annotated slices: one group of every label on every
+  // annotated slice where the slices are shared.
+  m_LabelGroups.clear();
+  for (std::size_t l = 0; l < labels.size(); ++l)
   {
-    SectionType section = interpolation_detail::SliceSection(input, axis, s);
-    // Which labels the slice annotates, where that is not every label on every slice.
-    if (labels.size() > 1 || !std::binary_search(labelSlices[0].begin(), labelSlices[0].end(), s))
+    const SliceListType & own = m_UsedLabelSlices == LabelSlicesEnum::Shared ? slices : labelSlices[l];
+    const auto            group =
+      std::find_if(m_LabelGroups.begin(), m_LabelGroups.end(), [&](const auto & g) { return g.second == own; });
+    if (group == m_LabelGroups.end())
     {
-      section.AnnotatedFor.resize(labels.size());
-      for (std::size_t l = 0; l < labels.size(); ++l)
-      {
-        section.AnnotatedFor[l] = std::binary_search(labelSlices[l].begin(), labelSlices[l].end(), s) ? 1 : 0;
-      }
+      m_LabelGroups.push_back({ { labels[l] }, own });
     }
-    sections.push_back(std::move(section));
+    else
+    {
+      group->first.push_back(labels[l]);
+    }
   }
-  return sections;
+  std::vector<SectionSequenceType> sequences;
+  for (const auto & group : m_LabelGroups)
+  {
+    if (group.second.size() < 2)
+    {
+      continue; // one slice: kept as drawn (RestoreGroupSlices)
+    }
+    SectionSequenceType sections;
+    for (const IndexValueType s : group.second)
+    {
+      sections.push_back(interpolation_detail::SliceSection(input, axis, s));
+    }
+    sequences.push_back(std::move(sections));
+    m_SequenceLabels.push_back(group.first);
+  }
+  if (sequences.empty())
+  {
+    itkExceptionMacro("Per-label slices: every label is annotated on one slice only along axis "
+                      << axis << ", so no label can be interpolated (set the label slices to shared to interpolate "
+                      << "between the slices of different labels).");
+  }
+  if (m_LabelGroups.size() == 1)
+  {
+    m_LabelGroups.clear(); // one sequence of every label: nothing to combine or restore
+    m_SequenceLabels.clear();
+  }
+  else
+  {
+    m_Combination = dgi::SequenceCombination::LabelGroups;
+  }
+  return sequences;
 }
 
 template <typename TLabelImage>
@@ -766,8 +861,12 @@ DiscGuidedInterpolationImageFilter<TLabelImage>::InterpolateSequences(std::vecto
   {
     // The sequences take progress from 0 to 0.4.
     const float share = 0.4f / static_cast<float>(sequences.size());
-    interpolators.push_back(std::make_unique<InterpolatorType>(
-      sequences[q], labels, parameters, this, share * static_cast<float>(q), share * static_cast<float>(q + 1)));
+    interpolators.push_back(std::make_unique<InterpolatorType>(sequences[q],
+                                                               m_SequenceLabels.empty() ? labels : m_SequenceLabels[q],
+                                                               parameters,
+                                                               this,
+                                                               share * static_cast<float>(q),
+                                                               share * static_cast<float>(q + 1)));
     sequences[q] = {}; // the sections' pixels are no longer needed
   }
   return interpolators;
@@ -783,7 +882,8 @@ DiscGuidedInterpolationImageFilter<TLabelImage>::SampleDenseMap(
   LabelImageType * output = this->GetOutput();
   // Sample the interpolated labels onto the output grid, in blocks of slices so that progress
   // advances steadily and an abort is honoured promptly. Voxels of labels that are not
-  // interpolated keep their value. Several sequences are combined by EvaluateSequences.
+  // interpolated keep their value. Several sequences are combined by EvaluateSequences (one
+  // per orientation) or EvaluateLabelGroups (one per group of labels).
   auto keepOriginal = [&](const typename LabelImageType::IndexType & index, LabelType * out) {
     const LabelType * original = input ? input->GetBufferPointer() + input->ComputeOffset(index) : nullptr;
     return [original, out, &labels](std::size_t s) {
@@ -815,12 +915,15 @@ DiscGuidedInterpolationImageFilter<TLabelImage>::SampleDenseMap(
           interpolators[0]->GetFunction().EvaluateRow(x0, dx, n, out, keep);
           return;
         }
+        const bool groups = m_Combination == dgi::SequenceCombination::LabelGroups;
         for (SizeValueType s = 0; s < n; ++s)
         {
           if (!keep(s))
           {
-            double d;
-            out[s] = dgi::EvaluateSequences(interpolators, x0 + (dx * (static_cast<double>(s))), d);
+            const auto x = x0 + (dx * (static_cast<double>(s)));
+            double     d;
+            out[s] =
+              groups ? dgi::EvaluateLabelGroups(interpolators, x, d) : dgi::EvaluateSequences(interpolators, x, d);
           }
         }
       },
@@ -863,6 +966,33 @@ DiscGuidedInterpolationImageFilter<TLabelImage>::RestoreAnnotatedSlices(const La
       {
         const LabelType v = from.Get();
         if (v == LabelType{} || std::binary_search(labels.begin(), labels.end(), v))
+        {
+          to.Set(v);
+        }
+      }
+    }
+  }
+}
+
+template <typename TLabelImage>
+void
+DiscGuidedInterpolationImageFilter<TLabelImage>::RestoreGroupSlices(const LabelImageType * input)
+{
+  LabelImageType *   output = this->GetOutput();
+  const unsigned int axis = static_cast<unsigned int>(m_UsedSliceAxis);
+  for (const auto & group : m_LabelGroups)
+  {
+    for (const IndexValueType s : group.second)
+    {
+      RegionType slice = input->GetLargestPossibleRegion();
+      slice.SetIndex(axis, s);
+      slice.SetSize(axis, 1);
+      ImageRegionConstIterator<LabelImageType> from(input, slice);
+      ImageRegionIterator<LabelImageType>      to(output, slice);
+      for (; !from.IsAtEnd(); ++from, ++to)
+      {
+        const LabelType v = from.Get();
+        if (v != LabelType{} && std::binary_search(group.first.begin(), group.first.end(), v))
         {
           to.Set(v);
         }
@@ -1128,6 +1258,8 @@ DiscGuidedInterpolationImageFilter<TLabelImage>::PrintSelf(std::ostream & os, In
   os << std::endl;
   os << indent << "AnnotatedSlices: " << m_AnnotatedSlices.size() << " given" << std::endl;
   os << indent << "LabelAnnotatedSlices: " << m_LabelAnnotatedSlices.size() << " labels" << std::endl;
+  os << indent << "LabelSlices: " << m_LabelSlices << std::endl;
+  os << indent << "UsedLabelSlices: " << m_UsedLabelSlices << std::endl;
   os << indent << "ChamferMask: " << m_ChamferMask << std::endl;
   os << indent << "SectionMargin: " << m_SectionMargin << std::endl;
   os << indent << "DiscParameters: minimum radius " << m_DiscParameters.MinimumRadiusPixels << " px, coverage "

@@ -41,6 +41,21 @@ public:
     SlicesAlongSeveralAxes = 1,
     OrientedSections = 2
   };
+
+  /** Which slices of a label map count as annotated for each label (slices along one axis).
+   * Shared: every slice that holds any label is annotated for every label: the user drew the
+   * slice, so a label absent from it is absent there (tiled atlases, and structures drawn
+   * together slice by slice). PerLabel: each label's own slices (those that hold it) are its
+   * annotated slices, and labels whose slices differ are interpolated apart (the liver drawn on
+   * slices 10, 20, 30 and a kidney on 15 and 25). Auto: PerLabel where the labels' slices
+   * interleave (more than a fifth of the slices within the labels' own spans lack the label, see
+   * DiscGuidedInterpolationImageFilter), else Shared. */
+  enum class LabelSlices : uint8_t
+  {
+    Auto = 0,
+    Shared = 1,
+    PerLabel = 2
+  };
 };
 
 inline std::ostream &
@@ -73,6 +88,21 @@ operator<<(std::ostream & out, const DiscGuidedInterpolationImageFilterEnums::Se
       return out << "SlicesAlongSeveralAxes";
     case DiscGuidedInterpolationImageFilterEnums::SectionLayout::OrientedSections:
       return out << "OrientedSections";
+  }
+  return out << "Unknown";
+}
+
+inline std::ostream &
+operator<<(std::ostream & out, const DiscGuidedInterpolationImageFilterEnums::LabelSlices value)
+{
+  switch (value)
+  {
+    case DiscGuidedInterpolationImageFilterEnums::LabelSlices::Auto:
+      return out << "Auto";
+    case DiscGuidedInterpolationImageFilterEnums::LabelSlices::Shared:
+      return out << "Shared";
+    case DiscGuidedInterpolationImageFilterEnums::LabelSlices::PerLabel:
+      return out << "PerLabel";
   }
   return out << "Unknown";
 }

@@ -113,9 +113,7 @@ DiscGuidedInterpolationSurfaceFilter<TLabelImage>::GenerateData()
     // The function the lattice samples, for the crossings' refinement: the label's distance
     // capped by the signed distance to the grid's box (as above).
     const auto function = [&](const dgi::section_math::Vec3 & x) {
-      double                        v = interpolators.size() == 1
-                                          ? interpolators[0]->GetFunction().SurfaceDistance(x, l, interpolators[0]->GetCap())
-                                          : dgi::SurfaceDistanceOfSequences(interpolators, x, l);
+      double                        v = distance->SurfaceDistance(x, l);
       const dgi::section_math::Vec3 r = x - frame.Origin;
       for (unsigned int d = 0; d < 3; ++d)
       {
@@ -468,8 +466,7 @@ DiscGuidedInterpolationSurfaceFilter<TLabelImage>::EvaluateRow(const dgi::BCCLat
     {
       for (std::size_t i = first; i < last; ++i)
       {
-        row[i] =
-          static_cast<float>(dgi::SurfaceDistanceOfSequences(interpolators, x0 + (dx * (static_cast<double>(i))), l));
+        row[i] = static_cast<float>(this->GetDistance()->SurfaceDistance(x0 + (dx * (static_cast<double>(i))), l));
       }
     }
     count += last - first;

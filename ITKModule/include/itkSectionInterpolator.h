@@ -52,19 +52,29 @@ struct SectionInterpolationParameters
 
 /** \class AnnotatedSection
  * \brief One annotated cross-section as the interpolation takes it: its pose, its label values
- * on the section grid (first in-plane index fastest), its thickness (the extent of its pixels
- * across the plane, mm) and, per interpolated label, whether it is annotated for that label (a
- * section not annotated for a label is treated as saying nothing about it: the label's section
- * there is empty and its pixels stay out of the union).
+ * on the section grid (first in-plane index fastest) and its thickness (the extent of its pixels
+ * across the plane, mm). A section is annotated for every label of its sequence: a label absent
+ * from it is absent there (labels annotated on different slices are interpolated as sequences
+ * of their own, SequenceCombination::LabelGroups).
  * \ingroup DiscGuidedInterpolation
  */
 template <typename TLabel>
 struct AnnotatedSection
 {
-  SectionPose                Pose;
-  std::vector<TLabel>        Pixels;
-  double                     Thickness{ 1.0 };
-  std::vector<unsigned char> AnnotatedFor; // one per label; empty: annotated for every label
+  SectionPose         Pose;
+  std::vector<TLabel> Pixels;
+  double              Thickness{ 1.0 };
+};
+
+/** How the sequences of one interpolation are combined at a point. Orientations: every
+ * sequence interpolates every label (slices along several axes; EvaluateSequences weighs them by
+ * the inverse square of the distance to their nearer section). LabelGroups: each sequence
+ * interpolates its own labels on its own sections (labels annotated on different slices);
+ * the sequence with the largest union distance decides (EvaluateLabelGroups). */
+enum class SequenceCombination
+{
+  Orientations,
+  LabelGroups
 };
 
 /** \class SectionInterpolator
@@ -250,14 +260,7 @@ private:
     return v != TLabel{} && it != m_Labels.end() && *it == v ? static_cast<int>(it - m_Labels.begin()) : -1;
   }
 
-  /** Whether section k annotates label l (a section annotates every label unless told). */
-  static bool
-  Annotated(const SectionList & sections, std::size_t k, std::size_t l)
-  {
-    return sections[k].AnnotatedFor.empty() || sections[k].AnnotatedFor[l] != 0;
-  }
-
-  /** The union's signed distance on every section: the pixels of the labels it annotates. */
+  /** The union's signed distance on every section: the pixels of the interpolated labels. */
   void
   ComputeUnionDistances(const SectionList &                    sections,
                         const SectionInterpolationParameters & parameters,
@@ -277,15 +280,15 @@ private:
         std::vector<unsigned char> mask(s.Pixels.size());
         for (std::size_t p = 0; p < mask.size(); ++p)
         {
-          const int l = this->LabelIndex(s.Pixels[p]);
-          mask[p] = l >= 0 && Annotated(sections, k, static_cast<std::size_t>(l)) ? 1 : 0;
+          mask[p] = this->LabelIndex(s.Pixels[p]) >= 0 ? 1 : 0;
         }
         m_Union[k] = CrossSection(s.Pose, mask, { 0, 0 }, s.Pose.Size, parameters.ChamferMask, farValue);
       },
       progress);
   }
 
-  /** Each label's signed distance on the sections that annotate it, over the label's box. */
+  /** Each label's signed distance on every section, over the label's box (empty where the label
+   * is absent). */
   void
   ComputeLabelDistances(const SectionList &                    sections,
                         const SectionInterpolationParameters & parameters,
@@ -308,7 +311,7 @@ private:
         for (std::size_t i = 0; i < s.Pose.Size[0]; ++i, ++p)
         {
           const int l = this->LabelIndex(s.Pixels[p]);
-          if (l < 0 || !Annotated(sections, k, static_cast<std::size_t>(l)))
+          if (l < 0)
           {
             continue;
           }
@@ -333,7 +336,7 @@ private:
         const std::size_t k = job % nSections;
         const auto &      s = sections[k];
         const auto        it = boxes[l].find(s.Pose.Size);
-        if (!Annotated(sections, k, l) || it == boxes[l].end())
+        if (it == boxes[l].end())
         {
           m_LabelSections[l][k] = CrossSection::Empty(s.Pose, farValue);
           return;
@@ -617,6 +620,66 @@ SurfaceDistanceOfSequences(const std::vector<const SectionInterpolator<TLabel> *
     weights += 1.0 / (near * near);
   }
   return weights > 0.0 ? sum / weights : outside;
+}
+
+/** Label groups (SequenceCombination::LabelGroups): each sequence interpolates its own labels
+ * on its own sections. At x the sequence with the largest union distance decides (the first on
+ * ties), so that two groups that meet split the space between them where their interpolated
+ * objects are equally deep. Returns the label (0 where no group puts x inside); `distance`
+ * receives the largest union distance (-infinity where no sequence spans x). */
+template <typename TLabel>
+TLabel
+EvaluateLabelGroups(const std::vector<const SectionInterpolator<TLabel> *> & groups,
+                    const section_math::Vec3 &                               x,
+                    double &                                                 distance)
+{
+  distance = -std::numeric_limits<double>::infinity();
+  TLabel label{};
+  for (const auto * q : groups)
+  {
+    double       d;
+    const TLabel v = q->GetFunction().Evaluate(x, d);
+    if (d > distance)
+    {
+      distance = d;
+      label = v;
+    }
+  }
+  return distance >= 0.0 ? label : TLabel{};
+}
+
+/** The surface distance of `label` over label groups: its own group's surface distance, limited
+ * where another group's union is deeper (the split of EvaluateLabelGroups); beyond the span of
+ * its group's sections, the group's capped extrusion alone. */
+template <typename TLabel>
+double
+SurfaceDistanceOfLabelGroups(const std::vector<const SectionInterpolator<TLabel> *> & groups,
+                             const section_math::Vec3 &                               x,
+                             TLabel                                                   label)
+{
+  double own = -std::numeric_limits<double>::infinity();
+  double ownUnion = own, other = own;
+  for (const auto * q : groups)
+  {
+    const auto &         labels = q->GetLabels();
+    const auto           it = std::lower_bound(labels.begin(), labels.end(), label);
+    SectionSequence::Ray ray;
+    const double         u = q->GetFunction().UnionDistance(x, ray);
+    if (it != labels.end() && *it == label)
+    {
+      own = q->GetFunction().SurfaceDistance(x, static_cast<std::size_t>(it - labels.begin()), q->GetCap());
+      ownUnion = u;
+    }
+    else
+    {
+      other = std::max(other, u);
+    }
+  }
+  if (ownUnion == -std::numeric_limits<double>::infinity())
+  {
+    return own;
+  }
+  return std::min(own, ownUnion - other);
 }
 
 } // namespace dgi

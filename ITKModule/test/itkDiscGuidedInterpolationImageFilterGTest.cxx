@@ -443,3 +443,169 @@ TEST(DiscGuidedInterpolationShapeBased, ClearErrors)
   h->SetSliceAxis(2);
   expectMessage(image, "outside the image", h);
 }
+
+namespace
+{
+/** Sets label `v` on the box [i0, i1) x [j0, j1) of slice z. */
+void
+Fill(LabelImage *          image,
+     itk::IndexValueType   z,
+     itk::IndexValueType   i0,
+     itk::IndexValueType   i1,
+     itk::IndexValueType   j0,
+     itk::IndexValueType   j1,
+     LabelImage::PixelType v)
+{
+  for (itk::IndexValueType j = j0; j < j1; ++j)
+  {
+    for (itk::IndexValueType i = i0; i < i1; ++i)
+    {
+      image->SetPixel({ { i, j, z } }, v);
+    }
+  }
+}
+
+/** Voxels of label v on slice z. */
+std::size_t
+CountOnSlice(const LabelImage * image, itk::IndexValueType z, LabelImage::PixelType v)
+{
+  std::size_t  n = 0;
+  const auto & size = image->GetLargestPossibleRegion().GetSize();
+  for (itk::IndexValueType j = 0; j < static_cast<itk::IndexValueType>(size[1]); ++j)
+  {
+    for (itk::IndexValueType i = 0; i < static_cast<itk::IndexValueType>(size[0]); ++i)
+    {
+      n += image->GetPixel({ { i, j, z } }) == v;
+    }
+  }
+  return n;
+}
+
+/** A liver (label 1, 20 x 20) drawn on slices 10, 20, 30 and a kidney (label 2, 15 x 15, beside
+ * it) on slices 15 and 25: labels annotated on slices of their own. */
+LabelImage::Pointer
+LiverAndKidney()
+{
+  auto image = LabelImage::New();
+  image->SetRegions(LabelImage::SizeType{ { 64, 64, 41 } });
+  image->Allocate(true);
+  for (itk::IndexValueType z : { 10, 20, 30 })
+  {
+    Fill(image, z, 10, 30, 10, 30, 1);
+  }
+  for (itk::IndexValueType z : { 15, 25 })
+  {
+    Fill(image, z, 40, 55, 40, 55, 2);
+  }
+  return image;
+}
+
+/** A tiled map: label 1 fills a 48 x 48 square on slices 0, 8, 16; on slice 8 a 16 x 16 label 2
+ * sits inside it, on that slice only. */
+LabelImage::Pointer
+LabelOnOneKeptSlice()
+{
+  auto image = LabelImage::New();
+  image->SetRegions(LabelImage::SizeType{ { 64, 64, 17 } });
+  image->Allocate(true);
+  for (itk::IndexValueType z : { 0, 8, 16 })
+  {
+    Fill(image, z, 8, 56, 8, 56, 1);
+  }
+  Fill(image, 8, 24, 40, 24, 40, 2);
+  return image;
+}
+} // namespace
+
+// Per-label slices (detected: the liver's slices 10..30 hold two kidney slices, the kidney's
+// span one liver slice): each label is interpolated between its own slices only, whole on every
+// slice of its span, and nothing of the one leaks into the other's span.
+TEST(DiscGuidedInterpolationLabelSlices, PerLabelSlicesAreInterpolatedApart)
+{
+  for (const auto method : { Filter::MethodEnum::ShapeBased, Filter::MethodEnum::DiscGuidedAligned })
+  {
+    auto filter = Filter::New();
+    filter->SetMethod(method);
+    const auto result = Interpolate(LiverAndKidney(), -1, 0, filter);
+    EXPECT_EQ(filter->GetUsedLabelSlices(), Filter::LabelSlicesEnum::PerLabel);
+    for (itk::IndexValueType z = 0; z < 41; ++z)
+    {
+      EXPECT_EQ(CountOnSlice(result, z, 1), z >= 10 && z <= 30 ? 400u : 0u) << z;
+      EXPECT_EQ(CountOnSlice(result, z, 2), z >= 15 && z <= 25 ? 225u : 0u) << z;
+    }
+  }
+}
+
+// Shared slices: a label drawn on one kept slice of a tiled map is absent from the two
+// neighbouring annotated slices and fades out over about half of each gap (its deepest point
+// reaches zero at mid-gap) instead of staying on its own slice; the union stays whole.
+TEST(DiscGuidedInterpolationLabelSlices, SharedSlicesFadeALabelOutByMidGap)
+{
+  auto       filter = Filter::New();
+  const auto result = Interpolate(LabelOnOneKeptSlice(), -1, 0, filter);
+  EXPECT_EQ(filter->GetUsedLabelSlices(), Filter::LabelSlicesEnum::Shared);
+  EXPECT_EQ(CountOnSlice(result, 8, 2), 256u);
+  for (const itk::IndexValueType z : { 6, 7, 9, 10 })
+  {
+    EXPECT_GT(CountOnSlice(result, z, 2), 30u) << z; // the far value gave 0 here
+    EXPECT_LT(CountOnSlice(result, z, 2), 256u) << z;
+  }
+  for (const itk::IndexValueType z : { 0, 1, 2, 3, 13, 14, 15, 16 })
+  {
+    EXPECT_EQ(CountOnSlice(result, z, 2), 0u) << z;
+  }
+  for (itk::IndexValueType z = 0; z <= 16; ++z)
+  {
+    EXPECT_EQ(CountOnSlice(result, z, 1) + CountOnSlice(result, z, 2), 48u * 48u) << z;
+  }
+}
+
+// The rule can be forced either way: shared on the liver and kidney (the liver is absent from
+// the kidney's slices, so it narrows towards them), per-label on the tiled map (label 2, on one
+// slice only, is kept as drawn and label 1 interpolated apart).
+TEST(DiscGuidedInterpolationLabelSlices, TheRuleCanBeForced)
+{
+  auto shared = Filter::New();
+  shared->SetMethod(Filter::MethodEnum::ShapeBased);
+  shared->SetLabelSlices(Filter::LabelSlicesEnum::Shared);
+  const auto a = Interpolate(LiverAndKidney(), -1, 0, shared);
+  EXPECT_EQ(shared->GetUsedLabelSlices(), Filter::LabelSlicesEnum::Shared);
+  EXPECT_EQ(CountOnSlice(a, 10, 1), 400u);
+  EXPECT_EQ(CountOnSlice(a, 15, 1), 0u);
+  EXPECT_LT(CountOnSlice(a, 12, 1), 400u);
+
+  auto perLabel = Filter::New();
+  perLabel->SetMethod(Filter::MethodEnum::ShapeBased);
+  perLabel->SetLabelSlices(Filter::LabelSlicesEnum::PerLabel);
+  const auto b = Interpolate(LabelOnOneKeptSlice(), -1, 0, perLabel);
+  EXPECT_EQ(perLabel->GetUsedLabelSlices(), Filter::LabelSlicesEnum::PerLabel);
+  EXPECT_EQ(CountOnSlice(b, 8, 2), 256u);
+  EXPECT_EQ(CountOnSlice(b, 7, 2), 0u);
+  EXPECT_EQ(CountOnSlice(b, 9, 2), 0u);
+  EXPECT_EQ(CountOnSlice(b, 4, 1), 48u * 48u);
+}
+
+// One annotated slice whose outline has gaps in-plane (two blobs): the labelled voxels lie on one
+// slice along z, so that is the axis, and the filter refuses instead of choosing an in-plane axis
+// along which every slice is annotated and returning the input.
+TEST(DiscGuidedInterpolationLabelSlices, OneAnnotatedSliceIsRefusedWithAutoAxis)
+{
+  auto image = LabelImage::New();
+  image->SetRegions(LabelImage::SizeType{ { 32, 32, 12 } });
+  image->Allocate(true);
+  Fill(image, 5, 4, 10, 4, 28, 1);
+  Fill(image, 5, 20, 26, 4, 28, 1);
+  auto filter = Filter::New();
+  filter->SetInput(image);
+  try
+  {
+    filter->Update();
+    FAIL() << "a single annotated slice was interpolated along axis " << filter->GetUsedSliceAxis();
+  }
+  catch (const itk::ExceptionObject & e)
+  {
+    EXPECT_NE(std::string(e.GetDescription()).find("Only one annotated slice (slice 5 along axis 2)"),
+              std::string::npos)
+      << e.GetDescription();
+  }
+}

@@ -404,3 +404,50 @@ TEST(Surfaces, SurfaceFilterNeedsTheKeptDistance)
   filter->Update();
   EXPECT_TRUE(filter->GetDistanceOutput()->IsEmpty());
 }
+
+// Per-label slices (labels interpolated apart, SequenceCombination::LabelGroups): each label's
+// surface is closed, and its volume is its voxels'.
+TEST(Surfaces, LabelsInterpolatedApartHaveClosedSurfaces)
+{
+  auto image = LabelImage::New();
+  image->SetRegions(LabelImage::SizeType{ { 48, 48, 33 } });
+  image->Allocate(true);
+  auto disc = [&](itk::IndexValueType z, double ci, double cj, double r, LabelImage::PixelType v) {
+    for (itk::IndexValueType j = 0; j < 48; ++j)
+    {
+      for (itk::IndexValueType i = 0; i < 48; ++i)
+      {
+        if ((i - ci) * (i - ci) + (j - cj) * (j - cj) <= r * r)
+        {
+          image->SetPixel({ { i, j, z } }, v);
+        }
+      }
+    }
+  };
+  for (itk::IndexValueType z : { 4, 16, 28 })
+  {
+    disc(z, 14, 14, 8, 1);
+  }
+  for (itk::IndexValueType z : { 10, 22 })
+  {
+    disc(z, 34, 32, 7, 2);
+  }
+  auto filter = Filter::New();
+  filter->SetInput(image);
+  auto surfaceFilter = SurfacesOf(filter);
+  surfaceFilter->Update();
+  EXPECT_EQ(filter->GetUsedLabelSlices(), Filter::LabelSlicesEnum::PerLabel);
+  const auto & surfaces = surfaceFilter->GetSurfaces();
+  ASSERT_EQ(surfaces.size(), 2u);
+  const auto * out = filter->GetOutput();
+  for (std::size_t l = 0; l < 2; ++l)
+  {
+    ExpectClosedManifold(surfaces[l], 2);
+    std::size_t n = 0;
+    for (std::size_t i = 0; i < out->GetBufferedRegion().GetNumberOfPixels(); ++i)
+    {
+      n += out->GetBufferPointer()[i] == static_cast<LabelImage::PixelType>(l + 1);
+    }
+    EXPECT_NEAR(surfaces[l].Volume(), static_cast<double>(n), 0.08 * static_cast<double>(n)) << l;
+  }
+}

@@ -42,6 +42,7 @@ struct FilterResult
   typename itk::Image<TPixel, 3>::Pointer Image;
   std::vector<SurfaceData>                Surfaces;
   std::vector<long long>                  SectionOrder; // oriented sections: the order they were interpolated in
+  std::string                             Warning;      // NothingInterpolatedWarning, or empty
 };
 
 /** Oriented sections instead of a label map (the command line's --sections with --reference or
@@ -94,6 +95,8 @@ RunFilter(const typename itk::Image<TPixel, 3>::Pointer & image,
   FilterResult<TPixel> result;
   result.Image = filter->GetOutput();
   result.Image->DisconnectPipeline();
+  result.Warning =
+    image ? dgi::NothingInterpolatedWarning(filter.GetPointer(), !options.Slices.empty()) : std::string();
   if (sectionInput)
   {
     const auto & order = filter->GetUsedSectionOrder();

@@ -39,6 +39,11 @@ InterpolateInteger(const TPixel *              buffer,
     result = RunFilter<TPixel>(image, options, labels, state);
   }
   RaiseIfStopped(state);
+  if (!result.Warning.empty())
+  {
+    py::module_::import("warnings")
+      .attr("warn")(result.Warning, py::module_::import("builtins").attr("UserWarning"), 2);
+  }
   return { ArrayOfImage<ImageType>(result.Image, resultDtype), std::move(result.Surfaces) };
 }
 
@@ -96,10 +101,12 @@ Interpolate(const py::handle &  labelMap,
             const py::handle &  slices,
             const py::handle &  threads,
             const py::object &  progress,
-            const py::handle &  memoryLimit)
+            const py::handle &  memoryLimit,
+            const std::string & labelSlices)
 {
   const Geometry geometry = MakeGeometry(spacing, origin, direction);
-  const Options  options = MakeOptions(method, axis, labels, slices, threads, memoryLimit);
+  Options        options = MakeOptions(method, axis, labels, slices, threads, memoryLimit);
+  SetLabelSlices(options, labelSlices);
   return Compute(labelMap, geometry, options, progress).first;
 }
 
@@ -116,10 +123,12 @@ Surface(const py::handle &  labelMap,
         const py::object &  progress,
         const py::handle &  surfaceSpacing,
         bool                regularise,
-        const py::handle &  memoryLimit)
+        const py::handle &  memoryLimit,
+        const std::string & labelSlices)
 {
   const Geometry geometry = MakeGeometry(spacing, origin, direction);
   Options        options = MakeOptions(method, axis, labels, slices, threads, memoryLimit);
+  SetLabelSlices(options, labelSlices);
   options.Surfaces = true;
   options.Regularise = regularise;
   options.SurfaceSpacing = SurfaceSpacing(surfaceSpacing);

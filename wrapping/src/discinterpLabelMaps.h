@@ -26,7 +26,8 @@ Interpolate(const py::handle &  labelMap,
             const py::handle &  slices,
             const py::handle &  threads,
             const py::object &  progress,
-            const py::handle &  memoryLimit);
+            const py::handle &  memoryLimit,
+            const std::string & labelSlices);
 
 /** discinterp.surface: (list of surfaces (SurfaceList), interpolated label map). */
 py::tuple
@@ -42,7 +43,8 @@ Surface(const py::handle &  labelMap,
         const py::object &  progress,
         const py::handle &  surfaceSpacing,
         bool                regularise,
-        const py::handle &  memoryLimit);
+        const py::handle &  memoryLimit,
+        const std::string & labelSlices);
 
 } // namespace discinterp
 

@@ -65,7 +65,8 @@ PYBIND11_MODULE(_discinterp, m)
         py::arg("slices") = py::none(),
         py::arg("threads") = py::none(),
         py::arg("progress") = py::none(),
-        py::arg("memory_limit_mb") = py::none());
+        py::arg("memory_limit_mb") = py::none(),
+        py::arg("label_slices") = "auto");
   m.def("surface",
         &discinterp::Surface,
         py::arg("label_map"),
@@ -81,7 +82,8 @@ PYBIND11_MODULE(_discinterp, m)
         py::arg("progress") = py::none(),
         py::arg("surface_spacing") = py::none(),
         py::arg("regularise") = true,
-        py::arg("memory_limit_mb") = py::none());
+        py::arg("memory_limit_mb") = py::none(),
+        py::arg("label_slices") = "auto");
   m.def("interpolate_sections",
         &discinterp::InterpolateSections,
         py::arg("sections"),

@@ -83,6 +83,15 @@ Integer(const py::handle & value, const std::string & what)
   return v;
 }
 
+void
+SetLabelSlices(Options & options, const std::string & labelSlices)
+{
+  if (!dgi::LabelSlicesFromName(labelSlices, options.LabelSlices))
+  {
+    throw py::value_error("label_slices must be one of " + dgi::LabelSlicesNameList() + "; got '" + labelSlices + "'");
+  }
+}
+
 Options
 MakeOptions(const std::string & method,
             const py::handle &  axis,

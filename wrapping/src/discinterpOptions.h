@@ -37,6 +37,10 @@ MakeOptions(const std::string & method,
             const py::handle &  threads,
             const py::handle &  memoryLimit);
 
+/** label_slices: "auto", "shared" or "per-label" (ValueError otherwise). */
+void
+SetLabelSlices(Options & options, const std::string & labelSlices);
+
 /** surface_spacing: None (0: the finest spacing) or a positive number of mm. */
 double
 SurfaceSpacing(const py::handle & surfaceSpacing);

@@ -44,7 +44,8 @@ def test_float_infinite_value():
 def test_every_slice_annotated_is_returned_unchanged():
     full, _ = sphere()
     for method in ("shape", "disc-aligned"):
-        out = discinterp.interpolate(full, spacing=SPACING, axis=2, method=method)
+        with pytest.warns(UserWarning, match="is annotated, so nothing was interpolated and the output is the input"):
+            out = discinterp.interpolate(full, spacing=SPACING, axis=2, method=method)
         assert out.dtype == full.dtype and np.array_equal(out, full), method
 
 

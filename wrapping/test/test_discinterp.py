@@ -62,6 +62,46 @@ def test_labels_identical_to_command_line(phantom, cli, tmp_path):
         assert np.array_equal(discinterp.interpolate(array, *geometry, labels=labels), expected)
 
 
+def _liver_and_kidney():
+    """A liver (1) drawn on slices 10, 20, 30 and a kidney (2) beside it on 15 and 25."""
+    labels = np.zeros((41, 64, 64), np.uint16)
+    labels[[10, 20, 30], 10:30, 10:30] = 1
+    labels[[15, 25], 40:55, 40:55] = 2
+    return labels
+
+
+@pytest.mark.parametrize("rule", ["auto", "shared", "per-label"])
+def test_label_slices_identical_to_command_line(cli, tmp_path, rule):
+    labels = _liver_and_kidney()
+    sparse = tmp_path / "sparse.nrrd"
+    discinterp.write_image(sparse, labels, (1.0, 1.0, 1.0), (0.0, 0.0, 0.0), np.eye(3))
+    cli("--label-slices", rule, sparse, tmp_path / "dense.nrrd")
+    expected, *_ = discinterp.read_image(tmp_path / "dense.nrrd")
+    result = discinterp.interpolate(labels, label_slices=rule)
+    assert np.array_equal(result, expected)
+    liver = (result == 1).sum(axis=(1, 2))
+    if rule == "shared":  # the liver is absent from the kidney's slices 15 and 25
+        assert liver[15] == 0 and liver[25] == 0
+    else:  # auto detects per-label slices: the liver is whole from slice 10 to 30
+        assert liver[10:31].tolist() == [400] * 21 and liver[:10].sum() == 0 and liver[31:].sum() == 0
+    assert discinterp.LABEL_SLICES == ("auto", "shared", "per-label")
+
+
+def test_label_slices_bad_value():
+    with pytest.raises(ValueError, match="label_slices must be one of auto, shared, per-label; got 'each'"):
+        discinterp.interpolate(_liver_and_kidney(), label_slices="each")
+
+
+def test_warns_where_nothing_is_interpolated():
+    # Slices 3..7 along numpy axis 0, all annotated; axis=0 means ITK axis 0 (numpy axis 2), along
+    # which the labelled columns 4..9 are all annotated too: the result is the input.
+    labels = np.zeros((12, 32, 32), np.uint8)
+    labels[3:8, 4:28, 4:10] = 1
+    with pytest.warns(UserWarning, match="every slice from 4 to 9 along axis 0 is annotated, so nothing was"):
+        result = discinterp.interpolate(labels, axis=0)
+    assert np.array_equal(result, labels)
+
+
 def test_geometry_identical_to_command_line(ybranch, cli, tmp_path):
     """Anisotropic spacing, an origin and a rotated direction: Python and the CLI agree."""
     array = ybranch[0]

@@ -42,11 +42,15 @@ from ._discinterp import surface_sections as _surface_sections
 from ._discinterp import write_image as _write_image
 
 __all__ = ["interpolate", "surface", "Surface", "interpolate_sections", "surface_sections", "Section", "Geometry",
-           "read_image", "read_sections", "write_image", "Cancelled", "METHODS"]
+           "read_image", "read_sections", "write_image", "Cancelled", "METHODS", "LABEL_SLICES"]
 __version__ = "@PROJECT_VERSION@"
 
 #: The interpolation methods (``method=``), as on the command line.
 METHODS = ("shape", "centroid", "disc-1999", "disc", "disc-aligned")
+
+#: The rules for which slices are annotated for each label (``label_slices=``), as on the
+#: command line's --label-slices.
+LABEL_SLICES = ("auto", "shared", "per-label")
 
 Surface = namedtuple("Surface", ["vertices", "faces", "volume", "voxel_volume", "closed"])
 Surface.__doc__ = """The closed surface of one interpolated label.
@@ -77,7 +81,7 @@ matrix, in the order write_image takes them: write_image(path, array, *geometry)
 
 def interpolate(label_map, /, spacing=(1.0, 1.0, 1.0), origin=(0.0, 0.0, 0.0), direction=None,
                 method="disc-aligned", axis="auto", labels=None, slices=None, threads=None,
-                progress=None, memory_limit_mb=None):
+                progress=None, memory_limit_mb=None, label_slices="auto"):
     """Interpolates a sparsely annotated 3-D label map; returns the dense map.
 
     label_map: 3-D array indexed [k, j, i] of any integer dtype (int8..uint64), bool, or a
@@ -97,6 +101,15 @@ def interpolate(label_map, /, spacing=(1.0, 1.0, 1.0), origin=(0.0, 0.0, 0.0), d
         stops the computation and propagates.
     memory_limit_mb: refuse (ValueError, before allocating) a run whose estimated memory is above
         this many megabytes (an integer from 1 to 2^40); None or 0: 80% of the physical memory.
+    label_slices: which slices are annotated for each label, as the command line's
+        --label-slices: "shared" (a slice that holds any label annotates every label; a label
+        absent from it ends there, fading out by mid-gap), "per-label" (each label between its own
+        slices; labels drawn on different slices are interpolated apart) or "auto" (default:
+        per-label where the labels' own slices interleave, else shared).
+
+    Warns (UserWarning) where every slice from the first to the last annotated one along the
+    axis is annotated: nothing is interpolated and the result is the input (often an axis given
+    in numpy's order: numpy axis 0 is ITK axis 2).
 
     Returns a new array of the input's shape and dtype (native byte order), C order. The result
     is identical, voxel for voxel, to the command line's on the same map and options. The GIL is
@@ -104,25 +117,27 @@ def interpolate(label_map, /, spacing=(1.0, 1.0, 1.0), origin=(0.0, 0.0, 0.0), d
     them while it runs: it is read in place).
     """
     return _interpolate(label_map, spacing, origin, direction, method, axis, labels, slices, threads,
-                        progress, memory_limit_mb)
+                        progress, memory_limit_mb, label_slices)
 
 
 def surface(label_map, /, spacing=(1.0, 1.0, 1.0), origin=(0.0, 0.0, 0.0), direction=None,
             method="disc-aligned", axis="auto", labels=None, slices=None, threads=None,
-            progress=None, surface_spacing=None, regularise=True, return_labels=False, memory_limit_mb=None):
+            progress=None, surface_spacing=None, regularise=True, return_labels=False, memory_limit_mb=None,
+            label_slices="auto"):
     """Interpolates like :func:`interpolate` and extracts the closed surface of every
     interpolated label.
 
     surface_spacing: the cell of the body-centred cubic lattice in mm (default: the finest
         spacing). regularise: False gives plain marching tetrahedra (the command line's
         --plain-surface). memory_limit_mb: as for :func:`interpolate` (the surfaces' lattices and
-        meshes count too).
+        meshes count too). label_slices: as for :func:`interpolate`.
 
     Returns a dict {label: Surface(vertices, faces, volume, voxel_volume, closed)} in label
     order; with return_labels=True, the pair (that dict, the dense label map).
     """
     entries, dense = _surface(label_map, spacing, origin, direction, method, axis, labels, slices,
-                              threads, progress, surface_spacing, bool(regularise), memory_limit_mb)
+                              threads, progress, surface_spacing, bool(regularise), memory_limit_mb,
+                              label_slices)
     surfaces = {e["label"]: Surface(e["vertices"], e["faces"], e["volume"], e["voxel_volume"],
                                     e["closed"]) for e in entries}
     return (surfaces, dense) if return_labels else surfaces
