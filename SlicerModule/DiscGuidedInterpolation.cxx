@@ -147,6 +147,10 @@ RunReport(const TPipeline & pipeline, const Options & options, double seconds)
       filter->GetUsedSectionLayout() == TFilter::SectionLayoutEnum::OrientedSections ? "oriented" : "several-axes";
   }
   report["annotated_slices"] = filter->GetUsedSlices();
+  if (filter->GetUsedSectionLayout() == TFilter::SectionLayoutEnum::SlicesAlongSeveralAxes)
+  {
+    report["axis_slices"] = filter->GetUsedAxisSlices(); // per index axis; empty where none
+  }
   report["label_slices"] = dgi::LabelSlicesName(filter->GetUsedLabelSlices());
   const auto & dp = filter->GetDiscParameters();
   report["parameters"] = { { "minimum_disc_radius_pixels", dp.MinimumRadiusPixels },

@@ -189,7 +189,11 @@ SectionThinAxis(const TImage * image, unsigned int k)
 
 /** Annotated slices along each axis of a map annotated on slices of more than one orientation:
  * along axis a, the slices holding at least `minimumVoxels` voxels of the labels most of which
- * have no labelled voxel on the neighbouring slices along a. */
+ * have no labelled voxel on the neighbouring slices along a. Counted twice: the second time
+ * without the voxels that lie on a slice of another axis found the first time, which that slice
+ * explains (a thick-sliced map whose object changes much from one axial slice to the next has
+ * the sagittal lines of an unannotated axial slice half isolated along z, and it was taken for an
+ * axial annotation). */
 template <typename TImage>
 std::array<std::vector<IndexValueType>, 3>
 DetectSlicesPerAxis(const TImage *                                  image,
@@ -205,40 +209,64 @@ DetectSlicesPerAxis(const TImage *                                  image,
     const LabelType v = p[offset];
     return v != LabelType{} && std::binary_search(labels.begin(), labels.end(), v);
   };
-  std::array<std::vector<std::size_t>, 3> total, isolated;
-  for (unsigned int a = 0; a < 3; ++a)
-  {
-    total[a].assign(size[a], 0);
-    isolated[a].assign(size[a], 0);
-  }
-  std::size_t offset = 0;
-  for (std::size_t k = 0; k < size[2]; ++k)
-  {
-    for (std::size_t j = 0; j < size[1]; ++j)
+  // found[a][s]: slice s along a was found by the first count (empty: the first count).
+  auto count = [&](const std::array<std::vector<char>, 3> & found) {
+    std::array<std::vector<std::size_t>, 3> total, isolated;
+    for (unsigned int a = 0; a < 3; ++a)
     {
-      for (std::size_t i = 0; i < size[0]; ++i, ++offset)
+      total[a].assign(size[a], 0);
+      isolated[a].assign(size[a], 0);
+    }
+    std::size_t offset = 0;
+    for (std::size_t k = 0; k < size[2]; ++k)
+    {
+      for (std::size_t j = 0; j < size[1]; ++j)
       {
-        if (!labelled(offset))
+        for (std::size_t i = 0; i < size[0]; ++i, ++offset)
         {
-          continue;
-        }
-        const std::size_t at[3] = { i, j, k };
-        for (unsigned int a = 0; a < 3; ++a)
-        {
-          ++total[a][at[a]];
-          const bool below = at[a] > 0 && labelled(offset - stride[a]);
-          const bool above = at[a] + 1 < size[a] && labelled(offset + stride[a]);
-          isolated[a][at[a]] += !below && !above;
+          if (!labelled(offset))
+          {
+            continue;
+          }
+          const std::size_t at[3] = { i, j, k };
+          for (unsigned int a = 0; a < 3; ++a)
+          {
+            bool explained = false;
+            for (unsigned int b = 0; b < 3 && !found[0].empty(); ++b)
+            {
+              explained = explained || (b != a && found[b][at[b]]);
+            }
+            if (explained)
+            {
+              continue;
+            }
+            ++total[a][at[a]];
+            const bool below = at[a] > 0 && labelled(offset - stride[a]);
+            const bool above = at[a] + 1 < size[a] && labelled(offset + stride[a]);
+            isolated[a][at[a]] += !below && !above;
+          }
         }
       }
     }
-  }
+    std::array<std::vector<char>, 3> slices;
+    for (unsigned int a = 0; a < 3; ++a)
+    {
+      slices[a].assign(size[a], 0);
+      for (std::size_t s = 0; s < size[a]; ++s)
+      {
+        slices[a][s] = total[a][s] >= minimumVoxels && 2 * isolated[a][s] >= total[a][s];
+      }
+    }
+    return slices;
+  };
+  const auto                                 first = count({});
+  const auto                                 second = count(first);
   std::array<std::vector<IndexValueType>, 3> slices;
   for (unsigned int a = 0; a < 3; ++a)
   {
     for (std::size_t s = 0; s < size[a]; ++s)
     {
-      if (total[a][s] >= minimumVoxels && 2 * isolated[a][s] >= total[a][s])
+      if (second[a][s])
       {
         slices[a].push_back(region.GetIndex()[a] + static_cast<IndexValueType>(s));
       }

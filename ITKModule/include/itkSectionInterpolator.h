@@ -545,22 +545,70 @@ private:
   double                                             m_Cap{ 0.5 };
 };
 
-/** Several sequences over one volume (a label map annotated along more than one axis): at x,
- * each sequence whose sections span x gives its interpolated distance d_q, weighted by the
- * inverse square of x's distance to the nearer of its two sections (an orientation is trusted
- * the more, the nearer its nearest section; the maximum, the union of the reconstructions,
- * lets a far orientation overgrow a near one; doc/methods.md). On a section of one sequence,
- * that section alone decides, so every annotated slice is reproduced. The label inside comes from the nearest sequence
- * that puts x inside. Returns the label; `distance` receives the combined distance (-infinity where no sequence spans
- * x). */
+/** The weights of several sequences over one volume (a label map annotated along more than one
+ * axis) at one point. Linear interpolation between two sections at distances a and b from x errs
+ * by up to a b / 2 times the second derivative across them, so a sequence counts with weight
+ * (a b)^-8 (relative to the smallest a b, which keeps the powers finite): where one orientation's
+ * sections are much nearer in that sense it decides almost alone, and where the two are alike
+ * they are averaged. (The earlier weight, the inverse square of the distance to the nearer
+ * section, ignored the farther one: a coarse orientation near one of its sections pulled a fine
+ * one down; doc/methods.md.) */
+class SequenceWeights
+{
+public:
+  /** Adds a sequence whose ray at x has parameter t over a gap of `gap` mm; returns false where x
+   * lies on one of its sections (that section alone then decides). */
+  bool
+  Add(double t, double gap)
+  {
+    const double ab = (t * gap) * ((1.0 - t) * gap);
+    if (!(ab > 0.0))
+    {
+      return false;
+    }
+    m_Products.push_back(ab);
+    m_Smallest = std::min(m_Smallest, ab);
+    return true;
+  }
+  /** The weight of the i-th sequence added. */
+  double
+  Weight(std::size_t i) const
+  {
+    const double r = m_Smallest / m_Products[i];
+    const double r2 = r * r, r4 = r2 * r2;
+    return r4 * r4;
+  }
+  /** The a b of the i-th sequence added (the smaller, the more it counts). */
+  double
+  Product(std::size_t i) const
+  {
+    return m_Products[i];
+  }
+  std::size_t
+  Size() const
+  {
+    return m_Products.size();
+  }
+
+private:
+  std::vector<double> m_Products;
+  double              m_Smallest{ std::numeric_limits<double>::infinity() };
+};
+
+/** Several sequences over one volume: at x, each sequence whose sections span x gives its
+ * interpolated distance d_q, and they are averaged with SequenceWeights. On a section of one
+ * sequence, that section alone decides, so every annotated slice is reproduced. The label inside
+ * comes from the sequence of largest weight that puts x inside. Returns the label; `distance`
+ * receives the combined distance (-infinity where no sequence spans x). */
 template <typename TLabel>
 TLabel
 EvaluateSequences(const std::vector<const SectionInterpolator<TLabel> *> & sequences,
                   const section_math::Vec3 &                               x,
                   double &                                                 distance)
 {
-  double sum = 0.0, weights = 0.0, nearestInside = std::numeric_limits<double>::max();
-  TLabel label{};
+  SequenceWeights     weights;
+  std::vector<double> values;
+  std::vector<TLabel> labels;
   for (const auto * q : sequences)
   {
     SectionSequence::Ray ray;
@@ -568,28 +616,34 @@ EvaluateSequences(const std::vector<const SectionInterpolator<TLabel> *> & seque
     {
       continue;
     }
-    const double near = std::min(ray.T, 1.0 - ray.T) * ray.Gap;
     double       d;
     const TLabel v = q->GetFunction().EvaluateOnRay(ray, d);
-    if (near <= 0.0)
+    if (!weights.Add(ray.T, ray.Gap))
     {
       distance = d; // on a section of this sequence
       return v;
     }
-    sum += d / (near * near);
-    weights += 1.0 / (near * near);
-    if (d >= 0.0 && near < nearestInside)
-    {
-      nearestInside = near;
-      label = v;
-    }
+    values.push_back(d);
+    labels.push_back(v);
   }
-  if (!(weights > 0.0))
+  if (values.empty())
   {
     distance = -std::numeric_limits<double>::infinity();
     return TLabel{};
   }
-  distance = sum / weights;
+  double sum = 0.0, total = 0.0, best = std::numeric_limits<double>::infinity();
+  TLabel label{};
+  for (std::size_t i = 0; i < values.size(); ++i)
+  {
+    sum += weights.Weight(i) * values[i];
+    total += weights.Weight(i);
+    if (values[i] >= 0.0 && weights.Product(i) < best)
+    {
+      best = weights.Product(i);
+      label = labels[i];
+    }
+  }
+  distance = sum / total;
   return distance >= 0.0 ? label : TLabel{};
 }
 
@@ -601,7 +655,9 @@ SurfaceDistanceOfSequences(const std::vector<const SectionInterpolator<TLabel> *
                            const section_math::Vec3 &                               x,
                            std::size_t                                              labelIndex)
 {
-  double sum = 0.0, weights = 0.0, outside = -std::numeric_limits<double>::infinity();
+  SequenceWeights     weights;
+  std::vector<double> values;
+  double              outside = -std::numeric_limits<double>::infinity();
   for (const auto * q : sequences)
   {
     SectionSequence::Ray ray;
@@ -610,16 +666,24 @@ SurfaceDistanceOfSequences(const std::vector<const SectionInterpolator<TLabel> *
       outside = std::max(outside, q->GetFunction().SurfaceDistance(x, labelIndex, q->GetCap()));
       continue;
     }
-    const double near = std::min(ray.T, 1.0 - ray.T) * ray.Gap;
     const double d = q->GetFunction().SurfaceDistanceOnRay(ray, labelIndex);
-    if (near <= 0.0)
+    if (!weights.Add(ray.T, ray.Gap))
     {
       return d;
     }
-    sum += d / (near * near);
-    weights += 1.0 / (near * near);
+    values.push_back(d);
   }
-  return weights > 0.0 ? sum / weights : outside;
+  if (values.empty())
+  {
+    return outside;
+  }
+  double sum = 0.0, total = 0.0;
+  for (std::size_t i = 0; i < values.size(); ++i)
+  {
+    sum += weights.Weight(i) * values[i];
+    total += weights.Weight(i);
+  }
+  return sum / total;
 }
 
 /** Label groups (SequenceCombination::LabelGroups): each sequence interpolates its own labels

@@ -310,71 +310,74 @@ TEST(OrientedSections, MixedAxialAndSagittalSlicesOfOneMap)
   }
 }
 
-// The target on real maps: every k-th axial and every k-th sagittal slice of a brain
-// segmentation (8 labels) and of a thin skull, together, beat either orientation alone (mean
-// per-label Dice inside the span of both).
+// Every k-th axial and every m-th sagittal slice of a brain segmentation (8 labels) and of a thin
+// skull, together, beat either orientation alone (mean per-label Dice inside the span of both),
+// also where one orientation is much coarser than the other (more annotation never hurts).
 TEST(OrientedSections, MixedOrientationsOfRealMapsBeatEitherAlone)
 {
-  for (const char * name : { "MRIcrop-seg.nii.gz", "headsq_bone_thr1250_lcc.nii.gz" })
-  {
-    const auto truth = itk::ReadImage<LabelImage>(std::string(DGI_TEST_DATA_DIR) + "/" + name);
-    const auto size = truth->GetLargestPossibleRegion().GetSize();
-    const int  every = 6;
-    double     dice[3];
-    for (int mode = 0; mode < 3; ++mode)
+  for (const auto & gaps :
+       { std::array<int, 2>{ { 6, 6 } }, std::array<int, 2>{ { 4, 12 } }, std::array<int, 2>{ { 12, 4 } } })
+    for (const char * name : { "MRIcrop-seg.nii.gz", "headsq_bone_thr1250_lcc.nii.gz" })
     {
-      auto                                          sparse = dgi::phantom::DeepCopy(truth.GetPointer());
-      itk::ImageRegionIteratorWithIndex<LabelImage> it(sparse, sparse->GetLargestPossibleRegion());
-      for (; !it.IsAtEnd(); ++it)
+      const auto truth = itk::ReadImage<LabelImage>(std::string(DGI_TEST_DATA_DIR) + "/" + name);
+      const auto size = truth->GetLargestPossibleRegion().GetSize();
+      const int  every[3] = { gaps[1], 0, gaps[0] }; // along index axes 0 (sagittal) and 2 (axial)
+      double     dice[3];
+      for (int mode = 0; mode < 3; ++mode)
       {
-        const auto & i = it.GetIndex();
-        if (!((mode != 1 && i[2] % every == 0) || (mode != 0 && i[0] % every == 0)))
+        auto                                          sparse = dgi::phantom::DeepCopy(truth.GetPointer());
+        itk::ImageRegionIteratorWithIndex<LabelImage> it(sparse, sparse->GetLargestPossibleRegion());
+        for (; !it.IsAtEnd(); ++it)
         {
-          it.Set(0);
+          const auto & i = it.GetIndex();
+          if (!((mode != 1 && i[2] % every[2] == 0) || (mode != 0 && i[0] % every[0] == 0)))
+          {
+            it.Set(0);
+          }
         }
-      }
-      auto filter = Filter::New();
-      filter->SetInput(sparse);
-      filter->Update();
-      EXPECT_EQ(filter->GetUsedSliceAxis(), mode == 0 ? 2 : mode == 1 ? 0 : -1) << name;
-      EXPECT_EQ(filter->GetUsedSectionLayout(),
-                mode == 2 ? Filter::SectionLayoutEnum::SlicesAlongSeveralAxes
-                          : Filter::SectionLayoutEnum::SlicesAlongOneAxis)
-        << name;
-      std::map<int, std::array<std::size_t, 3>>          counts;
-      itk::ImageRegionConstIteratorWithIndex<LabelImage> t(truth, truth->GetLargestPossibleRegion());
-      for (; !t.IsAtEnd(); ++t)
-      {
-        const auto & i = t.GetIndex();
-        const auto   last = [&](unsigned int d) { return static_cast<long>((size[d] - 1) / every * every); };
-        if (i[2] > last(2) || i[0] > last(0))
+        auto filter = Filter::New();
+        filter->SetInput(sparse);
+        filter->Update();
+        EXPECT_EQ(filter->GetUsedSliceAxis(), mode == 0 ? 2 : mode == 1 ? 0 : -1) << name;
+        EXPECT_EQ(filter->GetUsedSectionLayout(),
+                  mode == 2 ? Filter::SectionLayoutEnum::SlicesAlongSeveralAxes
+                            : Filter::SectionLayoutEnum::SlicesAlongOneAxis)
+          << name;
+        std::map<int, std::array<std::size_t, 3>>          counts;
+        itk::ImageRegionConstIteratorWithIndex<LabelImage> t(truth, truth->GetLargestPossibleRegion());
+        for (; !t.IsAtEnd(); ++t)
         {
-          continue; // beyond the last slice of an orientation
+          const auto & i = t.GetIndex();
+          const auto   last = [&](unsigned int d) { return static_cast<long>((size[d] - 1) / every[d] * every[d]); };
+          if (i[2] > last(2) || i[0] > last(0))
+          {
+            continue; // beyond the last slice of an orientation
+          }
+          const int a = t.Get(), r = filter->GetOutput()->GetPixel(i);
+          counts[a][1] += a != 0;
+          counts[r][2] += r != 0;
+          counts[a][0] += a != 0 && a == r;
         }
-        const int a = t.Get(), r = filter->GetOutput()->GetPixel(i);
-        counts[a][1] += a != 0;
-        counts[r][2] += r != 0;
-        counts[a][0] += a != 0 && a == r;
-      }
-      double      sum = 0.0;
-      std::size_t labels = 0;
-      for (const auto & c : counts)
-      {
-        if (c.first != 0)
+        double      sum = 0.0;
+        std::size_t labels = 0;
+        for (const auto & c : counts)
         {
-          sum += 2.0 * c.second[0] / static_cast<double>(c.second[1] + c.second[2]);
-          ++labels;
+          if (c.first != 0)
+          {
+            sum += 2.0 * c.second[0] / static_cast<double>(c.second[1] + c.second[2]);
+            ++labels;
+          }
         }
+        dice[mode] = sum / labels;
       }
-      dice[mode] = sum / labels;
+      std::cout << name << ", every " << every[2] << "th axial and " << every[0] << "th sagittal slice: axial "
+                << dice[0] << ", sagittal " << dice[1] << ", both " << dice[2] << std::endl;
+      // Measured at 6 and 6: +3.9 and +0.47 points with the inverse square of the distance to the
+      // nearer section as the weight; with (a b)^-8 more. At 4 and 12 (and 12 and 4) that weight
+      // fell below the finer orientation (MRIcrop, all labels: 0.907 against 0.926 axial alone;
+      // doc/methods.md).
+      EXPECT_GT(dice[2], std::max(dice[0], dice[1]) + (gaps[0] == gaps[1] ? 0.004 : 0.0)) << name << " " << gaps[0];
     }
-    std::cout << name << ", every " << every << "th slice: axial " << dice[0] << ", sagittal " << dice[1] << ", both "
-              << dice[2] << std::endl;
-    // Measured: +3.9 and +0.47 points. The skull's margin was +0.73 until the maximal discs'
-    // MaximumExternalRadiusRatio went from 2 to 1.5, which lifted its axial sections alone
-    // from 0.8479 to 0.8505 and left the mixed result at 0.8552: the bound went from 0.5 to 0.4.
-    EXPECT_GT(dice[2], std::max(dice[0], dice[1]) + 0.004) << name;
-  }
 }
 
 // Surfaces from oriented sections: closed, manifold, a sphere's topology, and the mesh volume
