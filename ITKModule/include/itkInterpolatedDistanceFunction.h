@@ -264,19 +264,24 @@ InterpolateAlongRay(const SectionSequence::Ray & ray, const CrossSection & a, co
 }
 
 /** One label's interpolated distance along a ray. Where the label is absent from one of the two
- * sections and present on the other, the absent side counts as minus the label's largest
- * distance on the other section: the label fades out across the gap and its deepest point reaches
- * zero at mid-gap, so that a label that ends between two annotated sections (or is drawn on one
- * of them only) keeps its part of the gap instead of leaving the competition at once (the far
- * value, -FarValue, would end it within a voxel). Elsewhere InterpolateAlongRay. */
+ * sections and present on the other, the absent side counts as the other side's distance less
+ * twice the label's largest distance M there: the blend is d - 2 (1 - s) M, s the weight of the
+ * present side, so the label erodes across the gap and its deepest point reaches zero at mid-gap,
+ * and a label that ends between two annotated sections (or is drawn on one of them only) keeps
+ * its part of the gap instead of leaving the competition at once (the far value, -FarValue,
+ * ended it within a voxel). Away from the label the absent side stays as negative as the present
+ * one: a constant there (-M) would make a small label, whose M is small, nearly present all
+ * over the absent section and let it take its neighbours' territory. Elsewhere
+ * InterpolateAlongRay. */
 inline double
 InterpolateLabelAlongRay(const SectionSequence::Ray & ray, const CrossSection & a, const CrossSection & b)
 {
   if (a.IsEmpty() != b.IsEmpty())
   {
-    const double dA = a.IsEmpty() ? -static_cast<double>(b.GetMaxDistance()) : a.SampleOnPixel(ray.A[0], ray.A[1]);
-    const double dB = b.IsEmpty() ? -static_cast<double>(a.GetMaxDistance()) : b.SampleOnPixel(ray.B[0], ray.B[1]);
-    return BlendAlongRay(ray, dA, dB);
+    const CrossSection & present = a.IsEmpty() ? b : a;
+    const double         d = a.IsEmpty() ? b.SampleOnPixel(ray.B[0], ray.B[1]) : a.SampleOnPixel(ray.A[0], ray.A[1]);
+    const double         absent = d - 2.0 * static_cast<double>(present.GetMaxDistance());
+    return a.IsEmpty() ? BlendAlongRay(ray, absent, d) : BlendAlongRay(ray, d, absent);
   }
   return InterpolateAlongRay(ray, a, b);
 }
