@@ -477,3 +477,39 @@ TEST(OrientedSections, ClearErrors)
   EXPECT_EQ(size[2], 13u); // heights -12 .. 12 mm and half a pixel either side: 25 mm
 }
 } // namespace
+
+// Thick axial slices (6.5 mm) of an object whose section changes much from one slice to the
+// next, annotated on axial slices 0, 3, 6 and sagittal slices 12, 20, 28: on the unannotated
+// axial slice 2 the sagittal lines are mostly isolated along z, and counting them once took it for
+// an axial annotation too. The voxels on another axis's slices are that slice's.
+TEST(OrientedSections, ThickSlicesKeepTheirOrientations)
+{
+  auto image = LabelImage::New();
+  image->SetRegions(LabelImage::SizeType{ { 40, 40, 7 } });
+  LabelImage::SpacingType spacing;
+  spacing[0] = spacing[1] = 1.0;
+  spacing[2] = 6.5;
+  image->SetSpacing(spacing);
+  image->Allocate(true);
+  const double radii[7] = { 17, 5, 14, 8, 11, 16, 7 };
+  for (itk::IndexValueType z = 0; z < 7; ++z)
+  {
+    for (itk::IndexValueType j = 0; j < 40; ++j)
+    {
+      for (itk::IndexValueType i = 0; i < 40; ++i)
+      {
+        const bool kept = z % 3 == 0 || i == 12 || i == 20 || i == 28;
+        if (kept && (i - 20) * (i - 20) + (j - 20) * (j - 20) <= radii[z] * radii[z])
+        {
+          image->SetPixel({ { i, j, z } }, 1);
+        }
+      }
+    }
+  }
+  auto filter = Filter::New();
+  filter->SetInput(image);
+  filter->Update();
+  EXPECT_EQ(filter->GetUsedSectionLayout(), Filter::SectionLayoutEnum::SlicesAlongSeveralAxes);
+  EXPECT_EQ(filter->GetUsedAxisSlices()[2], (std::vector<itk::IndexValueType>{ 0, 3, 6 }));
+  EXPECT_EQ(filter->GetUsedAxisSlices()[0], (std::vector<itk::IndexValueType>{ 12, 20, 28 }));
+}
