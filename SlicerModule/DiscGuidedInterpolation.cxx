@@ -57,7 +57,8 @@ RequestOf(const Options & options)
   request.Slices = options.slices;
   request.Threads = options.threads;
   request.KeepIntermediates = !options.debugDir.empty();
-  request.Surfaces = !options.surface.empty() || !options.report.empty();
+  // Surfaces where they are asked for; a report alone gives voxel volumes without waiting for meshes.
+  request.Surfaces = !options.surface.empty();
   request.SurfaceSpacing = options.surfaceSpacing;
   request.Regularise = !options.plainSurface;
   request.MemoryLimit = options.memoryLimit;

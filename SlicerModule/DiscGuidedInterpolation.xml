@@ -44,7 +44,7 @@
       <label>Report (JSON)</label>
       <channel>output</channel>
       <longflag>report</longflag>
-      <description><![CDATA[JSON report: per label the voxel count, voxel volume, mesh volume, triangles and topology; method, parameters, annotated slices and timings.]]></description>
+      <description><![CDATA[JSON report: per label the voxel count and voxel volume (with an output surface also the mesh volume, triangles and topology); method, parameters, annotated slices and timings.]]></description>
     </file>
   </parameters>
 

@@ -110,8 +110,8 @@ struct Arguments
                                  false };
   TCLAP::ValueArg<std::string> report{ "",
                                        "report",
-                                       "Write a JSON report: per label voxel volume, mesh volume, triangles; "
-                                       "method, parameters and timings.",
+                                       "Write a JSON report: per label voxel count and volume (with --surface also "
+                                       "the mesh volume, triangles and topology); method, parameters and timings.",
                                        false,
                                        "",
                                        "FILE.json",

@@ -327,7 +327,7 @@ def test_surface_volume_matches_voxels(phantom, cli, tmp_path):
     assert abs(volume - count) / count < 0.03, (volume, count)
     assert np.array_equal(dense, discinterp.interpolate(array, *geometry))
     # The report of the command line gives the same numbers.
-    cli(sparse, tmp_path / "dense.nrrd", "--report", tmp_path / "report.json")
+    cli(sparse, tmp_path / "dense.nrrd", "--surface", tmp_path / "surface.vtk", "--report", tmp_path / "report.json")
     import json
     entry = json.loads((tmp_path / "report.json").read_text())["labels"][0]
     assert entry["voxels"] == count and entry["triangles"] == len(faces) and entry["vertices"] == len(vertices)
