@@ -3,6 +3,53 @@
 namespace dgi
 {
 
+namespace
+{
+/** "a, b, c": the names of a table of names and values, for messages. */
+template <typename TEnum>
+std::string
+NameList(const std::vector<std::pair<std::string, TEnum>> & names)
+{
+  std::string list;
+  for (const auto & entry : names)
+  {
+    list += (list.empty() ? "" : ", ") + entry.first;
+  }
+  return list;
+}
+
+/** The value of `name` in the table; false if it has none. */
+template <typename TEnum>
+bool
+FromName(const std::vector<std::pair<std::string, TEnum>> & names, const std::string & name, TEnum & value)
+{
+  for (const auto & entry : names)
+  {
+    if (entry.first == name)
+    {
+      value = entry.second;
+      return true;
+    }
+  }
+  return false;
+}
+
+/** The name of `value` in the table ("unknown" if it has none). */
+template <typename TEnum>
+std::string
+NameOf(const std::vector<std::pair<std::string, TEnum>> & names, TEnum value)
+{
+  for (const auto & entry : names)
+  {
+    if (entry.second == value)
+    {
+      return entry.first;
+    }
+  }
+  return "unknown";
+}
+} // namespace
+
 const std::vector<std::pair<std::string, MethodEnum>> &
 MethodNames()
 {
@@ -18,39 +65,19 @@ MethodNames()
 std::string
 MethodNameList()
 {
-  std::string list;
-  for (const auto & entry : MethodNames())
-  {
-    list += (list.empty() ? "" : ", ") + entry.first;
-  }
-  return list;
+  return NameList(MethodNames());
 }
 
 bool
 MethodFromName(const std::string & name, MethodEnum & method)
 {
-  for (const auto & entry : MethodNames())
-  {
-    if (entry.first == name)
-    {
-      method = entry.second;
-      return true;
-    }
-  }
-  return false;
+  return FromName(MethodNames(), name, method);
 }
 
 std::string
 MethodName(MethodEnum method)
 {
-  for (const auto & entry : MethodNames())
-  {
-    if (entry.second == method)
-    {
-      return entry.first;
-    }
-  }
-  return "unknown";
+  return NameOf(MethodNames(), method);
 }
 
 const std::vector<std::pair<std::string, LabelSlicesEnum>> &
@@ -65,39 +92,19 @@ LabelSlicesNames()
 std::string
 LabelSlicesNameList()
 {
-  std::string list;
-  for (const auto & entry : LabelSlicesNames())
-  {
-    list += (list.empty() ? "" : ", ") + entry.first;
-  }
-  return list;
+  return NameList(LabelSlicesNames());
 }
 
 bool
 LabelSlicesFromName(const std::string & name, LabelSlicesEnum & rule)
 {
-  for (const auto & entry : LabelSlicesNames())
-  {
-    if (entry.first == name)
-    {
-      rule = entry.second;
-      return true;
-    }
-  }
-  return false;
+  return FromName(LabelSlicesNames(), name, rule);
 }
 
 std::string
 LabelSlicesName(LabelSlicesEnum rule)
 {
-  for (const auto & entry : LabelSlicesNames())
-  {
-    if (entry.second == rule)
-    {
-      return entry.first;
-    }
-  }
-  return "unknown";
+  return NameOf(LabelSlicesNames(), rule);
 }
 
 std::string

@@ -448,6 +448,12 @@ private:
                  const LabelImageType *                        input,
                  const LabelListType &                         labels);
 
+  /** Copies the voxels of slice `index` across `axis` from the input to the output where
+   * `copy(value)` holds. */
+  template <typename TCopy>
+  void
+  CopySliceVoxels(const LabelImageType * input, unsigned int axis, IndexValueType index, TCopy copy);
+
   /** Slices across several axes: the annotated slices keep their voxels. */
   void
   RestoreAnnotatedSlices(const LabelImageType * input, const LabelListType & labels);

@@ -974,30 +974,41 @@ DiscGuidedInterpolationImageFilter<TLabelImage>::SampleDenseMap(
 }
 
 template <typename TLabelImage>
+template <typename TCopy>
+void
+DiscGuidedInterpolationImageFilter<TLabelImage>::CopySliceVoxels(const LabelImageType * input,
+                                                                 unsigned int           axis,
+                                                                 IndexValueType         index,
+                                                                 TCopy                  copy)
+{
+  RegionType slice = input->GetLargestPossibleRegion();
+  slice.SetIndex(axis, index);
+  slice.SetSize(axis, 1);
+  ImageRegionConstIterator<LabelImageType> from(input, slice);
+  ImageRegionIterator<LabelImageType>      to(this->GetOutput(), slice);
+  for (; !from.IsAtEnd(); ++from, ++to)
+  {
+    if (copy(from.Get()))
+    {
+      to.Set(from.Get());
+    }
+  }
+}
+
+template <typename TLabelImage>
 void
 DiscGuidedInterpolationImageFilter<TLabelImage>::RestoreAnnotatedSlices(const LabelImageType * input,
                                                                         const LabelListType &  labels)
 {
   // Slices along several axes: each sequence interpolates between its own slices only, so the
   // annotated slices of the other axes get their voxels back.
-  LabelImageType * output = this->GetOutput();
   for (unsigned int a = 0; a < ImageDimension; ++a)
   {
     for (const IndexValueType s : m_UsedAxisSlices[a])
     {
-      RegionType slice = input->GetLargestPossibleRegion();
-      slice.SetIndex(a, s);
-      slice.SetSize(a, 1);
-      ImageRegionConstIterator<LabelImageType> from(input, slice);
-      ImageRegionIterator<LabelImageType>      to(output, slice);
-      for (; !from.IsAtEnd(); ++from, ++to)
-      {
-        const LabelType v = from.Get();
-        if (v == LabelType{} || std::binary_search(labels.begin(), labels.end(), v))
-        {
-          to.Set(v);
-        }
-      }
+      this->CopySliceVoxels(input, a, s, [&labels](LabelType v) {
+        return v == LabelType{} || std::binary_search(labels.begin(), labels.end(), v);
+      });
     }
   }
 }
@@ -1006,25 +1017,14 @@ template <typename TLabelImage>
 void
 DiscGuidedInterpolationImageFilter<TLabelImage>::RestoreGroupSlices(const LabelImageType * input)
 {
-  LabelImageType *   output = this->GetOutput();
   const unsigned int axis = static_cast<unsigned int>(m_UsedSliceAxis);
   for (const auto & group : m_LabelGroups)
   {
     for (const IndexValueType s : group.second)
     {
-      RegionType slice = input->GetLargestPossibleRegion();
-      slice.SetIndex(axis, s);
-      slice.SetSize(axis, 1);
-      ImageRegionConstIterator<LabelImageType> from(input, slice);
-      ImageRegionIterator<LabelImageType>      to(output, slice);
-      for (; !from.IsAtEnd(); ++from, ++to)
-      {
-        const LabelType v = from.Get();
-        if (v != LabelType{} && std::binary_search(group.first.begin(), group.first.end(), v))
-        {
-          to.Set(v);
-        }
-      }
+      this->CopySliceVoxels(input, axis, s, [&group](LabelType v) {
+        return v != LabelType{} && std::binary_search(group.first.begin(), group.first.end(), v);
+      });
     }
   }
 }
