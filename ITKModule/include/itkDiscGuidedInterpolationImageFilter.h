@@ -420,8 +420,8 @@ private:
   LabelMapSequences(const LabelImageType * input, LabelListType & labels);
 
   /** The annotated slices across the given or detected axis: one sequence for all labels (shared
-   * slices), or one per group of labels with the same slices (per-label slices, whose groups
-   * are kept in m_LabelGroups and their labels in m_SequenceLabels). */
+   * slices), or one per group of labels with the same slices and at least two of them
+   * (per-label slices, whose groups are kept in m_LabelGroups). */
   std::vector<SectionSequenceType>
   OneAxisSequences(const LabelImageType *                                       input,
                    const interpolation_detail::LabelOccupancy<LabelImageType> & occupancy,
@@ -463,6 +463,14 @@ private:
   void
   RestoreGroupSlices(const LabelImageType * input);
 
+  /** How the sequences of the update are combined: one per group of labels where there are
+   * groups, else one per orientation. */
+  dgi::SequenceCombination
+  Combination() const
+  {
+    return m_LabelGroups.empty() ? dgi::SequenceCombination::Orientations : dgi::SequenceCombination::LabelGroups;
+  }
+
   /** Oriented sections: refuses an output grid that holds none of the object. */
   void
   CheckOutputHoldsTheObject() const;
@@ -490,11 +498,10 @@ private:
   ChamferMaskEnum                         m_ChamferMask{ ChamferMaskEnum::Chamfer34 };
   LabelSlicesEnum                         m_LabelSlices{ LabelSlicesEnum::Auto };
   LabelSlicesEnum                         m_UsedLabelSlices{ LabelSlicesEnum::Shared };
-  /** Per-label slices: the groups of labels with the same annotated slices, and the labels of
-   * each sequence (empty: every sequence interpolates every label). */
+  /** Per-label slices with more than one group: the groups of labels with the same annotated
+   * slices (those with two slices or more each have a sequence, in this order); empty where
+   * every sequence interpolates every label. */
   std::vector<std::pair<LabelListType, SliceListType>> m_LabelGroups;
-  std::vector<LabelListType>                           m_SequenceLabels;
-  dgi::SequenceCombination                             m_Combination{ dgi::SequenceCombination::Orientations };
   unsigned int                                         m_SectionMargin{ 16 };
   SliceListType                                        m_UsedSlices;
   LabelListType                                        m_UsedLabels;

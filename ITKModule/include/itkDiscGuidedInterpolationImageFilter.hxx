@@ -377,20 +377,6 @@ DetectSliceAxis(const TImage *                                  image,
   double       bestFraction = 2.0;
   for (int axis = 2; axis >= 0; --axis)
   {
-    std::size_t occupied = 0;
-    for (std::size_t s = 0; s < image->GetLargestPossibleRegion().GetSize()[axis]; ++s)
-    {
-      occupied += std::any_of(labels.begin(), labels.end(), [&](typename TImage::PixelType label) {
-        return occupancy.Occupied[occupancy.Find(label)][axis][s] != 0;
-      });
-    }
-    if (occupied == 1)
-    {
-      return static_cast<unsigned int>(axis);
-    }
-  }
-  for (int axis = 2; axis >= 0; --axis)
-  {
     std::vector<char> any(image->GetLargestPossibleRegion().GetSize()[axis], 0);
     for (const auto label : labels)
     {
@@ -400,10 +386,15 @@ DetectSliceAxis(const TImage *                                  image,
         any[s] = any[s] || o[s];
       }
     }
+    const auto occupied = std::count(any.begin(), any.end(), 1);
+    if (occupied == 1)
+    {
+      return static_cast<unsigned int>(axis);
+    }
     const auto   first = std::find(any.begin(), any.end(), 1);
     const auto   last = std::find(any.rbegin(), any.rend(), 1);
     const double span = static_cast<double>((any.rend() - last) - (first - any.begin()));
-    const double fraction = std::count(any.begin(), any.end(), 1) / span;
+    const double fraction = static_cast<double>(occupied) / span;
     if (fraction < bestFraction - 1e-12 ||
         (std::abs(fraction - bestFraction) <= 1e-12 && spacing[axis] > spacing[best] * (1.0 + 1e-9)))
     {
@@ -613,8 +604,6 @@ DiscGuidedInterpolationImageFilter<TLabelImage>::GenerateData()
   m_UsedSlices.clear();
   m_UsedLabelSlices = LabelSlicesEnum::Shared;
   m_LabelGroups.clear();
-  m_SequenceLabels.clear();
-  m_Combination = dgi::SequenceCombination::Orientations;
 
   // Sections with poses: the annotated slices of the label map (one sequence, or one per axis
   // for slices along several axes), or the oriented sections.
@@ -680,7 +669,7 @@ DiscGuidedInterpolationImageFilter<TLabelImage>::GenerateData()
   }
   if (m_KeepDistanceFunction)
   {
-    this->GetDistanceOutput()->SetSequences(std::move(interpolators), labels, m_Combination, m_RunMemory);
+    this->GetDistanceOutput()->SetSequences(std::move(interpolators), labels, this->Combination(), m_RunMemory);
   }
 }
 
@@ -779,7 +768,7 @@ DiscGuidedInterpolationImageFilter<TLabelImage>::OneAxisSequences(
                                              : interpolation_detail::DetectSliceAxis(input, occupancy, labels);
   m_UsedSliceAxis = static_cast<int>(axis);
   m_UsedSectionLayout = SectionLayoutEnum::SlicesAlongOneAxis;
-  std::vector<SliceListType> labelSlices = interpolation_detail::AnnotatedSlicesPerLabel(
+  const std::vector<SliceListType> labelSlices = interpolation_detail::AnnotatedSlicesPerLabel(
     input, occupancy, labels, axis, m_AnnotatedSlices, m_LabelAnnotatedSlices);
   for (std::size_t l = 0; l < labels.size(); ++l)
   {
@@ -841,7 +830,6 @@ DiscGuidedInterpolationImageFilter<TLabelImage>::OneAxisSequences(
       sections.push_back(interpolation_detail::SliceSection(input, axis, s));
     }
     sequences.push_back(std::move(sections));
-    m_SequenceLabels.push_back(group.first);
   }
   if (sequences.empty())
   {
@@ -852,11 +840,6 @@ DiscGuidedInterpolationImageFilter<TLabelImage>::OneAxisSequences(
   if (m_LabelGroups.size() == 1)
   {
     m_LabelGroups.clear(); // one sequence of every label: nothing to combine or restore
-    m_SequenceLabels.clear();
-  }
-  else
-  {
-    m_Combination = dgi::SequenceCombination::LabelGroups;
   }
   return sequences;
 }
@@ -884,13 +867,22 @@ DiscGuidedInterpolationImageFilter<TLabelImage>::InterpolateSequences(std::vecto
   parameters.MaximumDirectionAngle = m_MaximumDirectionAngle;
   parameters.KeepIntersection = m_KeepIntersection;
   this->GetMultiThreader()->SetNumberOfWorkUnits(this->GetNumberOfWorkUnits());
+  // The labels of each sequence: those of its group (per-label slices), else every label.
+  std::vector<LabelListType> sequenceLabels;
+  for (const auto & group : m_LabelGroups)
+  {
+    if (group.second.size() >= 2)
+    {
+      sequenceLabels.push_back(group.first);
+    }
+  }
   std::vector<std::unique_ptr<InterpolatorType>> interpolators;
   for (std::size_t q = 0; q < sequences.size(); ++q)
   {
     // The sequences take progress from 0 to 0.4.
     const float share = 0.4f / static_cast<float>(sequences.size());
     interpolators.push_back(std::make_unique<InterpolatorType>(sequences[q],
-                                                               m_SequenceLabels.empty() ? labels : m_SequenceLabels[q],
+                                                               sequenceLabels.empty() ? labels : sequenceLabels[q],
                                                                parameters,
                                                                this,
                                                                share * static_cast<float>(q),
@@ -943,7 +935,7 @@ DiscGuidedInterpolationImageFilter<TLabelImage>::SampleDenseMap(
           interpolators[0]->GetFunction().EvaluateRow(x0, dx, n, out, keep);
           return;
         }
-        const bool groups = m_Combination == dgi::SequenceCombination::LabelGroups;
+        const bool groups = this->Combination() == dgi::SequenceCombination::LabelGroups;
         for (SizeValueType s = 0; s < n; ++s)
         {
           if (!keep(s))
