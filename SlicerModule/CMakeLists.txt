@@ -29,6 +29,7 @@ target_compile_definitions(DiscGuidedInterpolationCommandLine PRIVATE DGI_VERSIO
 # prints its own description (EXECUTABLE_ONLY), and GenerateCLP only checks the XML.
 set(DGI_CLI_LIBRARIES DiscGuidedInterpolationFilters DiscGuidedInterpolationIO DiscGuidedInterpolationCommandLine
                       nlohmann_json::nlohmann_json)
+set(DGI_CLI_LIBRARIES ${DGI_CLI_LIBRARIES} PARENT_SCOPE) # test/ builds the CLI as SEMMacroBuildCLI does
 if(DGI_SLICER_EXTENSION)
   SEMMacroBuildCLI(
     NAME DiscGuidedInterpolation

@@ -559,6 +559,17 @@ Run(const Options & options)
 }
 } // namespace
 
+#ifdef main
+// Built by SlicerExecutionModel's SEMMacroBuildCLI, which compiles this file with
+// -Dmain=ModuleEntryPoint and calls the entry point from a wrapper that declares
+// extern "C" int ModuleEntryPoint(int, char*[]) (CMake/SEMCommandLineLibraryWrapper.cxx); real
+// CLIs get the same C declaration from their generated <name>CLP.h (GenerateCLP.cxx,
+// GeneratePluginEntryPoints). Declared here, the entry point below has C linkage, as the
+// wrapper expects; in the standalone build main is main.
+extern "C" int
+main(int argc, char * argv[]);
+#endif
+
 int
 main(int argc, char * argv[])
 {

@@ -140,6 +140,25 @@ add_test(NAME SlicerModule.ValidatesAgainstTheSchema
     -DWORK=${CMAKE_CURRENT_BINARY_DIR}/ValidateModuleDescription
     -P ${CMAKE_CURRENT_SOURCE_DIR}/slicer/ValidateModuleDescription.cmake)
 
+# The CLI compiled and linked as SlicerExecutionModel's SEMMacroBuildCLI does in an extension
+# build (test/slicer/sem: main renamed ModuleEntryPoint, called from SEM's C wrapper), then run:
+# its --xml and its dense map must be the standalone tool's. SlicerCLI.WrapperRefusesCppMain is
+# the negative control: a CLI whose main keeps C++ linkage must fail to link that way.
+include(${CMAKE_CURRENT_SOURCE_DIR}/slicer/sem/SEMBuildCLI.cmake)
+dgi_sem_build_cli(NAME DiscGuidedInterpolationSEM EXECUTABLE_ONLY
+  SOURCES ${PROJECT_SOURCE_DIR}/SlicerModule/DiscGuidedInterpolation.cxx
+  TARGET_LIBRARIES ${DGI_CLI_LIBRARIES})
+target_compile_definitions(DiscGuidedInterpolationSEMLib PRIVATE DGI_VERSION="${PROJECT_VERSION}")
+set_target_properties(DiscGuidedInterpolationSEM PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/sem)
+add_test(NAME SlicerCLI.RunsAsSEMBuildsIt
+  COMMAND ${CMAKE_COMMAND} -DSEM_CLI=$<TARGET_FILE:DiscGuidedInterpolationSEM>
+    -DCLI=$<TARGET_FILE:DiscGuidedInterpolation> -DPHANTOM=$<TARGET_FILE:DiscGuidedInterpolationPhantom>
+    -DWORK=${CMAKE_CURRENT_BINARY_DIR}/SEMRun -P ${CMAKE_CURRENT_SOURCE_DIR}/slicer/sem/CheckSEMCLI.cmake)
+add_test(NAME SlicerCLI.WrapperRefusesCppMain
+  COMMAND ${CMAKE_COMMAND} -DSOURCE=${CMAKE_CURRENT_SOURCE_DIR}/slicer/sem/negative
+    -DWORK=${CMAKE_CURRENT_BINARY_DIR}/SEMNegative -DGENERATOR=${CMAKE_GENERATOR}
+    -DCXX=${CMAKE_CXX_COMPILER} -P ${CMAKE_CURRENT_SOURCE_DIR}/slicer/sem/CheckNegative.cmake)
+
 # The Slicer extension branch of the CMake code, configured against a stand-in for Slicer
 # (test/slicer/FakeSlicer): CLI and effect modules, extension description, .s4ext, icon.
 add_test(NAME SlicerExtension.Configures

@@ -16,7 +16,8 @@ function(fake_slicer_record text)
 endfunction()
 
 # SEMMacroBuildCLI: NAME.cxx in the current source folder, the XML (CLI_XML_FILE or NAME.xml),
-# a library of the sources with main renamed ModuleEntryPoint and an executable calling it.
+# a library of the sources with main renamed ModuleEntryPoint and the wrapper executable calling
+# it, as SlicerExecutionModel builds them (test/slicer/sem/SEMBuildCLI.cmake).
 macro(SEMMacroBuildCLI)
   cmake_parse_arguments(FAKE_SEM "EXECUTABLE_ONLY;NO_INSTALL;VERBOSE"
     "NAME;LOGO_HEADER;FOLDER;CLI_XML_FILE;RUNTIME_OUTPUT_DIRECTORY;LIBRARY_OUTPUT_DIRECTORY;ARCHIVE_OUTPUT_DIRECTORY"
@@ -45,17 +46,21 @@ macro(SEMMacroBuildCLI)
     endif()
   endforeach()
   find_path(FAKE_SLICER_TCLAP_DIR tclap/CmdLine.h REQUIRED) # Slicer's GenerateCLP brings TCLAP
-  add_library(${FAKE_SEM_NAME}Lib STATIC ${FAKE_SEM_NAME}.cxx ${FAKE_SEM_ADDITIONAL_SRCS})
-  target_compile_definitions(${FAKE_SEM_NAME}Lib PRIVATE main=ModuleEntryPoint)
-  target_include_directories(${FAKE_SEM_NAME}Lib PRIVATE ${FAKE_SLICER_TCLAP_DIR} ${FAKE_SEM_INCLUDE_DIRECTORIES})
-  target_link_libraries(${FAKE_SEM_NAME}Lib ${FAKE_SEM_TARGET_LIBRARIES})
-  add_executable(${FAKE_SEM_NAME} ${FAKE_SLICER_DIR}/CLIWrapper.cxx)
-  target_link_libraries(${FAKE_SEM_NAME} ${FAKE_SEM_NAME}Lib)
+  # Compiled and linked as SEMMacroBuildCLI does (transcribed in test/slicer/sem/SEMBuildCLI.cmake).
+  if(FAKE_SEM_EXECUTABLE_ONLY)
+    set(_fake_executable_only EXECUTABLE_ONLY)
+  else()
+    set(_fake_executable_only)
+  endif()
+  dgi_sem_build_cli(NAME ${FAKE_SEM_NAME} ${_fake_executable_only}
+    SOURCES ${FAKE_SEM_NAME}.cxx ${FAKE_SEM_ADDITIONAL_SRCS}
+    TARGET_LIBRARIES ${FAKE_SEM_TARGET_LIBRARIES}
+    INCLUDE_DIRECTORIES ${FAKE_SLICER_TCLAP_DIR} ${FAKE_SEM_INCLUDE_DIRECTORIES})
   fake_slicer_record("list(APPEND RECORD_CLIS ${FAKE_SEM_NAME})")
   fake_slicer_record("set(RECORD_CLI_${FAKE_SEM_NAME}_XML \"${FAKE_SEM_CLI_XML_FILE}\")")
   fake_slicer_record("set(RECORD_CLI_${FAKE_SEM_NAME}_EXECUTABLE_ONLY ${FAKE_SEM_EXECUTABLE_ONLY})")
 endmacro()
-set(FAKE_SLICER_DIR ${CMAKE_CURRENT_LIST_DIR})
+include(${CMAKE_CURRENT_LIST_DIR}/../sem/SEMBuildCLI.cmake)
 
 # slicerMacroBuildScriptedModule: NAME, SCRIPTS (".py" added when missing) and RESOURCES,
 # relative to the current source folder.

@@ -1,0 +1,32 @@
+# The CLI as SEMMacroBuildCLI builds it (SEM_CLI) against the standalone tool (CLI): the same
+# --xml, and the same dense map, byte for byte, on a phantom every 4th slice.
+#   cmake -DSEM_CLI=<exe> -DCLI=<exe> -DPHANTOM=<exe> -DWORK=<folder> -P CheckSEMCLI.cmake
+file(REMOVE_RECURSE "${WORK}")
+file(MAKE_DIRECTORY "${WORK}")
+foreach(tool SEM_CLI CLI)
+  execute_process(COMMAND ${${tool}} --xml RESULT_VARIABLE rc OUTPUT_VARIABLE xml_${tool} ERROR_VARIABLE err)
+  if(NOT rc EQUAL 0)
+    message(FATAL_ERROR "${${tool}} --xml failed (${rc}): ${err}")
+  endif()
+endforeach()
+if(NOT xml_SEM_CLI STREQUAL xml_CLI OR NOT xml_CLI MATCHES "<executable>")
+  message(FATAL_ERROR "the SEM-built CLI prints another module description than the tool")
+endif()
+execute_process(COMMAND ${PHANTOM} --shape torus-lying --size 40 --every 4 ${WORK}/truth.nrrd ${WORK}/sparse.nrrd
+                RESULT_VARIABLE rc ERROR_VARIABLE err)
+if(NOT rc EQUAL 0)
+  message(FATAL_ERROR "phantom failed: ${err}")
+endif()
+foreach(tool SEM_CLI CLI)
+  execute_process(COMMAND ${${tool}} --method disc-aligned ${WORK}/sparse.nrrd ${WORK}/dense-${tool}.nrrd
+                  RESULT_VARIABLE rc ERROR_VARIABLE err)
+  if(NOT rc EQUAL 0)
+    message(FATAL_ERROR "${${tool}} failed (${rc}): ${err}")
+  endif()
+endforeach()
+file(SHA256 ${WORK}/dense-SEM_CLI.nrrd a)
+file(SHA256 ${WORK}/dense-CLI.nrrd b)
+if(NOT a STREQUAL b)
+  message(FATAL_ERROR "the SEM-built CLI wrote another dense map than the tool")
+endif()
+message(STATUS "the CLI links and runs as SEMMacroBuildCLI builds it")
