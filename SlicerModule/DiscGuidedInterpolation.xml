@@ -22,14 +22,14 @@
       <name>inputVolume</name>
       <label>Sparse label map</label>
       <channel>input</channel>
-      <index>0</index>
-      <description><![CDATA[Label map annotated on some slices (integer labels, 0 is the background).]]></description>
+      <longflag>input</longflag>
+      <description><![CDATA[Label map annotated on some slices (integer labels, 0 is the background). Leave it empty to interpolate oriented sections instead (below).]]></description>
     </image>
     <image type="label">
       <name>outputVolume</name>
       <label>Dense label map</label>
       <channel>output</channel>
-      <index>1</index>
+      <index>0</index>
       <description><![CDATA[The interpolated label map, with the input's geometry and pixel type. Annotated slices are reproduced exactly.]]></description>
     </image>
     <geometry type="model" fileExtensions=".vtk">
@@ -102,7 +102,7 @@
 
   <parameters>
     <label>Oriented sections</label>
-    <description><![CDATA[Instead of the slices of the sparse label map: cross-sections in any orientation (freehand 3-D ultrasound, oblique annotations). The sparse label map above then only gives the output grid.]]></description>
+    <description><![CDATA[Instead of a sparse label map (leave it empty): cross-sections in any orientation (freehand 3-D ultrasound, oblique annotations), and the output grid from a reference image or a spacing. The slice axis and annotated slices above do not apply to them.]]></description>
     <file fileExtensions=".txt,.seq.mha,.seq.nrrd,.vtk,.vtp">
       <name>sections</name>
       <label>Sections</label>
@@ -115,13 +115,13 @@
       <label>Reference grid</label>
       <channel>input</channel>
       <longflag>reference</longflag>
-      <description><![CDATA[With sections, the output grid is this image's (geometry only), instead of the input volume's.]]></description>
+      <description><![CDATA[With sections: the output grid is this image's (geometry only). Give it or an output spacing.]]></description>
     </image>
     <double>
       <name>spacing</name>
       <label>Output spacing (mm)</label>
       <longflag>spacing</longflag>
-      <description><![CDATA[With sections and no input volume or reference: the output grid is the sections' bounding box at this spacing; 0: not used.]]></description>
+      <description><![CDATA[With sections and no reference grid: the output grid is the sections' bounding box at this spacing; 0: not used.]]></description>
       <default>0</default>
       <constraints>
         <minimum>0</minimum>

@@ -150,18 +150,28 @@ struct Arguments
   TCLAP::ValueArg<std::string> reference{
     "", "reference", "With --sections: the output grid is this image's (its geometry only).", false, "", "IMAGE", cmd
   };
-  TCLAP::ValueArg<double>               spacing{ "",
+  TCLAP::ValueArg<double>      spacing{ "",
                                    "spacing",
                                    "With --sections: the output grid is the sections' bounding box (LPS axes) at "
-                                                 "this isotropic spacing in mm (0: not given).",
+                                        "this isotropic spacing in mm (0: not given).",
                                    false,
                                    0.0,
                                    "MM",
                                    cmd };
+  TCLAP::ValueArg<std::string> input{
+    "",
+    "input",
+    "The sparse label map, as a flag instead of the first file argument (then the "
+    "only file argument is OUTPUT). Slicer passes it so, and only when one is chosen.",
+    false,
+    "",
+    "INPUT",
+    cmd
+  };
   TCLAP::UnlabeledMultiArg<std::string> files{
     "files",
     "INPUT OUTPUT: the sparse label map (.nrrd, .nii, .nii.gz, .mha, .mhd) and the dense label map to write (same "
-    "formats); with --sections, OUTPUT only.",
+    "formats); with --sections or --input, OUTPUT only.",
     false,
     "INPUT OUTPUT",
     cmd
@@ -233,9 +243,10 @@ CheckSectionsMode(const Arguments & args, const std::string & second, CommandLin
   {
     throw InputError("--spacing must be a positive number of mm; got " + std::to_string(options.spacing));
   }
-  if (args.slices.isSet() || args.axis.isSet())
+  // --axis auto, the default, is what Slicer passes when nobody chose an axis.
+  if (args.slices.isSet() || (args.axis.isSet() && args.axis.getValue() != "auto"))
   {
-    throw InputError("--slices and --axis apply to a label map, not to --sections");
+    throw InputError("--slices and --axis apply to a label map, not to --sections (sections carry their own poses)");
   }
 }
 
@@ -265,7 +276,27 @@ ReadFiles(const Arguments & args, CommandLineOptions & options)
                      "): give INPUT OUTPUT, or OUTPUT with --sections");
   }
   options.input = positional.size() > 0 ? positional[0] : "";
-  const std::string second = positional.size() > 1 ? positional[1] : "";
+  std::string second = positional.size() > 1 ? positional[1] : "";
+  if (args.input.isSet())
+  {
+    if (args.sections.isSet())
+    {
+      throw InputError("--input " + args.input.getValue() +
+                       " (a label map) and --sections are two inputs: give one of them (with --sections, an output "
+                       "grid is --reference IMAGE or --spacing MM)");
+    }
+    if (args.input.getValue().empty())
+    {
+      throw InputError("--input needs a file name");
+    }
+    if (positional.size() > 1)
+    {
+      throw InputError("with --input " + args.input.getValue() + " give OUTPUT only; got the file arguments " +
+                       positional[0] + " and " + positional[1]);
+    }
+    second = options.input;
+    options.input = args.input.getValue();
+  }
   options.output = second;
   options.sections = args.sections.getValue();
   options.reference = args.reference.getValue();

@@ -177,6 +177,13 @@ if(TARGET _discinterp AND Python_EXECUTABLE)
   add_test(NAME SlicerEffect.Logic COMMAND ${Python_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/slicer/test_effect_logic.py)
   set_tests_properties(SlicerEffect.Logic PROPERTIES ENVIRONMENT
     "PYTHONPATH=${PROJECT_BINARY_DIR}/python:${DGI_EFFECT_DIR};PYTHONDONTWRITEBYTECODE=1")
+  # Every mode of the CLI module with the command line Slicer's CLI runner builds (transcribed
+  # from vtkSlicerCLIModuleLogic in test/slicer/slicer_cli_logic.py).
+  add_test(NAME SlicerCLI.EveryModeAsSlicerRunsIt
+    COMMAND ${Python_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/slicer/test_cli_modes.py
+      $<TARGET_FILE:DiscGuidedInterpolation> $<TARGET_FILE:DiscGuidedInterpolationPhantom>)
+  set_tests_properties(SlicerCLI.EveryModeAsSlicerRunsIt PROPERTIES ENVIRONMENT
+    "PYTHONPATH=${PROJECT_BINARY_DIR}/python:${CMAKE_CURRENT_SOURCE_DIR}/slicer;PYTHONDONTWRITEBYTECODE=1")
   file(GLOB_RECURSE _dgi_effect_py ${DGI_EFFECT_DIR}/*.py)
   add_test(NAME SlicerEffect.Compiles COMMAND ${Python_EXECUTABLE} -c
     "import py_compile, sys; [py_compile.compile(f, cfile='${CMAKE_CURRENT_BINARY_DIR}/effect-compiled.pyc', doraise=True) for f in sys.argv[1:]]"

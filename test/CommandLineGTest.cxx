@@ -432,6 +432,20 @@ TEST_F(CommandLine, OrientedSectionsFromAListOrATrackedSequence)
   // The sections' bounding box at a spacing.
   ASSERT_EQ(Run("--sections sections.txt --spacing 2 boxed.nrrd").status, 0);
   EXPECT_EQ(Read<LabelImage>("boxed.nrrd")->GetSpacing()[0], 2.0);
+  // With the defaults Slicer passes for the label-map options (--axis auto, --spacing 0, and the
+  // others at their defaults): the same result.
+  ASSERT_EQ(Run("--method disc-aligned --axis auto --label-slices auto --spacing 0 --threads 0 --memory-limit 0 "
+                "--surface-spacing 0 --sections sections.txt --reference reference.nrrd defaults.nrrd")
+              .status,
+            0);
+  const auto c = Read<LabelImage>("defaults.nrrd");
+  EXPECT_TRUE(std::equal(a->GetBufferPointer(), a->GetBufferPointer() + n, c->GetBufferPointer()));
+  // The label map as --input (how Slicer passes it, and only when one is chosen).
+  ASSERT_EQ(Run("--input reference.nrrd --method shape flagged.nrrd").status, 0);
+  ASSERT_EQ(Run("--method shape reference.nrrd positional.nrrd").status, 0);
+  const auto f = Read<LabelImage>("flagged.nrrd");
+  const auto p = Read<LabelImage>("positional.nrrd");
+  EXPECT_TRUE(std::equal(f->GetBufferPointer(), f->GetBufferPointer() + n, p->GetBufferPointer()));
 }
 
 TEST_F(CommandLine, BadOrientedSectionsGiveOneLineAndNoOutput)
@@ -450,6 +464,9 @@ TEST_F(CommandLine, BadOrientedSectionsGiveOneLineAndNoOutput)
   ExpectFailure("--sections sections.txt --reference reference.nrrd reference.nrrd out.nrrd",
                 "give the output grid once");
   ExpectFailure("--sections sections.txt --spacing 2 reference.nrrd out.nrrd", "one of them");
+  ExpectFailure("--sections sections.txt --input reference.nrrd --spacing 1 out.nrrd", "two inputs");
+  ExpectFailure("--input reference.nrrd reference.nrrd out.nrrd", "give OUTPUT only");
+  ExpectFailure("--input reference.nrrd", "missing the output file OUTPUT");
   {
     std::ofstream list(dir / "bad.txt");
     list << "s0.nrrd\nnot-there.nrrd\n";

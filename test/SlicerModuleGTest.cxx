@@ -1,7 +1,7 @@
 // DiscGuidedInterpolation as a 3D Slicer CLI module: the --xml description (structure, flags,
 // indices, types, defaults, enumerations against the values the tool accepts, completeness
-// against the tool's options), and end-to-end runs with the command line built from that
-// description exactly as Slicer's CLI runner (vtkSlicerCLIModuleLogic::ApplyTask) builds it.
+// against the tool's options) and the tool's handling of Slicer's spellings and arguments. The
+// runs with the command line Slicer's CLI runner builds are in test/slicer/test_cli_modes.py.
 #include "dgiPhantoms.h"
 #include "dgiTestFiles.h"
 
@@ -227,141 +227,6 @@ protected:
     return reader->GetOutput();
   }
 
-  /** The command line Slicer's CLI runner builds from the description: first the parameters
-   * with a flag in document order (simple types as "--flag value" with their value, booleans
-   * as the bare flag when true, strings, files, directories and vectors only when not empty,
-   * images and models only when a node is selected: `values` holds the file Slicer writes or
-   * reads for it), then the index parameters in index order. `values` overrides defaults. */
-  static std::vector<std::string>
-  SlicerArguments(vtkXMLDataElement * root, const std::map<std::string, std::string> & values)
-  {
-    std::vector<std::string>           args;
-    std::map<long long, std::string>   indexed;
-    static const std::set<std::string> nonEmptyOnly = { "file",           "directory",    "string",
-                                                        "integer-vector", "float-vector", "double-vector",
-                                                        "string-vector" };
-    static const std::set<std::string> nodes = { "image", "geometry", "transform", "table", "measurement" };
-    for (vtkXMLDataElement * p : Parameters(root))
-    {
-      const std::string tag = p->GetName();
-      const std::string name = ChildText(p, "name");
-      std::string       value = ChildText(p, "default");
-      if (values.count(name))
-      {
-        value = values.at(name);
-      }
-      else if (nodes.count(tag))
-      {
-        value.clear(); // no node selected
-      }
-      const std::string longflag = ChildText(p, "longflag");
-      const std::string flag = ChildText(p, "flag");
-      const std::string prefixed = !longflag.empty() ? "--" + longflag : !flag.empty() ? "-" + flag : "";
-      if (!prefixed.empty())
-      {
-        if (tag == "boolean")
-        {
-          if (value == "true")
-          {
-            args.push_back(prefixed);
-          }
-        }
-        else if (nonEmptyOnly.count(tag) || nodes.count(tag))
-        {
-          if (!value.empty())
-          {
-            args.push_back(prefixed);
-            args.push_back(value);
-          }
-        }
-        else
-        {
-          args.push_back(prefixed);
-          args.push_back(value);
-        }
-      }
-      else
-      {
-        long long index = -1;
-        if (ParseLong(ChildText(p, "index"), index))
-        {
-          indexed[index] = value;
-        }
-      }
-    }
-    for (const auto & [index, value] : indexed)
-    {
-      args.push_back(value);
-    }
-    return args;
-  }
-
-  static std::string
-  Joined(const std::vector<std::string> & args)
-  {
-    std::string s;
-    for (const auto & a : args)
-    {
-      s += (s.empty() ? "" : " ") + dgi::test::ShellQuote(a);
-    }
-    return s;
-  }
-
-  /** Checks the progress lines of a run: each line with a filter tag is a well-formed start,
-   * progress or end line; a start comes first, an end last; progress values lie in [0, 1] and
-   * never decrease; the last one is 1. */
-  static void
-  ExpectValidProgress(const std::string & out)
-  {
-    const std::regex start("<filter-start><filter-name>[^<]+</filter-name>(<filter-comment>[^<]*</filter-comment>)?"
-                           "</filter-start>");
-    const std::regex progress("<filter-progress>([^<]*)</filter-progress>");
-    const std::regex end(
-      "<filter-end><filter-name>[^<]+</filter-name>(<filter-time>[^<]*</filter-time>)?</filter-end>");
-    std::istringstream lines(out);
-    std::string        line;
-    int                starts = 0, ends = 0, count = 0;
-    double             last = -1.0;
-    while (std::getline(lines, line))
-    {
-      if (line.find("<filter-") == std::string::npos)
-      {
-        continue;
-      }
-      std::smatch m;
-      if (std::regex_match(line, start))
-      {
-        EXPECT_EQ(starts, 0) << "a second filter-start";
-        ++starts;
-      }
-      else if (std::regex_match(line, m, progress))
-      {
-        EXPECT_EQ(starts, 1) << "progress before filter-start: " << line;
-        EXPECT_EQ(ends, 0) << "progress after filter-end: " << line;
-        double v = 0;
-        ASSERT_TRUE(ParseDouble(m[1].str(), v)) << line;
-        EXPECT_GE(v, 0.0) << line;
-        EXPECT_LE(v, 1.0) << line;
-        EXPECT_GE(v, last) << "progress decreased: " << line;
-        last = v;
-        ++count;
-      }
-      else if (std::regex_match(line, end))
-      {
-        EXPECT_EQ(starts, 1) << "filter-end without filter-start";
-        ++ends;
-      }
-      else
-      {
-        ADD_FAILURE() << "malformed progress line: " << line;
-      }
-    }
-    EXPECT_EQ(starts, 1);
-    EXPECT_EQ(ends, 1);
-    EXPECT_GT(count, 1);
-    EXPECT_EQ(last, 1.0);
-  }
-
   static int                 s_XmlStatus;
   static std::string *       s_Xml;
   static vtkXMLDataElement * s_Root;
@@ -474,10 +339,12 @@ TEST_F(SlicerModule, EveryParameterHasAFlagOrAnIndex)
       EXPECT_TRUE(indices.insert(i).second) << "duplicate index " << i;
     }
   }
-  // Index arguments are the tool's positional INPUT OUTPUT.
-  EXPECT_EQ(indices, (std::set<long long>{ 0, 1 }));
-  EXPECT_EQ(ChildText(ParameterNamed(s_Root, "inputVolume"), "index"), "0");
-  EXPECT_EQ(ChildText(ParameterNamed(s_Root, "outputVolume"), "index"), "1");
+  // The one index argument is the tool's positional OUTPUT: Slicer requires every index
+  // argument, and the sparse label map is not given in the oriented-sections modes, so it is
+  // the flag --input (test/slicer/test_cli_modes.py runs every mode as Slicer does).
+  EXPECT_EQ(indices, (std::set<long long>{ 0 }));
+  EXPECT_EQ(ChildText(ParameterNamed(s_Root, "outputVolume"), "index"), "0");
+  EXPECT_EQ(ChildText(ParameterNamed(s_Root, "inputVolume"), "longflag"), "input");
 }
 
 TEST_F(SlicerModule, TypesAndDefaultsAreValid)
@@ -630,69 +497,6 @@ TEST_F(SlicerModule, IntegerVectorsInSlicersCommaForm)
   const auto r = Run("--labels 1,,2 two.nrrd e.nrrd");
   EXPECT_EQ(r.status, 1);
   EXPECT_NE(r.err.find("--labels"), std::string::npos) << r.err;
-}
-
-TEST_F(SlicerModule, RunsAsSlicerRunsIt)
-{
-  // Slicer's temporary files: its temporary folder, the process id with digits as letters,
-  // the node id, the extension (.nrrd for images, the first fileExtensions entry for models).
-  const std::string in = WriteSparse("BCDE_vtkMRMLLabelMapVolumeNodeA.nrrd");
-  const std::string out = (dir / "BCDE_vtkMRMLLabelMapVolumeNodeB.nrrd").string();
-  const std::string ext = ParameterNamed(s_Root, "surface")->GetAttribute("fileExtensions");
-  const std::string model = (dir / ("BCDE_vtkMRMLModelNodeC" + ext.substr(0, ext.find(',')))).string();
-  const std::string report = (dir / "report.json").string();
-  const auto        args = SlicerArguments(
-    s_Root, { { "inputVolume", in }, { "outputVolume", out }, { "surface", model }, { "report", report } });
-  // What Slicer passes for this description: every simple parameter with its value, the
-  // hidden progress switch, and the files, images last.
-  const std::string joined = Joined(args);
-  for (const char * expected :
-       { "'--method' 'disc-aligned'", "'--axis' 'auto'", "'--surface_spacing' '0'", "'--threads' '0'", "'--progress'" })
-  {
-    EXPECT_NE(joined.find(expected), std::string::npos) << joined;
-  }
-  EXPECT_EQ(joined.find("--labels"), std::string::npos) << joined;
-  EXPECT_EQ(joined.find("--plain_surface"), std::string::npos) << joined;
-  ASSERT_GE(args.size(), 2u);
-  EXPECT_EQ(args[args.size() - 2], in);
-  EXPECT_EQ(args.back(), out);
-
-  // And with the arguments Slicer adds in front for modules with return parameters and for
-  // shared-library modules (this one declares no return parameters: the file is created empty).
-  const std::string params = (dir / "12345_abcdefghij.params").string();
-  const auto        r = Run("--returnparameterfile " + dgi::test::ShellQuote(params) +
-                     " --processinformationaddress 0x55d0c0ffee00 " + joined);
-  ASSERT_EQ(r.status, 0) << joined << "\n" << r.err;
-  EXPECT_TRUE(r.err.empty()) << r.err;
-  ASSERT_TRUE(fs::exists(params));
-  EXPECT_EQ(fs::file_size(params), 0u);
-  ExpectValidProgress(r.out);
-
-  // The dense map equals a plain command-line run's.
-  ASSERT_TRUE(fs::exists(out));
-  ASSERT_EQ(Run(dgi::test::ShellQuote(in) + " plain.nrrd").status, 0);
-  auto a = Read(out), b = Read((dir / "plain.nrrd").string());
-  ASSERT_EQ(a->GetLargestPossibleRegion(), b->GetLargestPossibleRegion());
-  itk::ImageRegionConstIterator<LabelImage> ia(a, a->GetLargestPossibleRegion()), ib(b, b->GetLargestPossibleRegion());
-  std::size_t                               differ = 0, inside = 0;
-  for (; !ia.IsAtEnd(); ++ia, ++ib)
-  {
-    differ += ia.Get() != ib.Get();
-    inside += ia.Get() != 0;
-  }
-  EXPECT_EQ(differ, 0u);
-  EXPECT_GT(inside, 0u);
-
-  // The model Slicer loads: a legacy VTK file with Slicer's LPS header and triangles.
-  ASSERT_TRUE(fs::exists(model));
-  EXPECT_NE(dgi::test::ReadFile(model).find("SPACE=LPS"), std::string::npos);
-  vtkNew<vtkPolyDataReader> reader;
-  reader->SetFileName(model.c_str());
-  reader->Update();
-  EXPECT_GT(reader->GetOutput()->GetNumberOfPolys(), 100);
-  const auto json = nlohmann::json::parse(dgi::test::ReadFile(report));
-  EXPECT_EQ(json["method"], "disc-aligned");
-  EXPECT_GT(json["labels"][0]["mesh_volume_mm3"].get<double>(), 0.0);
 }
 
 TEST_F(SlicerModule, SlicerSpellingsAndArguments)
