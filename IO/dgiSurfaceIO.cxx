@@ -2,8 +2,12 @@
 
 #include "dgiImageIO.h"
 
+#include <vtkAppendPolyData.h>
 #include <vtkCellArray.h>
+#include <vtkCellData.h>
 #include <vtkFloatArray.h>
+#include <vtkIntArray.h>
+#include <vtkLongLongArray.h>
 #include <vtkOBJWriter.h>
 #include <vtkPLYWriter.h>
 #include <vtkPointData.h>
@@ -17,6 +21,8 @@
 #include <algorithm>
 #include <cctype>
 #include <filesystem>
+#include <limits>
+#include <stdexcept>
 
 namespace dgi
 {
@@ -81,14 +87,69 @@ LabelSurfacePath(const std::string & path, long long label)
   return (p.parent_path() / (p.stem().string() + "-label" + std::to_string(label) + p.extension().string())).string();
 }
 
+bool
+ModelFileHoldsLabels(const std::string & path)
+{
+  const std::string ext = Extension(path);
+  return ext == ".vtk" || ext == ".vtp";
+}
+
+vtkSmartPointer<vtkPolyData>
+ToLabelledPolyData(const std::vector<dgi::TriangleMesh> & meshes, const std::vector<long long> & labels)
+{
+  if (meshes.size() != labels.size())
+  {
+    throw std::invalid_argument("ToLabelledPolyData: one label per mesh");
+  }
+  const bool fitsInt = std::all_of(labels.begin(), labels.end(), [](long long l) {
+    return l >= std::numeric_limits<int>::min() && l <= std::numeric_limits<int>::max();
+  });
+  auto       append = vtkSmartPointer<vtkAppendPolyData>::New();
+  for (std::size_t m = 0; m < meshes.size(); ++m)
+  {
+    auto                          piece = ToPolyData(meshes[m]);
+    const vtkIdType               cells = piece->GetNumberOfCells();
+    vtkSmartPointer<vtkDataArray> label;
+    if (fitsInt)
+    {
+      auto a = vtkSmartPointer<vtkIntArray>::New();
+      a->SetNumberOfValues(cells);
+      a->Fill(static_cast<double>(labels[m]));
+      label = a;
+    }
+    else
+    {
+      auto a = vtkSmartPointer<vtkLongLongArray>::New();
+      a->SetNumberOfValues(cells);
+      for (vtkIdType c = 0; c < cells; ++c)
+      {
+        a->SetValue(c, labels[m]);
+      }
+      label = a;
+    }
+    label->SetName("Label");
+    piece->GetCellData()->AddArray(label);
+    append->AddInputData(piece);
+  }
+  auto result = vtkSmartPointer<vtkPolyData>::New();
+  if (!meshes.empty())
+  {
+    append->Update();
+    result->ShallowCopy(append->GetOutput());
+  }
+  return result;
+}
+
+namespace
+{
+/** Writes polydata by the file's extension, atomically. */
 void
-WriteSurface(const dgi::TriangleMesh & mesh, const std::string & path)
+WritePolyData(vtkPolyData * polyData, const std::string & path)
 {
   if (!IsModelFile(path))
   {
     throw InputError("surface " + path + " has an unsupported extension; use .vtk, .vtp, .stl, .obj or .ply");
   }
-  const auto        polyData = ToPolyData(mesh);
   const std::string ext = Extension(path);
   WriteAtomically(path, [&](const std::string & file) {
     int ok = 1;
@@ -139,6 +200,27 @@ WriteSurface(const dgi::TriangleMesh & mesh, const std::string & path)
       throw InputError("VTK could not write the surface");
     }
   });
+}
+} // namespace
+
+void
+WriteSurface(const dgi::TriangleMesh & mesh, const std::string & path)
+{
+  WritePolyData(ToPolyData(mesh), path);
+}
+
+void
+WriteLabelledSurfaces(const std::vector<dgi::TriangleMesh> & meshes,
+                      const std::vector<long long> &         labels,
+                      const std::string &                    path)
+{
+  if (meshes.size() > 1 && !ModelFileHoldsLabels(path))
+  {
+    throw InputError("surface " + path + ": this format cannot tell the " + std::to_string(meshes.size()) +
+                     " labels' surfaces apart (it has no cell data); use .vtk or .vtp, which hold them in one "
+                     "file with a cell array Label, or --surface-per-label for one file per label");
+  }
+  WritePolyData(ToLabelledPolyData(meshes, labels), path);
 }
 
 } // namespace dgi

@@ -9,6 +9,7 @@
 #include <vtkSmartPointer.h>
 
 #include <string>
+#include <vector>
 
 class vtkPolyData;
 
@@ -26,6 +27,25 @@ IsModelFile(const std::string & path);
 /** Writes the mesh by extension, atomically (no partial file on error). Throws InputError. */
 void
 WriteSurface(const dgi::TriangleMesh & mesh, const std::string & path);
+
+/** True for the model formats that hold cell arrays, and so several labels in one file (.vtk,
+ * .vtp). */
+bool
+ModelFileHoldsLabels(const std::string & path);
+
+/** The meshes as one vtkPolyData (their triangles appended in order, point normals) with the
+ * cell array "Label" (int, or long long for labels beyond int) giving each triangle's label.
+ * Each label's surface stays closed: the meshes share no points. */
+vtkSmartPointer<vtkPolyData>
+ToLabelledPolyData(const std::vector<dgi::TriangleMesh> & meshes, const std::vector<long long> & labels);
+
+/** Writes every label's mesh into one model file (ToLabelledPolyData), atomically. Several
+ * labels need a format with cell data (.vtk, .vtp): other formats throw InputError, as do
+ * write errors. */
+void
+WriteLabelledSurfaces(const std::vector<dgi::TriangleMesh> & meshes,
+                      const std::vector<long long> &         labels,
+                      const std::string &                    path);
 
 /** The file name for label `label` of a multi-label run: "name.ext" becomes
  * "name-label<label>.ext" (".vtk.gz"-style double extensions are not used by these formats). */

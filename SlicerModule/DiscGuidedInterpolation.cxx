@@ -87,8 +87,8 @@ LabelVoxelCounts(const TImage * output)
   return counts;
 }
 
-/** Writes each label's surface (--surface; name-label<L>.ext with several labels); returns the
- * files written. */
+/** Writes the labels' surfaces (--surface): all in that file, or with --surface-per-label and
+ * several labels one file per label, name-label<L>.ext. Returns each label's file. */
 template <typename TPipeline>
 std::vector<std::string>
 WriteSurfaceFiles(const TPipeline & pipeline, const Options & options)
@@ -100,13 +100,23 @@ WriteSurfaceFiles(const TPipeline & pipeline, const Options & options)
   }
   const auto & labels = pipeline.Dense->GetUsedLabels();
   const auto & surfaces = pipeline.GetSurfaces();
+  if (options.surfacePerLabel && surfaces.size() > 1)
+  {
+    for (std::size_t l = 0; l < surfaces.size(); ++l)
+    {
+      const std::string path = dgi::LabelSurfacePath(options.surface, static_cast<long long>(labels[l]));
+      dgi::WriteSurface(surfaces[l], path);
+      surfaceFiles.push_back(path);
+    }
+    return surfaceFiles;
+  }
+  std::vector<long long> values;
   for (std::size_t l = 0; l < surfaces.size(); ++l)
   {
-    const std::string path =
-      labels.size() == 1 ? options.surface : dgi::LabelSurfacePath(options.surface, static_cast<long long>(labels[l]));
-    dgi::WriteSurface(surfaces[l], path);
-    surfaceFiles.push_back(path);
+    values.push_back(static_cast<long long>(labels[l]));
   }
+  dgi::WriteLabelledSurfaces(surfaces, values, options.surface);
+  surfaceFiles.assign(surfaces.size(), options.surface);
   return surfaceFiles;
 }
 

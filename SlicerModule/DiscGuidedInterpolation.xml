@@ -37,7 +37,7 @@
       <label>Surface model</label>
       <channel>output</channel>
       <longflag>surface</longflag>
-      <description><![CDATA[Closed surface of the interpolated label (regularised marching tetrahedra on a body-centred cubic lattice), LPS coordinates, outward normals. With several labels the tool writes one file per label (name-label<L>.vtk), which Slicer does not load as this model: choose one label under Labels to get it here.]]></description>
+      <description><![CDATA[Closed surface of each interpolated label (regularised marching tetrahedra on a body-centred cubic lattice), LPS coordinates, outward normals. With several labels, all of them in this one model, each triangle's label in the cell array Label (color the model by it); or see Surface per label.]]></description>
     </geometry>
     <file fileExtensions=".json">
       <name>report</name>
@@ -146,6 +146,13 @@
         <step>0.1</step>
       </constraints>
     </double>
+    <boolean>
+      <name>surfacePerLabel</name>
+      <label>Surface per label</label>
+      <longflag>surface_per_label</longflag>
+      <description><![CDATA[With several labels, write one model file per label (name-label<L>.vtk beside the surface file) instead of one model holding them all. Slicer loads only the single file into the output model.]]></description>
+      <default>false</default>
+    </boolean>
     <boolean>
       <name>plainSurface</name>
       <label>Plain surface</label>

@@ -88,7 +88,8 @@ struct Arguments
     "",
     "surface",
     "Write the closed surface (regularised marching tetrahedra on a BCC lattice) to this model file: .vtk, "
-    ".vtp, .stl, .obj or .ply, LPS coordinates. With several labels, one file per label: name-label<L>.ext.",
+    ".vtp, .stl, .obj or .ply, LPS coordinates. With several labels, every label's closed surface in this one "
+    "file, each triangle's label in the cell array Label (.vtk, .vtp); see --surface-per-label.",
     false,
     "",
     "FILE",
@@ -103,6 +104,12 @@ struct Arguments
     "MM",
     cmd
   };
+  TCLAP::SwitchArg             surfacePerLabel{ "",
+                                    "surface-per-label",
+                                    "With several labels, write one model file per label, name-label<L>.ext, "
+                                                "instead of one file holding them all (any model format).",
+                                    cmd,
+                                    false };
   TCLAP::SwitchArg             plainSurface{ "",
                                  "plain-surface",
                                  "Plain marching tetrahedra, without regularisation (for comparison).",
@@ -368,6 +375,7 @@ ReadOutputs(const Arguments & args, CommandLineOptions & options)
   options.surface = args.surface.getValue();
   options.surfaceSpacing = args.surfaceSpacing.getValue();
   options.plainSurface = args.plainSurface.getValue();
+  options.surfacePerLabel = args.surfacePerLabel.getValue();
   options.report = args.report.getValue();
   if (!(options.surfaceSpacing >= 0.0 && std::isfinite(options.surfaceSpacing)))
   {

@@ -25,6 +25,7 @@ struct CommandLineOptions
   std::string            surface;
   double                 surfaceSpacing = 0.0;
   bool                   plainSurface = false;
+  bool                   surfacePerLabel = false; // one model file per label instead of one for all
   std::string            report;
   bool                   progress = false;
   std::string            sections;        // oriented sections: a list or a tracked sequence

@@ -5,7 +5,7 @@ target_link_libraries(DGIPhantoms INTERFACE ${ITK_LIBRARIES})
 
 # End-to-end tests of the command line.
 add_executable(CommandLineGTest CommandLineGTest.cxx)
-target_link_libraries(CommandLineGTest PRIVATE DGIPhantoms GTest::gtest GTest::gtest_main)
+target_link_libraries(CommandLineGTest PRIVATE DGIPhantoms VTK::IOLegacy VTK::CommonDataModel GTest::gtest GTest::gtest_main)
 target_compile_definitions(CommandLineGTest PRIVATE DGI_CLI="$<TARGET_FILE:DiscGuidedInterpolation>")
 add_dependencies(CommandLineGTest DiscGuidedInterpolation)
 set_target_properties(CommandLineGTest PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)

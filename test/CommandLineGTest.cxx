@@ -3,11 +3,18 @@
 #include "dgiEvaluation.h"
 #include "dgiPhantoms.h"
 #include "dgiSections.h"
+#include "dgiTestFiles.h"
 
 #include "itkCastImageFilter.h"
 #include "itkImageFileReader.h"
 #include "itkImageFileWriter.h"
 #include "itkImageRegionIterator.h"
+
+#include <vtkCellData.h>
+#include <vtkDataArray.h>
+#include <vtkNew.h>
+#include <vtkPolyData.h>
+#include <vtkPolyDataReader.h>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -15,6 +22,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <set>
 #include <sstream>
 
@@ -353,13 +361,40 @@ TEST_F(CommandLine, SurfacesInEveryFormatAndAReport)
   EXPECT_NEAR(mesh, voxels, 0.03 * voxels);
   EXPECT_GT(report["labels"][0]["triangles"].get<int>(), 100);
   EXPECT_EQ(report["method"], "disc-aligned");
-  // Several labels: one file per label, name-label<L>.ext.
+  // Several labels: every label in the one file Slicer loads, each triangle's label in the cell
+  // array Label, each label's surface closed; or one file per label, name-label<L>.ext.
   auto two = dgi::phantom::Rasterise(dgi::phantom::Shape::TwoBodiesTwoLabels, 48);
   dgi::phantom::KeepEveryKthSlice(two.GetPointer(), 2, 4);
   Write(two.GetPointer(), "two.nrrd");
-  ASSERT_EQ(Run("two.nrrd two-dense.nrrd --surface parts.stl").status, 0);
+  ASSERT_EQ(Run("two.nrrd two-dense.nrrd --surface parts.vtk --report parts.json").status, 0);
+  {
+    vtkNew<vtkPolyDataReader> reader;
+    reader->SetFileName((dir / "parts.vtk").string().c_str());
+    reader->Update();
+    vtkPolyData *  all = reader->GetOutput();
+    vtkDataArray * label = all->GetCellData()->GetArray("Label");
+    ASSERT_NE(label, nullptr);
+    ASSERT_EQ(label->GetNumberOfTuples(), all->GetNumberOfCells());
+    const auto partsReport = nlohmann::json::parse(dgi::test::ReadFile(dir / "parts.json"));
+    ASSERT_EQ(partsReport["labels"].size(), 2u);
+    std::map<long long, long long> triangles;
+    for (vtkIdType c = 0; c < all->GetNumberOfCells(); ++c)
+    {
+      ++triangles[static_cast<long long>(label->GetTuple1(c))];
+    }
+    for (const auto & entry : partsReport["labels"])
+    {
+      EXPECT_EQ(triangles[entry["label"].get<long long>()], entry["triangles"].get<long long>());
+      EXPECT_TRUE(entry["closed_manifold"].get<bool>());
+      EXPECT_EQ(entry["surface"], "parts.vtk");
+    }
+  }
+  ASSERT_EQ(Run("two.nrrd two-dense.nrrd --surface parts.stl --surface-per-label").status, 0);
   EXPECT_TRUE(fs::exists(dir / "parts-label1.stl"));
   EXPECT_TRUE(fs::exists(dir / "parts-label2.stl"));
+  // STL has no cell data: several labels in one STL file are refused, naming the way out.
+  ExpectFailure("two.nrrd two-stl.nrrd --surface parts.stl", "--surface-per-label");
+  EXPECT_FALSE(fs::exists(dir / "two-stl.nrrd"));
   // Progress lines for long runs: start, increasing fractions up to 1, end.
   {
     const std::string out = (dir / "progress.txt").string();

@@ -153,12 +153,9 @@ TEST(Determinism, CommandLineFilesAreByteIdenticalForOneAndEightThreads)
     ASSERT_EQ(std::system(command.c_str()), 0) << command;
   }
   EXPECT_EQ(dgi::test::ReadFile(dir / "d1.nrrd"), dgi::test::ReadFile(dir / "d8.nrrd"));
-  for (const char * label : { "-label1.vtk", "-label2.vtk" })
-  {
-    const std::string a = dgi::test::ReadFile(dir / ("m1" + std::string(label)));
-    EXPECT_GT(a.size(), 1000u) << label;
-    EXPECT_EQ(a, dgi::test::ReadFile(dir / ("m8" + std::string(label)))) << label;
-  }
+  const std::string a = dgi::test::ReadFile(dir / "m1.vtk");
+  EXPECT_GT(a.size(), 2000u);
+  EXPECT_EQ(a, dgi::test::ReadFile(dir / "m8.vtk"));
   auto r1 = nlohmann::json::parse(dgi::test::ReadFile(dir / "r1.json"));
   auto r8 = nlohmann::json::parse(dgi::test::ReadFile(dir / "r8.json"));
   ASSERT_EQ(r1["labels"].size(), 2u);
