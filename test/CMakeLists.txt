@@ -165,18 +165,20 @@ add_test(NAME SlicerExtension.Configures
   COMMAND ${CMAKE_COMMAND} -DSOURCE=${PROJECT_SOURCE_DIR} -DWORK=${CMAKE_CURRENT_BINARY_DIR}/CheckSlicerExtension
                            -DVERSION=${PROJECT_VERSION} -P ${CMAKE_CURRENT_SOURCE_DIR}/slicer/CheckSlicerExtension.cmake)
 
-# The segment-editor effect: its logic on real vtkImageData objects (Debian's python3-vtk9 and
-# the built discinterp), and every Python file of the effect byte-compiles (the Slicer-side files
-# import slicer and qt, which only Slicer has: compiled, not run).
+# The segment-editor effect, loaded, registered and run as Slicer does (test/slicer/effect_host.py
+# transcribes Slicer's loader and CLI runner) with Debian's python3-vtk9 and the real CLI; and
+# every Python file of the effect byte-compiles.
 set(DGI_EFFECT_DIR ${PROJECT_SOURCE_DIR}/SlicerModule/SegmentEditorDiscGuidedFillBetweenSlices)
 if(TARGET _discinterp AND Python_EXECUTABLE)
   execute_process(COMMAND ${Python_EXECUTABLE} -c "import vtk" RESULT_VARIABLE _dgi_no_vtk OUTPUT_QUIET ERROR_QUIET)
   if(NOT _dgi_no_vtk EQUAL 0)
-    message(FATAL_ERROR "${Python_EXECUTABLE} cannot import vtk (the effect's logic tests need it); install python3-vtk9")
+    message(FATAL_ERROR "${Python_EXECUTABLE} cannot import vtk (the effect's tests need it); install python3-vtk9")
   endif()
-  add_test(NAME SlicerEffect.Logic COMMAND ${Python_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/slicer/test_effect_logic.py)
-  set_tests_properties(SlicerEffect.Logic PROPERTIES ENVIRONMENT
-    "PYTHONPATH=${PROJECT_BINARY_DIR}/python:${DGI_EFFECT_DIR};PYTHONDONTWRITEBYTECODE=1")
+  add_test(NAME SlicerEffect.LoadsAndRunsAsInSlicer
+    COMMAND ${Python_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/slicer/test_effect_in_slicer.py
+      $<TARGET_FILE:DiscGuidedInterpolation>)
+  set_tests_properties(SlicerEffect.LoadsAndRunsAsInSlicer PROPERTIES ENVIRONMENT
+    "PYTHONPATH=${PROJECT_BINARY_DIR}/python:${CMAKE_CURRENT_SOURCE_DIR}/slicer;PYTHONDONTWRITEBYTECODE=1")
   # Every mode of the CLI module with the command line Slicer's CLI runner builds (transcribed
   # from vtkSlicerCLIModuleLogic in test/slicer/slicer_cli_logic.py).
   add_test(NAME SlicerCLI.EveryModeAsSlicerRunsIt

@@ -4,7 +4,13 @@ Written like Slicer's own Fill between slices: an auto-complete effect
 (AbstractScriptedSegmentEditorAutoCompleteEffect), so Slicer's base class provides the preview,
 Apply, Cancel, the automatic re-run when the segments are edited, and the rule that only the
 visible segments are interpolated and written back (hidden ones are left untouched). This file
-adds the choice of method and slice axis and calls the logic (Logic.py: VTK and discinterp).
+adds the choice of method and slice axis, and computes the preview by running the extension's
+CLI module DiscGuidedInterpolation on the merged label map (temporary volume nodes), so that it
+needs nothing but Slicer and the CLI the extension installs.
+
+Slicer loads this file under the name of its folder (qSlicerSegmentEditorScriptedEffect::
+setPythonSource, qSlicerScriptedUtils::loadSourceAsModule), which hides the package of that
+name: the file imports nothing from its own folder.
 """
 
 import os
@@ -15,10 +21,47 @@ import vtk
 import slicer
 from SegmentEditorEffects import AbstractScriptedSegmentEditorAutoCompleteEffect
 
-from SegmentEditorDiscGuidedFillBetweenSlicesLib import Logic
-
 METHOD_PARAMETER = "DiscGuidedMethod"
 AXIS_PARAMETER = "DiscGuidedAxis"
+#: Methods offered, first the default (the CLI's --method values).
+METHODS = ("disc-aligned", "disc", "disc-1999", "centroid", "shape")
+#: Slice axes: auto or an image index axis (the CLI's --axis values).
+AXES = ("auto", "0", "1", "2")
+#: The CLI module that computes (slicer.modules.<name in lower case>).
+CLI_MODULE = "discguidedinterpolation"
+
+
+def run_cli(mergedImage, method, axis):
+    """Interpolates the merged label map (vtkOrientedImageData) with the CLI module; returns the
+    dense label map as a vtkImageData with mergedImage's dimensions and scalar type (extent from
+    0). Raises RuntimeError with the module's message when it fails."""
+    module = getattr(slicer.modules, CLI_MODULE, None)
+    if module is None:
+        raise RuntimeError("The CLI module Disc-guided Interpolation is not loaded: install the extension "
+                           "DiscGuidedInterpolation (it brings the effect and the module together).")
+    scene = slicer.mrmlScene
+    inputNode = scene.AddNewNodeByClass("vtkMRMLLabelMapVolumeNode", "DiscGuidedFillInput")
+    outputNode = scene.AddNewNodeByClass("vtkMRMLLabelMapVolumeNode", "DiscGuidedFillOutput")
+    cliNode = None
+    try:
+        slicer.vtkSlicerSegmentationsModuleLogic.CreateLabelmapVolumeFromOrientedImageData(mergedImage, inputNode)
+        parameters = {"inputVolume": inputNode, "outputVolume": outputNode, "method": method, "axis": axis}
+        cliNode = slicer.cli.runSync(module, None, parameters, update_display=False)
+        if cliNode.GetStatus() & cliNode.ErrorsMask:
+            text = (cliNode.GetErrorText() or "").strip()
+            raise RuntimeError(text.splitlines()[-1] if text else "Disc-guided interpolation failed")
+        result = vtk.vtkImageData()
+        result.DeepCopy(outputNode.GetImageData())
+        return result
+    finally:
+        for node in (cliNode, inputNode, outputNode):
+            if node is None:
+                continue
+            for helper in (getattr(node, "GetDisplayNode", None), getattr(node, "GetStorageNode", None)):
+                attached = helper() if helper else None
+                if attached is not None:
+                    scene.RemoveNode(attached)
+            scene.RemoveNode(node)
 
 
 class SegmentEditorEffect(AbstractScriptedSegmentEditorAutoCompleteEffect):
@@ -28,9 +71,7 @@ class SegmentEditorEffect(AbstractScriptedSegmentEditorAutoCompleteEffect):
         AbstractScriptedSegmentEditorAutoCompleteEffect.__init__(self, scriptedEffect)
         scriptedEffect.name = "Fill between slices (disc-guided)"
         self.minimumNumberOfSegments = 1
-        # Neither the source volume's intensities nor a mask are used (names of Slicer >= 5.1
-        # and before).
-        self.clippedSourceImageDataRequired = False
+        # Neither the source volume's intensities nor a mask are used.
         self.clippedMasterImageDataRequired = False
         self.clippedMaskImageDataRequired = False
 
@@ -56,13 +97,13 @@ class SegmentEditorEffect(AbstractScriptedSegmentEditorAutoCompleteEffect):
     def setupOptionsFrame(self):
         AbstractScriptedSegmentEditorAutoCompleteEffect.setupOptionsFrame(self)
         self.methodComboBox = qt.QComboBox()
-        for method in Logic.METHODS:
+        for method in METHODS:
             self.methodComboBox.addItem(method)
         self.methodComboBox.toolTip = "Interpolation method (disc-aligned: the default)"
         self.scriptedEffect.addLabeledOptionsWidget("Method:", self.methodComboBox)
         self.axisComboBox = qt.QComboBox()
-        for axis in Logic.AXES:
-            self.axisComboBox.addItem(str(axis))
+        for axis in AXES:
+            self.axisComboBox.addItem(axis)
         self.axisComboBox.toolTip = "Image index axis the drawn slices are stacked along (auto: detect)"
         self.scriptedEffect.addLabeledOptionsWidget("Slice axis:", self.axisComboBox)
         self.methodComboBox.connect("currentIndexChanged(int)", self.onOptionChanged)
@@ -70,8 +111,8 @@ class SegmentEditorEffect(AbstractScriptedSegmentEditorAutoCompleteEffect):
 
     def setMRMLDefaults(self):
         AbstractScriptedSegmentEditorAutoCompleteEffect.setMRMLDefaults(self)
-        self.scriptedEffect.setParameterDefault(METHOD_PARAMETER, Logic.METHODS[0])
-        self.scriptedEffect.setParameterDefault(AXIS_PARAMETER, "auto")
+        self.scriptedEffect.setParameterDefault(METHOD_PARAMETER, METHODS[0])
+        self.scriptedEffect.setParameterDefault(AXIS_PARAMETER, AXES[0])
 
     def updateGUIFromMRML(self):
         AbstractScriptedSegmentEditorAutoCompleteEffect.updateGUIFromMRML(self)
@@ -88,15 +129,22 @@ class SegmentEditorEffect(AbstractScriptedSegmentEditorAutoCompleteEffect):
     def onOptionChanged(self, index):
         self.updateMRMLFromGUI()
         if self.getPreviewNode():
-            self.preview()  # re-run with the new method or axis
+            # Through the base class's onPreview: its re-entry guard and its error display.
+            self.onPreview()
 
     def computePreviewLabelmap(self, mergedImage, outputLabelmap):
         """mergedImage: the visible segments merged into one labelmap (Slicer's base class);
         outputLabelmap receives the interpolated labelmap on the same grid."""
-        method = self.scriptedEffect.parameter(METHOD_PARAMETER) or Logic.METHODS[0]
-        axis = self.scriptedEffect.parameter(AXIS_PARAMETER) or "auto"
-        dense = Logic.interpolate_image(mergedImage, method=method, axis="auto" if axis == "auto" else int(axis))
-        outputLabelmap.DeepCopy(dense)
+        method = self.scriptedEffect.parameter(METHOD_PARAMETER) or METHODS[0]
+        axis = self.scriptedEffect.parameter(AXIS_PARAMETER) or AXES[0]
+        dense = run_cli(mergedImage, method, axis)
+        # The CLI's volume starts at index 0; the preview has the merged image's extent and
+        # geometry, as Slicer's own Fill between slices sets them.
+        shift = vtk.vtkImageChangeInformation()
+        shift.SetInputData(dense)
+        shift.SetOutputExtentStart(mergedImage.GetExtent()[0::2])
+        shift.Update()
+        outputLabelmap.DeepCopy(shift.GetOutput())
         imageToWorld = vtk.vtkMatrix4x4()
         mergedImage.GetImageToWorldMatrix(imageToWorld)
         outputLabelmap.SetImageToWorldMatrix(imageToWorld)

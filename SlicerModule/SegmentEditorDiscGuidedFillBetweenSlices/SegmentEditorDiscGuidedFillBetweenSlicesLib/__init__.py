@@ -1,2 +1,3 @@
-# The segment-editor effect "Fill between slices (disc-guided)": SegmentEditorEffect (Slicer)
-# and Logic (VTK and discinterp only).
+# The segment-editor effect "Fill between slices (disc-guided)": SegmentEditorEffect.py, which
+# Slicer loads by its path (see SegmentEditorDiscGuidedFillBetweenSlices.py) and which computes
+# with the CLI module DiscGuidedInterpolation.
