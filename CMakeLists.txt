@@ -17,7 +17,23 @@ endif()
 
 # The project's homepage: the Slicer module's documentation-url, the extension's homepage and
 # the repository of its ExtensionsIndex entry (a git URL, e.g. https://github.com/OWNER/REPO).
-set(DGI_HOMEPAGE "" CACHE STRING "Homepage and git repository URL (Slicer module documentation-url, extension homepage, scmurl)")
+# Default: the checkout's git remote "origin" when it is a web URL. Slicer's extension build
+# machines clone the extension from its index entry's scmurl and pass no other setting, so
+# there it is the repository's own URL.
+set(_dgi_homepage_default "")
+find_package(Git QUIET)
+if(GIT_FOUND AND EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/.git")
+  execute_process(COMMAND ${GIT_EXECUTABLE} -C "${CMAKE_CURRENT_SOURCE_DIR}" remote get-url origin
+                  RESULT_VARIABLE _dgi_git_rc OUTPUT_VARIABLE _dgi_origin OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+  if(_dgi_git_rc EQUAL 0)
+    string(REGEX REPLACE "^git@([^:/]+):" "https://\\1/" _dgi_origin "${_dgi_origin}")
+    string(REGEX REPLACE "\\.git$" "" _dgi_origin "${_dgi_origin}")
+    if(_dgi_origin MATCHES "^https?://[^ ]+$")
+      set(_dgi_homepage_default "${_dgi_origin}")
+    endif()
+  endif()
+endif()
+set(DGI_HOMEPAGE "${_dgi_homepage_default}" CACHE STRING "Homepage and git repository URL (Slicer module documentation-url, extension homepage, scmurl)")
 set(DGI_ICONURL "" CACHE STRING "URL of the extension icon (default: SlicerModule/DiscGuidedInterpolation.png under DGI_HOMEPAGE, GitHub layout)")
 
 # A 3D Slicer extension: configured with -DSlicer_DIR=<Slicer build>/Slicer-build, the command
@@ -42,15 +58,20 @@ set(EXTENSION_STATUS "Beta")
 set(EXTENSION_BUILD_SUBDIRECTORY ".")
 if(Slicer_DIR)
   if(NOT DGI_HOMEPAGE)
-    message(FATAL_ERROR "A Slicer extension needs a homepage: configure with -DDGI_HOMEPAGE=<repository URL>")
+    message(WARNING "The extension has no homepage (no DGI_HOMEPAGE, and the checkout's git remote origin is not "
+                    "a web URL): its module documentation link is empty and no ExtensionsIndex entry is written. "
+                    "Configure with -DDGI_HOMEPAGE=<repository URL> to set it.")
   endif()
   find_package(Slicer REQUIRED)
   include(${Slicer_USE_FILE})
   set(DGI_SLICER_EXTENSION ON)
 endif()
-# The ExtensionsIndex entry (.s4ext) for this extension, from the variables above.
+# The ExtensionsIndex entries for this extension, from the variables above: the JSON entry of
+# Slicer 5.8 and later (Schemas/slicer-extension-catalog-entry-schema-v1.0.2.json) and the
+# .s4ext of earlier Slicers.
 if(DGI_HOMEPAGE)
   configure_file(SlicerModule/DiscGuidedInterpolation.s4ext.in ${CMAKE_BINARY_DIR}/DiscGuidedInterpolation.s4ext @ONLY)
+  configure_file(SlicerModule/DiscGuidedInterpolation.json.in ${CMAKE_BINARY_DIR}/DiscGuidedInterpolation.json @ONLY)
 endif()
 
 # Standalone build against an installed ITK (Debian's libinsighttoolkit5-dev).
@@ -68,7 +89,13 @@ if(DGI_SLICER_EXTENSION)
 else()
   option(DGI_BUILD_TESTING "Build the tests" ON)
 endif()
-option(DGI_BUILD_PYTHON "Build the Python module discinterp (built when pybind11 and numpy are found)" ON)
+# The Python module needs pybind11 and numpy, which Slicer's SDK does not have; the extension's
+# effect does not need it (it runs the CLI module).
+if(DGI_SLICER_EXTENSION)
+  option(DGI_BUILD_PYTHON "Build the Python module discinterp (built when pybind11 and numpy are found)" OFF)
+else()
+  option(DGI_BUILD_PYTHON "Build the Python module discinterp (built when pybind11 and numpy are found)" ON)
+endif()
 option(DGI_BUILD_BENCHMARKS "Build the benchmarks and their smoke tests" ON)
 
 # AddressSanitizer + UndefinedBehaviorSanitizer build (doc/reliability.md): every target,
@@ -146,6 +173,7 @@ if(DGI_BUILD_TESTING OR DGI_BUILD_FUZZERS)
   enable_testing()
 endif()
 
+include(${PROJECT_SOURCE_DIR}/cmake/DGINlohmannJson.cmake)
 add_subdirectory(ITKModule)
 add_subdirectory(IO)
 add_subdirectory(SlicerModule)
@@ -163,8 +191,8 @@ if(DGI_BUILD_FUZZERS)
   add_subdirectory(test/fuzz)
 endif()
 
-# The Slicer extension: the segment-editor effect (it needs discinterp from wrapping/), then
-# the extension's description and package (Slicer's own scripts).
+# The Slicer extension: the segment-editor effect, then the extension's description and
+# package (Slicer's own scripts).
 if(DGI_SLICER_EXTENSION)
   add_subdirectory(SlicerModule/SegmentEditorDiscGuidedFillBetweenSlices)
   include(${Slicer_EXTENSION_GENERATE_CONFIG})

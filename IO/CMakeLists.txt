@@ -21,5 +21,8 @@ target_include_directories(DiscGuidedInterpolationIO PUBLIC ${CMAKE_CURRENT_SOUR
 target_link_libraries(DiscGuidedInterpolationIO PUBLIC DiscGuidedInterpolationFilters ${ITK_LIBRARIES}
   VTK::CommonCore VTK::CommonDataModel VTK::FiltersCore VTK::IOLegacy VTK::IOXML VTK::IOXMLParser VTK::IOGeometry
   VTK::IOPLY)
+if(WIN32)
+  target_link_libraries(DiscGuidedInterpolationIO PUBLIC psapi) # GetProcessMemoryInfo (dgiProcess.cxx)
+endif()
 # It is linked into the Python module, a shared object.
 set_target_properties(DiscGuidedInterpolationIO PROPERTIES POSITION_INDEPENDENT_CODE ON)

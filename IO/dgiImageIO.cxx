@@ -15,8 +15,6 @@
 #include <sstream>
 #include <system_error>
 
-#include <sys/stat.h>
-#include <unistd.h>
 
 namespace fs = std::filesystem;
 
@@ -384,7 +382,7 @@ WriteAtomically(const std::string & output, const std::function<void(const std::
   static std::atomic<unsigned> counter{ 0 };
   fs::path                     target(output);
   fs::path                     parent = target.parent_path().empty() ? fs::path(".") : target.parent_path();
-  const fs::path  tmp = parent / (".dgi-tmp-" + std::to_string(getpid()) + "-" + std::to_string(counter++));
+  const fs::path  tmp = parent / (".dgi-tmp-" + std::to_string(ProcessId()) + "-" + std::to_string(counter++));
   std::error_code ec;
   fs::remove_all(tmp, ec);
   if (!fs::create_directory(tmp, ec))

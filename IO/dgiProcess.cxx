@@ -9,7 +9,21 @@
 #include <mutex>
 #include <system_error>
 
-#include <unistd.h>
+// The system calls of signals, memory and process id: POSIX (Linux, macOS) or Windows, which
+// Slicer's extension build machines also build for.
+#if defined(_WIN32)
+#  ifndef NOMINMAX
+#    define NOMINMAX
+#  endif
+#  include <windows.h>
+#  include <process.h>
+#  include <psapi.h>
+#else
+#  include <unistd.h>
+#  if defined(__APPLE__)
+#    include <mach/mach.h>
+#  endif
+#endif
 
 namespace fs = std::filesystem;
 
@@ -34,12 +48,28 @@ RecordSignal(int signal)
 void
 InstallInterruptHandlers()
 {
+#if defined(_WIN32)
+  // The C runtime's signals: Ctrl-C (SIGINT) and SIGTERM; system calls are not interrupted.
+  std::signal(SIGINT, RecordSignal);
+  std::signal(SIGTERM, RecordSignal);
+#else
   struct sigaction action = {};
   action.sa_handler = RecordSignal;
   sigemptyset(&action.sa_mask);
   action.sa_flags = SA_RESTART;
   sigaction(SIGINT, &action, nullptr);
   sigaction(SIGTERM, &action, nullptr);
+#endif
+}
+
+long long
+ProcessId()
+{
+#if defined(_WIN32)
+  return static_cast<long long>(_getpid());
+#else
+  return static_cast<long long>(getpid());
+#endif
 }
 
 int
@@ -96,14 +126,32 @@ RemoveCommittedFiles()
 unsigned long long
 PhysicalMemoryBytes()
 {
+#if defined(_WIN32)
+  MEMORYSTATUSEX status;
+  status.dwLength = sizeof(status);
+  return GlobalMemoryStatusEx(&status) ? static_cast<unsigned long long>(status.ullTotalPhys) : 0;
+#else
   const long pages = sysconf(_SC_PHYS_PAGES);
   const long size = sysconf(_SC_PAGE_SIZE);
   return pages > 0 && size > 0 ? static_cast<unsigned long long>(pages) * static_cast<unsigned long long>(size) : 0;
+#endif
 }
 
 unsigned long long
 ResidentMemoryBytes()
 {
+#if defined(_WIN32)
+  PROCESS_MEMORY_COUNTERS counters;
+  return GetProcessMemoryInfo(GetCurrentProcess(), &counters, sizeof(counters))
+           ? static_cast<unsigned long long>(counters.WorkingSetSize)
+           : 0;
+#elif defined(__APPLE__)
+  mach_task_basic_info_data_t info;
+  mach_msg_type_number_t      count = MACH_TASK_BASIC_INFO_COUNT;
+  return task_info(mach_task_self(), MACH_TASK_BASIC_INFO, reinterpret_cast<task_info_t>(&info), &count) == KERN_SUCCESS
+           ? static_cast<unsigned long long>(info.resident_size)
+           : 0;
+#else
   std::ifstream      statm("/proc/self/statm");
   unsigned long long total = 0, resident = 0;
   const long         size = sysconf(_SC_PAGE_SIZE);
@@ -112,6 +160,7 @@ ResidentMemoryBytes()
     return 0;
   }
   return resident * static_cast<unsigned long long>(size);
+#endif
 }
 
 } // namespace dgi

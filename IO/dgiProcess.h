@@ -39,11 +39,17 @@ CommittedFiles();
 void
 RemoveCommittedFiles();
 
-/** Physical memory of the machine in bytes (sysconf), 0 if unknown. */
+/** This process's id (for unique temporary names). */
+long long
+ProcessId();
+
+/** Physical memory of the machine in bytes (sysconf; Windows: GlobalMemoryStatusEx), 0 if
+ * unknown. */
 unsigned long long
 PhysicalMemoryBytes();
 
-/** Resident memory of this process now in bytes (/proc/self/statm), 0 if unknown. */
+/** Resident memory of this process now in bytes (Linux: /proc/self/statm; macOS: task_info;
+ * Windows: the working set), 0 if unknown. */
 unsigned long long
 ResidentMemoryBytes();
 

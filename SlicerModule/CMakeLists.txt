@@ -1,5 +1,5 @@
 # The command-line tool and its Slicer CLI module description; file handling is in IO/.
-find_package(nlohmann_json 3 REQUIRED)
+# nlohmann_json: found or, in a Slicer extension build, fetched by cmake/DGINlohmannJson.cmake.
 
 # The Slicer execution model description of the command line: version and homepage filled in,
 # then embedded in the executable (a raw string in a generated header), which prints it for
@@ -43,6 +43,13 @@ else()
   add_executable(DiscGuidedInterpolation DiscGuidedInterpolation.cxx)
   target_link_libraries(DiscGuidedInterpolation PRIVATE ${DGI_CLI_LIBRARIES})
   install(TARGETS DiscGuidedInterpolation RUNTIME DESTINATION bin)
+  # A folder holding the CLI alone, for Slicer's "Additional module paths": Slicer runs every
+  # executable of a module path with --xml at start-up, and build/bin also holds the phantom,
+  # evaluation and benchmark tools.
+  add_custom_command(TARGET DiscGuidedInterpolation POST_BUILD
+    COMMAND ${CMAKE_COMMAND} -E make_directory ${CMAKE_BINARY_DIR}/slicer-cli
+    COMMAND ${CMAKE_COMMAND} -E copy_if_different $<TARGET_FILE:DiscGuidedInterpolation> ${CMAKE_BINARY_DIR}/slicer-cli/
+    COMMENT "The Slicer CLI module alone in ${CMAKE_BINARY_DIR}/slicer-cli")
   set(_dgi_cli_compiled DiscGuidedInterpolation)
 endif()
 target_compile_definitions(${_dgi_cli_compiled} PRIVATE DGI_VERSION="${PROJECT_VERSION}")

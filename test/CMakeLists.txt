@@ -159,6 +159,11 @@ add_test(NAME SlicerCLI.WrapperRefusesCppMain
     -DWORK=${CMAKE_CURRENT_BINARY_DIR}/SEMNegative -DGENERATOR=${CMAKE_GENERATOR}
     -DCXX=${CMAKE_CXX_COMPILER} -P ${CMAKE_CURRENT_SOURCE_DIR}/slicer/sem/CheckNegative.cmake)
 
+# The extension's code builds on Slicer's Windows and macOS build machines: POSIX headers and
+# GNU link options only behind guards.
+add_test(NAME SlicerExtension.PortableCode
+  COMMAND ${CMAKE_COMMAND} -DSOURCE=${PROJECT_SOURCE_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/slicer/CheckPortability.cmake)
+
 # The Slicer extension branch of the CMake code, configured against a stand-in for Slicer
 # (test/slicer/FakeSlicer): CLI and effect modules, extension description, .s4ext, icon.
 add_test(NAME SlicerExtension.Configures

@@ -39,6 +39,11 @@ if(CMAKE_VERSION VERSION_LESS 3.18)
   message(WARNING "The Python module discinterp is not built: it needs CMake 3.18 or newer.")
   return()
 endif()
+# In a Slicer extension build, Slicer's Python (its SDK sets PYTHON_EXECUTABLE), so that the
+# module imports in Slicer.
+if(NOT Python_EXECUTABLE AND DGI_SLICER_EXTENSION AND PYTHON_EXECUTABLE)
+  set(Python_EXECUTABLE "${PYTHON_EXECUTABLE}" CACHE FILEPATH "Python interpreter of the discinterp module")
+endif()
 if(NOT Python_EXECUTABLE)
   find_program(_dgi_path_python NAMES python3)
   set(_dgi_candidates ${_dgi_path_python} /usr/bin/python3)
@@ -85,7 +90,9 @@ pybind11_add_module(_discinterp MODULE NO_EXTRAS
 target_link_libraries(_discinterp PRIVATE DiscGuidedInterpolationFilters DiscGuidedInterpolationIO)
 # Of the static library, dgiImageIO and the section readers (dgiSectionIO, dgiContourIO: VTK for
 # contour files) are used: link only the shared libraries they need.
-target_link_options(_discinterp PRIVATE "LINKER:--as-needed")
+if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang" AND NOT APPLE AND NOT WIN32)
+  target_link_options(_discinterp PRIVATE "LINKER:--as-needed") # GNU ld and lld; not Apple's ld or MSVC
+endif()
 set_target_properties(_discinterp PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${DGI_PYTHON_BUILD_DIR}/discinterp)
 
 # Installed as <prefix>/${DGI_PYTHON_INSTALL_DIR}/discinterp; with Debian's python3 and the

@@ -1,14 +1,13 @@
-# Fake UseSlicer.cmake (see SlicerConfig.cmake): the extension description must be complete
-# before Slicer is used, as Slicer requires; then the two module macros the project calls.
-foreach(v EXTENSION_HOMEPAGE EXTENSION_CATEGORY EXTENSION_CONTRIBUTORS EXTENSION_DESCRIPTION EXTENSION_ICONURL
-          EXTENSION_DEPENDS)
+# Fake UseSlicer.cmake (see SlicerConfig.cmake). Slicer's UseSlicer.cmake.in gives every
+# extension metadata its default where it is not defined (all are optional, see
+# Extensions/CMake/SlicerExtensionDescriptionSpec.cmake, Slicer 583e9b3): nothing is required
+# here. The project's own promise, checked here, is to describe itself before using Slicer:
+# category, contributors, description and dependencies.
+foreach(v EXTENSION_CATEGORY EXTENSION_CONTRIBUTORS EXTENSION_DESCRIPTION EXTENSION_DEPENDS)
   if("${${v}}" STREQUAL "")
     message(FATAL_ERROR "FakeSlicer: ${v} is not set before include(\${Slicer_USE_FILE})")
   endif()
 endforeach()
-if(NOT DEFINED EXTENSION_SCREENSHOTURLS)
-  message(FATAL_ERROR "FakeSlicer: EXTENSION_SCREENSHOTURLS is not defined")
-endif()
 set_property(GLOBAL PROPERTY FAKE_SLICER_RECORD "set(RECORD_USE_FILE ON)\n")
 
 function(fake_slicer_record text)
