@@ -301,21 +301,28 @@ MemoryLimitMessage(const InterpolationPipeline<TImage> & pipeline,
  * "labels") and `pixelType` (such as "this image's pixel type"). */
 template <typename TPixel>
 std::vector<TPixel>
-LabelsOfType(const std::vector<long long> & values, const std::string & option, const std::string & pixelType)
+LabelsOfType(const std::vector<LabelValue> & values, const std::string & option, const std::string & pixelType)
 {
   std::vector<TPixel> labels;
-  for (const long long v : values)
+  using Limits = std::numeric_limits<TPixel>;
+  for (const LabelValue & v : values)
   {
-    if (v == 0)
+    if (v.Magnitude == 0)
     {
       throw InputError(option + ": label 0 is the background and cannot be interpolated");
     }
-    if (v < static_cast<long long>(std::numeric_limits<TPixel>::lowest()) ||
-        static_cast<double>(v) > static_cast<double>(std::numeric_limits<TPixel>::max()))
+    // The largest magnitude TPixel holds on each side (for negatives: -(lowest + 1) + 1).
+    const unsigned long long most =
+      v.Negative
+        ? (Limits::is_signed ? static_cast<unsigned long long>(-(static_cast<long long>(Limits::lowest()) + 1)) + 1ull
+                             : 0ull)
+        : static_cast<unsigned long long>(Limits::max());
+    if (v.Magnitude > most)
     {
-      throw InputError(option + ": label " + std::to_string(v) + " cannot occur in " + pixelType);
+      throw InputError(option + ": label " + v.ToString() + " cannot occur in " + pixelType);
     }
-    labels.push_back(static_cast<TPixel>(v));
+    labels.push_back(v.Negative ? static_cast<TPixel>(-static_cast<long long>(v.Magnitude - 1) - 1)
+                                : static_cast<TPixel>(v.Magnitude));
   }
   return labels;
 }

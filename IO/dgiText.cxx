@@ -88,4 +88,51 @@ ParseIntegerList(const std::string & text, const std::string & option)
   return values;
 }
 
+std::vector<LabelValue>
+ParseLabelList(const std::string & text, const std::string & option)
+{
+  std::vector<LabelValue> values;
+  std::stringstream       in(text);
+  std::string             item;
+  auto                    refuse = [&](const std::string & why) {
+    throw InputError(option + " needs a comma-separated list of labels (integers from -2^63 to 2^64 - 1); " + why);
+  };
+  while (std::getline(in, item, ','))
+  {
+    const auto first = item.find_first_not_of(" \t");
+    const auto last = item.find_last_not_of(" \t");
+    if (first == std::string::npos)
+    {
+      refuse("got '" + text + "'");
+    }
+    item = item.substr(first, last - first + 1);
+    char * end = nullptr;
+    errno = 0;
+    if (item[0] == '-')
+    {
+      const long long v = std::strtoll(item.c_str(), &end, 10);
+      if (end == item.c_str() || *end != '\0' || errno == ERANGE)
+      {
+        refuse("'" + item + "' is not one");
+      }
+      values.push_back(LabelValue::FromSigned(v));
+    }
+    else
+    {
+      const unsigned long long v = std::strtoull(item.c_str(), &end, 10);
+      if (end == item.c_str() || *end != '\0' || errno == ERANGE ||
+          !std::isdigit(static_cast<unsigned char>(item[item[0] == '+' ? 1 : 0])))
+      {
+        refuse("'" + item + "' is not one");
+      }
+      values.push_back(LabelValue::FromUnsigned(v));
+    }
+  }
+  if (values.empty() || (!text.empty() && text.back() == ','))
+  {
+    refuse("got '" + text + "'");
+  }
+  return values;
+}
+
 } // namespace dgi

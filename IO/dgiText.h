@@ -25,6 +25,45 @@ Lower(std::string text);
 std::vector<long long>
 ParseIntegerList(const std::string & text, const std::string & option);
 
+/** A label as a user gives it: any value of any integer label type, from -2^63 (int64) to
+ * 2^64 - 1 (uint64), which no one built-in type holds. */
+struct LabelValue
+{
+  bool               Negative = false;
+  unsigned long long Magnitude = 0;
+
+  static LabelValue
+  FromSigned(long long v)
+  {
+    LabelValue l;
+    l.Negative = v < 0;
+    l.Magnitude = v < 0 ? 0ull - static_cast<unsigned long long>(v) : static_cast<unsigned long long>(v);
+    return l;
+  }
+  static LabelValue
+  FromUnsigned(unsigned long long v)
+  {
+    LabelValue l;
+    l.Magnitude = v;
+    return l;
+  }
+  std::string
+  ToString() const
+  {
+    return (Negative ? "-" : "") + std::to_string(Magnitude);
+  }
+  bool
+  operator==(const LabelValue & other) const
+  {
+    return Negative == other.Negative && Magnitude == other.Magnitude;
+  }
+};
+
+/** Parses "1,2,18446744073709551615" into labels (-2^63 to 2^64 - 1); throws InputError naming
+ * the option on anything else. */
+std::vector<LabelValue>
+ParseLabelList(const std::string & text, const std::string & option);
+
 } // namespace dgi
 
 #endif

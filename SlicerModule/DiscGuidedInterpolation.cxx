@@ -200,7 +200,7 @@ LabelReports(const TPipeline & pipeline, const std::vector<std::string> & surfac
   for (std::size_t l = 0; l < labels.size(); ++l)
   {
     nlohmann::json entry;
-    entry["label"] = static_cast<long long>(labels[l]);
+    entry["label"] = labels[l]; // its own type: uint64 labels above 2^63 stay positive
     entry["voxels"] = counts[labels[l]];
     entry["voxel_volume_mm3"] = static_cast<double>(counts[labels[l]]) * voxel;
     if (l < pipeline.GetSurfaces().size())
@@ -426,11 +426,15 @@ RunFloat(const dgi::ImageHeader & header, const Options & options)
   for (; !in.IsAtEnd(); ++in, ++out)
   {
     const TFloat v = in.Get();
-    if (!std::isfinite(v) || v != std::round(v) || std::abs(v) > static_cast<TFloat>(std::numeric_limits<int>::max()))
+    const bool   integral = std::isfinite(v) && v == std::round(v);
+    if (!integral || std::abs(v) > static_cast<TFloat>(std::numeric_limits<int>::max()))
     {
       std::ostringstream m;
       m << "input " << header.Path << " has " << dgi::ComponentName(header.ComponentType) << " pixels with value " << v
-        << " at " << in.GetIndex() << "; a label map needs integer values";
+        << " at " << in.GetIndex()
+        << (integral ? ", an integer outside the range of 32-bit integers (-2147483648 to 2147483647), as which float "
+                       "label maps are interpolated: store the map with an integer pixel type"
+                     : "; a label map needs integer values");
       throw dgi::InputError(m.str());
     }
     out.Set(static_cast<int>(v));

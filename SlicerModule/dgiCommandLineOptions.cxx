@@ -354,7 +354,7 @@ ReadInterpolation(const Arguments & args, CommandLineOptions & options)
   }
   if (args.labels.isSet())
   {
-    options.labels = ParseIntegerList(args.labels.getValue(), "--labels");
+    options.labels = ParseLabelList(args.labels.getValue(), "--labels");
   }
   if (args.slices.isSet())
   {

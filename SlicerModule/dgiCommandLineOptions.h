@@ -4,6 +4,8 @@
 #ifndef dgiCommandLineOptions_h
 #define dgiCommandLineOptions_h
 
+#include "dgiText.h"
+
 #include <string>
 #include <vector>
 
@@ -13,27 +15,27 @@ namespace dgi
 /** What the command line asks for. */
 struct CommandLineOptions
 {
-  std::string            input;
-  std::string            output;
-  std::string            method;
-  std::string            labelSlices = "auto";
-  int                    axis = -1;
-  std::vector<long long> labels;
-  std::vector<long long> slices;
-  int                    threads = 0;
-  std::string            debugDir;
-  std::string            surface;
-  double                 surfaceSpacing = 0.0;
-  bool                   plainSurface = false;
-  bool                   surfacePerLabel = false; // one model file per label instead of one for all
-  std::string            report;
-  bool                   progress = false;
-  std::string            sections;        // oriented sections: a list or a tracked sequence
-  std::string            reference;       // their output grid: an image's geometry
-  double                 spacing = 0.0;   // or the sections' bounding box at this spacing
-  unsigned long long     memoryLimit = 0; // bytes (--memory-limit; default 80% of physical memory)
-  unsigned long long     baseMemory = 0;  // resident memory of the tool before reading anything
-  mutable double         heldBytes = 0.0; // images the tool holds besides the filter's input
+  std::string             input;
+  std::string             output;
+  std::string             method;
+  std::string             labelSlices = "auto";
+  int                     axis = -1;
+  std::vector<LabelValue> labels; // -2^63 .. 2^64 - 1
+  std::vector<long long>  slices;
+  int                     threads = 0;
+  std::string             debugDir;
+  std::string             surface;
+  double                  surfaceSpacing = 0.0;
+  bool                    plainSurface = false;
+  bool                    surfacePerLabel = false; // one model file per label instead of one for all
+  std::string             report;
+  bool                    progress = false;
+  std::string             sections;        // oriented sections: a list or a tracked sequence
+  std::string             reference;       // their output grid: an image's geometry
+  double                  spacing = 0.0;   // or the sections' bounding box at this spacing
+  unsigned long long      memoryLimit = 0; // bytes (--memory-limit; default 80% of physical memory)
+  unsigned long long      baseMemory = 0;  // resident memory of the tool before reading anything
+  mutable double          heldBytes = 0.0; // images the tool holds besides the filter's input
 };
 
 /** Parses and checks the tool's arguments (argv[0] first; Slicer's additions already taken off

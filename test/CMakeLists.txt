@@ -45,6 +45,11 @@ target_link_libraries(LegacyPolyDataGTest PRIVATE DiscGuidedInterpolationIO VTK:
 set_target_properties(LegacyPolyDataGTest PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
 gtest_discover_tests(LegacyPolyDataGTest DISCOVERY_TIMEOUT 60)
 
+add_executable(LabelValuesGTest LabelValuesGTest.cxx)
+target_link_libraries(LabelValuesGTest PRIVATE DiscGuidedInterpolationIO GTest::gtest GTest::gtest_main)
+set_target_properties(LabelValuesGTest PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
+gtest_discover_tests(LabelValuesGTest DISCOVERY_TIMEOUT 60)
+
 add_executable(ToolsGTest ToolsGTest.cxx)
 target_link_libraries(ToolsGTest PRIVATE DiscGuidedInterpolationIO GTest::gtest GTest::gtest_main)
 target_include_directories(ToolsGTest PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/common)

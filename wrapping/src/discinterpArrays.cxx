@@ -101,9 +101,13 @@ PrepareArray(const py::handle & object, const char * role, bool allowFloat)
   const bool real = kind == 'f';
   if (!integer && !(real && allowFloat))
   {
+    // write_image's image may hold any integer, bool or float values; a label map integers,
+    // or floats whose values are integers.
+    const bool image = std::string(role) == "image";
     throw py::type_error(std::string(role) + " has dtype " + py::str(dtype).cast<std::string>() +
-                         (allowFloat ? "; a label map needs integer (or integer-valued float) values"
-                                     : "; an image needs integer, bool or float values"));
+                         (image        ? "; an image needs integer, bool or float values"
+                          : allowFloat ? "; a label map needs integer (or integer-valued float) values"
+                                       : "; a label map needs integer values"));
   }
   if (real && dtype.itemsize() != 4 && dtype.itemsize() != 8)
   {
@@ -144,8 +148,8 @@ IntegerValues(const double *      v,
   std::vector<int> ints(in.Voxels());
   for (std::size_t n = 0; n < ints.size(); ++n)
   {
-    if (!std::isfinite(v[n]) || v[n] != std::round(v[n]) ||
-        std::abs(v[n]) > static_cast<double>(std::numeric_limits<int>::max()))
+    const bool integral = std::isfinite(v[n]) && v[n] == std::round(v[n]);
+    if (!integral || std::abs(v[n]) > static_cast<double>(std::numeric_limits<int>::max()))
     {
       const std::size_t  i = n % in.Shape[2], j = (n / in.Shape[2]) % in.Shape[1], k = n / (in.Shape[2] * in.Shape[1]);
       std::ostringstream m;
@@ -155,7 +159,15 @@ IntegerValues(const double *      v,
       {
         m << " (array[" << k << ", " << j << ", " << i << "])";
       }
-      m << "; a label map needs integer values";
+      if (integral)
+      {
+        m << ", an integer outside the range of 32-bit integers (-2147483648 to 2147483647), as which float label "
+             "maps are interpolated: give the map an integer dtype (e.g. array.astype(numpy.int64))";
+      }
+      else
+      {
+        m << "; a label map needs integer values";
+      }
       throw py::value_error(m.str());
     }
     ints[n] = static_cast<int>(v[n]);

@@ -40,6 +40,76 @@ IntegerList(const py::handle & value, const std::string & name)
   return values;
 }
 
+/** One label: a Python integer from -2^63 to 2^64 - 1 (the values int64 and uint64 maps hold). */
+dgi::LabelValue
+Label(const py::handle & value, const std::string & what)
+{
+  if (py::isinstance<py::bool_>(value) || py::isinstance<py::float_>(value))
+  {
+    throw py::type_error(what + " must be an integer; got " + Repr(value));
+  }
+  PyObject * index = PyNumber_Index(value.ptr());
+  if (!index)
+  {
+    PyErr_Clear();
+    throw py::type_error(what + " must be an integer; got " + Repr(value));
+  }
+  int             overflow = 0;
+  const long long v = PyLong_AsLongLongAndOverflow(index, &overflow);
+  dgi::LabelValue label;
+  bool            ok = !(v == -1 && PyErr_Occurred());
+  if (ok && overflow == 0)
+  {
+    label = dgi::LabelValue::FromSigned(v);
+  }
+  else if (ok && overflow > 0)
+  {
+    const unsigned long long u = PyLong_AsUnsignedLongLong(index);
+    ok = !(u == static_cast<unsigned long long>(-1) && PyErr_Occurred());
+    label = dgi::LabelValue::FromUnsigned(u);
+  }
+  else
+  {
+    ok = false;
+  }
+  Py_DECREF(index);
+  if (!ok)
+  {
+    PyErr_Clear();
+    throw py::value_error(what + " " + Repr(value) + " is out of range: labels go from -2**63 to 2**64 - 1");
+  }
+  return label;
+}
+
+/** labels: None, one label or a sequence of them. */
+std::vector<dgi::LabelValue>
+LabelList(const py::handle & value)
+{
+  std::vector<dgi::LabelValue> values;
+  if (value.is_none())
+  {
+    return values;
+  }
+  if (PyNumber_Check(value.ptr()) && !py::isinstance<py::array>(value))
+  {
+    values.push_back(Label(value, "labels"));
+    return values;
+  }
+  if (py::isinstance<py::str>(value) || !py::hasattr(value, "__iter__"))
+  {
+    throw py::type_error("labels must be None, an integer or a sequence of integers; got " + Repr(value));
+  }
+  for (const py::handle item : value)
+  {
+    values.push_back(Label(item, "labels entries"));
+  }
+  if (values.empty())
+  {
+    throw py::value_error("labels is empty; give None for the default");
+  }
+  return values;
+}
+
 /** memory_limit_mb as the command line's --memory-limit MB: None or 0 for 80% of the physical
  * memory (no limit when that is unknown), else 1 to 2^40 megabytes. */
 unsigned long long
@@ -135,7 +205,7 @@ MakeOptions(const std::string & method,
     }
     options.Axis = static_cast<int>(a);
   }
-  options.Labels = IntegerList(labels, "labels");
+  options.Labels = LabelList(labels);
   options.Slices = IntegerList(slices, "slices");
   if (!options.Slices.empty() && options.Axis < 0)
   {

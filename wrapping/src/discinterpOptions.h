@@ -20,7 +20,7 @@ namespace discinterp
  * filter's input), and the labels to interpolate. */
 struct Options : dgi::InterpolationRequest
 {
-  std::vector<long long> Labels;
+  std::vector<dgi::LabelValue> Labels; // -2^63 .. 2^64 - 1, as uint64 and int64 maps need
 };
 
 /** `value` as an integer (an int or an object with __index__, not a bool or a float); TypeError
@@ -49,7 +49,7 @@ SurfaceSpacing(const py::handle & surfaceSpacing);
  * dtype `dtypeName` cannot hold (dgi::LabelsOfType, which the command line shares). */
 template <typename TPixel>
 std::vector<TPixel>
-LabelsOfType(const std::vector<long long> & values, const std::string & dtypeName)
+LabelsOfType(const std::vector<dgi::LabelValue> & values, const std::string & dtypeName)
 {
   try
   {

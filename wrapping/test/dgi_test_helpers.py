@@ -18,3 +18,16 @@ def cli_message(result):
     line = result.stderr.strip()
     assert result.returncode == 1 and line.startswith(prefix), result.stderr
     return line[len(prefix):]
+
+
+def sparse_sphere(shape=(24, 28, 30), every=4, dtype=np.uint8):
+    """A sphere and, beside it, a smaller second label, [k, j, i], kept on every `every`-th
+    slice along numpy axis 0 (ITK axis 2) from the third."""
+    k, j, i = np.mgrid[0:shape[0], 0:shape[1], 0:shape[2]].astype(float)
+    a = np.zeros(shape, dtype)
+    a[(i - 11) ** 2 + (j - 14) ** 2 + ((k - 12) * 1.2) ** 2 <= 8.5 ** 2] = 1
+    a[(i - 24) ** 2 + (j - 14) ** 2 + ((k - 12) * 1.2) ** 2 <= 4.5 ** 2] = 2
+    keep = np.zeros(shape[0], bool)
+    keep[2::every] = True
+    a[~keep] = 0
+    return a

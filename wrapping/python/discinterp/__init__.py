@@ -16,6 +16,12 @@ Oriented cross-sections (any poses, a sweep; the command line's ``--sections``):
 from a section list, a tracked sequence or a contour file) and the output grid, a reference
 geometry or a spacing.
 
+Image objects: wherever a label map or a section is taken, a SimpleITK image, an ``itk.Image``
+or a nibabel image may be given instead of an array; its spacing, origin and direction are used
+(a nibabel image's RAS affine and [i, j, k] data are converted to ITK's LPS and [k, j, i]), and
+the dense map comes back as the same kind of image with the same geometry. An object that carries
+a geometry but is none of these is refused rather than taken as a bare array.
+
 Errors: ``TypeError`` (not a 3-D array, a dtype that cannot hold labels, an argument of the wrong
 type), ``ValueError`` (bad values, labels or geometry; the command line's messages),
 ``OSError`` (a file that cannot be read or written; ``FileNotFoundError`` when missing),
@@ -30,7 +36,10 @@ the command line treats the refusal as bad input (exit status 1), which is ``Val
 None (the default) or 0: 80% of the physical memory.
 """
 
+import sys
 from collections import namedtuple
+
+import numpy as _np
 
 from ._discinterp import Cancelled, ITK_MAX_THREADS
 from ._discinterp import interpolate as _interpolate
@@ -79,16 +88,163 @@ Geometry.__doc__ = """The grid of a result: spacing and origin (x, y, z) and ITK
 matrix, in the order write_image takes them: write_image(path, array, *geometry)."""
 
 
-def interpolate(label_map, /, spacing=(1.0, 1.0, 1.0), origin=(0.0, 0.0, 0.0), direction=None,
+_LPS_FROM_RAS = _np.diag([-1.0, -1.0, 1.0])
+_GEOMETRY_ATTRIBUTES = ("GetSpacing", "GetOrigin", "GetDirection", "affine", "spacing", "origin", "direction")
+
+
+def _library(obj):
+    """The imaging library an object's class comes from, by its module's top-level name."""
+    return (getattr(type(obj), "__module__", "") or "").split(".")[0]
+
+
+class _Adapter:
+    """A label map given as an array or as an image object: the [k, j, i] array, its geometry
+    (ITK order, LPS) and how to return a result array as the caller's kind."""
+
+    def __init__(self, array, spacing, origin, direction, wrap=None, kind="array"):
+        self.array, self.spacing, self.origin, self.direction = array, spacing, origin, direction
+        self._wrap, self.kind = wrap, kind
+
+    def wrap(self, result):
+        return self._wrap(result) if self._wrap else result
+
+
+def _flat_direction(direction):
+    """ITK's 3x3 direction matrix from a 3x3 or a flat 9-element (row-major, SimpleITK's
+    GetDirection) sequence; None stays None."""
+    if direction is None:
+        return None
+    d = _np.asarray(direction, dtype=float)
+    return d.reshape(3, 3) if d.shape == (9,) else d
+
+
+def _simpleitk(image, module):
+    if image.GetDimension() != 3 or image.GetNumberOfComponentsPerPixel() != 1:
+        raise TypeError("the SimpleITK image must be 3-D with one component per pixel; it is %d-D with %d"
+                        % (image.GetDimension(), image.GetNumberOfComponentsPerPixel()))
+
+    def wrap(result):
+        out = module.GetImageFromArray(result)
+        out.CopyInformation(image)
+        return out
+
+    return _Adapter(module.GetArrayViewFromImage(image), tuple(image.GetSpacing()), tuple(image.GetOrigin()),
+                    _flat_direction(image.GetDirection()), wrap, "SimpleITK image")
+
+
+def _itk(image, module):
+    array = module.array_view_from_image(image)
+    if array.ndim != 3:
+        raise TypeError("the itk.Image must be 3-D with scalar pixels; its array view is %d-D" % array.ndim)
+    spacing = tuple(float(v) for v in image.GetSpacing())
+    direction = _np.asarray(module.array_from_matrix(image.GetDirection()), dtype=float)
+    # The array starts at the largest possible region's index, which need not be 0.
+    start = _np.asarray([int(v) for v in image.GetLargestPossibleRegion().GetIndex()], dtype=float)
+    origin = tuple(_np.asarray([float(v) for v in image.GetOrigin()]) + direction @ (_np.asarray(spacing) * start))
+
+    def wrap(result):
+        out = module.image_from_array(result)
+        out.SetSpacing(spacing)
+        out.SetOrigin(origin)
+        out.SetDirection(image.GetDirection())
+        return out
+
+    return _Adapter(array, spacing, origin, direction, wrap, "itk.Image")
+
+
+def _nibabel(image):
+    data = _np.asanyarray(image.dataobj)
+    if data.ndim != 3:
+        raise TypeError("the nibabel image must be 3-D; its data is %d-D" % data.ndim)
+    lps = _LPS_FROM_RAS @ _np.asarray(image.affine, dtype=float)[:3, :4]
+    spacing = _np.linalg.norm(lps[:, :3], axis=0)
+    if not _np.all(spacing > 0):
+        raise ValueError("the nibabel image's affine has a zero column (spacing %s)" % (tuple(spacing),))
+    affine, header, cls = image.affine, image.header, type(image)
+
+    def wrap(result):
+        return cls(_np.ascontiguousarray(result.transpose(2, 1, 0)), affine, header)
+
+    # nibabel's [i, j, k] is numpy's [k, j, i] reversed: a view, which the module copies.
+    return _Adapter(data.transpose(2, 1, 0), tuple(spacing), tuple(lps[:, 3]), lps[:, :3] / spacing, wrap,
+                    "nibabel image")
+
+
+def _adapt(obj, name, spacing=None, origin=None, direction=None):
+    """An array or an image object as an _Adapter. Geometry arguments go with arrays only."""
+    library = _library(obj)
+    kind = None
+    if library == "SimpleITK" and hasattr(obj, "GetSpacing") and "SimpleITK" in sys.modules:
+        adapter = _simpleitk(obj, sys.modules["SimpleITK"])
+        kind = adapter.kind
+    elif library == "itk" and hasattr(obj, "GetSpacing") and "itk" in sys.modules:
+        adapter = _itk(obj, sys.modules["itk"])
+        kind = adapter.kind
+    elif library == "nibabel" and hasattr(obj, "affine") and hasattr(obj, "dataobj"):
+        adapter = _nibabel(obj)
+        kind = adapter.kind
+    if kind:
+        given = [n for n, v in (("spacing", spacing), ("origin", origin), ("direction", direction)) if v is not None]
+        if given:
+            raise TypeError("%s is a %s, which carries its own geometry; do not also give %s"
+                            % (name, kind, ", ".join(given)))
+        return adapter
+    if obj is None or isinstance(obj, (str, bytes)) or hasattr(obj, "__fspath__"):
+        hint = " (a file name? read it first: discinterp.read_image(path))" if obj is not None else ""
+        raise TypeError("%s must be a 3-D array indexed [k, j, i] or a SimpleITK, itk or nibabel image; got %s%s"
+                        % (name, type(obj).__name__, hint))
+    carried = [a for a in _GEOMETRY_ATTRIBUTES if hasattr(obj, a)]
+    if carried and not isinstance(obj, _np.ndarray):
+        raise TypeError("%s is a %s.%s, which carries a geometry (%s) but is not a SimpleITK, itk or nibabel image: "
+                        "pass its array [k, j, i] with spacing=, origin= and direction= instead, so that the "
+                        "geometry is not lost" % (name, type(obj).__module__, type(obj).__name__, carried[0]))
+    return _Adapter(obj, (1.0, 1.0, 1.0) if spacing is None else spacing, (0.0, 0.0, 0.0) if origin is None else origin,
+                    _flat_direction(direction))
+
+
+def _same_float(array, dense):
+    """The module computes float16 and longdouble maps as float64; the result has the input's
+    dtype, as documented."""
+    dtype = getattr(array, "dtype", None)
+    if dtype is not None and dtype.kind == "f" and dtype != dense.dtype:
+        return dense.astype(dtype)
+    return dense
+
+
+def _section(section, k):
+    """A section given as an image object becomes (array, spacing, origin, direction)."""
+    library = _library(section)
+    if library in ("SimpleITK", "itk", "nibabel"):
+        a = _adapt(section, "section %d" % k)
+        return (a.array, a.spacing, a.origin, a.direction)
+    if isinstance(section, (tuple, list)) and len(section) == 4:
+        return (section[0], section[1], section[2], _flat_direction(section[3]))
+    return section
+
+
+def _reference(reference):
+    """A reference given as an image object becomes (shape, spacing, origin, direction), and the
+    way to return the result as that kind of image."""
+    library = _library(reference)
+    if library in ("SimpleITK", "itk", "nibabel"):
+        a = _adapt(reference, "reference")
+        return (tuple(_np.shape(a.array)), a.spacing, a.origin, a.direction), a
+    return reference, None
+
+
+def interpolate(label_map, /, spacing=None, origin=None, direction=None,
                 method="disc-aligned", axis="auto", labels=None, slices=None, threads=None,
                 progress=None, memory_limit_mb=None, label_slices="auto"):
     """Interpolates a sparsely annotated 3-D label map; returns the dense map.
 
     label_map: 3-D array indexed [k, j, i] of any integer dtype (int8..uint64), bool, or a
         float dtype whose values are all integers. C order is wrapped without a copy; Fortran
-        order, non-contiguous views and non-native byte order are copied first.
-    spacing, origin: 3 numbers in ITK order (x, y, z), mm. direction: ITK's 3x3 direction
-        matrix (None: identity); it must be orthonormal.
+        order, non-contiguous views and non-native byte order are copied first. Or a SimpleITK,
+        itk or nibabel image (see the module's note): its geometry is used, and the result is
+        the same kind of image.
+    spacing, origin: 3 numbers in ITK order (x, y, z), mm (None: 1 mm and 0, for an array; an
+        image object has its own). direction: ITK's 3x3 direction matrix, or its 9 entries row
+        by row as SimpleITK's GetDirection gives them (None: identity); it must be orthonormal.
     method: one of METHODS (default "disc-aligned").
     axis: "auto" or the ITK index axis 0, 1 or 2 along which the annotated slices are stacked
         (axis 2 is numpy axis 0).
@@ -116,11 +272,13 @@ def interpolate(label_map, /, spacing=(1.0, 1.0, 1.0), origin=(0.0, 0.0, 0.0), d
     released while computing: other Python threads run meanwhile (do not modify label_map from
     them while it runs: it is read in place).
     """
-    return _interpolate(label_map, spacing, origin, direction, method, axis, labels, slices, threads,
-                        progress, memory_limit_mb, label_slices)
+    a = _adapt(label_map, "label_map", spacing, origin, direction)
+    dense = _interpolate(a.array, a.spacing, a.origin, a.direction, method, axis, labels, slices, threads,
+                         progress, memory_limit_mb, label_slices)
+    return a.wrap(_same_float(a.array, dense))
 
 
-def surface(label_map, /, spacing=(1.0, 1.0, 1.0), origin=(0.0, 0.0, 0.0), direction=None,
+def surface(label_map, /, spacing=None, origin=None, direction=None,
             method="disc-aligned", axis="auto", labels=None, slices=None, threads=None,
             progress=None, surface_spacing=None, regularise=True, return_labels=False, memory_limit_mb=None,
             label_slices="auto"):
@@ -133,14 +291,16 @@ def surface(label_map, /, spacing=(1.0, 1.0, 1.0), origin=(0.0, 0.0, 0.0), direc
         meshes count too). label_slices: as for :func:`interpolate`.
 
     Returns a dict {label: Surface(vertices, faces, volume, voxel_volume, closed)} in label
-    order; with return_labels=True, the pair (that dict, the dense label map).
+    order (vertices in physical LPS mm, also for a nibabel image); with return_labels=True, the
+    pair (that dict, the dense label map, as the input's kind).
     """
-    entries, dense = _surface(label_map, spacing, origin, direction, method, axis, labels, slices,
+    a = _adapt(label_map, "label_map", spacing, origin, direction)
+    entries, dense = _surface(a.array, a.spacing, a.origin, a.direction, method, axis, labels, slices,
                               threads, progress, surface_spacing, bool(regularise), memory_limit_mb,
                               label_slices)
     surfaces = {e["label"]: Surface(e["vertices"], e["faces"], e["volume"], e["voxel_volume"],
                                     e["closed"]) for e in entries}
-    return (surfaces, dense) if return_labels else surfaces
+    return (surfaces, a.wrap(_same_float(a.array, dense))) if return_labels else surfaces
 
 
 def read_image(path):
@@ -155,13 +315,15 @@ def read_image(path):
     return _read_image(path)
 
 
-def write_image(path, array, spacing=(1.0, 1.0, 1.0), origin=(0.0, 0.0, 0.0), direction=None):
+def write_image(path, array, spacing=None, origin=None, direction=None):
     """Writes a 3-D array indexed [k, j, i] as an image (.nrrd, .nhdr, .nii, .nii.gz, .mha,
     .mhd) in its dtype (bool is written as uint8), through a temporary file moved into place, so
-    that a failure leaves no partial file. Raises OSError for a path that cannot be written
-    (unsupported extension, missing or read-only folder), with the command line's message.
+    that a failure leaves no partial file. A SimpleITK, itk or nibabel image is written with its
+    own geometry. Raises OSError for a path that cannot be written (unsupported extension,
+    missing or read-only folder), with the command line's message.
     """
-    _write_image(path, array, spacing, origin, direction)
+    a = _adapt(array, "array", spacing, origin, direction)
+    _write_image(path, a.array, a.spacing, a.origin, a.direction)
 
 
 _SECTIONS_DOC = """
@@ -171,7 +333,9 @@ _SECTIONS_DOC = """
         all integers; the result has that dtype. C-order arrays are wrapped without a copy.
     reference: the output grid as a geometry (shape, spacing, origin, direction) or a dict with
         those keys, shape in numpy order [k, j, i] (an array in its place gives its shape, so
-        read_image's result may be passed as it is); its geometry only.
+        read_image's result may be passed as it is); its geometry only. Or a SimpleITK, itk or
+        nibabel image, whose grid it is; the dense map then comes back as that kind of image.
+        Sections may be such images too.
     spacing: instead of reference, isotropic voxels of this size (mm) over the sections'
         bounding box, axes along LPS. Give exactly one of reference and spacing.
     method, labels, threads, progress, memory_limit_mb: as for :func:`interpolate`.
@@ -180,9 +344,12 @@ _SECTIONS_DOC = """
 
 def interpolate_sections(sections, /, reference=None, spacing=None, method="disc-aligned", labels=None,
                          threads=None, progress=None, return_order=False, memory_limit_mb=None):
+    sections = [_section(s, k) for k, s in enumerate(sections)] if isinstance(sections, (list, tuple)) else sections
+    reference, like = _reference(reference)
     array, geometry, order = _interpolate_sections(sections, reference, spacing, method, labels, threads, progress,
                                                    memory_limit_mb)
     geometry = Geometry(*geometry)
+    array = like.wrap(array) if like else array
     return (array, geometry, order) if return_order else (array, geometry)
 
 
@@ -202,8 +369,11 @@ interpolate_sections.__doc__ = """Interpolates oriented cross-sections (any pose
 def surface_sections(sections, /, reference=None, spacing=None, method="disc-aligned", labels=None, threads=None,
                      progress=None, surface_spacing=None, regularise=True, return_labels=False,
                      memory_limit_mb=None):
+    sections = [_section(s, k) for k, s in enumerate(sections)] if isinstance(sections, (list, tuple)) else sections
+    reference, like = _reference(reference)
     entries, dense, geometry, _ = _surface_sections(sections, reference, spacing, method, labels, threads, progress,
                                                     surface_spacing, bool(regularise), memory_limit_mb)
+    dense = like.wrap(dense) if like else dense
     surfaces = {e["label"]: Surface(e["vertices"], e["faces"], e["volume"], e["voxel_volume"],
                                     e["closed"]) for e in entries}
     return (surfaces, dense, Geometry(*geometry)) if return_labels else surfaces
