@@ -564,7 +564,7 @@ CliCases()
       sparse,
       "sparse.nrrd out.nrrd --labels 1,,2",
       1,
-      "--labels needs a comma-separated list of integers",
+      "--labels needs a comma-separated list of labels",
       noCheck },
     { "SliceNegative", sparse, "sparse.nrrd out.nrrd --axis 2 --slices -3,4", 1, "outside the image", noCheck },
     { "SlicesAlongAnAxisWithoutLabels",

@@ -271,7 +271,8 @@ private:
   /** The distance of label l on every lattice point: evaluated on the points of near and ring
    * blocks (every point where `everywhere`), the block's side elsewhere, capped by the grid's
    * box and forced outside on the lattice's border. Returns false where a ring point disagrees
-   * with its block's side. */
+   * with its block's side. Progress from `from` to `to` in batches of lattice slices (and an
+   * abort stops it). */
   bool
   SampleLattice(const Frame &        frame,
                 const LabelLattice & lattice,
@@ -279,7 +280,9 @@ private:
                 std::size_t          l,
                 bool                 everywhere,
                 float *              values,
-                std::size_t &        evaluatedPoints);
+                std::size_t &        evaluatedPoints,
+                float                from,
+                float                to);
 
   /** The distance of label l along one lattice row from x0 (`row`, one value a point): points of
    * skipped blocks (`kind` 0 or 1) get the block's side as -far or far, the others the distance, in

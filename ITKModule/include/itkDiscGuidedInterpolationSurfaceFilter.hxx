@@ -99,14 +99,16 @@ DiscGuidedInterpolationSurfaceFilter<TLabelImage>::GenerateData()
     // sampling everywhere gives.
     const Blocks blocks = this->BlockStates(frame, l);
     std::size_t  evaluated = 0;
-    if (!this->SampleLattice(frame, labelLattice, blocks, l, !m_SparseSurfaceSampling, values.data(), evaluated))
+    const float  first = static_cast<float>(l) / static_cast<float>(nLabels);
+    const float  sampled = (static_cast<float>(l) + 0.6f) / static_cast<float>(nLabels);
+    if (!this->SampleLattice(
+          frame, labelLattice, blocks, l, !m_SparseSurfaceSampling, values.data(), evaluated, first, sampled))
     {
-      this->SampleLattice(frame, labelLattice, blocks, l, true, values.data(), evaluated);
+      // Progress stays where it is (it never goes back) while the label is sampled everywhere.
+      this->SampleLattice(frame, labelLattice, blocks, l, true, values.data(), evaluated, sampled, sampled);
     }
     m_SurfaceEvaluatedPoints += evaluated;
     m_SurfaceLatticePoints += values.size();
-    this->UpdateProgress((static_cast<float>(l) + 0.6f) / static_cast<float>(nLabels));
-    dgi::ThrowIfAborted(this);
     const auto & interpolators = distance->GetSequences();
     const auto & spacing = frame.Spacing;
     const auto & size = frame.Size;
@@ -122,8 +124,13 @@ DiscGuidedInterpolationSurfaceFilter<TLabelImage>::GenerateData()
       }
       return v;
     };
-    meshes.push_back(
-      dgi::MarchingTetrahedra(lattice, values.data(), m_SurfaceParameters, this->GetMultiThreader(), function));
+    // The mesh's passes report the rest of the label's share, and stop on an abort.
+    const dgi::SurfaceProgress progress = [this, l, nLabels](double f) {
+      this->UpdateProgress((static_cast<float>(l) + 0.6f + 0.4f * static_cast<float>(f)) / static_cast<float>(nLabels));
+      dgi::ThrowIfAborted(this);
+    };
+    meshes.push_back(dgi::MarchingTetrahedra(
+      lattice, values.data(), m_SurfaceParameters, this->GetMultiThreader(), function, progress));
     this->UpdateProgress(static_cast<float>(l + 1) / static_cast<float>(nLabels));
   }
   this->GetOutput()->Set(std::move(meshes));
@@ -368,7 +375,9 @@ DiscGuidedInterpolationSurfaceFilter<TLabelImage>::SampleLattice(const Frame &  
                                                                  std::size_t          l,
                                                                  bool                 everywhere,
                                                                  float *              values,
-                                                                 std::size_t &        evaluatedPoints)
+                                                                 std::size_t &        evaluatedPoints,
+                                                                 float                from,
+                                                                 float                to)
 {
   const auto &                       spacing = frame.Spacing;
   const auto &                       size = frame.Size;
@@ -386,10 +395,15 @@ DiscGuidedInterpolationSurfaceFilter<TLabelImage>::SampleLattice(const Frame &  
   std::atomic<std::size_t> evaluated{ 0 };
   // Corners and centres, one lattice slice per job; the lattice's outer layer is forced
   // outside so that every surface closes (objects touching the grid's border included).
-  this->GetMultiThreader()->ParallelizeArray(
-    0,
+  // Progress between batches of slices, from this thread.
+  const dgi::SurfaceProgress progress = [this, from, to](double f) {
+    this->UpdateProgress(from + (to - from) * static_cast<float>(f));
+    dgi::ThrowIfAborted(this);
+  };
+  dgi::marching_detail::ForEachJobReporting(
+    this->GetMultiThreader(),
     2 * n[2],
-    [&](SizeValueType job) {
+    [&](std::size_t job) {
       dgi::ThrowIfAborted(this);
       const bool        centre = job >= n[2];
       const std::size_t k = centre ? job - n[2] : job;
@@ -423,7 +437,9 @@ DiscGuidedInterpolationSurfaceFilter<TLabelImage>::SampleLattice(const Frame &  
       }
       evaluated += count;
     },
-    nullptr);
+    progress,
+    0.0,
+    1.0);
   evaluatedPoints = evaluated;
   return !disagreed;
 }

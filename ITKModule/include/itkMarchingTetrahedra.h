@@ -140,6 +140,11 @@ struct MarchingTetrahedraParameters
   bool RefineCrossings{ true };
 };
 
+/** Progress of a surface: called from the calling thread with increasing fractions from 0 to
+ * 1, between the passes and between batches of a pass's jobs; it may throw to stop the
+ * computation (no job is running then). */
+using SurfaceProgress = std::function<void(double)>;
+
 namespace marching_detail
 {
 /** Runs fn(job) for every job in [0, n): on the threader's work units when one is given, else
@@ -158,6 +163,32 @@ ForEachJob(itk::MultiThreaderBase * threader, std::size_t n, TFunction && fn)
   for (std::size_t job = 0; job < n; ++job)
   {
     fn(job);
+  }
+}
+
+/** ForEachJob in up to 16 batches of consecutive jobs, each parallel, with progress(from + (to -
+ * from) * done) reported after each from the calling thread (see SurfaceProgress); without a
+ * progress function, ForEachJob. */
+template <typename TFunction>
+void
+ForEachJobReporting(itk::MultiThreaderBase * threader,
+                    std::size_t              n,
+                    TFunction &&             fn,
+                    const SurfaceProgress &  progress,
+                    double                   from,
+                    double                   to)
+{
+  if (!progress)
+  {
+    ForEachJob(threader, n, fn);
+    return;
+  }
+  const std::size_t batches = std::max<std::size_t>(1, std::min<std::size_t>(n, 16));
+  for (std::size_t b = 0; b < batches; ++b)
+  {
+    const std::size_t begin = n * b / batches, end = n * (b + 1) / batches;
+    ForEachJob(threader, end - begin, [&fn, begin](std::size_t job) { fn(begin + job); });
+    progress(from + (to - from) * static_cast<double>(b + 1) / static_cast<double>(batches));
   }
 }
 
@@ -212,9 +243,10 @@ public:
               double                             minimumArea,
               itk::MultiThreaderBase *           threader);
 
-  /** The passes: MergeSlabs, RemoveSlivers, Compact. */
+  /** The passes: MergeSlabs, RemoveSlivers, Compact; progress (see SurfaceProgress) from 0 to 1
+   * between them and between batches of slabs. */
   void
-  Run();
+  Run(const SurfaceProgress & progress = {});
 
 private:
   struct Scratch
@@ -225,7 +257,7 @@ private:
   /** Pass 1. In: the crossings' owners. Merges the clusters of the even slabs in parallel, then
    * those of the odd ones (MergeClusters on each). Out: the merged mesh, dead triangles marked. */
   void
-  MergeSlabs();
+  MergeSlabs(const SurfaceProgress & progress);
 
   /** Merges the clusters of one slab (crossings sorted by lattice point). */
   void
@@ -326,7 +358,8 @@ MarchingTetrahedra(const BCCLattice &                   lattice,
                    const float *                        values,
                    const MarchingTetrahedraParameters & parameters = MarchingTetrahedraParameters(),
                    itk::MultiThreaderBase *             threader = nullptr,
-                   const std::function<double(const section_math::Vec3 &)> & function = {});
+                   const std::function<double(const section_math::Vec3 &)> & function = {},
+                   const SurfaceProgress &                                   progress = {});
 
 /** The same, from values held in a vector (one per lattice point, corners then centres).
  * \ingroup DiscGuidedInterpolation */
@@ -335,7 +368,8 @@ MarchingTetrahedra(const BCCLattice &                   lattice,
                    const std::vector<float> &           values,
                    const MarchingTetrahedraParameters & parameters = MarchingTetrahedraParameters(),
                    itk::MultiThreaderBase *             threader = nullptr,
-                   const std::function<double(const section_math::Vec3 &)> & function = {});
+                   const std::function<double(const section_math::Vec3 &)> & function = {},
+                   const SurfaceProgress &                                   progress = {});
 
 /** The mesh as an itk::Mesh of triangle cells (for ITK pipelines, itk::MeshFileWriter and
  * the like): points in physical LPS coordinates, cells in the mesh's outward orientation.

@@ -177,15 +177,23 @@ Regulariser::Regulariser(TriangleMesh &                     mesh,
 }
 
 void
-Regulariser::Run()
+Regulariser::Run(const SurfaceProgress & progress)
 {
-  this->MergeSlabs();
+  const auto report = [&progress](double f) {
+    if (progress)
+    {
+      progress(f);
+    }
+  };
+  this->MergeSlabs(progress ? SurfaceProgress([&progress](double f) { progress(0.7 * f); }) : SurfaceProgress());
   this->RemoveSlivers();
+  report(0.85);
   this->Compact();
+  report(1.0);
 }
 
 void
-Regulariser::MergeSlabs()
+Regulariser::MergeSlabs(const SurfaceProgress & progress)
 {
   // Crossings grouped by slab, then by the lattice point they were assigned to (in lattice
   // order), ties in crossing order.
@@ -198,12 +206,18 @@ Regulariser::MergeSlabs()
   }
   for (std::size_t parity = 0; parity < 2; ++parity)
   {
-    ForEachJob(m_Threader, (nSlabs + 1 - parity) / 2, [&](std::size_t job) {
-      auto & slab = slabs[2 * job + parity];
-      std::stable_sort(
-        slab.begin(), slab.end(), [this](std::uint32_t a, std::uint32_t b) { return m_Owner[a] < m_Owner[b]; });
-      this->MergeClusters(slab);
-    });
+    ForEachJobReporting(
+      m_Threader,
+      (nSlabs + 1 - parity) / 2,
+      [&](std::size_t job) {
+        auto & slab = slabs[2 * job + parity];
+        std::stable_sort(
+          slab.begin(), slab.end(), [this](std::uint32_t a, std::uint32_t b) { return m_Owner[a] < m_Owner[b]; });
+        this->MergeClusters(slab);
+      },
+      progress,
+      0.5 * static_cast<double>(parity),
+      0.5 * static_cast<double>(parity + 1));
   }
 }
 
@@ -531,6 +545,7 @@ namespace
 {
 using marching_detail::CrossingLayer;
 using marching_detail::ForEachJob;
+using marching_detail::ForEachJobReporting;
 using section_math::Vec3;
 
 /** Word w of a row's bits moved down by one point: bit i holds point i + 1. */
@@ -677,12 +692,14 @@ public:
                               const float *                                             values,
                               const MarchingTetrahedraParameters &                      parameters,
                               itk::MultiThreaderBase *                                  threader,
-                              const std::function<double(const section_math::Vec3 &)> & function)
+                              const std::function<double(const section_math::Vec3 &)> & function,
+                              const SurfaceProgress &                                   progress)
     : m_Lattice(lattice)
     , m_Values(values)
     , m_Parameters(parameters)
     , m_Threader(threader)
     , m_Function(function)
+    , m_Progress(progress)
     , m_Refine(parameters.RefineCrossings && static_cast<bool>(function))
     , m_N0(lattice.Size[0])
     , m_N1(lattice.Size[1])
@@ -699,12 +716,17 @@ public:
   TriangleMesh
   Run()
   {
+    // Progress: the passes' shares of a typical surface's time (refined crossings and the
+    // regularisation dominate).
     TriangleMesh mesh;
     this->ClassifyPoints();
-    this->FindCrossings();
+    this->Report(0.05);
+    this->FindCrossings(0.05, 0.45);
     const std::vector<std::uint32_t> owner = this->NumberCrossings(mesh);
-    this->MakeTriangles();
+    this->Report(0.5);
+    this->MakeTriangles(0.5, 0.65);
     this->ConcatenateTriangles(mesh);
+    this->Report(m_Parameters.Regularise ? 0.7 : 1.0);
     if (m_Parameters.Regularise)
     {
       this->Regularise(mesh, owner);
@@ -713,6 +735,15 @@ public:
   }
 
 private:
+  void
+  Report(double fraction) const
+  {
+    if (m_Progress)
+    {
+      m_Progress(fraction);
+    }
+  }
+
   /** The value of lattice point id. A value of exactly 0 counts as (just) inside: a tiny positive
    * value keeps every crossing strictly inside its edge, so no two crossings coincide. */
   double
@@ -778,11 +809,12 @@ private:
   /** Pass 1. In: the side bits and the values. Out: per layer of corners (jobs 0 .. n2-1) and of
    * centres (n2 .. 2 n2-2), the crossings of the edges its points own (FindLayerCrossings). */
   void
-  FindCrossings()
+  FindCrossings(double from, double to)
   {
     m_CornerLayers.resize(m_N2);
     m_CentreLayers.resize(m_N2 - 1);
-    ForEachJob(m_Threader, 2 * m_N2 - 1, [this](std::size_t job) { this->FindLayerCrossings(job); });
+    ForEachJobReporting(
+      m_Threader, 2 * m_N2 - 1, [this](std::size_t job) { this->FindLayerCrossings(job); }, m_Progress, from, to);
   }
 
   /** One layer of pass 1: row by row, 64 points at a time, the points with crossing edges get
@@ -969,7 +1001,7 @@ private:
    * cells k, the triangles of the tetrahedra of the faces normal to the axis between layer k's
    * cells and the next ones (MakeLayerTriangles), each layer on its own list. */
   void
-  MakeTriangles()
+  MakeTriangles(double from, double to)
   {
     m_Triangles.resize(3 * (m_N2 - 1));
     for (unsigned int axis = 0; axis < 3; ++axis)
@@ -978,6 +1010,7 @@ private:
       ForEachJob(m_Threader, tables.Limit[2], [&](std::size_t k) {
         this->MakeLayerTriangles(tables, k, m_Triangles[axis * (m_N2 - 1) + k]);
       });
+      this->Report(from + (to - from) * (axis + 1) / 3.0);
     }
   }
 
@@ -1184,7 +1217,7 @@ private:
                                  m_Parameters.MaximumNormalChangeDegrees,
                                  1e-6 * m_Lattice.Spacing * m_Lattice.Spacing,
                                  m_Threader)
-      .Run();
+      .Run(m_Progress ? SurfaceProgress([this](double f) { m_Progress(0.7 + 0.3 * f); }) : SurfaceProgress());
   }
 
   const BCCLattice &                                        m_Lattice;
@@ -1192,6 +1225,7 @@ private:
   const MarchingTetrahedraParameters &                      m_Parameters;
   itk::MultiThreaderBase *                                  m_Threader;
   const std::function<double(const section_math::Vec3 &)> & m_Function;
+  const SurfaceProgress &                                   m_Progress;
   const bool                                                m_Refine;
   const std::size_t                                         m_N0, m_N1, m_N2; // corners per axis
   const std::size_t                                         m_CornerStride[3];
@@ -1210,14 +1244,15 @@ MarchingTetrahedra(const BCCLattice &                                        lat
                    const float *                                             values,
                    const MarchingTetrahedraParameters &                      parameters,
                    itk::MultiThreaderBase *                                  threader,
-                   const std::function<double(const section_math::Vec3 &)> & function)
+                   const std::function<double(const section_math::Vec3 &)> & function,
+                   const SurfaceProgress &                                   progress)
 {
   const auto & size = lattice.Size;
   if (size[0] < 2 || size[1] < 2 || size[2] < 2)
   {
     return TriangleMesh();
   }
-  return MarchingTetrahedraAlgorithm(lattice, values, parameters, threader, function).Run();
+  return MarchingTetrahedraAlgorithm(lattice, values, parameters, threader, function, progress).Run();
 }
 
 TriangleMesh
@@ -1225,7 +1260,8 @@ MarchingTetrahedra(const BCCLattice &                                        lat
                    const std::vector<float> &                                values,
                    const MarchingTetrahedraParameters &                      parameters,
                    itk::MultiThreaderBase *                                  threader,
-                   const std::function<double(const section_math::Vec3 &)> & function)
+                   const std::function<double(const section_math::Vec3 &)> & function,
+                   const SurfaceProgress &                                   progress)
 {
   if (values.size() != static_cast<std::size_t>(lattice.NumberOfCorners()) + lattice.NumberOfCentres())
   {
@@ -1233,7 +1269,7 @@ MarchingTetrahedra(const BCCLattice &                                        lat
                                                     << lattice.NumberOfCorners() + lattice.NumberOfCentres()
                                                     << " points");
   }
-  return MarchingTetrahedra(lattice, values.data(), parameters, threader, function);
+  return MarchingTetrahedra(lattice, values.data(), parameters, threader, function, progress);
 }
 
 } // namespace dgi

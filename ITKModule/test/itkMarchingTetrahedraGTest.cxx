@@ -451,3 +451,58 @@ TEST(Surfaces, LabelsInterpolatedApartHaveClosedSurfaces)
     EXPECT_NEAR(surfaces[l].Volume(), static_cast<double>(n), 0.08 * static_cast<double>(n)) << l;
   }
 }
+
+// The surface filter reports progress in small steps through every phase of a label (the
+// lattice sampling, the crossings, the triangles and the regularisation), and an abort asked
+// for at any of them stops it there, so that a user's cancel (Ctrl-C, Slicer's Cancel) does not
+// wait for a whole mesh.
+TEST(Surfaces, ProgressInSmallStepsAndAbortAnywhere)
+{
+  const auto truth = dgi::phantom::Rasterise(Shape::Sphere, 64);
+  auto       sparse = dgi::phantom::DeepCopy(truth.GetPointer());
+  dgi::phantom::KeepEveryKthSlice(sparse.GetPointer(), 2, 4);
+  auto filter = Filter::New();
+  filter->SetInput(sparse);
+  auto surfaces = SurfacesOf(filter);
+  filter->Update();
+  std::vector<float> values;
+  auto               observer = itk::CStyleCommand::New();
+  observer->SetClientData(&values);
+  observer->SetCallback([](itk::Object * caller, const itk::EventObject &, void * data) {
+    static_cast<std::vector<float> *>(data)->push_back(static_cast<itk::ProcessObject *>(caller)->GetProgress());
+  });
+  surfaces->AddObserver(itk::ProgressEvent(), observer);
+  surfaces->Update();
+  ASSERT_EQ(surfaces->GetSurfaces().size(), 1u);
+  const std::size_t triangles = surfaces->GetSurfaces()[0].Triangles.size();
+  EXPECT_TRUE(std::is_sorted(values.begin(), values.end()));
+  // No step of more than a tenth of the run: sampling (0 to 0.6) and the mesh (0.6 to 1)
+  // each report at least 16 times.
+  std::vector<float> steps = { 0.0f };
+  steps.insert(steps.end(), values.begin(), values.end());
+  for (std::size_t i = 1; i < steps.size(); ++i)
+  {
+    EXPECT_LE(steps[i] - steps[i - 1], 0.1f) << "from " << steps[i - 1] << " to " << steps[i];
+  }
+  EXPECT_GE(std::count_if(values.begin(), values.end(), [](float v) { return v > 0.0f && v <= 0.6f; }), 16);
+  EXPECT_GE(std::count_if(values.begin(), values.end(), [](float v) { return v > 0.6f && v <= 1.0f; }), 16);
+  // An abort asked for at a progress event in each phase stops the filter at that event.
+  for (const float at : { 0.3f, 0.65f, 0.8f, 0.95f })
+  {
+    auto  aborting = SurfacesOf(filter);
+    auto  abort = itk::CStyleCommand::New();
+    float limit = at;
+    abort->SetClientData(&limit);
+    abort->SetCallback([](itk::Object * caller, const itk::EventObject &, void * data) {
+      auto * p = static_cast<itk::ProcessObject *>(caller);
+      if (p->GetProgress() >= *static_cast<float *>(data))
+      {
+        p->AbortGenerateDataOn();
+      }
+    });
+    aborting->AddObserver(itk::ProgressEvent(), abort);
+    EXPECT_THROW(aborting->Update(), itk::ProcessAborted) << "abort at " << at;
+    EXPECT_LT(aborting->GetProgress(), at + 0.1f) << "abort at " << at;
+  }
+  EXPECT_GT(triangles, 1000u);
+}
