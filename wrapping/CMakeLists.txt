@@ -110,4 +110,12 @@ if(DGI_BUILD_TESTING)
   set_tests_properties(Python.pytest PROPERTIES
     ENVIRONMENT "PYTHONPATH=${DGI_PYTHON_BUILD_DIR};PYTHONDONTWRITEBYTECODE=1;DGI_CLI=$<TARGET_FILE:DiscGuidedInterpolation>;DGI_PHANTOM=$<TARGET_FILE:DiscGuidedInterpolationPhantom>"
     TIMEOUT 300)
+  # pip into a venv and python3 -m build, from this build's module (not in the sanitizer build,
+  # whose module needs the sanitizer runtime preloaded).
+  if(NOT DGI_SANITIZE)
+    add_test(NAME Python.PipInstallsIntoAVenv
+      COMMAND ${Python_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test/check_pip_install.py ${PROJECT_SOURCE_DIR}
+              ${PROJECT_BINARY_DIR} ${PROJECT_VERSION})
+    set_tests_properties(Python.PipInstallsIntoAVenv PROPERTIES TIMEOUT 300 RUN_SERIAL ON)
+  endif()
 endif()
