@@ -10,6 +10,10 @@ if(ITK_SOURCE_DIR)
   # does not add itself (it adds a src/ at the module's root only).
   set(DiscGuidedInterpolation_LIBRARIES DiscGuidedInterpolation)
   itk_module_impl()
+  # ITK installs a module's headers from include/ at the module's root; ours are in
+  # ITKModule/include.
+  install(DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/ITKModule/include/
+          DESTINATION ${DiscGuidedInterpolation_INSTALL_INCLUDE_DIR} COMPONENT Development)
   set_property(GLOBAL APPEND PROPERTY ITKTargets_MODULES DiscGuidedInterpolation)
   add_subdirectory(ITKModule/src)
   return()
@@ -72,6 +76,13 @@ endif()
 if(DGI_HOMEPAGE)
   configure_file(SlicerModule/DiscGuidedInterpolation.s4ext.in ${CMAKE_BINARY_DIR}/DiscGuidedInterpolation.s4ext @ONLY)
   configure_file(SlicerModule/DiscGuidedInterpolation.json.in ${CMAKE_BINARY_DIR}/DiscGuidedInterpolation.json @ONLY)
+  # ITK's Modules/Remote entry, pinned to the checkout's commit (README.md, "ITK").
+  set(DGI_GIT_TAG "main")
+  if(GIT_FOUND AND EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/.git")
+    execute_process(COMMAND ${GIT_EXECUTABLE} -C "${CMAKE_CURRENT_SOURCE_DIR}" rev-parse HEAD
+                    OUTPUT_VARIABLE DGI_GIT_TAG OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+  endif()
+  configure_file(DiscGuidedInterpolation.remote.cmake.in ${CMAKE_BINARY_DIR}/DiscGuidedInterpolation.remote.cmake @ONLY)
 endif()
 
 # Standalone build against an installed ITK (Debian's libinsighttoolkit5-dev).

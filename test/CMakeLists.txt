@@ -1,3 +1,17 @@
+# Inside ITK's build, as a remote module (itk-module.cmake), ITK takes this folder as the module's
+# test module: there it builds the ITK filters' GoogleTests (ITKModule/test) into ITK's GoogleTest
+# driver, against the module's library and ITK's own GoogleTest; the command line's, Python's and
+# Slicer's tests need the standalone build and are not part of it.
+if(ITK_SOURCE_DIR AND DEFINED itk-module AND "${${itk-module}_IS_TEST}")
+  itk_module_test()
+  file(GLOB _dgi_itk_tests ${CMAKE_CURRENT_SOURCE_DIR}/../ITKModule/test/itk*GTest.cxx)
+  CreateGoogleTestDriver(DiscGuidedInterpolation "${DiscGuidedInterpolation-Test_LIBRARIES}" "${_dgi_itk_tests}")
+  target_include_directories(DiscGuidedInterpolationGTestDriver PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/common)
+  target_compile_definitions(DiscGuidedInterpolationGTestDriver PRIVATE
+    DGI_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
+  return()
+endif()
+
 # Phantoms and evaluation measures shared by the tests, the tools and the benchmarks.
 add_library(DGIPhantoms INTERFACE)
 target_include_directories(DGIPhantoms INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/common)
@@ -168,6 +182,11 @@ add_test(NAME SlicerCLI.WrapperRefusesCppMain
 # GNU link options only behind guards.
 add_test(NAME SlicerExtension.PortableCode
   COMMAND ${CMAKE_COMMAND} -DSOURCE=${PROJECT_SOURCE_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/slicer/CheckPortability.cmake)
+
+# itk-module.cmake's DEPENDS and TEST_DEPENDS cover every ITK header the module and its tests
+# include (a check that needs no ITK source tree; the remote-module build itself: README.md, "ITK").
+add_test(NAME ITKModule.DependsCoverIncludes
+  COMMAND ${CMAKE_COMMAND} -DSOURCE=${PROJECT_SOURCE_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/CheckITKModuleDepends.cmake)
 
 # The Slicer extension branch of the CMake code, configured against a stand-in for Slicer
 # (test/slicer/FakeSlicer): CLI and effect modules, extension description, .s4ext, icon.
