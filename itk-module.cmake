@@ -13,7 +13,6 @@ itk_module(DiscGuidedInterpolation
     ITKMesh
   TEST_DEPENDS
     ITKGoogleTest
-    ITKTestKernel
     ITKIOImageBase
     ITKIONIFTI
     ITKIONRRD
