@@ -5,6 +5,7 @@
 if(ITK_SOURCE_DIR AND DEFINED itk-module AND "${${itk-module}_IS_TEST}")
   itk_module_test()
   file(GLOB _dgi_itk_tests ${CMAKE_CURRENT_SOURCE_DIR}/../ITKModule/test/itk*GTest.cxx)
+  list(APPEND _dgi_itk_tests ${CMAKE_CURRENT_SOURCE_DIR}/itk/dgiRegisterImageIO.cxx)
   CreateGoogleTestDriver(DiscGuidedInterpolation "${DiscGuidedInterpolation-Test_LIBRARIES}" "${_dgi_itk_tests}")
   target_include_directories(DiscGuidedInterpolationGTestDriver PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/common)
   target_compile_definitions(DiscGuidedInterpolationGTestDriver PRIVATE

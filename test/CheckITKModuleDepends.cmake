@@ -51,7 +51,7 @@ endfunction()
 
 file(GLOB module_code "${SOURCE}/ITKModule/include/*.h" "${SOURCE}/ITKModule/include/*.hxx" "${SOURCE}/ITKModule/src/*.cxx")
 file(GLOB test_code "${SOURCE}/ITKModule/test/*.cxx" "${SOURCE}/test/common/dgiPhantoms.h" "${SOURCE}/test/common/dgiSections.h"
-     "${SOURCE}/test/common/dgiEvaluation.h")
+     "${SOURCE}/test/common/dgiEvaluation.h" "${SOURCE}/test/itk/dgiRegisterImageIO.cxx")
 check_files("module's code (DEPENDS)" "${DEPENDS}" ${module_code})
 set(all_bad "${bad}")
 check_files("tests (DEPENDS, TEST_DEPENDS)" "${DEPENDS};${TEST_DEPENDS}" ${test_code})

@@ -109,7 +109,6 @@ DiscGuidedInterpolationSurfaceFilter<TLabelImage>::GenerateData()
     }
     m_SurfaceEvaluatedPoints += evaluated;
     m_SurfaceLatticePoints += values.size();
-    const auto & interpolators = distance->GetSequences();
     const auto & spacing = frame.Spacing;
     const auto & size = frame.Size;
     // The function the lattice samples, for the crossings' refinement: the label's distance

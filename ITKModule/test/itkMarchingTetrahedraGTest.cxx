@@ -67,10 +67,10 @@ Extract(const LabelImage * truth, unsigned int k, bool regularise = true, double
   for (const auto l : labels)
   {
     std::size_t  n = 0;
-    const auto * p = out->GetBufferPointer();
+    const auto * pixels = out->GetBufferPointer();
     for (std::size_t i = 0; i < out->GetBufferedRegion().GetNumberOfPixels(); ++i)
     {
-      n += p[i] == l;
+      n += pixels[i] == l;
     }
     r.voxels.push_back(n);
   }
