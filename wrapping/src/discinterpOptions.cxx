@@ -1,5 +1,5 @@
 // The non-template part of discinterpOptions.h: the parsing of integer arguments and lists
-// (Integer, IntegerList), memory_limit_mb (MemoryLimit), MakeOptions and SurfaceSpacing.
+// (Integer, Label, List), memory_limit_mb (MemoryLimit), MakeOptions and SurfaceSpacing.
 #include "discinterpOptions.h"
 
 #include "dgiProcess.h"
@@ -12,17 +12,20 @@ namespace discinterp
 namespace
 {
 
-std::vector<long long>
-IntegerList(const py::handle & value, const std::string & name)
+/** None (an empty list), one value or a sequence of values, each read by parse(item, what);
+ * TypeError or ValueError naming `name`. */
+template <typename TParse>
+auto
+List(const py::handle & value, const std::string & name, TParse && parse)
 {
-  std::vector<long long> values;
+  std::vector<decltype(parse(value, name))> values;
   if (value.is_none())
   {
     return values;
   }
   if (PyNumber_Check(value.ptr()) && !py::isinstance<py::array>(value))
   {
-    values.push_back(Integer(value, name));
+    values.push_back(parse(value, name));
     return values;
   }
   if (py::isinstance<py::str>(value) || !py::hasattr(value, "__iter__"))
@@ -31,7 +34,7 @@ IntegerList(const py::handle & value, const std::string & name)
   }
   for (const py::handle item : value)
   {
-    values.push_back(Integer(item, name + " entries"));
+    values.push_back(parse(item, name + " entries"));
   }
   if (values.empty())
   {
@@ -40,9 +43,10 @@ IntegerList(const py::handle & value, const std::string & name)
   return values;
 }
 
-/** One label: a Python integer from -2^63 to 2^64 - 1 (the values int64 and uint64 maps hold). */
-dgi::LabelValue
-Label(const py::handle & value, const std::string & what)
+/** `value` as a Python int (its __index__; not a bool or a float), a new reference; TypeError
+ * naming `what`. */
+py::object
+IndexOf(const py::handle & value, const std::string & what)
 {
   if (py::isinstance<py::bool_>(value) || py::isinstance<py::float_>(value))
   {
@@ -54,60 +58,33 @@ Label(const py::handle & value, const std::string & what)
     PyErr_Clear();
     throw py::type_error(what + " must be an integer; got " + Repr(value));
   }
-  int             overflow = 0;
-  const long long v = PyLong_AsLongLongAndOverflow(index, &overflow);
-  dgi::LabelValue label;
-  bool            ok = !(v == -1 && PyErr_Occurred());
-  if (ok && overflow == 0)
-  {
-    label = dgi::LabelValue::FromSigned(v);
-  }
-  else if (ok && overflow > 0)
-  {
-    const unsigned long long u = PyLong_AsUnsignedLongLong(index);
-    ok = !(u == static_cast<unsigned long long>(-1) && PyErr_Occurred());
-    label = dgi::LabelValue::FromUnsigned(u);
-  }
-  else
-  {
-    ok = false;
-  }
-  Py_DECREF(index);
-  if (!ok)
-  {
-    PyErr_Clear();
-    throw py::value_error(what + " " + Repr(value) + " is out of range: labels go from -2**63 to 2**64 - 1");
-  }
-  return label;
+  return py::reinterpret_steal<py::object>(index);
 }
 
-/** labels: None, one label or a sequence of them. */
-std::vector<dgi::LabelValue>
-LabelList(const py::handle & value)
+/** One label: a Python integer from -2^63 to 2^64 - 1 (the values int64 and uint64 maps hold). */
+dgi::LabelValue
+Label(const py::handle & value, const std::string & what)
 {
-  std::vector<dgi::LabelValue> values;
-  if (value.is_none())
+  const py::object index = IndexOf(value, what);
+  int              overflow = 0;
+  const long long  v = PyLong_AsLongLongAndOverflow(index.ptr(), &overflow);
+  if (!(v == -1 && PyErr_Occurred()))
   {
-    return values;
+    if (overflow == 0)
+    {
+      return dgi::LabelValue::FromSigned(v);
+    }
+    if (overflow > 0)
+    {
+      const unsigned long long u = PyLong_AsUnsignedLongLong(index.ptr());
+      if (!(u == static_cast<unsigned long long>(-1) && PyErr_Occurred()))
+      {
+        return dgi::LabelValue::FromUnsigned(u);
+      }
+    }
   }
-  if (PyNumber_Check(value.ptr()) && !py::isinstance<py::array>(value))
-  {
-    values.push_back(Label(value, "labels"));
-    return values;
-  }
-  if (py::isinstance<py::str>(value) || !py::hasattr(value, "__iter__"))
-  {
-    throw py::type_error("labels must be None, an integer or a sequence of integers; got " + Repr(value));
-  }
-  for (const py::handle item : value)
-  {
-    values.push_back(Label(item, "labels entries"));
-  }
-  if (values.empty())
-  {
-    throw py::value_error("labels is empty; give None for the default");
-  }
-  return values;
+  PyErr_Clear();
+  throw py::value_error(what + " " + Repr(value) + " is out of range: labels go from -2**63 to 2**64 - 1");
 }
 
 /** memory_limit_mb as the command line's --memory-limit MB: None or 0 for 80% of the physical
@@ -133,18 +110,8 @@ MemoryLimit(const py::handle & value)
 long long
 Integer(const py::handle & value, const std::string & what)
 {
-  if (py::isinstance<py::bool_>(value) || py::isinstance<py::float_>(value))
-  {
-    throw py::type_error(what + " must be an integer; got " + Repr(value));
-  }
-  PyObject * index = PyNumber_Index(value.ptr());
-  if (!index)
-  {
-    PyErr_Clear();
-    throw py::type_error(what + " must be an integer; got " + Repr(value));
-  }
-  const long long v = PyLong_AsLongLong(index);
-  Py_DECREF(index);
+  const py::object index = IndexOf(value, what);
+  const long long  v = PyLong_AsLongLong(index.ptr());
   if (v == -1 && PyErr_Occurred())
   {
     PyErr_Clear();
@@ -205,8 +172,8 @@ MakeOptions(const std::string & method,
     }
     options.Axis = static_cast<int>(a);
   }
-  options.Labels = LabelList(labels);
-  options.Slices = IntegerList(slices, "slices");
+  options.Labels = List(labels, "labels", Label);
+  options.Slices = List(slices, "slices", Integer);
   if (!options.Slices.empty() && options.Axis < 0)
   {
     throw py::value_error("slices needs axis (0, 1 or 2): slice indices are along one axis");

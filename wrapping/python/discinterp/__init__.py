@@ -173,21 +173,18 @@ def _nibabel(image):
 def _adapt(obj, name, spacing=None, origin=None, direction=None):
     """An array or an image object as an _Adapter. Geometry arguments go with arrays only."""
     library = _library(obj)
-    kind = None
+    adapter = None
     if library == "SimpleITK" and hasattr(obj, "GetSpacing") and "SimpleITK" in sys.modules:
         adapter = _simpleitk(obj, sys.modules["SimpleITK"])
-        kind = adapter.kind
     elif library == "itk" and hasattr(obj, "GetSpacing") and "itk" in sys.modules:
         adapter = _itk(obj, sys.modules["itk"])
-        kind = adapter.kind
     elif library == "nibabel" and hasattr(obj, "affine") and hasattr(obj, "dataobj"):
         adapter = _nibabel(obj)
-        kind = adapter.kind
-    if kind:
+    if adapter:
         given = [n for n, v in (("spacing", spacing), ("origin", origin), ("direction", direction)) if v is not None]
         if given:
             raise TypeError("%s is a %s, which carries its own geometry; do not also give %s"
-                            % (name, kind, ", ".join(given)))
+                            % (name, adapter.kind, ", ".join(given)))
         return adapter
     if obj is None or isinstance(obj, (str, bytes)) or hasattr(obj, "__fspath__"):
         hint = " (a file name? read it first: discinterp.read_image(path))" if obj is not None else ""
