@@ -453,9 +453,10 @@ ReadContourSections(const std::string & path, double spacing)
   {
     throw InputError("contour file " + path + " holds no polylines (expected VTK polydata with closed planar lines)");
   }
+  // Contours are grouped by plane wherever they come in the file: a structure set lists all
+  // contours of one structure, then the next, on the same planes.
   std::vector<ContourSection> sections;
-  Vec3                        lastNormal{};
-  double                      lastOffset = 0.0;
+  std::vector<Plane>          planes; // each section's plane, as its first contour gave it
   for (std::size_t c = 0; c < input.Lines.Count(); ++c)
   {
     const std::string       name = path + ": contour " + std::to_string(c);
@@ -463,20 +464,21 @@ ReadContourSections(const std::string & path, double spacing)
     const Plane             plane = ContourPlane(points, name);
     CheckPlanar(points, plane, planeTolerance, name);
     const double label = ContourLabel(input, c, name);
-    // Same plane as the previous contour: the same section.
-    const double offset = Dot(plane.Normal, plane.Centre);
-    const bool   same = !sections.empty() && std::abs(std::abs(Dot(plane.Normal, lastNormal)) - 1.0) < 1e-6 &&
-                      std::abs(Dot(lastNormal, plane.Centre) - lastOffset) <= planeTolerance;
-    if (!same)
+    std::size_t  s = 0;
+    while (s < planes.size() &&
+           !(std::abs(std::abs(Dot(plane.Normal, planes[s].Normal)) - 1.0) < 1e-6 &&
+             std::abs(Dot(planes[s].Normal, Sub(plane.Centre, planes[s].Centre))) <= planeTolerance))
+    {
+      ++s;
+    }
+    if (s == planes.size())
     {
       sections.push_back(SectionOnPlane(plane));
-      lastNormal = plane.Normal;
-      lastOffset = offset;
+      planes.push_back(plane);
     }
-    ContourSection & s = sections.back();
-    auto             flat = FlatSimpleContour(points, s, name);
-    s.Labels.push_back(static_cast<unsigned long>(label));
-    s.Contours.push_back(std::move(flat));
+    auto flat = FlatSimpleContour(points, sections[s], name);
+    sections[s].Labels.push_back(static_cast<unsigned long>(label));
+    sections[s].Contours.push_back(std::move(flat));
   }
   return sections;
 }

@@ -28,8 +28,9 @@ struct ContourSection
 };
 
 /** Reads the closed planar polylines of a VTK polydata file (.vtk legacy, by
- * dgi::ReadLegacyPolyData; .vtp XML, by VTK's reader) and groups
- * consecutive contours that lie in one plane into one section, in file order. A contour's label
+ * dgi::ReadLegacyPolyData; .vtp XML, by VTK's reader) and groups the contours that lie in one
+ * plane into one section, whatever their order in the file (sections in the order their planes
+ * first appear). Several contours of one label in a plane are its islands and holes. A contour's label
  * is its cell value in the cell-data array "Label" (or "label", or the only cell-data array),
  * else 1. A contour whose ends are apart closes implicitly if they are within two pixels
  * (`spacing` mm, the rasterisation's). Throws InputError naming the contour that is open (ends

@@ -614,7 +614,7 @@ WriteContours(const fs::path &                                        path,
 /** Circles of radius r(z) of a sphere of radius 12 about (20, 20, 20), in planes tilted 20
  * degrees about x, 5 mm apart. */
 std::vector<std::vector<std::array<double, 3>>>
-SphereContours()
+SphereContours(double shift = 0.0)
 {
   const double                                    pi = 3.14159265358979323846, c = std::cos(0.35), s = std::sin(0.35);
   std::vector<std::vector<std::array<double, 3>>> contours;
@@ -625,7 +625,7 @@ SphereContours()
     for (int a = 0; a < 72; ++a)
     {
       const double x = r * std::cos(2 * pi * a / 72), y = r * std::sin(2 * pi * a / 72);
-      contour.push_back({ 20.0 + x, 20.0 + c * y - s * h, 20.0 + s * y + c * h });
+      contour.push_back({ 20.0 + shift + x, 20.0 + c * y - s * h, 20.0 + s * y + c * h });
     }
     contours.push_back(contour);
   }
@@ -666,6 +666,69 @@ TEST_F(CommandLine, ClosedPlanarContoursBecomeOrientedSections)
     garbage << "not a VTK file\n";
   }
   ExpectFailure("--sections garbage.vtk --spacing 1 o.nrrd", "holds no polylines");
+}
+
+// A structure set lists all contours of one structure, then the next, on the same planes: the
+// contours are grouped by plane whatever their order, and a structure's several contours in
+// one plane are its islands and holes.
+TEST_F(CommandLine, ContoursOfSeveralStructuresInAnyOrder)
+{
+  const auto                                      first = SphereContours(), second = SphereContours(30.0);
+  std::vector<std::vector<std::array<double, 3>>> byStructure = first, interleaved;
+  byStructure.insert(byStructure.end(), second.begin(), second.end());
+  std::vector<int> structureLabels(5, 1), interleavedLabels;
+  structureLabels.resize(10, 2);
+  for (std::size_t k = 0; k < first.size(); ++k)
+  {
+    interleaved.push_back(second[k]);
+    interleaved.push_back(first[k]);
+    interleavedLabels.insert(interleavedLabels.end(), { 2, 1 });
+  }
+  WriteContours(dir / "structures.vtk", byStructure, structureLabels);
+  WriteContours(dir / "interleaved.vtk", interleaved, interleavedLabels);
+  ASSERT_EQ(Run("--sections structures.vtk --spacing 1 structures.nrrd --report structures.json").status, 0);
+  ASSERT_EQ(Run("--sections interleaved.vtk --spacing 1 interleaved.nrrd").status, 0);
+  std::ifstream in(dir / "structures.json");
+  const auto    report = nlohmann::json::parse(in);
+  EXPECT_EQ(report["section_order"].size(), 5u); // five planes, not ten sections
+  ASSERT_EQ(report["labels"].size(), 2u);
+  const double one = report["labels"][0]["voxel_volume_mm3"], two = report["labels"][1]["voxel_volume_mm3"];
+  EXPECT_NEAR(one, 6588.0, 0.03 * 6588.0); // the frustums of ClosedPlanarContoursBecomeOrientedSections
+  EXPECT_NEAR(two, one, 0.01 * one);
+  using Image = itk::Image<unsigned short, 3>;
+  const auto a = itk::ReadImage<Image>((dir / "structures.nrrd").string());
+  const auto b = itk::ReadImage<Image>((dir / "interleaved.nrrd").string());
+  ASSERT_EQ(a->GetLargestPossibleRegion(), b->GetLargestPossibleRegion());
+  EXPECT_TRUE(std::equal(a->GetBufferPointer(),
+                         a->GetBufferPointer() + a->GetLargestPossibleRegion().GetNumberOfPixels(),
+                         b->GetBufferPointer()));
+  // A ring: the outer circles and, as a second contour of the same label in each plane, a hole
+  // of half their radius. Its volume is three quarters of the full one's.
+  auto holes = first;
+  for (const auto & circle : first)
+  {
+    std::array<double, 3> centre{};
+    for (const auto & p : circle)
+    {
+      for (unsigned int d = 0; d < 3; ++d)
+      {
+        centre[d] += p[d] / static_cast<double>(circle.size());
+      }
+    }
+    std::vector<std::array<double, 3>> hole;
+    for (const auto & p : circle)
+    {
+      hole.push_back({ centre[0] + 0.5 * (p[0] - centre[0]),
+                       centre[1] + 0.5 * (p[1] - centre[1]),
+                       centre[2] + 0.5 * (p[2] - centre[2]) });
+    }
+    holes.push_back(hole);
+  }
+  WriteContours(dir / "ring.vtk", holes, std::vector<int>(10, 1));
+  ASSERT_EQ(Run("--sections ring.vtk --spacing 1 ring.nrrd --report ring.json").status, 0);
+  std::ifstream ringIn(dir / "ring.json");
+  const double  ring = nlohmann::json::parse(ringIn)["labels"][0]["voxel_volume_mm3"];
+  EXPECT_NEAR(ring, 0.75 * one, 0.05 * one);
 }
 
 // Found by fuzzing (test/fuzz/regressions/FuzzContours): VTK 9.1's legacy reader crashed (a
