@@ -167,6 +167,7 @@ find_package(ITK 5.2 REQUIRED COMPONENTS
   ITKIONRRD
   ITKIONIFTI
   ITKIOMeta
+  ITKZLIB
   ITKIOPNG
   ITKDistanceMap
   ITKConnectedComponents

@@ -12,6 +12,7 @@ add_library(DiscGuidedInterpolationIO STATIC
   dgiInterpolationRequest.cxx
   dgiProcess.cxx
   dgiImageIO.cxx
+  dgiCompleteness.cxx
   dgiSectionIO.cxx
   dgiContourIO.cxx
   dgiLegacyPolyData.cxx

@@ -198,103 +198,6 @@ ReadGeometry(ImageHeader & header, const std::string & role)
   }
 }
 
-/** An uncompressed NIfTI file shorter than its header promises (ITK would read it silently). */
-void
-CheckNiftiLength(const ImageHeader & header, const std::string & role)
-{
-  const std::string & path = header.Path;
-  const std::string   lower = Lower(path);
-  std::error_code     sizeError;
-  const auto          fileSize = fs::file_size(path, sizeError);
-  if (!sizeError && EndsWithIgnoringCase(lower, ".nii") &&
-      static_cast<double>(fileSize) < 348.0 + static_cast<double>(header.IO->GetImageSizeInBytes()))
-  {
-    std::ostringstream m;
-    m << role << " " << path << " is truncated: " << fileSize << " bytes, but its header announces "
-      << header.IO->GetImageSizeInBytes() << " bytes of voxels";
-    throw InputError(m.str());
-  }
-}
-
-/** What a MetaImage header says of its pixel data, and how many bytes of it the files hold
- * (Available -1: unknown, as for a file list or a pattern). */
-struct MetaImageData
-{
-  bool   Compressed = false;
-  double Available = -1.0;
-  bool   SizeError = false;
-};
-
-MetaImageData
-ReadMetaImageData(const std::string & path)
-{
-  std::ifstream in(path, std::ios::binary);
-  std::string   line;
-  MetaImageData data;
-  std::string   dataFile;
-  std::size_t   lines = 0;
-  while (dataFile.empty() && ++lines < 1000 && std::getline(in, line))
-  {
-    const auto eq = line.find('=');
-    if (eq == std::string::npos)
-    {
-      continue;
-    }
-    auto trim = [](std::string t) {
-      const auto a = t.find_first_not_of(" \t\r");
-      const auto b = t.find_last_not_of(" \t\r");
-      return a == std::string::npos ? std::string() : t.substr(a, b - a + 1);
-    };
-    const std::string key = trim(line.substr(0, eq));
-    const std::string value = trim(line.substr(eq + 1));
-    if (key == "CompressedData")
-    {
-      data.Compressed = Lower(value) == "true";
-    }
-    else if (key == "ElementDataFile")
-    {
-      dataFile = value;
-    }
-  }
-  std::error_code sizeError;
-  if (dataFile == "LOCAL" && in)
-  {
-    const auto offset = static_cast<double>(in.tellg());
-    data.Available = static_cast<double>(fs::file_size(path, sizeError)) - offset;
-  }
-  else if (!dataFile.empty() && dataFile != "LIST" && dataFile.find('%') == std::string::npos &&
-           dataFile.find(' ') == std::string::npos)
-  {
-    const fs::path file = fs::path(path).parent_path() / dataFile;
-    if (fs::is_regular_file(file, sizeError))
-    {
-      data.Available = static_cast<double>(fs::file_size(file, sizeError));
-    }
-  }
-  data.SizeError = static_cast<bool>(sizeError);
-  return data;
-}
-
-/** An uncompressed MetaImage whose pixel data is shorter than its header promises (ITK reads
- * it silently, the missing voxels zero). */
-void
-CheckMetaImageLength(const ImageHeader & header, const std::string & role)
-{
-  const std::string & path = header.Path;
-  if (!EndsWithIgnoringCase(path, ".mha") && !EndsWithIgnoringCase(path, ".mhd"))
-  {
-    return;
-  }
-  const MetaImageData data = ReadMetaImageData(path);
-  const double        needed = static_cast<double>(header.IO->GetImageSizeInBytes());
-  if (!data.Compressed && !data.SizeError && data.Available >= 0.0 && data.Available < needed)
-  {
-    std::ostringstream m;
-    m << role << " " << path << " is truncated: " << static_cast<unsigned long long>(data.Available)
-      << " bytes of pixel data, but its header announces " << static_cast<unsigned long long>(needed) << " bytes";
-    throw InputError(m.str());
-  }
-}
 } // namespace
 
 ImageHeader
@@ -304,11 +207,10 @@ ReadLabelMapHeader(const std::string & path, const std::string & role, bool chec
   ImageHeader    header;
   CaptureConsole console; // ITK's and its libraries' messages while the header is read and checked
   header.Path = path;
+  header.Role = role;
   FindReaderAndReadHeader(header, role, console);
   CheckVoxelKind(header, role);
   ReadGeometry(header, role);
-  CheckNiftiLength(header, role);
-  CheckMetaImageLength(header, role);
   if (checkVoxelCount)
   {
     CheckVoxelCount(header, role);

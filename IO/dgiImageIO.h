@@ -3,6 +3,7 @@
 #ifndef dgiImageIO_h
 #define dgiImageIO_h
 
+#include "dgiCompleteness.h"
 #include "dgiInputError.h"
 #include "dgiText.h"
 
@@ -25,6 +26,7 @@ namespace dgi
 struct ImageHeader
 {
   std::string                      Path;
+  std::string                      Role; // what the file is to the tool ("input", "reference", ...)
   itk::ImageIOBase::Pointer        IO;
   unsigned int                     Dimension = 0;
   unsigned int                     Components = 0;
@@ -77,11 +79,12 @@ private:
 };
 
 /** Reads the image of a checked header. Throws InputError when the pixels cannot be read
- * (a truncated file, say). */
+ * (a truncated file, say: checked first, dgiCompleteness.h). */
 template <typename TImage>
 typename TImage::Pointer
 ReadImage(const ImageHeader & header)
 {
+  CheckPixelDataComplete(header.Path, static_cast<double>(header.IO->GetImageSizeInBytes()), header.Role);
   auto reader = itk::ImageFileReader<TImage>::New();
   reader->SetFileName(header.Path);
   reader->SetImageIO(header.IO);

@@ -4,6 +4,9 @@
 // an odd but valid input gives a well-defined result, checked here. Python's cases are in
 // wrapping/test/test_bad_input_catalogue.py.
 //
+// TruncatedFileCases: NIfTI, NRRD and MetaImage, raw and compressed, attached and detached, each
+// cut at four points.
+//
 // Cases tested elsewhere, not repeated here:
 //   test/CommandLineGTest.cxx BadInputGivesOneLineAndNoOutput: missing input, garbage .nrrd,
 //     empty .nii, truncated .nii and .nrrd, all-zero map, one annotated slice, float pixels with
@@ -46,6 +49,7 @@
 #include <functional>
 #include <limits>
 #include <map>
+#include <random>
 #include <set>
 #include <sstream>
 #include <thread>
@@ -767,6 +771,73 @@ INSTANTIATE_TEST_SUITE_P(Catalogue,
                          BadInputCli,
                          ::testing::ValuesIn(CliCases()),
                          [](const ::testing::TestParamInfo<CliCase> & info) { return info.param.Name; });
+
+/** Every image format, raw and compressed, attached and detached, cut at several points:
+ * refused as truncated (ITK's NIfTI and MetaImage readers read such files without complaint). */
+std::vector<CliCase>
+TruncatedFileCases()
+{
+  struct Format
+  {
+    const char * Name;
+    const char * File;     // the image as named on the command line
+    const char * DataFile; // the file that is cut (the header itself when attached)
+    bool         Compressed;
+  };
+  const Format formats[] = {
+    { "Nifti", "t.nii", "t.nii", false },
+    { "GzippedNifti", "t.nii.gz", "t.nii.gz", true },
+    { "Nrrd", "t.nrrd", "t.nrrd", false },
+    { "GzippedNrrd", "t.nrrd", "t.nrrd", true },
+    { "DetachedNrrd", "t.nhdr", "t.raw", false },
+    { "DetachedGzippedNrrd", "t.nhdr", "t.raw.gz", true },
+    { "MetaImage", "t.mha", "t.mha", false },
+    { "CompressedMetaImage", "t.mha", "t.mha", true },
+    { "DetachedMetaImage", "t.mhd", "t.raw", false },
+    { "DetachedCompressedMetaImage", "t.mhd", "t.zraw", true },
+  };
+  // Where the data file is cut: a fraction of its bytes kept, or (negative) bytes removed from its end.
+  const std::pair<const char *, double> cuts[] = {
+    { "AtAQuarter", 0.25 }, { "AtHalf", 0.5 }, { "AtNineTenths", 0.9 }, { "FourBytesShort", -4.0 }
+  };
+  std::vector<CliCase> cases;
+  for (const Format & f : formats)
+  {
+    for (const auto & cut : cuts)
+    {
+      const Format format = f;
+      const double keep = cut.second;
+      cases.push_back({ std::string("Truncated") + f.Name + cut.first,
+                        [format, keep](const fs::path & d) {
+                          // Labels at random: compressed, the data are far longer than the header,
+                          // so every cut falls in the data.
+                          const auto   image = SparseSphere();
+                          std::mt19937 random(7);
+                          std::generate(image->GetBufferPointer(),
+                                        image->GetBufferPointer() +
+                                          image->GetLargestPossibleRegion().GetNumberOfPixels(),
+                                        [&random] { return static_cast<unsigned char>(random() % 4); });
+                          Write(image.GetPointer(), d / format.File, format.Compressed);
+                          const fs::path data = d / format.DataFile;
+                          const auto     size = fs::file_size(data);
+                          fs::resize_file(data,
+                                          keep < 0 ? size - static_cast<std::uintmax_t>(-keep)
+                                                   : static_cast<std::uintmax_t>(keep * static_cast<double>(size)));
+                        },
+                        std::string(f.File) + " out.nrrd",
+                        1,
+                        std::string(f.File) + " is truncated or corrupt",
+                        [](const fs::path &) {} });
+    }
+  }
+  return cases;
+}
+
+INSTANTIATE_TEST_SUITE_P(Truncated,
+                         BadInputCli,
+                         ::testing::ValuesIn(TruncatedFileCases()),
+                         [](const ::testing::TestParamInfo<CliCase> & info) { return info.param.Name; });
+
 
 TEST(BadInputCliPermissions, OutputInAReadOnlyFolder)
 {

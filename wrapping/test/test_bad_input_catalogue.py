@@ -88,6 +88,14 @@ def test_truncated_and_enormous_files(tmp_path):
     truncated.write_bytes(truncated.read_bytes()[:2000])
     with pytest.raises(OSError, match="truncated"):
         discinterp.read_image(truncated)
+    # Compressed files cut short (a partial copy): refused, not read with zeros.
+    for name in ("cut.nii.gz", "cut.nrrd", "cut.mha"):
+        cut = tmp_path / name
+        noisy = np.random.default_rng(3).integers(0, 4, size=sparse.shape).astype(np.uint8)
+        discinterp.write_image(cut, noisy, SPACING)
+        cut.write_bytes(cut.read_bytes()[: len(cut.read_bytes()) // 2])
+        with pytest.raises(OSError, match=name + " is truncated or corrupt"):
+            discinterp.read_image(cut)
     huge = tmp_path / "huge.nrrd"
     huge.write_bytes(b"NRRD0004\ntype: uchar\ndimension: 3\nsizes: 100000 100000 100000\nencoding: raw\n\n\0\0")
     with pytest.raises(OSError, match="announces 100000 x 100000 x 100000 voxels"):
