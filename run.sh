@@ -14,7 +14,7 @@ set -euo pipefail
 cd "$(dirname "$0")"
 mode="${1:-demo}"
 
-packages=(cmake make g++ libinsighttoolkit5-dev libvtk9-dev libtclap-dev nlohmann-json3-dev libgtest-dev
+packages=(cmake make g++ libinsighttoolkit5-dev libvtk9-dev libtclap-dev nlohmann-json3-dev libgtest-dev libdcmtk-dev
           libxml2-utils clang-format-14 python3-dev python3-numpy python3-pytest pybind11-dev python3-vtk9 python3-nibabel python3-build python3-venv python3-setuptools
           clang-14 libclang-rt-14-dev llvm-14 valgrind)
 missing=()

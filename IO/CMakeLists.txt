@@ -15,6 +15,8 @@ add_library(DiscGuidedInterpolationIO STATIC
   dgiCompleteness.cxx
   dgiSectionIO.cxx
   dgiContourIO.cxx
+  dgiStructureSetIO.cxx
+  dgiContourTracing.cxx
   dgiLegacyPolyData.cxx
   dgiSurfaceIO.cxx
   dgiDebugPictures.cxx)
@@ -22,6 +24,9 @@ target_include_directories(DiscGuidedInterpolationIO PUBLIC ${CMAKE_CURRENT_SOUR
 target_link_libraries(DiscGuidedInterpolationIO PUBLIC DiscGuidedInterpolationFilters ${ITK_LIBRARIES}
   VTK::CommonCore VTK::CommonDataModel VTK::FiltersCore VTK::IOLegacy VTK::IOXML VTK::IOXMLParser VTK::IOGeometry
   VTK::IOPLY)
+# DICOM RT structure sets (dgiStructureSetIO.cxx).
+find_package(DCMTK REQUIRED CONFIG)
+target_link_libraries(DiscGuidedInterpolationIO PRIVATE DCMTK::dcmdata DCMTK::ofstd DCMTK::oflog)
 if(WIN32)
   target_link_libraries(DiscGuidedInterpolationIO PUBLIC psapi) # GetProcessMemoryInfo (dgiProcess.cxx)
 endif()

@@ -442,7 +442,7 @@ IsContourFile(const std::string & path)
 std::vector<ContourSection>
 ReadContourSections(const std::string & path, double spacing)
 {
-  const double    closeTolerance = 2.0 * spacing, planeTolerance = 0.5 * spacing;
+  const double    closeTolerance = 2.0 * spacing;
   std::error_code ec;
   if (!std::filesystem::is_regular_file(path, ec))
   {
@@ -453,42 +453,83 @@ ReadContourSections(const std::string & path, double spacing)
   {
     throw InputError("contour file " + path + " holds no polylines (expected VTK polydata with closed planar lines)");
   }
-  // Contours are grouped by plane wherever they come in the file: a structure set lists all
-  // contours of one structure, then the next, on the same planes.
-  std::vector<ContourSection> sections;
-  std::vector<Plane>          planes; // each section's plane, as its first contour gave it
+  std::vector<PlanarContour> contours;
   for (std::size_t c = 0; c < input.Lines.Count(); ++c)
   {
-    const std::string       name = path + ": contour " + std::to_string(c);
-    const std::vector<Vec3> points = ContourPoints(input, c, closeTolerance, name);
-    const Plane             plane = ContourPlane(points, name);
-    CheckPlanar(points, plane, planeTolerance, name);
-    const double label = ContourLabel(input, c, name);
-    std::size_t  s = 0;
-    while (s < planes.size() &&
-           !(std::abs(std::abs(Dot(plane.Normal, planes[s].Normal)) - 1.0) < 1e-6 &&
-             std::abs(Dot(planes[s].Normal, Sub(plane.Centre, planes[s].Centre))) <= planeTolerance))
+    PlanarContour contour;
+    contour.Name = path + ": contour " + std::to_string(c);
+    contour.Points = ContourPoints(input, c, closeTolerance, contour.Name);
+    contour.Label = static_cast<unsigned long>(ContourLabel(input, c, contour.Name));
+    contours.push_back(std::move(contour));
+  }
+  return GroupContoursIntoSections(contours, spacing);
+}
+
+std::vector<ContourSection>
+GroupContoursIntoSections(const std::vector<PlanarContour> & contours,
+                          double                             spacing,
+                          std::vector<std::string> *         skipped)
+{
+  const double planeTolerance = 0.5 * spacing;
+  // Contours are grouped by plane wherever they come: a structure set lists all contours of
+  // one structure, then the next, on the same planes.
+  std::vector<ContourSection> sections;
+  std::vector<Plane>          planes; // each section's plane, as its first contour gave it
+  for (const PlanarContour & contour : contours)
+  {
+    try
     {
-      ++s;
+      if (contour.Points.size() < 3)
+      {
+        throw InputError(contour.Name + " has fewer than three distinct points");
+      }
+      const Plane plane = ContourPlane(contour.Points, contour.Name);
+      CheckPlanar(contour.Points, plane, planeTolerance, contour.Name);
+      std::size_t s = 0;
+      while (s < planes.size() &&
+             !(std::abs(std::abs(Dot(plane.Normal, planes[s].Normal)) - 1.0) < 1e-6 &&
+               std::abs(Dot(planes[s].Normal, Sub(plane.Centre, planes[s].Centre))) <= planeTolerance))
+      {
+        ++s;
+      }
+      const ContourSection candidate = s == planes.size() ? SectionOnPlane(plane) : ContourSection{};
+      auto flat = FlatSimpleContour(contour.Points, s == planes.size() ? candidate : sections[s], contour.Name);
+      if (s == planes.size())
+      {
+        sections.push_back(candidate);
+        planes.push_back(plane);
+      }
+      sections[s].Labels.push_back(contour.Label);
+      sections[s].Contours.push_back(std::move(flat));
     }
-    if (s == planes.size())
+    catch (const InputError & e)
     {
-      sections.push_back(SectionOnPlane(plane));
-      planes.push_back(plane);
+      if (!skipped)
+      {
+        throw;
+      }
+      skipped->push_back(e.what());
     }
-    auto flat = FlatSimpleContour(points, sections[s], name);
-    sections[s].Labels.push_back(static_cast<unsigned long>(label));
-    sections[s].Contours.push_back(std::move(flat));
   }
   return sections;
 }
 
-itk::Image<unsigned short, 3>::Pointer
-RasteriseContourSection(const ContourSection & section, double spacing)
+namespace
 {
-  using Image = itk::Image<unsigned short, 3>;
-  double lo[2] = { std::numeric_limits<double>::max(), std::numeric_limits<double>::max() };
-  double hi[2] = { std::numeric_limits<double>::lowest(), std::numeric_limits<double>::lowest() };
+/** The pixel grid a section is rasterised on: its first pixel centre in plane coordinates and
+ * its size; throws if it would be wider than 65536 pixels. */
+struct SectionGrid
+{
+  double                     Start[2];
+  std::array<std::size_t, 2> Size;
+};
+
+SectionGrid
+GridOfSection(const ContourSection & section, double spacing)
+{
+  SectionGrid grid;
+  double      lo[2] = { std::numeric_limits<double>::max(), std::numeric_limits<double>::max() };
+  double      hi[2] = { std::numeric_limits<double>::lowest(), std::numeric_limits<double>::lowest() };
   for (const auto & contour : section.Contours)
   {
     for (const auto & p : contour)
@@ -500,19 +541,112 @@ RasteriseContourSection(const ContourSection & section, double spacing)
       }
     }
   }
-  Image::SizeType size;
-  double          start[2];
   for (unsigned int d = 0; d < 2; ++d)
   {
-    start[d] = lo[d] - 2.0 * spacing;
-    const double n = std::ceil((hi[d] + 2.0 * spacing - start[d]) / spacing) + 1.0;
+    grid.Start[d] = lo[d] - 2.0 * spacing;
+    const double n = std::ceil((hi[d] + 2.0 * spacing - grid.Start[d]) / spacing) + 1.0;
     if (n > 65536.0)
     {
       throw InputError("a contour section would be " + std::to_string(n) + " pixels wide at " +
                        std::to_string(spacing) + " mm; raise the spacing");
     }
-    size[d] = static_cast<itk::SizeValueType>(n);
+    grid.Size[d] = static_cast<std::size_t>(n);
   }
+  return grid;
+}
+
+/** Each label's contours of the section in their order of first appearance. */
+std::vector<std::pair<unsigned long, std::vector<std::size_t>>>
+ContoursByLabel(const ContourSection & section)
+{
+  std::vector<std::pair<unsigned long, std::vector<std::size_t>>> byLabel;
+  for (std::size_t c = 0; c < section.Contours.size(); ++c)
+  {
+    auto it = std::find_if(
+      byLabel.begin(), byLabel.end(), [&](const auto & entry) { return entry.first == section.Labels[c]; });
+    if (it == byLabel.end())
+    {
+      byLabel.push_back({ section.Labels[c], {} });
+      it = byLabel.end() - 1;
+    }
+    it->second.push_back(c);
+  }
+  return byLabel;
+}
+
+/** Calls inside(i, j) for each grid pixel whose centre lies inside the contours `which` by the
+ * even-odd rule (holes and islands of one label). */
+template <typename TInside>
+void
+ForEachPixelInside(const ContourSection &           section,
+                   const std::vector<std::size_t> & which,
+                   const SectionGrid &              grid,
+                   double                           spacing,
+                   TInside &&                       inside)
+{
+  for (std::size_t j = 0; j < grid.Size[1]; ++j)
+  {
+    const double y = grid.Start[1] + static_cast<double>(j) * spacing;
+    for (std::size_t i = 0; i < grid.Size[0]; ++i)
+    {
+      const double x = grid.Start[0] + static_cast<double>(i) * spacing;
+      bool         in = false;
+      for (const std::size_t c : which)
+      {
+        const auto & poly = section.Contours[c];
+        for (std::size_t a = 0, b = poly.size() - 1; a < poly.size(); b = a++)
+        {
+          if ((poly[a][1] > y) != (poly[b][1] > y) &&
+              x < (poly[b][0] - poly[a][0]) * (y - poly[a][1]) / (poly[b][1] - poly[a][1]) + poly[a][0])
+          {
+            in = !in;
+          }
+        }
+      }
+      if (in)
+      {
+        inside(i, j);
+      }
+    }
+  }
+}
+} // namespace
+
+std::vector<std::pair<unsigned long, unsigned long>>
+OverlappingLabels(const ContourSection & section, double spacing)
+{
+  const SectionGrid                                    grid = GridOfSection(section, spacing);
+  const auto                                           byLabel = ContoursByLabel(section);
+  std::vector<std::pair<unsigned long, unsigned long>> pairs;
+  std::vector<std::size_t>                             owner(grid.Size[0] * grid.Size[1], 0); // 1 + label index
+  for (std::size_t l = 0; l < byLabel.size(); ++l)
+  {
+    std::set<std::size_t> met;
+    ForEachPixelInside(section, byLabel[l].second, grid, spacing, [&](std::size_t i, std::size_t j) {
+      std::size_t & o = owner[i + j * grid.Size[0]];
+      if (o != 0)
+      {
+        met.insert(o - 1);
+      }
+      o = l + 1;
+    });
+    for (const std::size_t m : met)
+    {
+      pairs.push_back({ byLabel[m].first, byLabel[l].first });
+    }
+  }
+  return pairs;
+}
+
+itk::Image<unsigned short, 3>::Pointer
+RasteriseContourSection(const ContourSection & section, double spacing)
+{
+  using Image = itk::Image<unsigned short, 3>;
+  const SectionGrid grid = GridOfSection(section, spacing);
+  const double *    start = grid.Start;
+  Image::SizeType   size;
+  size[0] = grid.Size[0];
+  size[1] = grid.Size[1];
   size[2] = 1;
   auto image = Image::New();
   image->SetRegions(Image::RegionType(size));
@@ -532,45 +666,14 @@ RasteriseContourSection(const ContourSection & section, double spacing)
   image->SetOrigin(origin);
   image->SetDirection(direction);
   image->Allocate(true);
-  // Per label, the even-odd rule over all that label's contours (holes included).
-  std::map<unsigned long, std::vector<std::size_t>> byLabel;
-  std::vector<unsigned long>                        order;
-  for (std::size_t c = 0; c < section.Contours.size(); ++c)
-  {
-    if (!byLabel.count(section.Labels[c]))
-    {
-      order.push_back(section.Labels[c]);
-    }
-    byLabel[section.Labels[c]].push_back(c);
-  }
+  // Per label, the even-odd rule over all that label's contours (holes included); where labels
+  // overlap, the later label's.
   unsigned short * buffer = image->GetBufferPointer();
-  for (const unsigned long label : order)
+  for (const auto & entry : ContoursByLabel(section))
   {
-    for (std::size_t j = 0; j < size[1]; ++j)
-    {
-      const double y = start[1] + static_cast<double>(j) * spacing;
-      for (std::size_t i = 0; i < size[0]; ++i)
-      {
-        const double x = start[0] + static_cast<double>(i) * spacing;
-        bool         inside = false;
-        for (const std::size_t c : byLabel[label])
-        {
-          const auto & poly = section.Contours[c];
-          for (std::size_t a = 0, b = poly.size() - 1; a < poly.size(); b = a++)
-          {
-            if ((poly[a][1] > y) != (poly[b][1] > y) &&
-                x < (poly[b][0] - poly[a][0]) * (y - poly[a][1]) / (poly[b][1] - poly[a][1]) + poly[a][0])
-            {
-              inside = !inside;
-            }
-          }
-        }
-        if (inside)
-        {
-          buffer[i + j * size[0]] = static_cast<unsigned short>(label);
-        }
-      }
-    }
+    const auto label = static_cast<unsigned short>(entry.first);
+    ForEachPixelInside(
+      section, entry.second, grid, spacing, [&](std::size_t i, std::size_t j) { buffer[i + j * size[0]] = label; });
   }
   return image;
 }

@@ -10,16 +10,20 @@
 // grid. Exit 0 on success; on bad input one line on stderr and exit 1, and no output file.
 #include "dgiCommandLine.h"
 #include "dgiCommandLineOptions.h"
+#include "dgiContourTracing.h"
 #include "dgiDebugPictures.h"
 #include "dgiImageIO.h"
 #include "dgiInterpolationRequest.h"
+#include "dgiNamedLabels.h"
 #include "dgiProcess.h"
 #include "dgiSectionIO.h"
 #include "dgiSlicerCommandLine.h"
+#include "dgiStructureSetIO.h"
 #include "dgiSurfaceIO.h"
 #include "itkDiscGuidedInterpolationImageFilter.h"
 
 #include "itkImageRegionConstIterator.h"
+#include "itkImageRegionConstIteratorWithIndex.h"
 #include "itkImageRegionIterator.h"
 #include "itkCommand.h"
 #include "itkMultiThreaderBase.h"
@@ -28,6 +32,7 @@
 #include <tclap/CmdLine.h>
 
 #include <chrono>
+#include <memory>
 #include <fstream>
 #include <map>
 
@@ -87,33 +92,61 @@ LabelVoxelCounts(const TImage * output)
   return counts;
 }
 
+/** Every label of the runs (one run per layer), in order: its run, its index there, its value. */
+template <typename TPipeline>
+struct RunLabel
+{
+  const TPipeline * Run;
+  std::size_t       Index;
+  long long         Value;
+};
+
+template <typename TPipeline>
+std::vector<RunLabel<TPipeline>>
+LabelsOfRuns(const std::vector<const TPipeline *> & runs)
+{
+  std::vector<RunLabel<TPipeline>> labels;
+  for (const TPipeline * run : runs)
+  {
+    const auto & used = run->Dense->GetUsedLabels();
+    for (std::size_t l = 0; l < used.size(); ++l)
+    {
+      labels.push_back({ run, l, static_cast<long long>(used[l]) });
+    }
+  }
+  return labels;
+}
+
 /** Writes the labels' surfaces (--surface): all in that file, or with --surface-per-label and
  * several labels one file per label, name-label<L>.ext. Returns each label's file. */
 template <typename TPipeline>
 std::vector<std::string>
-WriteSurfaceFiles(const TPipeline & pipeline, const Options & options)
+WriteSurfaceFiles(const std::vector<const TPipeline *> & runs, const Options & options)
 {
   std::vector<std::string> surfaceFiles;
   if (options.surface.empty())
   {
     return surfaceFiles;
   }
-  const auto & labels = pipeline.Dense->GetUsedLabels();
-  const auto & surfaces = pipeline.GetSurfaces();
+  std::vector<dgi::TriangleMesh> surfaces;
+  std::vector<long long>         values;
+  for (const auto & label : LabelsOfRuns(runs))
+  {
+    if (label.Index < label.Run->GetSurfaces().size())
+    {
+      surfaces.push_back(label.Run->GetSurfaces()[label.Index]);
+      values.push_back(label.Value);
+    }
+  }
   if (options.surfacePerLabel && surfaces.size() > 1)
   {
     for (std::size_t l = 0; l < surfaces.size(); ++l)
     {
-      const std::string path = dgi::LabelSurfacePath(options.surface, static_cast<long long>(labels[l]));
+      const std::string path = dgi::LabelSurfacePath(options.surface, values[l]);
       dgi::WriteSurface(surfaces[l], path);
       surfaceFiles.push_back(path);
     }
     return surfaceFiles;
-  }
-  std::vector<long long> values;
-  for (std::size_t l = 0; l < surfaces.size(); ++l)
-  {
-    values.push_back(static_cast<long long>(labels[l]));
   }
   dgi::WriteLabelledSurfaces(surfaces, values, options.surface);
   surfaceFiles.assign(surfaces.size(), options.surface);
@@ -124,11 +157,12 @@ WriteSurfaceFiles(const TPipeline & pipeline, const Options & options)
  * memory. */
 template <typename TPipeline>
 nlohmann::json
-RunReport(const TPipeline & pipeline, const Options & options, double seconds)
+RunReport(const std::vector<const TPipeline *> & runs, const Options & options, double seconds)
 {
   using TFilter = typename TPipeline::DenseFilter;
-  const TFilter * filter = pipeline.Dense.GetPointer();
-  nlohmann::json  report;
+  const TPipeline & pipeline = *runs.front();
+  const TFilter *   filter = pipeline.Dense.GetPointer();
+  nlohmann::json    report;
   report["tool"] = "DiscGuidedInterpolation";
   report["version"] = DGI_VERSION;
   if (options.sections.empty())
@@ -172,10 +206,21 @@ RunReport(const TPipeline & pipeline, const Options & options, double seconds)
                            { "band_margin_pixels", filter->GetBandMarginPixels() },
                            { "surface_spacing_mm", options.surfaceSpacing },
                            { "surface_regularised", !options.plainSurface } };
-  report["seconds"] = { { "total", seconds }, { "surfaces", pipeline.SurfaceSeconds() } };
-  report["memory"] = { { "estimate_bytes",
-                         pipeline.EstimatedMemory() + static_cast<double>(options.baseMemory) + options.heldBytes },
+  double surfaceSeconds = 0.0, estimate = 0.0;
+  for (const TPipeline * run : runs)
+  {
+    surfaceSeconds += run->SurfaceSeconds();
+    estimate = std::max(estimate, run->EstimatedMemory());
+  }
+  report["seconds"] = { { "total", seconds }, { "surfaces", surfaceSeconds } };
+  report["memory"] = { { "estimate_bytes", estimate + static_cast<double>(options.baseMemory) + options.heldBytes },
                        { "limit_bytes", options.memoryLimit } };
+  if (runs.size() > 1)
+  {
+    // Overlapping structures are interpolated in layers, one run each; the fields above are the
+    // first layer's.
+    report["layers"] = runs.size();
+  }
   nlohmann::json discs = nlohmann::json::array();
   for (const auto & c : filter->GetDiscCounts())
   {
@@ -185,27 +230,58 @@ RunReport(const TPipeline & pipeline, const Options & options, double seconds)
   return report;
 }
 
-/** The report's entry of each label: voxels and volume, and its surface's size, volume and
- * topology. */
+/** The report's entry of each label: voxels and volume (in its layer's map), its name, colour
+ * and source identifier where the input names it, and its surface's size, volume and topology. */
 template <typename TPipeline>
 nlohmann::json
-LabelReports(const TPipeline & pipeline, const std::vector<std::string> & surfaceFiles)
+LabelReports(const std::vector<const TPipeline *> & runs,
+             const std::vector<std::string> &       surfaceFiles,
+             const dgi::NamedLabels *               names)
 {
-  const auto *   output = pipeline.Dense->GetOutput();
-  const auto &   labels = pipeline.Dense->GetUsedLabels();
-  const auto &   spacing = output->GetSpacing();
-  const double   voxel = spacing[0] * spacing[1] * spacing[2];
-  auto           counts = LabelVoxelCounts(output);
   nlohmann::json perLabel = nlohmann::json::array();
-  for (std::size_t l = 0; l < labels.size(); ++l)
+  std::map<const TPipeline *, std::map<typename TPipeline::DenseFilter::LabelType, std::size_t>> counts;
+  std::size_t                                                                                    surfaceIndex = 0;
+  for (const auto & label : LabelsOfRuns(runs))
   {
-    nlohmann::json entry;
-    entry["label"] = labels[l]; // its own type: uint64 labels above 2^63 stay positive
-    entry["voxels"] = counts[labels[l]];
-    entry["voxel_volume_mm3"] = static_cast<double>(counts[labels[l]]) * voxel;
-    if (l < pipeline.GetSurfaces().size())
+    const auto * output = label.Run->Dense->GetOutput();
+    if (!counts.count(label.Run))
     {
-      const auto & mesh = pipeline.GetSurfaces()[l];
+      counts[label.Run] = LabelVoxelCounts(output);
+    }
+    const auto &   spacing = output->GetSpacing();
+    const double   voxel = spacing[0] * spacing[1] * spacing[2];
+    const auto     value = label.Run->Dense->GetUsedLabels()[label.Index];
+    const auto     voxels = counts[label.Run][value];
+    nlohmann::json entry;
+    entry["label"] = value; // its own type: uint64 labels above 2^63 stay positive
+    const std::size_t layer = static_cast<std::size_t>(std::find(runs.begin(), runs.end(), label.Run) - runs.begin());
+    if (names)
+    {
+      for (const auto & named : *names)
+      {
+        if (named.Layer == layer && static_cast<long long>(named.Value) == label.Value)
+        {
+          entry["name"] = named.Name;
+          if (named.HasColour)
+          {
+            entry["colour"] = named.Colour;
+          }
+          if (!named.Id.empty())
+          {
+            entry["id"] = named.Id;
+          }
+        }
+      }
+    }
+    if (runs.size() > 1)
+    {
+      entry["layer"] = layer;
+    }
+    entry["voxels"] = voxels;
+    entry["voxel_volume_mm3"] = static_cast<double>(voxels) * voxel;
+    if (label.Index < label.Run->GetSurfaces().size())
+    {
+      const auto & mesh = label.Run->GetSurfaces()[label.Index];
       entry["mesh_volume_mm3"] = mesh.Volume();
       entry["triangles"] = mesh.Triangles.size();
       entry["vertices"] = mesh.Points.size();
@@ -213,28 +289,32 @@ LabelReports(const TPipeline & pipeline, const std::vector<std::string> & surfac
       entry["closed_manifold"] = topology.BadEdges == 0 && topology.MisorientedEdges == 0;
       entry["euler_characteristic"] = topology.EulerCharacteristic;
       entry["degenerate_triangles"] = topology.DegenerateTriangles;
-      if (l < surfaceFiles.size())
+      if (surfaceIndex < surfaceFiles.size())
       {
-        entry["surface"] = surfaceFiles[l];
+        entry["surface"] = surfaceFiles[surfaceIndex];
       }
+      ++surfaceIndex;
     }
     perLabel.push_back(entry);
   }
   return perLabel;
 }
 
-/** Writes the surfaces and the JSON report of a finished run. */
+/** Writes the surfaces and the JSON report of finished runs (one per layer). */
 template <typename TPipeline>
 void
-WriteSurfacesAndReport(const TPipeline & pipeline, const Options & options, double seconds)
+WriteSurfacesAndReport(const std::vector<const TPipeline *> & runs,
+                       const Options &                        options,
+                       double                                 seconds,
+                       const dgi::NamedLabels *               names = nullptr)
 {
-  const std::vector<std::string> surfaceFiles = WriteSurfaceFiles(pipeline, options);
+  const std::vector<std::string> surfaceFiles = WriteSurfaceFiles(runs, options);
   if (options.report.empty())
   {
     return;
   }
-  nlohmann::json report = RunReport(pipeline, options, seconds);
-  report["labels"] = LabelReports(pipeline, surfaceFiles);
+  nlohmann::json report = RunReport(runs, options, seconds);
+  report["labels"] = LabelReports(runs, surfaceFiles, names);
   dgi::WriteAtomically(options.report, [&report](const std::string & path) {
     std::ofstream out(path);
     out << report.dump(2) << std::endl;
@@ -363,7 +443,43 @@ WriteDebugOutputs(const TPipeline & pipeline, const Options & options)
   PrintDiscCounts(filter->GetDiscCounts());
 }
 
-/** Interpolates a label image of pixel type TPixel, or (image null) the oriented sections. */
+template <typename TPixel>
+using PipelineOf = dgi::InterpolationPipeline<itk::Image<TPixel, 3>>;
+
+/** Runs the interpolation (and surfaces) of a label image of pixel type TPixel, or (image null)
+ * of the oriented sections, with `labels` (all if empty). */
+template <typename TPixel>
+std::unique_ptr<PipelineOf<TPixel>>
+RunInterpolation(const typename itk::Image<TPixel, 3>::Pointer &              image,
+                 const Options &                                              options,
+                 const std::vector<TPixel> &                                  labels,
+                 const std::vector<typename itk::Image<TPixel, 3>::Pointer> & sections = {},
+                 const itk::ImageBase<3> *                                    reference = nullptr)
+{
+  using ImageType = itk::Image<TPixel, 3>;
+  const dgi::InterpolationRequest request = RequestOf(options);
+  dgi::SectionInputs<ImageType>   sectionInputs{ sections, reference, options.spacing };
+  auto                            pipeline =
+    std::make_unique<PipelineOf<TPixel>>(request, labels, image.GetPointer(), image ? nullptr : &sectionInputs);
+  ObserveInterrupts(*pipeline);
+  if (options.progress)
+  {
+    ObserveProgress(*pipeline);
+  }
+  if (!options.rtstructOut.empty())
+  {
+    pipeline->Dense->SetKeepDistanceFunction(true); // the contours are traced from it
+  }
+  RunPipeline(*pipeline, request);
+  if (!options.debugDir.empty())
+  {
+    WriteDebugOutputs(*pipeline, options);
+  }
+  return pipeline;
+}
+
+/** Interpolates a label image of pixel type TPixel, or (image null) the oriented sections, and
+ * writes the surfaces and the report. */
 template <typename TPixel>
 typename itk::Image<TPixel, 3>::Pointer
 Interpolate(const typename itk::Image<TPixel, 3>::Pointer &              image,
@@ -371,28 +487,16 @@ Interpolate(const typename itk::Image<TPixel, 3>::Pointer &              image,
             const std::vector<typename itk::Image<TPixel, 3>::Pointer> & sections = {},
             const itk::ImageBase<3> *                                    reference = nullptr)
 {
-  using ImageType = itk::Image<TPixel, 3>;
-  using Pipeline = dgi::InterpolationPipeline<ImageType>;
-  const dgi::InterpolationRequest request = RequestOf(options);
-  dgi::SectionInputs<ImageType>   sectionInputs{ sections, reference, options.spacing };
-  Pipeline                        pipeline(request,
-                    dgi::LabelsOfType<TPixel>(options.labels, "--labels", "this image's pixel type"),
-                    image.GetPointer(),
-                    image ? nullptr : &sectionInputs);
-  ObserveInterrupts(pipeline);
-  if (options.progress)
-  {
-    ObserveProgress(pipeline);
-  }
   const auto start = std::chrono::steady_clock::now();
-  RunPipeline(pipeline, request);
-  if (!options.debugDir.empty())
-  {
-    WriteDebugOutputs(pipeline, options);
-  }
-  WriteSurfacesAndReport(
-    pipeline, options, std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
-  return pipeline.Dense->GetOutput();
+  const auto pipeline =
+    RunInterpolation<TPixel>(image,
+                             options,
+                             dgi::LabelsOfType<TPixel>(options.labels, "--labels", "this image's pixel type"),
+                             sections,
+                             reference);
+  WriteSurfacesAndReport<PipelineOf<TPixel>>(
+    { pipeline.get() }, options, std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+  return pipeline->Dense->GetOutput();
 }
 
 template <typename TPixel>
@@ -453,6 +557,370 @@ RunFloat(const dgi::ImageHeader & header, const Options & options)
   dgi::WriteImage(back.GetPointer(), options.output);
 }
 
+/** The output grid of a reference image: its geometry, no pixels. */
+itk::ImageBase<3>::Pointer
+ReferenceGrid(const std::string & path)
+{
+  const dgi::ImageHeader                      header = dgi::ReadLabelMapHeader(path, "reference");
+  auto                                        grid = itk::Image<unsigned char, 3>::New(); // geometry only, no pixels
+  itk::Image<unsigned char, 3>::SizeType      size;
+  itk::Image<unsigned char, 3>::SpacingType   spacing;
+  itk::Image<unsigned char, 3>::PointType     origin;
+  itk::Image<unsigned char, 3>::DirectionType direction;
+  for (unsigned int d = 0; d < 3; ++d)
+  {
+    size[d] = header.Size[d];
+    spacing[d] = header.Spacing[d];
+    origin[d] = header.Origin[d];
+    for (unsigned int r = 0; r < 3; ++r)
+    {
+      direction[r][d] = header.Direction[d][r];
+    }
+  }
+  grid->SetRegions(size);
+  grid->SetSpacing(spacing);
+  grid->SetOrigin(origin);
+  grid->SetDirection(direction);
+  return grid.GetPointer();
+}
+
+/** The labels of `layer` that --labels selects (all without it): names or values, each of
+ * which must name some label. */
+std::vector<unsigned short>
+SelectedLabels(const Options & options, const dgi::NamedLabels & labels, unsigned int layer, const std::string & source)
+{
+  std::vector<std::string> wanted = options.labelNames;
+  for (const auto & v : options.labels)
+  {
+    wanted.push_back(v.ToString());
+  }
+  std::vector<unsigned short> selected;
+  for (const std::string & item : wanted)
+  {
+    const dgi::NamedLabel * found = nullptr;
+    for (const auto & l : labels)
+    {
+      if (l.Name == item || std::to_string(l.Value) == item)
+      {
+        found = &l;
+        break;
+      }
+    }
+    for (const auto & l : labels)
+    {
+      if (!found && dgi::Lower(l.Name) == dgi::Lower(item))
+      {
+        found = &l;
+      }
+    }
+    if (!found)
+    {
+      std::string known;
+      for (const auto & l : labels)
+      {
+        known += (known.empty() ? "" : ", ") + std::to_string(l.Value) + " '" + l.Name + "'";
+      }
+      throw dgi::InputError("--labels: " + source + " has no structure named or numbered '" + item + "' (it has " +
+                            known + ")");
+    }
+    if (found->Layer == layer)
+    {
+      selected.push_back(static_cast<unsigned short>(found->Value));
+    }
+  }
+  return selected;
+}
+
+/** The sections of a structure set's contours, rasterised at `spacing`. */
+std::vector<itk::Image<unsigned short, 3>::Pointer>
+RasterisedSections(const std::vector<dgi::ContourSection> & contours, double spacing)
+{
+  std::vector<itk::Image<unsigned short, 3>::Pointer> sections;
+  for (const auto & c : contours)
+  {
+    sections.push_back(dgi::RasteriseContourSection(c, spacing));
+  }
+  return sections;
+}
+
+/** The output grid the filter makes of sections at the options' spacing (their bounding box). */
+itk::ImageBase<3>::Pointer
+GridOfSections(const std::vector<itk::Image<unsigned short, 3>::Pointer> & sections, double spacing)
+{
+  auto probe = itk::DiscGuidedInterpolationImageFilter<itk::Image<unsigned short, 3>>::New();
+  for (const auto & section : sections)
+  {
+    probe->AddSection(section);
+  }
+  probe->SetOutputSpacing(spacing);
+  try
+  {
+    probe->UpdateOutputInformation();
+  }
+  catch (const itk::ExceptionObject & e)
+  {
+    throw dgi::InputError(dgi::OneLine(e.GetDescription()));
+  }
+  auto grid = itk::Image<unsigned char, 3>::New();
+  grid->CopyInformation(probe->GetOutput());
+  grid->SetRegions(probe->GetOutput()->GetLargestPossibleRegion());
+  return grid.GetPointer();
+}
+
+/** The planes a label's contours are traced on: with the contours' normal along an axis of
+ * the output grid (and no --contour-spacing), the grid's slices along it with its pixels; else
+ * planes across the normal every --contour-spacing (or the finest spacing) mm, pixels of the
+ * finest spacing. Only over the label's voxels in `dense`, two pixels beyond them in the plane. */
+template <typename TImage>
+dgi::PlaneStack
+TracingPlanes(const TImage *                dense,
+              typename TImage::PixelType    label,
+              const std::array<double, 3> & normal,
+              double                        contourSpacing)
+{
+  const auto &        region = dense->GetLargestPossibleRegion();
+  const auto &        spacing = dense->GetSpacing();
+  const auto &        direction = dense->GetDirection();
+  itk::IndexValueType lo[3], hi[3];
+  for (unsigned int d = 0; d < 3; ++d)
+  {
+    lo[d] = std::numeric_limits<itk::IndexValueType>::max();
+    hi[d] = std::numeric_limits<itk::IndexValueType>::lowest();
+  }
+  itk::ImageRegionConstIteratorWithIndex<TImage> it(dense, region);
+  for (; !it.IsAtEnd(); ++it)
+  {
+    if (it.Get() == label)
+    {
+      for (unsigned int d = 0; d < 3; ++d)
+      {
+        lo[d] = std::min(lo[d], it.GetIndex()[d]);
+        hi[d] = std::max(hi[d], it.GetIndex()[d]);
+      }
+    }
+  }
+  dgi::PlaneStack stack;
+  if (lo[0] > hi[0])
+  {
+    return stack; // no voxel: no plane
+  }
+  unsigned int axis = 0;
+  double       best = 0.0;
+  for (unsigned int d = 0; d < 3; ++d)
+  {
+    const double dot =
+      std::abs(direction[0][d] * normal[0] + direction[1][d] * normal[1] + direction[2][d] * normal[2]);
+    if (dot > best)
+    {
+      best = dot;
+      axis = d;
+    }
+  }
+  if (best > 1.0 - 1e-6 && contourSpacing == 0.0)
+  {
+    const unsigned int         b = (axis + 1) % 3, c = (axis + 2) % 3;
+    const unsigned int         first = std::min(b, c), second = std::max(b, c);
+    typename TImage::IndexType corner;
+    corner[axis] = lo[axis];
+    corner[first] = lo[first] - 2;
+    corner[second] = lo[second] - 2;
+    typename TImage::PointType origin;
+    dense->TransformIndexToPhysicalPoint(corner, origin);
+    for (unsigned int r = 0; r < 3; ++r)
+    {
+      stack.Origin[r] = origin[r];
+      stack.Normal[r] = direction[r][axis];
+      stack.U[r] = direction[r][first];
+      stack.V[r] = direction[r][second];
+    }
+    stack.Step = spacing[axis];
+    stack.PixelU = spacing[first];
+    stack.PixelV = spacing[second];
+    stack.Planes = static_cast<std::size_t>(hi[axis] - lo[axis] + 1);
+    stack.Width = static_cast<std::size_t>(hi[first] - lo[first] + 5);
+    stack.Height = static_cast<std::size_t>(hi[second] - lo[second] + 5);
+    return stack;
+  }
+  // Oblique planes: axes U, V across the normal; the extent of the label's box along each.
+  const double          finest = std::min({ spacing[0], spacing[1], spacing[2] });
+  std::array<double, 3> n = normal, helper = std::abs(n[0]) < 0.9 ? std::array<double, 3>{ 1, 0, 0 }
+                                                                  : std::array<double, 3>{ 0, 1, 0 };
+  auto                  cross = [](const std::array<double, 3> & a, const std::array<double, 3> & b) {
+    return std::array<double, 3>{ a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0] };
+  };
+  std::array<double, 3> u = cross(helper, n);
+  const double          lu = std::sqrt(u[0] * u[0] + u[1] * u[1] + u[2] * u[2]);
+  for (auto & x : u)
+  {
+    x /= lu;
+  }
+  const std::array<double, 3> v = cross(n, u);
+  double                      min[3] = { 1e300, 1e300, 1e300 }, max[3] = { -1e300, -1e300, -1e300 };
+  for (unsigned int k = 0; k < 8; ++k)
+  {
+    typename TImage::IndexType corner;
+    for (unsigned int d = 0; d < 3; ++d)
+    {
+      corner[d] = (k >> d) & 1 ? hi[d] : lo[d];
+    }
+    typename TImage::PointType p;
+    dense->TransformIndexToPhysicalPoint(corner, p);
+    const std::array<double, 3> * axes[3] = { &u, &v, &n };
+    for (unsigned int a = 0; a < 3; ++a)
+    {
+      const double t = p[0] * (*axes[a])[0] + p[1] * (*axes[a])[1] + p[2] * (*axes[a])[2];
+      min[a] = std::min(min[a], t);
+      max[a] = std::max(max[a], t);
+    }
+  }
+  stack.U = u;
+  stack.V = v;
+  stack.Normal = n;
+  stack.PixelU = stack.PixelV = finest;
+  stack.Step = contourSpacing > 0.0 ? contourSpacing : finest;
+  const double firstPlane = std::ceil(min[2] / stack.Step) * stack.Step;
+  stack.Planes = static_cast<std::size_t>(std::max(0.0, std::floor((max[2] - firstPlane) / stack.Step) + 1.0));
+  stack.Width = static_cast<std::size_t>(std::ceil((max[0] - min[0]) / finest)) + 5;
+  stack.Height = static_cast<std::size_t>(std::ceil((max[1] - min[1]) / finest)) + 5;
+  for (unsigned int r = 0; r < 3; ++r)
+  {
+    stack.Origin[r] = (min[0] - 2 * finest) * u[r] + (min[1] - 2 * finest) * v[r] + firstPlane * n[r];
+  }
+  return stack;
+}
+
+/** --rtstruct-out: each structure's contours traced from its layer's interpolated distance. */
+template <typename TPipeline>
+void
+WriteInterpolatedStructureSet(const std::vector<const TPipeline *> & runs,
+                              const dgi::NamedLabels &               named,
+                              const dgi::StructureSet &              set,
+                              const Options &                        options)
+{
+  const auto &                        first = set.Sections.front();
+  std::array<double, 3>               normal{ first.U[1] * first.V[2] - first.U[2] * first.V[1],
+                                first.U[2] * first.V[0] - first.U[0] * first.V[2],
+                                first.U[0] * first.V[1] - first.U[1] * first.V[0] };
+  std::vector<dgi::StructureContours> structures;
+  for (const auto & label : named)
+  {
+    const TPipeline * run = runs[label.Layer];
+    const auto *      distance = run->Dense->GetDistanceOutput();
+    const auto &      labels = distance->GetLabels();
+    const auto        value = static_cast<typename TPipeline::DenseFilter::LabelType>(label.Value);
+    const auto        index = static_cast<std::size_t>(std::find(labels.begin(), labels.end(), value) - labels.begin());
+    dgi::StructureContours out;
+    out.Structure = label;
+    if (index < labels.size())
+    {
+      const dgi::PlaneStack planes = TracingPlanes(run->Dense->GetOutput(), value, normal, options.contourSpacing);
+      out.Contours = dgi::TraceContours(*distance, index, planes);
+    }
+    structures.push_back(std::move(out));
+    dgi::ThrowIfInterrupted();
+  }
+  dgi::WriteStructureSet(options.rtstructOut, set.Source, structures);
+}
+
+/** A DICOM RT structure set: each layer of structures (those that overlap none of the others
+ * there) interpolated as one multi-label set of sections on one grid; the dense map holds the
+ * later layer where layers overlap. */
+void
+RunStructureSet(const Options & options)
+{
+  using Pixel = unsigned short;
+  itk::ImageBase<3>::Pointer reference;
+  double                     contourSpacing = options.spacing;
+  if (!options.reference.empty())
+  {
+    reference = ReferenceGrid(options.reference);
+    const auto & spacing = reference->GetSpacing();
+    contourSpacing = std::min({ spacing[0], spacing[1], spacing[2] });
+  }
+  const dgi::StructureSet set = dgi::ReadStructureSet(options.sections, contourSpacing, options.skipInvalidContours);
+  for (const auto & note : set.Notes)
+  {
+    std::cerr << "DiscGuidedInterpolation: note: " << note << std::endl;
+  }
+  std::vector<std::string> inputs{ options.sections };
+  if (!options.reference.empty())
+  {
+    inputs.push_back(options.reference);
+  }
+  dgi::CheckOutputPath(options.output, inputs);
+  if (!options.rtstructOut.empty() && std::filesystem::exists(options.rtstructOut) &&
+      std::filesystem::equivalent(options.rtstructOut, options.sections))
+  {
+    throw dgi::InputError("--rtstruct-out " + options.rtstructOut + " is the input structure set; choose another name");
+  }
+  const unsigned int layers = dgi::LayerCount(set.Structures);
+  if (!reference && layers > 1)
+  {
+    // One grid for every layer: the box of all sections.
+    reference = GridOfSections(RasterisedSections(set.Sections, contourSpacing), options.spacing);
+  }
+  const auto                                      start = std::chrono::steady_clock::now();
+  std::vector<std::unique_ptr<PipelineOf<Pixel>>> runs;
+  dgi::NamedLabels                                named; // the structures, their layers as the runs' indices
+  for (unsigned int layer = 0; layer < layers; ++layer)
+  {
+    std::vector<Pixel> labels = SelectedLabels(options, set.Structures, layer, options.sections);
+    if (labels.empty() && (!options.labels.empty() || !options.labelNames.empty()))
+    {
+      continue; // --labels selects none of this layer's structures
+    }
+    for (const dgi::NamedLabel * l : dgi::LabelsOfLayer(set.Structures, layer))
+    {
+      if (labels.empty() || std::find(labels.begin(), labels.end(), l->Value) != labels.end())
+      {
+        named.push_back(*l);
+        named.back().Layer = static_cast<unsigned int>(runs.size());
+      }
+    }
+    runs.push_back(RunInterpolation<Pixel>(
+      nullptr, options, labels, RasterisedSections(dgi::SectionsOfLayer(set, layer), contourSpacing), reference));
+  }
+  // The layers in one label map: the later layer's label where they overlap (a copy: each
+  // run's own map gives its labels' volumes and contours).
+  itk::Image<Pixel, 3>::Pointer dense = runs.front()->Dense->GetOutput();
+  if (runs.size() > 1)
+  {
+    const auto * first = runs.front()->Dense->GetOutput();
+    dense = itk::Image<Pixel, 3>::New();
+    dense->CopyInformation(first);
+    dense->SetRegions(first->GetLargestPossibleRegion());
+    dense->Allocate();
+    std::copy(first->GetBufferPointer(),
+              first->GetBufferPointer() + first->GetBufferedRegion().GetNumberOfPixels(),
+              dense->GetBufferPointer());
+  }
+  for (std::size_t r = 1; r < runs.size(); ++r)
+  {
+    const Pixel *     from = runs[r]->Dense->GetOutput()->GetBufferPointer();
+    Pixel *           to = dense->GetBufferPointer();
+    const std::size_t n = dense->GetBufferedRegion().GetNumberOfPixels();
+    for (std::size_t i = 0; i < n; ++i)
+    {
+      if (from[i] != 0)
+      {
+        to[i] = from[i];
+      }
+    }
+  }
+  std::vector<const PipelineOf<Pixel> *> finished;
+  for (const auto & run : runs)
+  {
+    finished.push_back(run.get());
+  }
+  if (!options.rtstructOut.empty())
+  {
+    WriteInterpolatedStructureSet(finished, named, set, options);
+  }
+  WriteSurfacesAndReport(
+    finished, options, std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(), &named);
+  dgi::WriteImage(dense.GetPointer(), options.output);
+}
+
 /** Oriented sections of pixel type TPixel onto the reference grid or the sections' box. */
 template <typename TPixel>
 void
@@ -463,27 +931,8 @@ RunSections(const Options & options)
   double                     contourSpacing = options.spacing; // contours: rasterised at the output's finest spacing
   if (!options.reference.empty())
   {
-    const dgi::ImageHeader                      header = dgi::ReadLabelMapHeader(options.reference, "reference");
-    auto                                        grid = itk::Image<unsigned char, 3>::New(); // geometry only, no pixels
-    itk::Image<unsigned char, 3>::SizeType      size;
-    itk::Image<unsigned char, 3>::SpacingType   spacing;
-    itk::Image<unsigned char, 3>::PointType     origin;
-    itk::Image<unsigned char, 3>::DirectionType direction;
-    for (unsigned int d = 0; d < 3; ++d)
-    {
-      size[d] = header.Size[d];
-      spacing[d] = header.Spacing[d];
-      origin[d] = header.Origin[d];
-      for (unsigned int r = 0; r < 3; ++r)
-      {
-        direction[r][d] = header.Direction[d][r];
-      }
-    }
-    grid->SetRegions(size);
-    grid->SetSpacing(spacing);
-    grid->SetOrigin(origin);
-    grid->SetDirection(direction);
-    reference = grid;
+    reference = ReferenceGrid(options.reference);
+    const auto & spacing = reference->GetSpacing();
     contourSpacing = std::min({ spacing[0], spacing[1], spacing[2] });
   }
   std::vector<std::string> names;
@@ -510,6 +959,20 @@ RunSections(const Options & options)
 void
 Run(const Options & options)
 {
+  if (!options.sections.empty() && dgi::IsDicomFile(options.sections))
+  {
+    return RunStructureSet(options);
+  }
+  if (!options.rtstructOut.empty())
+  {
+    throw dgi::InputError("--rtstruct-out needs an RT structure set as --sections (its patient, study and frame of "
+                          "reference)");
+  }
+  if (!options.labelNames.empty())
+  {
+    throw dgi::InputError(options.labelsError + " (label names need an input that names its labels: an RT "
+                                                "structure set or a .seg.nrrd)");
+  }
   if (!options.sections.empty())
   {
     // Sections are integer label images (SectionComponentType refuses others).

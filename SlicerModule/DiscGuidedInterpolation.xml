@@ -103,13 +103,39 @@
   <parameters>
     <label>Oriented sections</label>
     <description><![CDATA[Instead of a sparse label map (leave it empty): cross-sections in any orientation (freehand 3-D ultrasound, oblique annotations), and the output grid from a reference image or a spacing. The slice axis and annotated slices above do not apply to them.]]></description>
-    <file fileExtensions=".txt,.seq.mha,.seq.nrrd,.vtk,.vtp">
+    <file fileExtensions=".txt,.seq.mha,.seq.nrrd,.vtk,.vtp,.dcm">
       <name>sections</name>
       <label>Sections</label>
       <channel>input</channel>
       <longflag>sections</longflag>
-      <description><![CDATA[A text file naming single-slice images in sweep order (one a line, relative to its folder); a tracked sequence (.seq.mha, .seq.nrrd with Seq_FrameNNNN_ImageToReferenceTransform per frame); or closed planar contours (.vtk, .vtp polylines, label in the cell array Label).]]></description>
+      <description><![CDATA[A text file naming single-slice images in sweep order (one a line, relative to its folder); a tracked sequence (.seq.mha, .seq.nrrd with Seq_FrameNNNN_ImageToReferenceTransform per frame); closed planar contours (.vtk, .vtp polylines, label in the cell array Label); or a DICOM RT structure set (.dcm: each ROI with closed planar contours a label in ROI order, its name and colour in the report).]]></description>
     </file>
+    <boolean>
+      <name>skipInvalidContours</name>
+      <label>Skip invalid contours</label>
+      <longflag>skip_invalid_contours</longflag>
+      <description><![CDATA[With an RT structure set: leave out a defective contour (fewer than three points, ContourData that disagree with NumberOfContourPoints, not planar, self-intersecting) with a note, instead of refusing the file.]]></description>
+      <default>false</default>
+    </boolean>
+    <file fileExtensions=".dcm">
+      <name>rtstructOut</name>
+      <label>Output structure set</label>
+      <channel>output</channel>
+      <longflag>rtstruct_out</longflag>
+      <description><![CDATA[With an RT structure set: the interpolated structures as a new structure set (closed planar contours traced from the interpolated distance on every slice of the output grid along the contours' normal; same ROI names, numbers and colours, patient, study and frame of reference).]]></description>
+    </file>
+    <double>
+      <name>contourSpacing</name>
+      <label>Contour spacing (mm)</label>
+      <longflag>contour_spacing</longflag>
+      <description><![CDATA[With an output structure set: its planes' spacing along the contours' normal; 0: the output grid's slices.]]></description>
+      <default>0</default>
+      <constraints>
+        <minimum>0</minimum>
+        <maximum>100</maximum>
+        <step>0.1</step>
+      </constraints>
+    </double>
     <image type="scalar">
       <name>reference</name>
       <label>Reference grid</label>

@@ -147,13 +147,40 @@ struct Arguments
     "axis, any direction cosines) in sweep order, one a line, relative to the list's folder; or a tracked "
     "sequence (.seq.mha, .seq.nrrd: frames on the third axis, Seq_FrameNNNN_ImageToReferenceTransform per frame); "
     "or closed planar contours as VTK polydata polylines (.vtk, .vtp; label from the cell array Label), "
-    "rasterised at the output's finest spacing. Then give OUTPUT and --reference or --spacing (a file before "
-    "OUTPUT is taken as the reference).",
+    "rasterised at the output's finest spacing; or a DICOM RT structure set (.dcm: each ROI with CLOSED_PLANAR "
+    "contours a label, in ROI order, its name and colour kept). Then give OUTPUT and --reference or --spacing (a "
+    "file before OUTPUT is taken as the reference).",
     false,
     "",
     "LIST",
     cmd
   };
+  TCLAP::SwitchArg skipInvalidContours{
+    "",
+    "skip-invalid-contours",
+    "With an RT structure set: leave out a contour that is defective (fewer than three points, ContourData that "
+    "disagree with NumberOfContourPoints, not planar, self-intersecting) with a warning, instead of refusing the file.",
+    cmd
+  };
+  TCLAP::ValueArg<std::string> rtstructOut{
+    "",
+    "rtstruct-out",
+    "With an RT structure set: also write the interpolated structures as a structure set (CLOSED_PLANAR contours "
+    "traced from the interpolated distance on every plane of the output grid along the contours' normal; same ROI "
+    "names, numbers and colours, the source's patient, study and frame of reference, new UIDs).",
+    false,
+    "",
+    "FILE.dcm",
+    cmd
+  };
+  TCLAP::ValueArg<double>      contourSpacing{ "",
+                                          "contour-spacing",
+                                          "With --rtstruct-out: the planes' spacing in mm along the contours' normal "
+                                               "(default, and 0: the output grid's slices).",
+                                          false,
+                                          0.0,
+                                          "MM",
+                                          cmd };
   TCLAP::ValueArg<std::string> reference{
     "", "reference", "With --sections: the output grid is this image's (its geometry only).", false, "", "IMAGE", cmd
   };
@@ -308,6 +335,18 @@ ReadFiles(const Arguments & args, CommandLineOptions & options)
   options.sections = args.sections.getValue();
   options.reference = args.reference.getValue();
   options.spacing = args.spacing.getValue();
+  options.skipInvalidContours = args.skipInvalidContours.getValue();
+  options.rtstructOut = args.rtstructOut.getValue();
+  options.contourSpacing = args.contourSpacing.getValue();
+  if (!(options.contourSpacing >= 0.0) || !std::isfinite(options.contourSpacing))
+  {
+    throw InputError("--contour-spacing must be a positive number of mm (0: the output grid's); got " +
+                     std::to_string(options.contourSpacing));
+  }
+  if (!options.rtstructOut.empty() && !EndsWithIgnoringCase(options.rtstructOut, ".dcm"))
+  {
+    throw InputError("--rtstruct-out " + options.rtstructOut + ": a structure set is a .dcm file");
+  }
   if (args.sections.isSet())
   {
     CheckSectionsMode(args, second, options);
@@ -354,7 +393,20 @@ ReadInterpolation(const Arguments & args, CommandLineOptions & options)
   }
   if (args.labels.isSet())
   {
-    options.labels = ParseLabelList(args.labels.getValue(), "--labels");
+    try
+    {
+      options.labels = ParseLabelList(args.labels.getValue(), "--labels");
+    }
+    catch (const InputError & e)
+    {
+      // Names, perhaps: a structure set's ROIs and a segmentation's segments have them.
+      options.labelsError = e.what();
+      std::stringstream items(args.labels.getValue());
+      for (std::string item; std::getline(items, item, ',');)
+      {
+        options.labelNames.push_back(item);
+      }
+    }
   }
   if (args.slices.isSet())
   {

@@ -37,6 +37,17 @@ add_dependencies(ReliabilityGTest DiscGuidedInterpolation)
 set_target_properties(ReliabilityGTest PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
 gtest_discover_tests(ReliabilityGTest DISCOVERY_TIMEOUT 60)
 
+# DICOM RT structure sets in and out (DCMTK's dcmrt checks what is written).
+add_executable(StructureSetGTest StructureSetGTest.cxx)
+find_package(DCMTK REQUIRED CONFIG)
+target_link_libraries(StructureSetGTest PRIVATE DiscGuidedInterpolationIO DGIPhantoms nlohmann_json::nlohmann_json
+  DCMTK::dcmrt DCMTK::dcmdata GTest::gtest GTest::gtest_main)
+target_compile_definitions(StructureSetGTest PRIVATE DGI_CLI="$<TARGET_FILE:DiscGuidedInterpolation>"
+  DGI_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
+add_dependencies(StructureSetGTest DiscGuidedInterpolation)
+set_target_properties(StructureSetGTest PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
+gtest_discover_tests(StructureSetGTest DISCOVERY_TIMEOUT 60)
+
 # Command-line tools: phantoms with a known truth, and evaluation of the methods against a truth.
 find_path(TCLAP_INCLUDE_DIR tclap/CmdLine.h)
 if(NOT TCLAP_INCLUDE_DIR)
