@@ -17,6 +17,7 @@ add_library(DiscGuidedInterpolationIO STATIC
   dgiContourIO.cxx
   dgiStructureSetIO.cxx
   dgiContourTracing.cxx
+  dgiDicomSeries.cxx
   dgiLegacyPolyData.cxx
   dgiSurfaceIO.cxx
   dgiDebugPictures.cxx)

@@ -393,6 +393,20 @@ ReadStructureSet(const std::string & path, double spacing, bool skipInvalidConto
   return set;
 }
 
+std::string
+ReferencedSeries(const std::string & path)
+{
+  QuietDCMTK();
+  DcmFileFormat file;
+  if (file.loadFile(path.c_str(), EXS_Unknown, EGL_noChange, DCM_MaxReadLength, ERM_autoDetect).bad())
+  {
+    return "";
+  }
+  DcmItem * frame = FirstItem(file.getDataset(), DCM_ReferencedFrameOfReferenceSequence);
+  DcmItem * study = FirstItem(frame, DCM_RTReferencedStudySequence);
+  return StringOf(FirstItem(study, DCM_RTReferencedSeriesSequence), DCM_SeriesInstanceUID);
+}
+
 std::vector<ContourSection>
 SectionsOfLayer(const StructureSet & set, unsigned int layer)
 {

@@ -49,6 +49,11 @@ IsDicomFile(const std::string & path);
 StructureSet
 ReadStructureSet(const std::string & path, double spacing, bool skipInvalidContours);
 
+/** The SeriesInstanceUID of the image series a structure set references (its
+ * RTReferencedSeriesSequence), or empty (also for a file that is not a structure set). */
+std::string
+ReferencedSeries(const std::string & path);
+
 /** The sections of one layer: the contours of that layer's structures, on the planes that hold
  * any. */
 std::vector<ContourSection>

@@ -12,6 +12,7 @@
 #include "dgiCommandLineOptions.h"
 #include "dgiContourTracing.h"
 #include "dgiDebugPictures.h"
+#include "dgiDicomSeries.h"
 #include "dgiImageIO.h"
 #include "dgiInterpolationRequest.h"
 #include "dgiNamedLabels.h"
@@ -831,13 +832,31 @@ RunStructureSet(const Options & options)
   using Pixel = unsigned short;
   itk::ImageBase<3>::Pointer reference;
   double                     contourSpacing = options.spacing;
+  std::string                frame; // the reference series' frame of reference
   if (!options.reference.empty())
   {
-    reference = ReferenceGrid(options.reference);
+    std::error_code ec;
+    if (std::filesystem::is_directory(options.reference, ec))
+    {
+      // A CT series folder: the series the structure set was drawn on, if the folder has several.
+      const dgi::DicomSeries series = dgi::ReadDicomSeries(options.reference, dgi::ReferencedSeries(options.sections));
+      reference = series.Grid;
+      frame = series.FrameOfReferenceUID;
+    }
+    else
+    {
+      reference = ReferenceGrid(options.reference);
+    }
     const auto & spacing = reference->GetSpacing();
     contourSpacing = std::min({ spacing[0], spacing[1], spacing[2] });
   }
   const dgi::StructureSet set = dgi::ReadStructureSet(options.sections, contourSpacing, options.skipInvalidContours);
+  const std::string setFrame = set.Source.count("FrameOfReferenceUID") ? set.Source.at("FrameOfReferenceUID") : "";
+  if (!frame.empty() && !setFrame.empty() && frame != setFrame)
+  {
+    throw dgi::InputError("the reference series " + options.reference + " has frame of reference " + frame +
+                          ", the structure set " + setFrame + ": they are not in one patient coordinate system");
+  }
   for (const auto & note : set.Notes)
   {
     std::cerr << "DiscGuidedInterpolation: note: " << note << std::endl;

@@ -141,7 +141,7 @@
       <label>Reference grid</label>
       <channel>input</channel>
       <longflag>reference</longflag>
-      <description><![CDATA[With sections: the output grid is this image's (geometry only). Give it or an output spacing.]]></description>
+      <description><![CDATA[With sections: the output grid is this image's (geometry only). Give it or an output spacing. (On the command line a structure set's grid may also be a DICOM CT series folder.)]]></description>
     </image>
     <double>
       <name>spacing</name>

@@ -182,7 +182,15 @@ struct Arguments
                                           "MM",
                                           cmd };
   TCLAP::ValueArg<std::string> reference{
-    "", "reference", "With --sections: the output grid is this image's (its geometry only).", false, "", "IMAGE", cmd
+    "",
+    "reference",
+    "With --sections: the output grid is this image's (its geometry only); with an RT structure set also a folder "
+    "holding its CT (or MR) series, read with ITK's GDCM reader (the series the structure set references, if the "
+    "folder has several).",
+    false,
+    "",
+    "IMAGE",
+    cmd
   };
   TCLAP::ValueArg<double>      spacing{ "",
                                    "spacing",

@@ -8,7 +8,10 @@
 #include "dgiTestFiles.h"
 
 #include "itkImage.h"
+#include "itkGDCMImageIO.h"
 #include "itkImageFileReader.h"
+#include "itkImageSeriesWriter.h"
+#include "itkMetaDataObject.h"
 #include "itkImageRegionConstIteratorWithIndex.h"
 
 #include <dcmtk/config/osconfig.h>
@@ -497,4 +500,82 @@ TEST_F(StructureSets, DefectsAreRefusedWithTheRoiAndContour)
             std::string::npos)
     << skipped.Err;
   EXPECT_TRUE(fs::exists(dir / "out.nrrd"));
+}
+
+namespace
+{
+/** A CT series of 2-D DICOM files (ITK's GDCM writer, one file a slice with its position), in
+ * the study, series and frame of reference the phantom set references (or another frame). */
+void
+WriteCtSeries(const fs::path & folder, const std::string & frame)
+{
+  using Volume = itk::Image<short, 3>;
+  using Slice = itk::Image<short, 2>;
+  auto volume = Volume::New();
+  volume->SetRegions(Volume::SizeType{ { 48, 40, 12 } });
+  const double spacing[3] = { 2.0, 2.5, 3.0 }, origin[3] = { -47.0, -50.0, -16.5 };
+  volume->SetSpacing(spacing);
+  volume->SetOrigin(origin);
+  volume->Allocate(true);
+  fs::create_directories(folder);
+  auto io = itk::GDCMImageIO::New();
+  io->KeepOriginalUIDOn();
+  auto writer = itk::ImageSeriesWriter<Volume, Slice>::New();
+  writer->SetInput(volume);
+  writer->SetImageIO(io);
+  std::vector<std::string>                                   files;
+  itk::ImageSeriesWriter<Volume, Slice>::DictionaryArrayType dictionaries;
+  std::vector<itk::MetaDataDictionary>                       storage(12);
+  for (unsigned int k = 0; k < 12; ++k)
+  {
+    itk::MetaDataDictionary & d = storage[k];
+    itk::EncapsulateMetaData<std::string>(d, "0008|0060", "CT");
+    itk::EncapsulateMetaData<std::string>(d, "0008|0016", "1.2.840.10008.5.1.4.1.1.2");
+    itk::EncapsulateMetaData<std::string>(d, "0008|0018", "1.2.826.0.1.3680043.9.7433.1.4." + std::to_string(k + 1));
+    itk::EncapsulateMetaData<std::string>(d, "0020|000d", "1.2.826.0.1.3680043.9.7433.1.1");
+    itk::EncapsulateMetaData<std::string>(d, "0020|000e", "1.2.826.0.1.3680043.9.7433.1.3");
+    itk::EncapsulateMetaData<std::string>(d, "0020|0052", frame);
+    itk::EncapsulateMetaData<std::string>(d, "0020|0013", std::to_string(k + 1));
+    itk::EncapsulateMetaData<std::string>(d, "0020|0037", "1\\0\\0\\0\\1\\0");
+    itk::EncapsulateMetaData<std::string>(d,
+                                          "0020|0032",
+                                          std::to_string(origin[0]) + "\\" + std::to_string(origin[1]) + "\\" +
+                                            std::to_string(origin[2] + spacing[2] * k));
+    itk::EncapsulateMetaData<std::string>(d, "0028|0030", "2.5\\2");
+    itk::EncapsulateMetaData<std::string>(d, "0018|0050", "3");
+    itk::EncapsulateMetaData<std::string>(d, "0028|0004", "MONOCHROME2");
+    dictionaries.push_back(&d);
+    files.push_back((folder / ("ct" + std::to_string(k) + ".dcm")).string());
+  }
+  writer->SetFileNames(files);
+  writer->SetMetaDataDictionaryArray(&dictionaries);
+  writer->Update();
+}
+} // namespace
+
+// The output grid from the CT series the structures were drawn on: a folder, read with ITK's
+// GDCM reader; a series in another frame of reference is refused.
+TEST_F(StructureSets, ReferenceGridFromACtSeriesFolder)
+{
+  dgi::WriteStructureSet((dir / "rt.dcm").string(), PhantomSource(), PhantomStructures(false));
+  WriteCtSeries(dir / "ct", PhantomSource().at("FrameOfReferenceUID"));
+  const Result r = Run("--sections rt.dcm --reference ct out.nrrd --report r.json");
+  ASSERT_EQ(r.Status, 0) << r.Err;
+  const auto out = itk::ReadImage<Image>((dir / "out.nrrd").string());
+  EXPECT_EQ(out->GetLargestPossibleRegion().GetSize(), (Image::SizeType{ { 48, 40, 12 } }));
+  EXPECT_NEAR(out->GetSpacing()[0], 2.0, 1e-6);
+  EXPECT_NEAR(out->GetSpacing()[1], 2.5, 1e-6);
+  EXPECT_NEAR(out->GetSpacing()[2], 3.0, 1e-6);
+  EXPECT_NEAR(out->GetOrigin()[2], -16.5, 1e-4);
+  const auto   report = Report("r.json");
+  const double left = report["labels"][0]["voxel_volume_mm3"], sphere = 4.0 / 3.0 * Pi * 16.0 * 16.0 * 16.0;
+  EXPECT_NEAR(left, 0.93 * sphere, 0.08 * sphere); // the sphere between z = -15 and 15, on a coarse grid
+  WriteCtSeries(dir / "other", "1.2.826.0.1.3680043.9.7433.9.9");
+  const Result other = Run("--sections rt.dcm --reference other o.nrrd");
+  EXPECT_EQ(other.Status, 1);
+  EXPECT_NE(other.Err.find("they are not in one patient coordinate system"), std::string::npos) << other.Err;
+  fs::create_directories(dir / "empty");
+  const Result empty = Run("--sections rt.dcm --reference empty o.nrrd");
+  EXPECT_EQ(empty.Status, 1);
+  EXPECT_NE(empty.Err.find("holds no DICOM image series"), std::string::npos) << empty.Err;
 }

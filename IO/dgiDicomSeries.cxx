@@ -1,0 +1,91 @@
+#include "dgiDicomSeries.h"
+
+#include "dgiImageIO.h"
+#include "dgiInputError.h"
+
+#include "itkGDCMImageIO.h"
+#include "itkGDCMSeriesFileNames.h"
+#include "itkImage.h"
+#include "itkImageSeriesReader.h"
+#include "itkMetaDataObject.h"
+
+#include <algorithm>
+
+namespace dgi
+{
+
+DicomSeries
+ReadDicomSeries(const std::string & folder, const std::string & wanted)
+{
+  CaptureConsole console; // GDCM's warnings on the files it skips
+  auto           names = itk::GDCMSeriesFileNames::New();
+  names->SetUseSeriesDetails(false); // one series per SeriesInstanceUID
+  names->SetDirectory(folder);
+  const auto & series = names->GetSeriesUIDs();
+  if (series.empty())
+  {
+    throw InputError("reference folder " + folder + " holds no DICOM image series");
+  }
+  std::string chosen;
+  if (!wanted.empty() && std::find(series.begin(), series.end(), wanted) != series.end())
+  {
+    chosen = wanted;
+  }
+  else if (series.size() == 1)
+  {
+    chosen = series.front();
+  }
+  else
+  {
+    std::string list;
+    for (const auto & s : series)
+    {
+      list += (list.empty() ? "" : ", ") + s;
+    }
+    throw InputError("reference folder " + folder + " holds " + std::to_string(series.size()) + " DICOM series (" +
+                     list + ") and none is the one the structure set references" +
+                     (wanted.empty() ? "" : " (" + wanted + ")") + "; give the folder of one series");
+  }
+  const auto files = names->GetFileNames(chosen);
+  if (files.size() < 2)
+  {
+    throw InputError("reference series " + chosen + " in " + folder + " has " + std::to_string(files.size()) +
+                     " image; a grid needs at least two slices");
+  }
+  using Image = itk::Image<short, 3>;
+  auto io = itk::GDCMImageIO::New();
+  auto reader = itk::ImageSeriesReader<Image>::New();
+  reader->SetImageIO(io);
+  reader->SetFileNames(files);
+  try
+  {
+    reader->UpdateOutputInformation();
+  }
+  catch (const itk::ExceptionObject & e)
+  {
+    throw InputError("cannot read the reference series in " + folder + ": " + OneLine(e.GetDescription()));
+  }
+  DicomSeries result;
+  auto        grid = itk::Image<unsigned char, 3>::New();
+  grid->CopyInformation(reader->GetOutput());
+  grid->SetRegions(reader->GetOutput()->GetLargestPossibleRegion());
+  result.Grid = grid.GetPointer();
+  result.SeriesInstanceUID = chosen;
+  result.Files = files.size();
+  std::string frame;
+  if (itk::ExposeMetaData<std::string>(io->GetMetaDataDictionary(), "0020|0052", frame))
+  {
+    result.FrameOfReferenceUID = frame.substr(0, frame.find_last_not_of(" \\0") + 1);
+  }
+  for (unsigned int d = 0; d < 3; ++d)
+  {
+    if (!(grid->GetSpacing()[d] > 0.0) || !std::isfinite(grid->GetSpacing()[d]))
+    {
+      throw InputError("reference series in " + folder + " has spacing " + std::to_string(grid->GetSpacing()[d]) +
+                       " on axis " + std::to_string(d));
+    }
+  }
+  return result;
+}
+
+} // namespace dgi
