@@ -18,6 +18,7 @@ add_library(DiscGuidedInterpolationIO STATIC
   dgiStructureSetIO.cxx
   dgiContourTracing.cxx
   dgiDicomSeries.cxx
+  dgiSegmentationIO.cxx
   dgiLegacyPolyData.cxx
   dgiSurfaceIO.cxx
   dgiDebugPictures.cxx)

@@ -136,7 +136,8 @@ CheckVoxelKind(ImageHeader & header, const std::string & role)
   }
   header.Dimension = 3;
   header.Components = header.IO->GetNumberOfComponents();
-  if (header.Components != 1)
+  // A Slicer segmentation's layers are the components of its voxels (.seg.nrrd, 4-D).
+  if (header.Components != 1 && !EndsWithIgnoringCase(path, ".seg.nrrd"))
   {
     std::ostringstream m;
     m << role << " " << path << " has " << header.Components << " components per voxel; a label map has one";

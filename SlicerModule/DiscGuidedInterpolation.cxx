@@ -18,6 +18,7 @@
 #include "dgiNamedLabels.h"
 #include "dgiProcess.h"
 #include "dgiSectionIO.h"
+#include "dgiSegmentationIO.h"
 #include "dgiSlicerCommandLine.h"
 #include "dgiStructureSetIO.h"
 #include "dgiSurfaceIO.h"
@@ -36,6 +37,7 @@
 #include <memory>
 #include <fstream>
 #include <map>
+#include <set>
 
 #include <cctype>
 #include <filesystem>
@@ -823,6 +825,125 @@ WriteInterpolatedStructureSet(const std::vector<const TPipeline *> & runs,
   dgi::WriteStructureSet(options.rtstructOut, set.Source, structures);
 }
 
+/** The labels of `layer` among named labels that --labels selects (all without it), as TPixel:
+ * names or values, each of which must name some label. */
+template <typename TPixel>
+std::vector<TPixel>
+SelectedLabelsOfLayer(const Options &          options,
+                      const dgi::NamedLabels & labels,
+                      unsigned int             layer,
+                      const std::string &      source)
+{
+  std::vector<TPixel> selected;
+  for (const unsigned short v : SelectedLabels(options, labels, layer, source))
+  {
+    selected.push_back(static_cast<TPixel>(v));
+  }
+  return selected;
+}
+
+/** A Slicer segmentation (.seg.nrrd): each layer interpolated as a label map; written back as a
+ * segmentation with the same segments (extents updated) where OUTPUT is a .seg.nrrd, else (one
+ * layer) as a plain label map. */
+template <typename TPixel>
+void
+RunSegmentation(const dgi::ImageHeader & header, const Options & options)
+{
+  auto segmentation = dgi::ReadSegmentation<TPixel>(header);
+  dgi::ThrowIfInterrupted();
+  dgi::NamedLabels & segments = segmentation.Segments;
+  const unsigned int layers = static_cast<unsigned int>(segmentation.Layers.size());
+  if (segments.empty())
+  {
+    // No segment keys: every label of the (one-layer) map is a segment named by its value.
+    if (layers != 1)
+    {
+      throw dgi::InputError(header.Path + " holds " + std::to_string(layers) + " layers but no Segment keys");
+    }
+    std::set<long long> values;
+    const TPixel *      p = segmentation.Layers[0]->GetBufferPointer();
+    for (std::size_t i = 0; i < segmentation.Layers[0]->GetBufferedRegion().GetNumberOfPixels(); ++i)
+    {
+      if (p[i] > TPixel{})
+      {
+        values.insert(static_cast<long long>(p[i]));
+      }
+    }
+    for (const long long v : values)
+    {
+      dgi::NamedLabel s;
+      s.Value = static_cast<unsigned long long>(v);
+      s.Name = s.Id = "Segment_" + std::to_string(v);
+      segments.push_back(s);
+    }
+  }
+  if (layers > 1 && !dgi::IsSegmentationFile(options.output))
+  {
+    throw dgi::InputError(header.Path + " has " + std::to_string(layers) +
+                          " layers (overlapping segments), which one label map cannot hold: write OUTPUT as .seg.nrrd");
+  }
+  for (auto & s : segments)
+  {
+    if (s.Value > 65535)
+    {
+      throw dgi::InputError(header.Path + ": segment '" + s.Name + "' has label value " + std::to_string(s.Value) +
+                            " (at most 65535 here)");
+    }
+  }
+  const auto                                           start = std::chrono::steady_clock::now();
+  std::vector<std::unique_ptr<PipelineOf<TPixel>>>     runs;
+  std::vector<typename itk::Image<TPixel, 3>::Pointer> results = segmentation.Layers;
+  dgi::NamedLabels                                     named;
+  for (unsigned int layer = 0; layer < layers; ++layer)
+  {
+    const std::vector<TPixel> labels = SelectedLabelsOfLayer<TPixel>(options, segments, layer, header.Path);
+    const bool                chosen = !labels.empty() || (options.labels.empty() && options.labelNames.empty());
+    const auto                of = dgi::LabelsOfLayer(segments, layer);
+    bool                      drawn = false;
+    for (const dgi::NamedLabel * s : of)
+    {
+      drawn = drawn || std::any_of(segmentation.Layers[layer]->GetBufferPointer(),
+                                   segmentation.Layers[layer]->GetBufferPointer() +
+                                     segmentation.Layers[layer]->GetBufferedRegion().GetNumberOfPixels(),
+                                   [s](TPixel v) { return static_cast<unsigned long long>(v) == s->Value; });
+    }
+    if (!chosen || !drawn)
+    {
+      continue; // left as it is: not selected, or a layer of empty segments
+    }
+    for (const dgi::NamedLabel * s : of)
+    {
+      if (labels.empty() || std::find(labels.begin(), labels.end(), static_cast<TPixel>(s->Value)) != labels.end())
+      {
+        named.push_back(*s);
+        named.back().Layer = static_cast<unsigned int>(runs.size());
+      }
+    }
+    runs.push_back(RunInterpolation<TPixel>(segmentation.Layers[layer], options, labels));
+    results[layer] = runs.back()->Dense->GetOutput();
+  }
+  if (runs.empty())
+  {
+    throw dgi::InputError(header.Path + ": no segment has voxels to interpolate" +
+                          std::string(options.labels.empty() && options.labelNames.empty() ? "" : " among --labels"));
+  }
+  std::vector<const PipelineOf<TPixel> *> finished;
+  for (const auto & run : runs)
+  {
+    finished.push_back(run.get());
+  }
+  WriteSurfacesAndReport(
+    finished, options, std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(), &named);
+  if (dgi::IsSegmentationFile(options.output))
+  {
+    dgi::WriteSegmentation<TPixel>(results, segments, segmentation.Other, options.output);
+  }
+  else
+  {
+    dgi::WriteImage(results.front().GetPointer(), options.output);
+  }
+}
+
 /** A DICOM RT structure set: each layer of structures (those that overlap none of the others
  * there) interpolated as one multi-label set of sections on one grid; the dense map holds the
  * later layer where layers overlap. */
@@ -987,7 +1108,7 @@ Run(const Options & options)
     throw dgi::InputError("--rtstruct-out needs an RT structure set as --sections (its patient, study and frame of "
                           "reference)");
   }
-  if (!options.labelNames.empty())
+  if (!options.labelNames.empty() && !dgi::IsSegmentationFile(options.input))
   {
     throw dgi::InputError(options.labelsError + " (label names need an input that names its labels: an RT "
                                                 "structure set or a .seg.nrrd)");
@@ -1036,6 +1157,21 @@ Run(const Options & options)
         throw dgi::InputError("output folder does not exist: " + parent.string());
       }
     }
+  }
+  if (dgi::IsSegmentationFile(options.input))
+  {
+    return dgi::DispatchIntegerComponent(
+      header.ComponentType,
+      [&](auto pixel) { RunSegmentation<decltype(pixel)>(header, options); },
+      [&] {
+        throw dgi::InputError("segmentation " + header.Path + " has " + dgi::ComponentName(header.ComponentType) +
+                              " pixels; Slicer writes segmentations with integer pixels");
+      });
+  }
+  if (header.Components != 1)
+  {
+    throw dgi::InputError("input " + header.Path + " has " + std::to_string(header.Components) +
+                          " components per voxel; a label map has one");
   }
   return dgi::DispatchIntegerComponent(
     header.ComponentType,

@@ -48,6 +48,14 @@ add_dependencies(StructureSetGTest DiscGuidedInterpolation)
 set_target_properties(StructureSetGTest PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
 gtest_discover_tests(StructureSetGTest DISCOVERY_TIMEOUT 60)
 
+# Slicer segmentations (.seg.nrrd) in and out.
+add_executable(SegmentationGTest SegmentationGTest.cxx)
+target_link_libraries(SegmentationGTest PRIVATE DGIPhantoms nlohmann_json::nlohmann_json GTest::gtest GTest::gtest_main)
+target_compile_definitions(SegmentationGTest PRIVATE DGI_CLI="$<TARGET_FILE:DiscGuidedInterpolation>")
+add_dependencies(SegmentationGTest DiscGuidedInterpolation)
+set_target_properties(SegmentationGTest PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
+gtest_discover_tests(SegmentationGTest DISCOVERY_TIMEOUT 60)
+
 # Command-line tools: phantoms with a known truth, and evaluation of the methods against a truth.
 find_path(TCLAP_INCLUDE_DIR tclap/CmdLine.h)
 if(NOT TCLAP_INCLUDE_DIR)
