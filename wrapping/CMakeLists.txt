@@ -86,7 +86,8 @@ pybind11_add_module(_discinterp MODULE NO_EXTRAS
   src/discinterpFilter.cxx
   src/discinterpLabelMaps.cxx
   src/discinterpSections.cxx
-  src/discinterpFiles.cxx)
+  src/discinterpFiles.cxx
+  src/discinterpClinical.cxx)
 target_link_libraries(_discinterp PRIVATE DiscGuidedInterpolationFilters DiscGuidedInterpolationIO)
 # Of the static library, dgiImageIO and the section readers (dgiSectionIO, dgiContourIO: VTK for
 # contour files) are used: link only the shared libraries they need.

@@ -7,6 +7,7 @@
 
 #include "dgiImageIO.h"
 #include "dgiSectionIO.h"
+#include "dgiStructureSetIO.h"
 #include "dgiText.h"
 
 #include <cmath>
@@ -70,6 +71,12 @@ ReadImage(const py::handle & pathObject)
       throw FileError(dgi::OneLine(e.what()), !std::filesystem::exists(path, ec));
     }
   }
+  if (header.Components != 1)
+  {
+    throw FileError(path + " holds " + std::to_string(header.Components) +
+                      " layers (overlapping segments); read them with read_segmentation",
+                    false);
+  }
   auto read = [&](auto tag) -> py::tuple {
     using TPixel = decltype(tag);
     using ImageType = itk::Image<TPixel, 3>;
@@ -111,7 +118,7 @@ ReadSectionsFile(const py::handle & pathObject, const py::handle & contourSpacin
 {
   const std::string path = PathString(pathObject);
   double            h = 0.0;
-  const bool        contours = dgi::IsContourFile(path);
+  const bool        contours = dgi::IsContourFile(path) || dgi::IsDicomFile(path);
   if (!contourSpacing.is_none())
   {
     if (py::isinstance<py::bool_>(contourSpacing) || !PyNumber_Check(contourSpacing.ptr()))
@@ -134,6 +141,41 @@ ReadSectionsFile(const py::handle & pathObject, const py::handle & contourSpacin
     std::error_code ec;
     throw FileError(dgi::OneLine(e.what()), !std::filesystem::exists(path, ec));
   };
+  if (dgi::IsDicomFile(path))
+  {
+    if (!(h > 0.0))
+    {
+      throw py::value_error("contour_spacing is needed for the contours of " + path +
+                            ": the pixel size (mm) at which they are rasterised");
+    }
+    // Every structure's contours, plane by plane (overlapping structures: the later one's pixels;
+    // read_structure_set gives them layer by layer).
+    std::vector<itk::Image<unsigned short, 3>::Pointer> sections;
+    {
+      py::gil_scoped_release release;
+      try
+      {
+        for (const auto & section : dgi::ReadStructureSet(path, h, false).Sections)
+        {
+          sections.push_back(dgi::RasteriseContourSection(section, h));
+        }
+      }
+      catch (const dgi::InputError & e)
+      {
+        fail(e);
+      }
+    }
+    py::list list;
+    for (const auto & section : sections)
+    {
+      py::tuple geometry = GeometryTuple(section.GetPointer());
+      list.append(py::make_tuple(ArrayOfImage<itk::Image<unsigned short, 3>>(section, py::dtype::of<unsigned short>()),
+                                 geometry[0],
+                                 geometry[1],
+                                 geometry[2]));
+    }
+    return list;
+  }
   itk::IOComponentEnum type = itk::IOComponentEnum::UNKNOWNCOMPONENTTYPE;
   {
     py::gil_scoped_release      release;

@@ -4,6 +4,7 @@
 // discinterpLabelMaps.cxx (interpolate, surface), discinterpSections.cxx (interpolate_sections,
 // surface_sections) and discinterpFiles.cxx (read_image, read_sections, write_image), on the
 // shared parts in discinterpArrays, discinterpOptions, discinterpProgress and discinterpFilter.
+#include "discinterpClinical.h"
 #include "discinterpFiles.h"
 #include "discinterpLabelMaps.h"
 #include "discinterpProgress.h"
@@ -110,6 +111,20 @@ PYBIND11_MODULE(_discinterp, m)
         py::arg("memory_limit_mb") = py::none());
   m.def("read_image", &discinterp::ReadImage, py::arg("path"));
   m.def("read_sections", &discinterp::ReadSectionsFile, py::arg("path"), py::arg("contour_spacing") = py::none());
+  m.def("read_structure_set",
+        &discinterp::ReadStructureSetFile,
+        py::arg("path"),
+        py::arg("contour_spacing") = py::none(),
+        py::arg("skip_invalid_contours") = false);
+  m.def("read_segmentation", &discinterp::ReadSegmentationFile, py::arg("path"));
+  m.def("write_segmentation",
+        &discinterp::WriteSegmentationFile,
+        py::arg("path"),
+        py::arg("layers"),
+        py::arg("segments"),
+        py::arg("spacing") = py::make_tuple(1.0, 1.0, 1.0),
+        py::arg("origin") = py::make_tuple(0.0, 0.0, 0.0),
+        py::arg("direction") = identity);
   m.def("write_image",
         &discinterp::WriteImage,
         py::arg("path"),

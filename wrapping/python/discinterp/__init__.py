@@ -46,12 +46,16 @@ from ._discinterp import interpolate as _interpolate
 from ._discinterp import interpolate_sections as _interpolate_sections
 from ._discinterp import read_image as _read_image
 from ._discinterp import read_sections as _read_sections
+from ._discinterp import read_segmentation as _read_segmentation
+from ._discinterp import read_structure_set as _read_structure_set
 from ._discinterp import surface as _surface
 from ._discinterp import surface_sections as _surface_sections
 from ._discinterp import write_image as _write_image
+from ._discinterp import write_segmentation as _write_segmentation
 
 __all__ = ["interpolate", "surface", "Surface", "interpolate_sections", "surface_sections", "Section", "Geometry",
-           "read_image", "read_sections", "write_image", "Cancelled", "METHODS", "LABEL_SLICES"]
+           "read_image", "read_sections", "write_image", "read_structure_set", "read_segmentation", "Cancelled",
+           "METHODS", "LABEL_SLICES"]
 __version__ = "@PROJECT_VERSION@"
 
 #: The interpolation methods (``method=``), as on the command line.
@@ -312,15 +316,54 @@ def read_image(path):
     return _read_image(path)
 
 
-def write_image(path, array, spacing=None, origin=None, direction=None):
+def write_image(path, array, spacing=None, origin=None, direction=None, segments=None):
     """Writes a 3-D array indexed [k, j, i] as an image (.nrrd, .nhdr, .nii, .nii.gz, .mha,
     .mhd) in its dtype (bool is written as uint8), through a temporary file moved into place, so
     that a failure leaves no partial file. A SimpleITK, itk or nibabel image is written with its
     own geometry. Raises OSError for a path that cannot be written (unsupported extension,
     missing or read-only folder), with the command line's message.
+
+    With segments (a list of dicts with "label", "name" and optionally "colour" (r, g, b from 0 to
+    1), "id", "layer", "fields", as read_segmentation gives them), path must be a .seg.nrrd: the
+    array (or a list of arrays, one a layer, for overlapping segments) is written as a 3D Slicer
+    segmentation with those segments and their extents.
     """
+    if segments is not None:
+        layers = list(array) if isinstance(array, (list, tuple)) else [array]
+        adapted = [_adapt(layer, "layer", spacing, origin, direction) for layer in layers]
+        a = adapted[0]
+        _write_segmentation(path, [x.array for x in adapted], list(segments), a.spacing, a.origin, a.direction)
+        return
     a = _adapt(array, "array", spacing, origin, direction)
     _write_image(path, a.array, a.spacing, a.origin, a.direction)
+
+
+def read_structure_set(path, contour_spacing, skip_invalid_contours=False):
+    """Reads a DICOM RT structure set with the command line's reader (``--sections plan.dcm``).
+
+    Returns a dict: "structures", one dict per ROI with CLOSED_PLANAR contours in ROI order
+    ({"label": 1, 2, ..., "name", "number": the ROINumber, "colour": (r, g, b) from 0 to 1 or
+    None, "layer", "type": RTROIInterpretedType}); "layers", per layer (structures that overlap
+    are in different layers) the list of :class:`Section` of its structures' contours rasterised
+    at contour_spacing mm, ready for :func:`interpolate_sections`; "notes", what was left out
+    (POINT and open contours, invalid contours with skip_invalid_contours); "frame_of_reference".
+    Raises OSError with the command line's message for a file it refuses (another SOP class, a
+    contour defect naming the ROI and the contour, ...).
+    """
+    result = _read_structure_set(path, contour_spacing, bool(skip_invalid_contours))
+    result["layers"] = [[Section(*s) for s in layer] for layer in result["layers"]]
+    return result
+
+
+def read_segmentation(path):
+    """Reads a 3D Slicer segmentation (.seg.nrrd) with the command line's reader.
+
+    Returns a dict: "layers", one array [k, j, i] per layer (segments that overlap lie in
+    different layers); "segments", one dict per segment ({"label": its LabelValue, "layer",
+    "name", "id", "colour", "fields": its other keys such as Tags}); "spacing", "origin",
+    "direction". Raises OSError for a file whose segment keys contradict its data.
+    """
+    return _read_segmentation(path)
 
 
 _SECTIONS_DOC = """
@@ -390,8 +433,9 @@ def read_sections(path, contour_spacing=None):
     """Reads oriented sections with the command line's readers (``--sections``): a section list
     (a text file naming single-slice images, one a line, relative to its folder), a tracked
     sequence (.seq.mha, .seq.mhd, .seq.nrrd; frames whose transform status is not OK left out),
-    or closed planar contours (.vtk, .vtp), rasterised at contour_spacing mm (required for them;
-    the command line takes the output's finest spacing).
+    closed planar contours (.vtk, .vtp), or a DICOM RT structure set (.dcm: every structure's
+    contours, plane by plane; read_structure_set gives their names and layers), rasterised at
+    contour_spacing mm (required for them; the command line takes the output's finest spacing).
 
     Returns a list of :class:`Section` (array, spacing, origin, direction), each array 3-D
     [k, j, i] with one axis of size 1, in the files' pixel type (contours: uint16), ready for
