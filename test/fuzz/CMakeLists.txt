@@ -20,6 +20,8 @@ set(DGI_FUZZ_HARNESSES
   FuzzIntegerList
   FuzzCommandLine
   FuzzFilter
+  FuzzStructureSet
+  FuzzPixelData
 )
 set(DGI_FUZZ_RUNS_FuzzTrackedSequence 20000)
 set(DGI_FUZZ_RUNS_FuzzContours 20000)
@@ -27,6 +29,8 @@ set(DGI_FUZZ_RUNS_FuzzSectionList 20000)
 set(DGI_FUZZ_RUNS_FuzzIntegerList 200000)
 set(DGI_FUZZ_RUNS_FuzzCommandLine 50000)
 set(DGI_FUZZ_RUNS_FuzzFilter 1200)
+set(DGI_FUZZ_RUNS_FuzzStructureSet 10000)
+set(DGI_FUZZ_RUNS_FuzzPixelData 20000)
 find_path(TCLAP_INCLUDE_DIR tclap/CmdLine.h REQUIRED)
 add_executable(FuzzTrackedSequence FuzzTrackedSequence.cxx)
 target_link_libraries(FuzzTrackedSequence PRIVATE DiscGuidedInterpolationIO)
@@ -39,6 +43,10 @@ target_link_libraries(FuzzIntegerList PRIVATE DiscGuidedInterpolationIO)
 # The command line's parsing: the tool's own options library.
 add_executable(FuzzCommandLine FuzzCommandLine.cxx)
 target_link_libraries(FuzzCommandLine PRIVATE DiscGuidedInterpolationCommandLine)
+add_executable(FuzzStructureSet FuzzStructureSet.cxx)
+target_link_libraries(FuzzStructureSet PRIVATE DiscGuidedInterpolationIO)
+add_executable(FuzzPixelData FuzzPixelData.cxx)
+target_link_libraries(FuzzPixelData PRIVATE DiscGuidedInterpolationIO)
 add_executable(FuzzFilter FuzzFilter.cxx)
 target_link_libraries(FuzzFilter PRIVATE DiscGuidedInterpolationFilters)
 
