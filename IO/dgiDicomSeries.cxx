@@ -75,7 +75,40 @@ ReadDicomSeries(const std::string & folder, const std::string & wanted)
   std::string frame;
   if (itk::ExposeMetaData<std::string>(io->GetMetaDataDictionary(), "0020|0052", frame))
   {
-    result.FrameOfReferenceUID = frame.substr(0, frame.find_last_not_of(" \\0") + 1);
+    const auto end = frame.find_last_not_of(std::string(" \0", 2));
+    result.FrameOfReferenceUID = end == std::string::npos ? std::string() : frame.substr(0, end + 1);
+  }
+  // Each image's SOP class, instance and position, for the structure set's references to it.
+  for (const auto & file : files)
+  {
+    auto one = itk::GDCMImageIO::New();
+    one->SetFileName(file);
+    try
+    {
+      one->ReadImageInformation();
+    }
+    catch (const itk::ExceptionObject &)
+    {
+      continue;
+    }
+    ReferencedImage image;
+    const auto &    d = one->GetMetaDataDictionary();
+    auto            value = [&d](const char * tag) {
+      std::string v;
+      itk::ExposeMetaData<std::string>(d, tag, v);
+      const auto end = v.find_last_not_of(std::string(" \0", 2));
+      return end == std::string::npos ? std::string() : v.substr(0, end + 1);
+    };
+    image.ClassUID = value("0008|0016");
+    image.InstanceUID = value("0008|0018");
+    for (unsigned int r = 0; r < 3; ++r)
+    {
+      image.Position[r] = one->GetOrigin(r);
+    }
+    if (!image.ClassUID.empty() && !image.InstanceUID.empty())
+    {
+      result.Images.push_back(image);
+    }
   }
   for (unsigned int d = 0; d < 3; ++d)
   {

@@ -5,17 +5,27 @@
 
 #include "itkImageBase.h"
 
+#include <array>
 #include <string>
+#include <vector>
 
 namespace dgi
 {
 
+/** One image of a series, as a structure set references it. */
+struct ReferencedImage
+{
+  std::string           ClassUID, InstanceUID;
+  std::array<double, 3> Position{}; // ImagePositionPatient, mm
+};
+
 struct DicomSeries
 {
-  itk::ImageBase<3>::Pointer Grid; // geometry only, no pixels
-  std::string                SeriesInstanceUID;
-  std::string                FrameOfReferenceUID;
-  std::size_t                Files = 0;
+  itk::ImageBase<3>::Pointer   Grid; // geometry only, no pixels
+  std::string                  SeriesInstanceUID;
+  std::string                  FrameOfReferenceUID;
+  std::size_t                  Files = 0;
+  std::vector<ReferencedImage> Images; // in the series' order
 };
 
 /** Reads the series in `folder` whose SeriesInstanceUID is `wanted` (if given and present),

@@ -1,6 +1,7 @@
 #include "dgiStructureSetIO.h"
 
 #include "dgiImageIO.h"
+#include "dgiContourTracing.h"
 #include "dgiInputError.h"
 #include "dgiText.h"
 
@@ -121,6 +122,17 @@ ReadSource(DcmDataset * data, StructureSet & set)
   set.Source["ReferencedStudySOPInstanceUID"] = StringOf(study, DCM_ReferencedSOPInstanceUID);
   DcmItem * series = FirstItem(study, DCM_RTReferencedSeriesSequence);
   set.Source["ReferencedSeriesInstanceUID"] = StringOf(series, DCM_SeriesInstanceUID);
+  std::string images;
+  for (DcmItem * image : ItemsOf(series, DCM_ContourImageSequence))
+  {
+    const std::string cls = StringOf(image, DCM_ReferencedSOPClassUID),
+                      uid = StringOf(image, DCM_ReferencedSOPInstanceUID);
+    if (!cls.empty() && !uid.empty())
+    {
+      images += (images.empty() ? "" : "\\") + cls + "\\" + uid;
+    }
+  }
+  set.Source["ContourImages"] = images;
 }
 
 struct Roi
@@ -489,7 +501,8 @@ void
 WriteStructureSet(const std::string &                        path,
                   const std::map<std::string, std::string> & source,
                   const std::vector<StructureContours> &     structures,
-                  const StructureSetEncoding &               encoding)
+                  const StructureSetEncoding &               encoding,
+                  const DicomSeries *                        images)
 {
   QuietDCMTK();
   DcmFileFormat     file;
@@ -538,8 +551,29 @@ WriteStructureSet(const std::string &                        path,
   DcmItem * frameItem = nullptr;
   data->findOrCreateSequenceItem(DCM_ReferencedFrameOfReferenceSequence, frameItem, 0);
   Put(frameItem, DCM_FrameOfReferenceUID, frame);
-  const std::string study = SourceValue(source, "ReferencedStudySOPInstanceUID", "");
-  const std::string series = SourceValue(source, "ReferencedSeriesInstanceUID", "");
+  // The images the contours were drawn on: the reference series read, or the source's list.
+  std::vector<std::pair<std::string, std::string>> referenced;
+  if (images)
+  {
+    for (const auto & image : images->Images)
+    {
+      referenced.push_back({ image.ClassUID, image.InstanceUID });
+    }
+  }
+  else
+  {
+    std::stringstream list(SourceValue(source, "ContourImages", ""));
+    std::string       cls, uid;
+    while (std::getline(list, cls, '\\') && std::getline(list, uid, '\\'))
+    {
+      referenced.push_back({ cls, uid });
+    }
+  }
+  const std::string study =
+    SourceValue(source, "ReferencedStudySOPInstanceUID", SourceValue(source, "StudyInstanceUID", ""));
+  const std::string series = images && !images->SeriesInstanceUID.empty()
+                               ? images->SeriesInstanceUID
+                               : SourceValue(source, "ReferencedSeriesInstanceUID", "");
   if (!study.empty() && !series.empty())
   {
     DcmItem * studyItem = nullptr;
@@ -549,7 +583,51 @@ WriteStructureSet(const std::string &                        path,
     DcmItem * seriesItem = nullptr;
     studyItem->findOrCreateSequenceItem(DCM_RTReferencedSeriesSequence, seriesItem, 0);
     Put(seriesItem, DCM_SeriesInstanceUID, series);
+    for (std::size_t k = 0; k < referenced.size(); ++k)
+    {
+      DcmItem * imageItem = nullptr;
+      seriesItem->findOrCreateSequenceItem(DCM_ContourImageSequence, imageItem, static_cast<signed long>(k));
+      Put(imageItem, DCM_ReferencedSOPClassUID, referenced[k].first);
+      Put(imageItem, DCM_ReferencedSOPInstanceUID, referenced[k].second);
+    }
   }
+  // The image in a contour's plane: the one whose position lies within half the images' spacing
+  // of the plane (along its normal).
+  auto imageInPlane = [images](const Contour3D & contour) -> const ReferencedImage * {
+    if (!images || images->Images.size() < 2 || contour.size() < 3)
+    {
+      return nullptr;
+    }
+    const auto &          a = contour[0];
+    std::array<double, 3> n{ 0, 0, 0 };
+    for (std::size_t k = 0; k < contour.size(); ++k)
+    {
+      const auto & p = contour[k];
+      const auto & q = contour[(k + 1) % contour.size()];
+      n[0] += (p[1] - q[1]) * (p[2] + q[2]);
+      n[1] += (p[2] - q[2]) * (p[0] + q[0]);
+      n[2] += (p[0] - q[0]) * (p[1] + q[1]);
+    }
+    const double length = std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
+    if (!(length > 0.0))
+    {
+      return nullptr;
+    }
+    auto along = [&](const std::array<double, 3> & x) { return (x[0] * n[0] + x[1] * n[1] + x[2] * n[2]) / length; };
+    const double            step = std::abs(along(images->Images[1].Position) - along(images->Images[0].Position));
+    const ReferencedImage * best = nullptr;
+    double                  nearest = 0.5 * step;
+    for (const auto & image : images->Images)
+    {
+      const double d = std::abs(along(image.Position) - along(a));
+      if (d <= nearest)
+      {
+        nearest = d;
+        best = &image;
+      }
+    }
+    return best;
+  };
   for (std::size_t k = 0; k < structures.size(); ++k)
   {
     const NamedLabel & s = structures[k].Structure;
@@ -578,6 +656,13 @@ WriteStructureSet(const std::string &                        path,
         auto * item = new DcmItem();
         sequence->append(item);
         Put(item, DCM_ContourNumber, std::to_string(c + 1));
+        if (const ReferencedImage * image = imageInPlane(contours[c]))
+        {
+          DcmItem * imageItem = nullptr;
+          item->findOrCreateSequenceItem(DCM_ContourImageSequence, imageItem, 0);
+          Put(imageItem, DCM_ReferencedSOPClassUID, image->ClassUID);
+          Put(imageItem, DCM_ReferencedSOPInstanceUID, image->InstanceUID);
+        }
         Put(item, DCM_ContourGeometricType, "CLOSED_PLANAR");
         Put(item, DCM_NumberOfContourPoints, std::to_string(contours[c].size()));
         std::string values;

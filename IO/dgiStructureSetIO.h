@@ -5,6 +5,7 @@
 #define dgiStructureSetIO_h
 
 #include "dgiContourIO.h"
+#include "dgiDicomSeries.h"
 #include "dgiNamedLabels.h"
 
 #include <map>
@@ -28,7 +29,8 @@ struct StructureSet
   // invalid contours skipped on request.
   std::vector<std::string> Notes;
   // What a structure set written from this one copies, by DICOM keyword: the patient and study
-  // attributes, FrameOfReferenceUID, the referenced study and series.
+  // attributes, FrameOfReferenceUID, the referenced study and series, and ContourImages (the
+  // referenced series' images: class and instance UIDs, alternately, backslash-separated).
   std::map<std::string, std::string> Source;
 };
 
@@ -78,12 +80,16 @@ struct StructureSetEncoding
 /** Writes an RT structure set (through a temporary file, dgi::WriteAtomically): the structures
  * as ROIs with CLOSED_PLANAR contours; the patient, study, frame of reference and referenced
  * series copied from `source` (the keys of StructureSet::Source; new UIDs where they are
- * missing); a new SOP instance and series. Throws InputError if it cannot be written. */
+ * missing); a new SOP instance and series. With `images` (the series the contours lie on), the
+ * referenced series lists them and each contour references the image in its plane (within half
+ * the images' spacing); else the source's list of images (Source["ContourImages"]) is kept.
+ * Throws InputError if it cannot be written. */
 void
 WriteStructureSet(const std::string &                        path,
                   const std::map<std::string, std::string> & source,
                   const std::vector<StructureContours> &     structures,
-                  const StructureSetEncoding &               encoding = {});
+                  const StructureSetEncoding &               encoding = {},
+                  const DicomSeries *                        images = nullptr);
 
 } // namespace dgi
 

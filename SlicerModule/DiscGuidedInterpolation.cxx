@@ -798,7 +798,8 @@ void
 WriteInterpolatedStructureSet(const std::vector<const TPipeline *> & runs,
                               const dgi::NamedLabels &               named,
                               const dgi::StructureSet &              set,
-                              const Options &                        options)
+                              const Options &                        options,
+                              const dgi::DicomSeries *               images)
 {
   const auto &                        first = set.Sections.front();
   std::array<double, 3>               normal{ first.U[1] * first.V[2] - first.U[2] * first.V[1],
@@ -822,7 +823,7 @@ WriteInterpolatedStructureSet(const std::vector<const TPipeline *> & runs,
     structures.push_back(std::move(out));
     dgi::ThrowIfInterrupted();
   }
-  dgi::WriteStructureSet(options.rtstructOut, set.Source, structures);
+  dgi::WriteStructureSet(options.rtstructOut, set.Source, structures, {}, images);
 }
 
 /** The labels of `layer` among named labels that --labels selects (all without it), as TPixel:
@@ -953,14 +954,15 @@ RunStructureSet(const Options & options)
   using Pixel = unsigned short;
   itk::ImageBase<3>::Pointer reference;
   double                     contourSpacing = options.spacing;
-  std::string                frame; // the reference series' frame of reference
+  std::string                frame;  // the reference series' frame of reference
+  dgi::DicomSeries           series; // and its images, which the structure set out references
   if (!options.reference.empty())
   {
     std::error_code ec;
     if (std::filesystem::is_directory(options.reference, ec))
     {
       // A CT series folder: the series the structure set was drawn on, if the folder has several.
-      const dgi::DicomSeries series = dgi::ReadDicomSeries(options.reference, dgi::ReferencedSeries(options.sections));
+      series = dgi::ReadDicomSeries(options.reference, dgi::ReferencedSeries(options.sections));
       reference = series.Grid;
       frame = series.FrameOfReferenceUID;
     }
@@ -1054,7 +1056,7 @@ RunStructureSet(const Options & options)
   }
   if (!options.rtstructOut.empty())
   {
-    WriteInterpolatedStructureSet(finished, named, set, options);
+    WriteInterpolatedStructureSet(finished, named, set, options, series.Images.empty() ? nullptr : &series);
   }
   WriteSurfacesAndReport(
     finished, options, std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(), &named);

@@ -570,6 +570,38 @@ TEST_F(StructureSets, ReferenceGridFromACtSeriesFolder)
   const auto   report = Report("r.json");
   const double left = report["labels"][0]["voxel_volume_mm3"], sphere = 4.0 / 3.0 * Pi * 16.0 * 16.0 * 16.0;
   EXPECT_NEAR(left, 0.93 * sphere, 0.08 * sphere); // the sphere between z = -15 and 15, on a coarse grid
+  // The structure set out references the CT images: all of them in the referenced series, and
+  // each contour the image in its plane.
+  ASSERT_EQ(Run("--sections rt.dcm --reference ct out2.nrrd --rtstruct-out onct.dcm").Status, 0);
+  DcmFileFormat file;
+  ASSERT_TRUE(file.loadFile((dir / "onct.dcm").c_str()).good());
+  DcmItem * item = nullptr;
+  ASSERT_TRUE(file.getDataset()->findAndGetSequenceItem(DCM_ReferencedFrameOfReferenceSequence, item, 0).good());
+  ASSERT_TRUE(item->findAndGetSequenceItem(DCM_RTReferencedStudySequence, item, 0).good());
+  ASSERT_TRUE(item->findAndGetSequenceItem(DCM_RTReferencedSeriesSequence, item, 0).good());
+  OFString series;
+  item->findAndGetOFString(DCM_SeriesInstanceUID, series);
+  EXPECT_EQ(std::string(series.c_str()), "1.2.826.0.1.3680043.9.7433.1.3");
+  DcmSequenceOfItems * images = nullptr;
+  ASSERT_TRUE(item->findAndGetSequence(DCM_ContourImageSequence, images).good());
+  EXPECT_EQ(images->card(), 12u);
+  DcmItem * roi = nullptr;
+  ASSERT_TRUE(file.getDataset()->findAndGetSequenceItem(DCM_ROIContourSequence, roi, 0).good());
+  DcmSequenceOfItems * contours = nullptr;
+  ASSERT_TRUE(roi->findAndGetSequence(DCM_ContourSequence, contours).good());
+  ASSERT_GT(contours->card(), 5u);
+  for (unsigned long c = 0; c < contours->card(); ++c)
+  {
+    Float64 z = 0.0;
+    contours->getItem(c)->findAndGetFloat64(DCM_ContourData, z, 2);
+    DcmItem * image = nullptr;
+    ASSERT_TRUE(contours->getItem(c)->findAndGetSequenceItem(DCM_ContourImageSequence, image, 0).good()) << c;
+    OFString uid;
+    image->findAndGetOFString(DCM_ReferencedSOPInstanceUID, uid);
+    EXPECT_EQ(std::string(uid.c_str()),
+              "1.2.826.0.1.3680043.9.7433.1.4." + std::to_string(std::lround((z + 16.5) / 3.0) + 1))
+      << "contour " << c << " at z " << z;
+  }
   WriteCtSeries(dir / "other", "1.2.826.0.1.3680043.9.7433.9.9");
   const Result other = Run("--sections rt.dcm --reference other o.nrrd");
   EXPECT_EQ(other.Status, 1);
