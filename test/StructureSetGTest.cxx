@@ -611,3 +611,41 @@ TEST_F(StructureSets, ReferenceGridFromACtSeriesFolder)
   EXPECT_EQ(empty.Status, 1);
   EXPECT_NE(empty.Err.find("holds no DICOM image series"), std::string::npos) << empty.Err;
 }
+
+// Contours on tilted planes (a structure set drawn on an oblique reformat): the output grid's
+// axes are LPS, so the structure set out is traced on planes across the contours' normal, every
+// --contour-spacing mm; read back, it gives the same volume.
+TEST_F(StructureSets, TiltedPlanesTracedAcrossTheirNormal)
+{
+  const double                c = std::cos(0.35), s = std::sin(0.35);
+  std::vector<dgi::Contour3D> tilted;
+  for (int k = -2; k <= 2; ++k)
+  {
+    const double   h = 5.0 * k, r = std::sqrt(144.0 - h * h);
+    dgi::Contour3D contour;
+    for (int a = 0; a < 72; ++a)
+    {
+      const double x = r * std::cos(2 * Pi * a / 72), y = r * std::sin(2 * Pi * a / 72);
+      contour.push_back({ x, c * y - s * h, s * y + c * h });
+    }
+    tilted.push_back(contour);
+  }
+  dgi::WriteStructureSet(
+    (dir / "tilted.dcm").string(), PhantomSource(), { Structure("4", "Ball", { 1, 1, 0 }, tilted) });
+  ASSERT_EQ(
+    Run("--sections tilted.dcm --spacing 1 out.nrrd --report r.json --rtstruct-out back.dcm --contour-spacing 2")
+      .Status,
+    0);
+  const dgi::StructureSet back = dgi::ReadStructureSet((dir / "back.dcm").string(), 1.0, false);
+  ASSERT_EQ(back.Structures.size(), 1u);
+  // Planes 2 mm apart across the 20 mm the contours span (5 drawn, about 10 traced).
+  EXPECT_GE(back.Sections.size(), 9u);
+  EXPECT_LE(back.Sections.size(), 12u);
+  const auto & first = back.Sections.front();
+  const double nz = first.U[0] * first.V[1] - first.U[1] * first.V[0];
+  EXPECT_NEAR(std::abs(nz), c, 1e-6); // the planes are the drawn planes' orientation
+  ASSERT_EQ(Run("--sections back.dcm --reference out.nrrd again.nrrd --report again.json").Status, 0);
+  const double first_volume = Report("r.json")["labels"][0]["voxel_volume_mm3"];
+  const double again = Report("again.json")["labels"][0]["voxel_volume_mm3"];
+  EXPECT_NEAR(again, first_volume, 0.02 * first_volume); // measured 6434 against 6490
+}
