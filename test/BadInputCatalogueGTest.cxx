@@ -241,6 +241,30 @@ WriteContour(const fs::path & path, const std::vector<std::array<double, 3>> & p
 
 // --- The command line ----------------------------------------------------------------------
 
+/** True if `text` holds the fragments of `pattern` in order, "{*}" in the pattern standing for
+ * any text (a number that depends on the machine, say). */
+bool
+HasFragments(const std::string & text, const std::string & pattern)
+{
+  std::size_t at = 0, from = 0;
+  while (true)
+  {
+    const std::size_t star = pattern.find("{*}", from);
+    const std::string fragment = pattern.substr(from, star == std::string::npos ? std::string::npos : star - from);
+    const std::size_t found = text.find(fragment, at);
+    if (found == std::string::npos)
+    {
+      return false;
+    }
+    at = found + fragment.size();
+    if (star == std::string::npos)
+    {
+      return true;
+    }
+    from = star + 3;
+  }
+}
+
 struct CliCase
 {
   std::string                           Name;
@@ -492,7 +516,9 @@ CliCases()
       [](const fs::path & d) { WriteNrrd(d / "big.nrrd", "type: ushort\ndimension: 3\nsizes: 1024 1024 512\n", 16); },
       "big.nrrd out.nrrd --memory-limit 1000",
       1,
-      "announces 1024 x 1024 x 512 voxels of unsigned_short: this run needs about 2.0 GB, above the memory limit of "
+      // 2 GiB of image and output, and the program's own resident memory (more under the
+      // sanitizers, with DCMTK and GDCM loaded): 2.0 or 2.1 GB.
+      "announces 1024 x 1024 x 512 voxels of unsigned_short: this run needs about 2.{*} GB, above the memory limit of "
       "1000 MB (--memory-limit MB)",
       noCheck },
     { "RunAboveTheMemoryLimit",
@@ -750,13 +776,13 @@ TEST_P(BadInputCli, ExpectedOutcome)
   {
     EXPECT_EQ(std::count(r.Err.begin(), r.Err.end(), '\n'), 1) << r.Err;
     EXPECT_EQ(r.Err.rfind("DiscGuidedInterpolation: error: ", 0), 0u) << r.Err;
-    EXPECT_NE(r.Err.find(c.Message), std::string::npos) << "expected '" << c.Message << "' in: " << r.Err;
+    EXPECT_TRUE(HasFragments(r.Err, c.Message)) << "expected '" << c.Message << "' in: " << r.Err;
     EXPECT_EQ(after, before) << "a refusal left a file behind or changed an input";
   }
   else
   {
     // A run that succeeds may warn (Message: a fragment of its stderr).
-    EXPECT_NE(r.Err.find(c.Message), std::string::npos) << "expected '" << c.Message << "' in: " << r.Err;
+    EXPECT_TRUE(HasFragments(r.Err, c.Message)) << "expected '" << c.Message << "' in: " << r.Err;
     // The inputs are unchanged; only new files appeared.
     for (const auto & [name, hash] : before)
     {
