@@ -1012,7 +1012,8 @@ Run(const Options & options)
     }
     const bool real =
       header.ComponentType == itk::IOComponentEnum::FLOAT || header.ComponentType == itk::IOComponentEnum::DOUBLE;
-    const double component = static_cast<double>(header.IO->GetComponentSize());
+    // A layered segmentation: every layer a component of the voxels.
+    const double component = static_cast<double>(header.IO->GetComponentSize()) * std::max(1u, header.Components);
     const double bytes =
       voxels * (real ? 2.0 * component + 2.0 * sizeof(int) : 2.0 * component) + static_cast<double>(options.baseMemory);
     if (bytes > static_cast<double>(options.memoryLimit))
