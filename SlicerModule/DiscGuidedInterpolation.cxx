@@ -938,6 +938,28 @@ RunStructureSet(const Options & options)
   }
   WriteSurfacesAndReport(
     finished, options, std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(), &named);
+  if (dgi::IsSegmentationFile(options.output))
+  {
+    // A Slicer segmentation: each ROI a segment with its name and colour, one layer per run.
+    std::vector<itk::Image<Pixel, 3>::Pointer> layerMaps;
+    for (const auto & run : runs)
+    {
+      layerMaps.push_back(run->Dense->GetOutput());
+    }
+    dgi::NamedLabels segments = named;
+    for (auto & segment : segments)
+    {
+      segment.Fields.clear();
+      segment.Id = "ROI_" + segment.Id;
+    }
+    dgi::WriteSegmentation<Pixel>(layerMaps,
+                                  segments,
+                                  { { "Segmentation_MasterRepresentation", "Binary labelmap" },
+                                    { "Segmentation_ContainedRepresentationNames", "Binary labelmap|" },
+                                    { "Segmentation_ReferenceImageExtentOffset", "0 0 0" } },
+                                  options.output);
+    return;
+  }
   dgi::WriteImage(dense.GetPointer(), options.output);
 }
 

@@ -12,6 +12,7 @@
 #include "itkImageFileReader.h"
 #include "itkImageSeriesWriter.h"
 #include "itkMetaDataObject.h"
+#include "itkVectorImage.h"
 #include "itkImageRegionConstIteratorWithIndex.h"
 
 #include <dcmtk/config/osconfig.h>
@@ -259,6 +260,17 @@ TEST_F(StructureSets, OverlappingStructuresInLayersAndBackOut)
   // The dense map: the organs (the later layer) over the body.
   const auto out = itk::ReadImage<Image>((dir / "out.nrrd").string());
   EXPECT_GT(Dice(out, 2, InSphere(Left, -15.0, 15.0)), 0.95);
+  // As a Slicer segmentation: the ROIs as named segments, the layers kept apart.
+  ASSERT_EQ(Run("--sections rt.dcm --spacing 1 out.seg.nrrd").Status, 0);
+  auto segReader = itk::ImageFileReader<itk::VectorImage<unsigned short, 3>>::New();
+  segReader->SetFileName((dir / "out.seg.nrrd").string());
+  segReader->Update();
+  EXPECT_EQ(segReader->GetOutput()->GetNumberOfComponentsPerPixel(), 2u);
+  std::string segmentName, segmentLayer;
+  itk::ExposeMetaData<std::string>(segReader->GetMetaDataDictionary(), "Segment1_Name", segmentName);
+  itk::ExposeMetaData<std::string>(segReader->GetMetaDataDictionary(), "Segment1_Layer", segmentLayer);
+  EXPECT_EQ(segmentName, "Left lung");
+  EXPECT_EQ(segmentLayer, "1");
   // The structure set out: valid for DCMTK's RT module (dcmrt), same ROIs, frame of reference and
   // patient, a new instance.
   DcmFileFormat file;
