@@ -584,7 +584,8 @@ TEST_F(StructureSets, ReferenceGridFromACtSeriesFolder)
   EXPECT_NEAR(left, 0.93 * sphere, 0.08 * sphere); // the sphere between z = -15 and 15, on a coarse grid
   // The structure set out references the CT images: all of them in the referenced series, and
   // each contour the image in its plane.
-  ASSERT_EQ(Run("--sections rt.dcm --reference ct out2.nrrd --rtstruct-out onct.dcm").Status, 0);
+  const Result onCt = Run("--sections rt.dcm --reference ct out2.nrrd --rtstruct-out onct.dcm");
+  ASSERT_EQ(onCt.Status, 0) << onCt.Err;
   DcmFileFormat file;
   ASSERT_TRUE(file.loadFile((dir / "onct.dcm").c_str()).good());
   DcmItem * item = nullptr;
