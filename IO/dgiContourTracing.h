@@ -13,6 +13,7 @@
 #include <array>
 #include <cmath>
 #include <limits>
+#include <mutex>
 #include <vector>
 
 namespace dgi
@@ -71,6 +72,10 @@ TraceContours(const TDistance & distance, std::size_t labelIndex, const PlaneSta
           samples[i + j * stack.Width] = static_cast<float>(distance.SurfaceDistance(x, labelIndex));
         }
       }
+      // The sampling runs in parallel; VTK's contouring one plane at a time (its pipelines share
+      // global state, and concurrent ones were seen to fail under AddressSanitizer).
+      static std::mutex           vtkMutex;
+      std::lock_guard<std::mutex> lock(vtkMutex);
       perPlane[k] = ContoursOfSamples(samples, stack, k);
     },
     nullptr);
