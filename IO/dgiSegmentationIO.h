@@ -69,22 +69,9 @@ ReadSegmentation(const ImageHeader & header)
 {
   using Vector = itk::VectorImage<TPixel, 3>;
   using Image = itk::Image<TPixel, 3>;
-  CheckPixelDataComplete(header.Path, static_cast<double>(header.IO->GetImageSizeInBytes()), header.Role);
-  auto reader = itk::ImageFileReader<Vector>::New();
-  reader->SetFileName(header.Path);
-  reader->SetImageIO(header.IO);
-  {
-    CaptureConsole console;
-    try
-    {
-      reader->Update();
-    }
-    catch (const itk::ExceptionObject & e)
-    {
-      throw InputError("cannot read the pixels of " + header.Path + ": " + OneLine(e.GetDescription()));
-    }
-  }
-  const Vector *                      all = reader->GetOutput();
+  // The layers as the voxels' components, read (completeness checked first) as any image is.
+  const auto                          image = ReadImage<Vector>(header);
+  const Vector *                      all = image.GetPointer();
   Segmentation<TPixel>                seg;
   const unsigned int                  layers = all->GetNumberOfComponentsPerPixel();
   const std::size_t                   n = all->GetLargestPossibleRegion().GetNumberOfPixels();
@@ -97,7 +84,6 @@ ReadSegmentation(const ImageHeader & header)
     layer->Allocate();
     const TPixel *            from = all->GetBufferPointer();
     TPixel *                  to = layer->GetBufferPointer();
-    std::vector<bool>         seen;
     std::map<long long, bool> values;
     for (std::size_t i = 0; i < n; ++i)
     {
@@ -113,7 +99,7 @@ ReadSegmentation(const ImageHeader & header)
     }
     seg.Layers.push_back(layer);
   }
-  seg.Segments = ReadSegments(reader->GetMetaDataDictionary(), header.Path, seg.Other);
+  seg.Segments = ReadSegments(all->GetMetaDataDictionary(), header.Path, seg.Other);
   CheckSegments(seg.Segments,
                 layers,
                 present,
