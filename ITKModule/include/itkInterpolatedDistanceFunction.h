@@ -8,9 +8,11 @@
 #include "itkCentroidGuidedInterpolation.h"
 #include "itkCrossSection.h"
 #include "itkDiscCorrespondence.h"
+#include "itkLabelCandidates.h"
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <vector>
 
@@ -363,6 +365,10 @@ struct InterpolationGuidance
    * one body (RegionPairs). */
   const std::vector<SectionRegions> * Regions{ nullptr };
   const std::vector<RegionPairs> *    Bodies{ nullptr };
+  /** Several labels: each section's index of the labels near its points, so that the largest
+   * label distance is found without sampling every label (LabelCandidates); one per section,
+   * or none (every label is sampled). */
+  const std::vector<LabelCandidates> * Candidates{ nullptr };
 };
 
 /** \class InterpolatedLabelFunction
@@ -469,7 +475,7 @@ public:
     double d = InterpolateAlongRay(flat, (*m_Union)[flat.Pair], (*m_Union)[flat.Pair + 1]);
     if (m_Labels.size() > 1)
     {
-      d = std::min(d, this->LabelMargin(flat, labelIndex));
+      d = std::min(d, this->LabelMargin(flat, labelIndex, d));
     }
     return std::min(d, cap - beyond);
   }
@@ -586,7 +592,7 @@ public:
   {
     const SectionSequence::Ray plain = ray;
     const double               u = this->UnionDistanceOnRay(ray, true);
-    return m_Labels.size() == 1 ? u : std::min(u, this->LabelMargin(m_Guidance.Centroid ? plain : ray, labelIndex));
+    return m_Labels.size() == 1 ? u : std::min(u, this->LabelMargin(m_Guidance.Centroid ? plain : ray, labelIndex, u));
   }
 
 private:
@@ -681,36 +687,182 @@ private:
     return moved;
   }
 
-  /** D_label - max over the other labels of D along a ray. */
+  /** One label's interpolated distance along a ray. */
   double
-  LabelMargin(const SectionSequence::Ray & ray, std::size_t labelIndex) const
+  LabelDistance(const SectionSequence::Ray & ray, std::size_t l) const
   {
-    double own = 0.0, other = -std::numeric_limits<double>::infinity();
-    for (std::size_t l = 0; l < m_Labels.size(); ++l)
+    const auto & s = (*m_LabelSections)[l];
+    return InterpolateLabelAlongRay(ray, s[ray.Pair], s[ray.Pair + 1]);
+  }
+
+  /** A label near the ray (listed on either section's tile) and an upper bound of its
+   * distance along the ray. */
+  struct Candidate
+  {
+    std::uint32_t Label;
+    double        Bound;
+  };
+  static constexpr std::size_t MaximumCandidates = 64;
+
+  /** The labels listed at the ray's points on its two sections, in label order, with the
+   * bounds of their distances along the ray (an unlisted side counts as -Reach, or as the
+   * listed side's bound if the label is absent there, which is no more); false without an
+   * index, or with more than MaximumCandidates (then every label is sampled). A label listed
+   * on neither side has a distance below -Reach. */
+  bool
+  Candidates(const SectionSequence::Ray & ray, Candidate * out, std::size_t & n, double & reach) const
+  {
+    if (!m_Guidance.Candidates)
     {
-      const auto & s = (*m_LabelSections)[l];
-      const double v = InterpolateLabelAlongRay(ray, s[ray.Pair], s[ray.Pair + 1]);
-      if (l == labelIndex)
+      return false;
+    }
+    const LabelCandidates &       onA = (*m_Guidance.Candidates)[ray.Pair];
+    const LabelCandidates &       onB = (*m_Guidance.Candidates)[ray.Pair + 1];
+    const LabelCandidates::Entry *a, *aEnd, *b, *bEnd;
+    onA.At(ray.A[0], ray.A[1], a, aEnd);
+    onB.At(ray.B[0], ray.B[1], b, bEnd);
+    reach = std::min(onA.GetReach(), onB.GetReach());
+    const double t = ray.T;
+    n = 0;
+    while (a != aEnd || b != bEnd)
+    {
+      if (n == MaximumCandidates)
       {
-        own = v;
+        return false;
+      }
+      double        bA, bB;
+      std::uint32_t label;
+      if (b == bEnd || (a != aEnd && a->Label < b->Label))
+      {
+        label = a->Label;
+        bA = a->Bound;
+        bB = std::max(bA, -reach);
+        ++a;
+      }
+      else if (a == aEnd || b->Label < a->Label)
+      {
+        label = b->Label;
+        bB = b->Bound;
+        bA = std::max(bB, -reach);
+        ++b;
       }
       else
       {
-        other = std::max(other, v);
+        label = a->Label;
+        bA = a->Bound;
+        bB = b->Bound;
+        ++a;
+        ++b;
+      }
+      out[n++] = { label, (1.0 - t) * bA + t * bB };
+    }
+    return true;
+  }
+
+  /** Slack on the candidates' bounds for the rounding of the samples (mm). */
+  static constexpr double BoundSlack = 1e-6;
+
+  /** D_label - max over the other labels of D along a ray, or any value no smaller than
+   * `limit` where that margin is at least `limit` (the caller takes the minimum with it). With
+   * the candidates' index, only the labels whose bounds reach the largest distance found are
+   * sampled: the result is the same. */
+  double
+  LabelMargin(const SectionSequence::Ray & ray, std::size_t labelIndex, double limit) const
+  {
+    const double own = this->LabelDistance(ray, labelIndex);
+    Candidate    candidates[MaximumCandidates];
+    std::size_t  n = 0;
+    double       reach = 0.0;
+    if (this->Candidates(ray, candidates, n, reach))
+    {
+      // The other candidate of largest bound first, then those whose bound reaches what it gives.
+      std::size_t seed = n;
+      for (std::size_t c = 0; c < n; ++c)
+      {
+        if (candidates[c].Label != labelIndex && (seed == n || candidates[c].Bound > candidates[seed].Bound))
+        {
+          seed = c;
+        }
+      }
+      double other = -std::numeric_limits<double>::infinity();
+      if (seed < n)
+      {
+        other = this->LabelDistance(ray, candidates[seed].Label);
+        for (std::size_t c = 0; c < n; ++c)
+        {
+          if (c != seed && candidates[c].Label != labelIndex && candidates[c].Bound >= other - BoundSlack)
+          {
+            other = std::max(other, this->LabelDistance(ray, candidates[c].Label));
+          }
+        }
+      }
+      // The unlisted labels lie below -reach.
+      if (other > -reach + BoundSlack)
+      {
+        return own - other;
+      }
+      if (own - std::max(other, -reach) >= limit + BoundSlack)
+      {
+        return limit;
+      }
+    }
+    double other = -std::numeric_limits<double>::infinity();
+    for (std::size_t l = 0; l < m_Labels.size(); ++l)
+    {
+      if (l != labelIndex)
+      {
+        other = std::max(other, this->LabelDistance(ray, l));
       }
     }
     return own - other;
   }
 
+  /** The label of largest distance along the ray (the first on ties); with the candidates'
+   * index, only the labels whose bounds reach the distance of the candidate of largest bound
+   * are sampled: the same label. */
   TLabel
   BestLabel(const SectionSequence::Ray & ray) const
   {
+    Candidate   candidates[MaximumCandidates];
+    std::size_t n = 0;
+    double      reach = 0.0;
+    if (this->Candidates(ray, candidates, n, reach) && n > 0)
+    {
+      std::size_t seed = 0;
+      for (std::size_t c = 1; c < n; ++c)
+      {
+        if (candidates[c].Bound > candidates[seed].Bound)
+        {
+          seed = c;
+        }
+      }
+      const double seedValue = this->LabelDistance(ray, candidates[seed].Label);
+      std::size_t  best = 0;
+      double       bestValue = -std::numeric_limits<double>::infinity();
+      for (std::size_t c = 0; c < n; ++c)
+      {
+        if (candidates[c].Bound < seedValue - BoundSlack)
+        {
+          continue;
+        }
+        const double v = c == seed ? seedValue : this->LabelDistance(ray, candidates[c].Label);
+        if (v > bestValue)
+        {
+          bestValue = v;
+          best = candidates[c].Label;
+        }
+      }
+      // The unlisted labels lie below -reach.
+      if (bestValue > -reach + BoundSlack)
+      {
+        return m_Labels[best];
+      }
+    }
     TLabel best = m_Labels[0];
     double bestValue = -std::numeric_limits<double>::infinity();
     for (std::size_t l = 0; l < m_Labels.size(); ++l)
     {
-      const auto & s = (*m_LabelSections)[l];
-      const double v = InterpolateLabelAlongRay(ray, s[ray.Pair], s[ray.Pair + 1]);
+      const double v = this->LabelDistance(ray, l);
       if (v > bestValue)
       {
         bestValue = v;

@@ -131,6 +131,7 @@ public:
     {
       itk::ProgressTransformer progress(progressBegin + span * 0.375f, progressBegin + span * 0.75f, filter);
       this->ComputeLabelDistances(sections, parameters, farValue, filter, progress.GetProcessObject());
+      this->IndexLabelCandidates(farValue, filter);
     }
     // Guidance between each pair of neighbouring sections: maximal discs of every section, then
     // the disc and point correspondences of each pair (or the centroid-guided contour pairs).
@@ -355,6 +356,28 @@ private:
       progress);
   }
 
+  /** Each section's index of the labels near its points (LabelCandidates), for the search of
+   * the largest label distance. A label is listed where its distance can reach -8 pixels: a
+   * point inside the union is rarely farther from its nearest label; where it is, every label
+   * is sampled. */
+  void
+  IndexLabelCandidates(float farValue, itk::ProcessObject * filter)
+  {
+    const std::size_t nSections = m_Union.size();
+    m_Candidates.assign(nSections, LabelCandidates());
+    filter->GetMultiThreader()->ParallelizeArray(
+      0,
+      nSections,
+      [&](itk::SizeValueType k) {
+        const auto & spacing = m_Union[k].GetPose().Spacing;
+        const double reach = std::min(static_cast<double>(LabelCandidates::Tile) * std::max(spacing[0], spacing[1]),
+                                      0.5 * static_cast<double>(farValue));
+        m_Candidates[k] = LabelCandidates(m_LabelSections, k, reach);
+      },
+      nullptr);
+    m_Guidance.Candidates = &m_Candidates;
+  }
+
   /** Centroid-guided interpolation: the contour pairs of neighbouring sections. */
   void
   ComputeCentroidPairs(const SectionInterpolationParameters & parameters, itk::ProcessObject * filter)
@@ -534,6 +557,7 @@ private:
   SectionSequence                                    m_Sequence;
   std::vector<CrossSection>                          m_Union;
   std::vector<std::vector<CrossSection>>             m_LabelSections;
+  std::vector<LabelCandidates>                       m_Candidates; // several labels: per section
   std::vector<PairCorrespondence>                    m_Correspondences;
   std::vector<SectionRegions>                        m_Regions; // disc-guided: per section
   std::vector<RegionPairs>                           m_Bodies;  // KeepIntersection: per pair

@@ -846,3 +846,159 @@ TEST(DiscGuidedMethods, RealMultiLabelMapAboveShapeBased)
   EXPECT_GT(mean(Method::DiscGuided), shape);
   EXPECT_GT(mean(Method::DiscGuidedAligned), shape);
 }
+
+namespace
+{
+// A tiled multi-label sequence, as an atlas: every pixel of a section belongs to the label of
+// its nearest seed (seeds drift from section to section; some labels are absent from some
+// sections), each label's distance on its bounding box grown by 3 pixels.
+struct TiledSections
+{
+  TiledSections()
+  {
+    std::mt19937                           random(11);
+    std::uniform_real_distribution<double> u(0.0, 1.0);
+    const std::size_t                      nx = 61, ny = 47, nLabels = 14;
+    std::vector<std::array<double, 2>>     seeds(nLabels);
+    for (auto & s : seeds)
+    {
+      s = { u(random) * nx, u(random) * ny };
+    }
+    for (std::size_t k = 0; k < 3; ++k)
+    {
+      Poses.push_back(Pose(nx, ny, 4.0 * static_cast<double>(k), 0.8));
+    }
+    Sequence = dgi::SectionSequence(Poses);
+    LabelSections.assign(nLabels, std::vector<CrossSection>(Poses.size()));
+    for (std::size_t k = 0; k < Poses.size(); ++k)
+    {
+      std::vector<unsigned char> tile(nx * ny), any(nx * ny);
+      for (std::size_t p = 0; p < tile.size(); ++p)
+      {
+        const double x = static_cast<double>(p % nx), y = static_cast<double>(p / nx);
+        double       best = 1e9;
+        for (std::size_t l = 0; l < nLabels; ++l)
+        {
+          // Labels 3 and 8 are absent from section 1, label 5 from sections 0 and 2.
+          if (((l == 3 || l == 8) && k == 1) || (l == 5 && k != 1))
+          {
+            continue;
+          }
+          const double d = std::hypot(x - seeds[l][0] - 2.0 * k, y - seeds[l][1] + 1.5 * k);
+          if (d < best)
+          {
+            best = d;
+            tile[p] = static_cast<unsigned char>(l);
+          }
+        }
+        // A background margin around the tiled region.
+        any[p] = x > 4 && y > 3 && x < nx - 5 && y < ny - 4;
+      }
+      Union.emplace_back(Poses[k], any, std::array<std::size_t, 2>{ 0, 0 }, Poses[k].Size, Chamfer34, 100.0f);
+      for (std::size_t l = 0; l < nLabels; ++l)
+      {
+        std::vector<unsigned char> mask(tile.size());
+        std::size_t                lo[2] = { nx, ny }, hi[2] = { 0, 0 };
+        for (std::size_t p = 0; p < tile.size(); ++p)
+        {
+          mask[p] = any[p] && tile[p] == l;
+          if (mask[p])
+          {
+            lo[0] = std::min(lo[0], p % nx), lo[1] = std::min(lo[1], p / nx);
+            hi[0] = std::max(hi[0], p % nx + 1), hi[1] = std::max(hi[1], p / nx + 1);
+          }
+        }
+        if (hi[0] == 0)
+        {
+          LabelSections[l][k] = CrossSection::Empty(Poses[k], 100.0f);
+          continue;
+        }
+        const std::array<std::size_t, 2> from{ lo[0] > 3 ? lo[0] - 3 : 0, lo[1] > 3 ? lo[1] - 3 : 0 };
+        const std::array<std::size_t, 2> to{ std::min(nx, hi[0] + 3), std::min(ny, hi[1] + 3) };
+        LabelSections[l][k] =
+          CrossSection(Poses[k], mask, from, { to[0] - from[0], to[1] - from[1] }, Chamfer34, 100.0f);
+      }
+      Candidates.emplace_back(LabelSections, k, 8 * 0.8);
+    }
+    for (std::size_t l = 0; l < nLabels; ++l)
+    {
+      Labels.push_back(static_cast<unsigned char>(l + 1));
+    }
+  }
+
+  std::vector<SectionPose>               Poses;
+  dgi::SectionSequence                   Sequence;
+  std::vector<CrossSection>              Union;
+  std::vector<std::vector<CrossSection>> LabelSections;
+  std::vector<dgi::LabelCandidates>      Candidates;
+  std::vector<unsigned char>             Labels;
+};
+} // namespace
+
+TEST(LabelCandidates, BoundEveryLabelOfATile)
+{
+  // At any point of the plane (beyond the grid too), a listed label's distance is at most its
+  // bound in the tile, and an unlisted label's is below -reach.
+  const TiledSections                    tiled;
+  std::mt19937                           random(5);
+  std::uniform_real_distribution<double> u(-12.0, 72.0);
+  std::size_t                            listed = 0, unlisted = 0;
+  for (std::size_t k = 0; k < tiled.Poses.size(); ++k)
+  {
+    const auto & candidates = tiled.Candidates[k];
+    for (int n = 0; n < 4000; ++n)
+    {
+      const double                       i = u(random), j = u(random) * 0.8;
+      const dgi::LabelCandidates::Entry *first, *last;
+      candidates.At(i, j, first, last);
+      for (std::size_t l = 0; l < tiled.Labels.size(); ++l)
+      {
+        const double v = tiled.LabelSections[l][k].Sample(i, j);
+        const auto * e = std::find_if(first, last, [l](const auto & entry) { return entry.Label == l; });
+        if (e != last)
+        {
+          ASSERT_LE(v, e->Bound + 1e-5) << "label " << l << " at " << i << ", " << j;
+          ++listed;
+        }
+        else
+        {
+          ASSERT_LT(v, -candidates.GetReach()) << "label " << l << " at " << i << ", " << j;
+          ++unlisted;
+        }
+      }
+    }
+  }
+  // Most labels are far from most points.
+  EXPECT_GT(unlisted, 2 * listed);
+}
+
+TEST(LabelCandidates, TheSameLabelsAndSurfaceDistancesAsSamplingEveryLabel)
+{
+  // The search of the largest label distance through the tiles gives, bit for bit, the label
+  // and every label's surface distance of the search over all labels, at points between the
+  // sections (off their pixels), on them, and beyond the end sections.
+  const TiledSections        tiled;
+  dgi::InterpolationGuidance indexed;
+  indexed.Candidates = &tiled.Candidates;
+  const dgi::InterpolatedLabelFunction<unsigned char> all(
+    &tiled.Sequence, &tiled.Union, tiled.Labels, &tiled.LabelSections);
+  const dgi::InterpolatedLabelFunction<unsigned char> fast(
+    &tiled.Sequence, &tiled.Union, tiled.Labels, &tiled.LabelSections, indexed);
+  std::mt19937                           random(3);
+  std::uniform_real_distribution<double> ux(-5.0, 53.0), uy(-5.0, 42.0), uz(-2.0, 10.0);
+  std::size_t                            labelled = 0;
+  for (int n = 0; n < 20000; ++n)
+  {
+    const auto x =
+      dgi::section_math::MakeVec3(ux(random), uy(random), n % 4 == 0 ? std::round(uz(random)) : uz(random));
+    double     dAll, dFast;
+    const auto label = all.Evaluate(x, dAll);
+    ASSERT_EQ(label, fast.Evaluate(x, dFast)) << x;
+    labelled += label != 0;
+    for (std::size_t l = 0; l < tiled.Labels.size(); ++l)
+    {
+      ASSERT_EQ(all.SurfaceDistance(x, l, 2.0), fast.SurfaceDistance(x, l, 2.0)) << "label " << l << " at " << x;
+    }
+  }
+  EXPECT_GT(labelled, 5000u);
+}
