@@ -235,20 +235,32 @@ private:
     double                     Pixel = 0.0;
   };
 
-  /** A label's lattice and its box in frame coordinates (mm along the axes from the origin). */
+  /** A label's lattice and its box in frame coordinates (mm along the axes from the origin);
+   * the lattice is part of the label's whole lattice, which starts at Start. */
   struct LabelLattice
   {
     dgi::BCCLattice Lattice;
     Vec3            Lo;
     Vec3            Hi;
+    Vec3            Start;
+
+    /** Frame coordinate along axis d of the label lattice's index u (cells; centres at halves). */
+    double
+    Coordinate(unsigned int d, double u) const
+    {
+      return Start[d] + (static_cast<double>(Lattice.First[d]) + u) * Lattice.Spacing;
+    }
   };
 
   /** The blocks of the label map that SampleLattice evaluates: their size and count per axis,
-   * and each block's state (see BlockStates). */
+   * the range of them that BlockStates looked at ([From, To) per axis) and each block's state
+   * (see BlockStates; 0 beyond the range). */
   struct Blocks
   {
     std::array<std::size_t, 3> Size;
     std::array<std::size_t, 3> Count;
+    std::array<std::size_t, 3> From;
+    std::array<std::size_t, 3> To;
     std::vector<std::uint8_t>  State;
   };
 
@@ -259,14 +271,23 @@ private:
   bool
   MakeLabelLattice(const Frame & frame, std::size_t l, LabelLattice & result) const;
 
+  /** The lattice of a box (Lo, Hi): the label lattice's points (from Start) from Lo, moved down to
+   * one of them, to Hi. */
+  void
+  SetLatticeBox(const Frame & frame, LabelLattice & result) const;
+
+  /** Shrinks a label's lattice to the blocks that are evaluated, and 3 cells around them. */
+  void
+  CropToEvaluatedBlocks(const Frame & frame, const Blocks & blocks, LabelLattice & result) const;
+
   /** Refuses a lattice (and its mesh, with the meshes of the labels before it) above the budget. */
   void
   CheckLatticeMemory(const Frame & frame, const LabelLattice & lattice, std::size_t l, const MeshListType & meshes);
 
-  /** The label map's blocks around label l's boundary: 4 near it, 5 and 6 the ring around
-   * them (outside, inside), 0 and 1 skipped (outside, inside). */
+  /** The label map's blocks around label l's boundary, within its lattice's box: 4 near it, 5
+   * and 6 the ring around them (outside, inside), 0 and 1 skipped (outside, inside). */
   Blocks
-  BlockStates(const Frame & frame, std::size_t l);
+  BlockStates(const Frame & frame, const LabelLattice & lattice, std::size_t l);
 
   /** The distance of label l on every lattice point: evaluated on the points of near and ring
    * blocks (every point where `everywhere`), the block's side elsewhere, capped by the grid's
@@ -284,7 +305,8 @@ private:
                 float                from,
                 float                to);
 
-  /** The distance of label l along one lattice row from x0 (`row`, one value a point): points of
+  /** The distance of label l along one lattice row (`row`, one value a point; point i at x0 +
+   * (First[0] + i) cells, x0 the whole lattice's first point of the row): points of
    * skipped blocks (`kind` 0 or 1) get the block's side as -far or far, the others the distance, in
    * runs. Adds the evaluated points to `count`; sets `disagreed` where a ring point (`kind` 5 or 6)
    * lies on the other side of its block. */

@@ -85,9 +85,6 @@ DiscGuidedInterpolationSurfaceFilter<TLabelImage>::GenerateData()
       meshes.emplace_back(); // the label is on no section: no surface
       continue;
     }
-    this->CheckLatticeMemory(frame, labelLattice, l, meshes);
-    const dgi::BCCLattice & lattice = labelLattice.Lattice;
-    dgi::LargeArray<float>  values(lattice.NumberOfCorners() + lattice.NumberOfCentres()); // every point written below
     // For speed (SparseSurfaceSampling): the surface of a label lies where its dense label
     // map has a boundary. The output grid is cut into blocks of `block` voxels; blocks holding
     // or touching a boundary of the label, and their neighbours, are "evaluated"; a lattice
@@ -96,17 +93,29 @@ DiscGuidedInterpolationSurfaceFilter<TLabelImage>::GenerateData()
     // band: every lattice point there is evaluated and must come out on its block's side, or
     // the label is sampled everywhere after all. With that check, every lattice edge whose
     // ends lie on different sides has both ends evaluated, so the mesh is the one that
-    // sampling everywhere gives.
-    const Blocks blocks = this->BlockStates(frame, l);
-    std::size_t  evaluated = 0;
-    const float  first = static_cast<float>(l) / static_cast<float>(nLabels);
-    const float  sampled = (static_cast<float>(l) + 0.6f) / static_cast<float>(nLabels);
+    // sampling everywhere gives. The lattice then needs to cover only the evaluated blocks.
+    const Blocks       blocks = this->BlockStates(frame, labelLattice, l);
+    const LabelLattice whole = labelLattice;
+    if (m_SparseSurfaceSampling)
+    {
+      this->CropToEvaluatedBlocks(frame, blocks, labelLattice);
+    }
+    this->CheckLatticeMemory(frame, labelLattice, l, meshes);
+    dgi::LargeArray<float> values(labelLattice.Lattice.NumberOfCorners() +
+                                  labelLattice.Lattice.NumberOfCentres()); // every point written below
+    std::size_t            evaluated = 0;
+    const float            first = static_cast<float>(l) / static_cast<float>(nLabels);
+    const float            sampled = (static_cast<float>(l) + 0.6f) / static_cast<float>(nLabels);
     if (!this->SampleLattice(
           frame, labelLattice, blocks, l, !m_SparseSurfaceSampling, values.data(), evaluated, first, sampled))
     {
       // Progress stays where it is (it never goes back) while the label is sampled everywhere.
+      labelLattice = whole;
+      this->CheckLatticeMemory(frame, labelLattice, l, meshes);
+      values = dgi::LargeArray<float>(labelLattice.Lattice.NumberOfCorners() + labelLattice.Lattice.NumberOfCentres());
       this->SampleLattice(frame, labelLattice, blocks, l, true, values.data(), evaluated, sampled, sampled);
     }
+    const dgi::BCCLattice & lattice = labelLattice.Lattice;
     m_SurfaceEvaluatedPoints += evaluated;
     m_SurfaceLatticePoints += values.size();
     const auto & spacing = frame.Spacing;
@@ -193,12 +202,9 @@ DiscGuidedInterpolationSurfaceFilter<TLabelImage>::MakeLabelLattice(const Frame 
   {
     return false;
   }
-  const double      h = frame.Cell;
-  const auto &      spacing = frame.Spacing;
-  const auto &      size = frame.Size;
-  dgi::BCCLattice & lattice = result.Lattice;
-  lattice.Spacing = h;
-  lattice.Axes = frame.Axes;
+  const double h = frame.Cell;
+  const auto & spacing = frame.Spacing;
+  const auto & size = frame.Size;
   for (unsigned int d = 0; d < 3; ++d)
   {
     const double margin = frame.Reach + 0.5 * frame.Pixel + frame.Cap + 3.0 * h;
@@ -208,14 +214,86 @@ DiscGuidedInterpolationSurfaceFilter<TLabelImage>::MakeLabelLattice(const Frame 
     {
       hi[d] = lo[d];
     }
-    lattice.Size[d] = static_cast<std::size_t>(std::ceil((hi[d] - lo[d]) / h)) + 1;
+  }
+  // The label's lattice starts at lo; a smaller box of it (CropToEvaluatedBlocks) keeps its
+  // points.
+  result.Start = lo;
+  result.Lattice.First = { { 0, 0, 0 } };
+  this->SetLatticeBox(frame, result);
+  return true;
+}
+
+template <typename TLabelImage>
+void
+DiscGuidedInterpolationSurfaceFilter<TLabelImage>::SetLatticeBox(const Frame & frame, LabelLattice & result) const
+{
+  // The lattice's points from Lo (moved down to one of the label's lattice points) to Hi. Along
+  // the third axis the box starts at a multiple of two of the regulariser's slabs (it merges the
+  // even slabs first, then the odd ones), so that a smaller box of the label gives the same mesh.
+  const double      h = frame.Cell;
+  dgi::BCCLattice & lattice = result.Lattice;
+  lattice.Spacing = h;
+  lattice.Axes = frame.Axes;
+  for (unsigned int d = 0; d < 3; ++d)
+  {
+    const std::size_t step = d == 2 ? 2 * dgi::marching_detail::Regulariser::SlabLayers : 1;
+    lattice.First[d] =
+      step * static_cast<std::size_t>(std::floor(std::max(0.0, result.Lo[d] - result.Start[d]) / (h * step)));
+    result.Lo[d] = result.Coordinate(d, 0.0);
+    result.Hi[d] = std::max(result.Hi[d], result.Lo[d]);
+    lattice.Size[d] = static_cast<std::size_t>(std::ceil((result.Hi[d] - result.Lo[d]) / h)) + 1;
   }
   for (unsigned int r = 0; r < 3; ++r)
   {
-    lattice.Origin[r] =
-      frame.Origin[r] + lo[0] * frame.Axes[0][r] + lo[1] * frame.Axes[1][r] + lo[2] * frame.Axes[2][r];
+    lattice.Origin[r] = frame.Origin[r] + result.Start[0] * frame.Axes[0][r] + result.Start[1] * frame.Axes[1][r] +
+                        result.Start[2] * frame.Axes[2][r];
   }
-  return true;
+}
+
+template <typename TLabelImage>
+void
+DiscGuidedInterpolationSurfaceFilter<TLabelImage>::CropToEvaluatedBlocks(const Frame &  frame,
+                                                                         const Blocks & blocks,
+                                                                         LabelLattice & result) const
+{
+  // The box of the blocks that are evaluated (near or ring), grown by 3 cells: beyond them every
+  // point takes an outside block's side, and the lattice's border, forced outside, lies there.
+  std::array<std::size_t, 3> first{ { blocks.Count[0], blocks.Count[1], blocks.Count[2] } }, last{ { 0, 0, 0 } };
+  bool                       any = false;
+  for (std::size_t z = blocks.From[2]; z < blocks.To[2]; ++z)
+  {
+    for (std::size_t y = blocks.From[1]; y < blocks.To[1]; ++y)
+    {
+      for (std::size_t x = blocks.From[0]; x < blocks.To[0]; ++x)
+      {
+        if (blocks.State[x + blocks.Count[0] * (y + blocks.Count[1] * z)] >= 2)
+        {
+          const std::size_t at[3] = { x, y, z };
+          for (unsigned int d = 0; d < 3; ++d)
+          {
+            first[d] = std::min(first[d], at[d]);
+            last[d] = std::max(last[d], at[d]);
+          }
+          any = true;
+        }
+      }
+    }
+  }
+  if (!any)
+  {
+    return;
+  }
+  const double h = frame.Cell;
+  for (unsigned int d = 0; d < 3; ++d)
+  {
+    const double sp = frame.Spacing[d];
+    const double from = (static_cast<double>(first[d] * blocks.Size[d]) - 0.5) * sp - 3.0 * h;
+    const double to =
+      (static_cast<double>(std::min(frame.Size[d], (last[d] + 1) * blocks.Size[d])) - 0.5) * sp + 3.0 * h;
+    result.Lo[d] = std::max(result.Lo[d], from);
+    result.Hi[d] = std::max(result.Lo[d], std::min(result.Hi[d], to));
+  }
+  this->SetLatticeBox(frame, result);
 }
 
 template <typename TLabelImage>
@@ -264,7 +342,9 @@ DiscGuidedInterpolationSurfaceFilter<TLabelImage>::CheckLatticeMemory(const Fram
 
 template <typename TLabelImage>
 auto
-DiscGuidedInterpolationSurfaceFilter<TLabelImage>::BlockStates(const Frame & frame, std::size_t l) -> Blocks
+DiscGuidedInterpolationSurfaceFilter<TLabelImage>::BlockStates(const Frame &        frame,
+                                                               const LabelLattice & labelLattice,
+                                                               std::size_t          l) -> Blocks
 {
   Blocks                       result;
   std::array<std::size_t, 3> & block = result.Size;
@@ -276,93 +356,110 @@ DiscGuidedInterpolationSurfaceFilter<TLabelImage>::BlockStates(const Frame & fra
   {
     block[d] = std::max<std::size_t>(2, static_cast<std::size_t>(std::ceil(h / spacing[d])) + 1);
     blocks[d] = (size[d] + block[d] - 1) / block[d];
+    // The blocks of the label's lattice box and two more on each side (the near blocks and
+    // their neighbours below need them); the others are outside.
+    auto blockOf = [&](double u) {
+      const double x = std::floor(u / spacing[d] + 0.5);
+      return x <= 0.0 ? std::size_t{ 0 } : std::min(size[d] - 1, static_cast<std::size_t>(x)) / block[d];
+    };
+    const std::size_t from = blockOf(labelLattice.Lo[d]), to = blockOf(labelLattice.Hi[d]) + 1;
+    result.From[d] = from > 2 ? from - 2 : 0;
+    result.To[d] = std::min(blocks[d], to + 2);
   }
   // Block states: 0 outside, 1 inside, 2 both; then as below.
   std::vector<std::uint8_t> & state = result.State;
   const LabelType             label = m_Labels[l];
-  if (m_SparseSurfaceSampling)
+  if (!m_SparseSurfaceSampling)
   {
-    state.assign(blocks[0] * blocks[1] * blocks[2], 0);
-    const LabelType * map = this->GetInput()->GetBufferPointer();
-    this->GetMultiThreader()->ParallelizeArray(
-      0,
-      blocks[2],
-      [&](SizeValueType bz) {
-        std::vector<std::uint8_t> seen(blocks[0] * blocks[1], 0); // bit 0: outside voxel, bit 1: inside
-        for (std::size_t z = bz * block[2]; z < std::min(size[2], (bz + 1) * block[2]); ++z)
+    return result;
+  }
+  const auto & from = result.From;
+  const auto & to = result.To;
+  state.assign(blocks[0] * blocks[1] * blocks[2], 0);
+  const LabelType * map = this->GetInput()->GetBufferPointer();
+  this->GetMultiThreader()->ParallelizeArray(
+    from[2],
+    to[2],
+    [&](SizeValueType bz) {
+      std::vector<std::uint8_t> seen(blocks[0] * blocks[1], 0); // bit 0: outside voxel, bit 1: inside
+      for (std::size_t z = bz * block[2]; z < std::min(size[2], (bz + 1) * block[2]); ++z)
+      {
+        for (std::size_t y = from[1] * block[1]; y < std::min(size[1], to[1] * block[1]); ++y)
         {
-          for (std::size_t y = 0; y < size[1]; ++y)
+          const LabelType * row = map + size[0] * (y + size[1] * z);
+          std::uint8_t *    seenRow = seen.data() + blocks[0] * (y / block[1]);
+          for (std::size_t bx = from[0], x = from[0] * block[0]; bx < to[0]; ++bx)
           {
-            const LabelType * row = map + size[0] * (y + size[1] * z);
-            std::uint8_t *    seenRow = seen.data() + blocks[0] * (y / block[1]);
-            for (std::size_t bx = 0, x = 0; bx < blocks[0]; ++bx)
+            std::uint8_t seenHere = 0;
+            for (const std::size_t end = std::min(size[0], x + block[0]); x < end; ++x)
             {
-              std::uint8_t seenHere = 0;
-              for (const std::size_t end = std::min(size[0], x + block[0]); x < end; ++x)
-              {
-                seenHere |= row[x] == label ? 2 : 1;
-              }
-              seenRow[bx] |= seenHere;
+              seenHere |= row[x] == label ? 2 : 1;
             }
+            seenRow[bx] |= seenHere;
           }
         }
-        for (std::size_t b = 0; b < seen.size(); ++b)
+      }
+      for (std::size_t by = from[1]; by < to[1]; ++by)
+      {
+        for (std::size_t bx = from[0]; bx < to[0]; ++bx)
         {
+          const std::size_t b = bx + blocks[0] * by;
           state[b + seen.size() * bz] = seen[b] == 3 ? 2 : seen[b] >> 1;
+        }
+      }
+    },
+    nullptr);
+  // Near: a block with both sides, or next to a block in another state (26 neighbours:
+  // the smallest and largest state over them differ); evaluated: near or next to a near
+  // block. 3 x 3 x 3 minima and maxima, axis by axis, over the blocks of the box (the others
+  // stay 0, outside).
+  auto forEachBlock = [&](auto && fn) {
+    this->GetMultiThreader()->ParallelizeArray(
+      from[2],
+      to[2],
+      [&](SizeValueType z) {
+        for (std::size_t y = from[1]; y < to[1]; ++y)
+        {
+          for (std::size_t x = from[0]; x < to[0]; ++x)
+          {
+            fn(x, y, static_cast<std::size_t>(z), x + blocks[0] * (y + blocks[1] * static_cast<std::size_t>(z)));
+          }
         }
       },
       nullptr);
-    // Near: a block with both sides, or next to a block in another state (26 neighbours:
-    // the smallest and largest state over them differ); evaluated: near or next to a near
-    // block. 3 x 3 x 3 minima and maxima, axis by axis.
-    auto pass =
-      [&](const std::vector<std::uint8_t> & from, std::vector<std::uint8_t> & to, unsigned int axis, bool max) {
-        const std::size_t stride = axis == 0 ? 1 : axis == 1 ? blocks[0] : blocks[0] * blocks[1];
-        this->GetMultiThreader()->ParallelizeArray(
-          0,
-          blocks[2],
-          [&](SizeValueType z) {
-            for (std::size_t y = 0; y < blocks[1]; ++y)
-            {
-              for (std::size_t x = 0; x < blocks[0]; ++x)
-              {
-                const std::size_t at[3] = { x, y, static_cast<std::size_t>(z) };
-                const std::size_t b = x + blocks[0] * (y + blocks[1] * at[2]);
-                std::uint8_t      v = from[b];
-                if (at[axis] > 0)
-                {
-                  v = max ? std::max(v, from[b - stride]) : std::min(v, from[b - stride]);
-                }
-                if (at[axis] + 1 < blocks[axis])
-                {
-                  v = max ? std::max(v, from[b + stride]) : std::min(v, from[b + stride]);
-                }
-                to[b] = v;
-              }
-            }
-          },
-          nullptr);
-      };
-    auto filter3 = [&](const std::vector<std::uint8_t> & from, bool max) {
-      std::vector<std::uint8_t> a(from.size()), b(from.size());
-      pass(from, a, 0, max);
-      pass(a, b, 1, max);
-      pass(b, a, 2, max);
-      return a;
-    };
-    const auto                lowest = filter3(state, false);
-    std::vector<std::uint8_t> near = filter3(state, true);
-    for (std::size_t b = 0; b < state.size(); ++b)
-    {
-      near[b] = state[b] == 2 || lowest[b] != near[b];
-    }
-    const auto evaluated = filter3(near, true);
-    for (std::size_t b = 0; b < state.size(); ++b)
-    {
-      // 4: near; 5, 6: ring, outside or inside; 0, 1: skipped, outside or inside.
-      state[b] = near[b] ? 4 : evaluated[b] ? static_cast<std::uint8_t>(5 + state[b]) : state[b];
-    }
-  }
+  };
+  auto pass = [&](const std::vector<std::uint8_t> & in, std::vector<std::uint8_t> & out, unsigned int axis, bool max) {
+    const std::size_t stride = axis == 0 ? 1 : axis == 1 ? blocks[0] : blocks[0] * blocks[1];
+    forEachBlock([&](std::size_t x, std::size_t y, std::size_t z, std::size_t b) {
+      const std::size_t at[3] = { x, y, z };
+      std::uint8_t      v = in[b];
+      if (at[axis] > 0)
+      {
+        v = max ? std::max(v, in[b - stride]) : std::min(v, in[b - stride]);
+      }
+      if (at[axis] + 1 < blocks[axis])
+      {
+        v = max ? std::max(v, in[b + stride]) : std::min(v, in[b + stride]);
+      }
+      out[b] = v;
+    });
+  };
+  auto filter3 = [&](const std::vector<std::uint8_t> & in, bool max) {
+    std::vector<std::uint8_t> a(in.size()), b(in.size());
+    pass(in, a, 0, max);
+    pass(a, b, 1, max);
+    pass(b, a, 2, max);
+    return a;
+  };
+  const auto                lowest = filter3(state, false);
+  std::vector<std::uint8_t> near = filter3(state, true);
+  forEachBlock(
+    [&](std::size_t, std::size_t, std::size_t, std::size_t b) { near[b] = state[b] == 2 || lowest[b] != near[b]; });
+  const auto evaluated = filter3(near, true);
+  forEachBlock([&](std::size_t, std::size_t, std::size_t, std::size_t b) {
+    // 4: near; 5, 6: ring, outside or inside; 0, 1: skipped, outside or inside.
+    state[b] = near[b] ? 4 : evaluated[b] ? static_cast<std::uint8_t>(5 + state[b]) : state[b];
+  });
   return result;
 }
 
@@ -382,7 +479,6 @@ DiscGuidedInterpolationSurfaceFilter<TLabelImage>::SampleLattice(const Frame &  
   const auto &                       size = frame.Size;
   const double                       h = frame.Cell;
   const dgi::BCCLattice &            lattice = labelLattice.Lattice;
-  const auto &                       lo = labelLattice.Lo;
   const auto &                       n = lattice.Size;
   const std::array<std::size_t, 3> & block = blocks.Size;
   const std::array<std::size_t, 3> & blocksCount = blocks.Count;
@@ -422,13 +518,18 @@ DiscGuidedInterpolationSurfaceFilter<TLabelImage>::SampleLattice(const Frame &  
       };
       for (std::size_t j = 0; j < nj; ++j)
       {
-        const dgi::section_math::Vec3 x0 = lattice.Position(off, j + off, k + off);
+        // The row's points from the whole lattice's first point of the row, so that a smaller box
+        // of the lattice evaluates the same points to the same bits.
+        const dgi::section_math::Vec3 x0 =
+          lattice.Position(off - static_cast<double>(lattice.First[0]), j + off, k + off);
         if (!everywhere)
         {
-          const std::size_t by = blockOf(lo[1] + (j + off) * h, 1), bz = blockOf(lo[2] + (k + off) * h, 2);
+          const std::size_t by = blockOf(labelLattice.Coordinate(1, j + off), 1),
+                            bz = blockOf(labelLattice.Coordinate(2, k + off), 2);
           for (std::size_t i = 0; i < ni; ++i)
           {
-            kind[i] = state[blockOf(lo[0] + (i + off) * h, 0) + blocksCount[0] * (by + blocksCount[1] * bz)];
+            kind[i] =
+              state[blockOf(labelLattice.Coordinate(0, i + off), 0) + blocksCount[0] * (by + blocksCount[1] * bz)];
           }
         }
         this->EvaluateRow(lattice, x0, kind, l, far, row, count, disagreed);
@@ -471,7 +572,7 @@ DiscGuidedInterpolationSurfaceFilter<TLabelImage>::EvaluateRow(const dgi::BCCLat
     {
       ++last;
     }
-    const dgi::section_math::Vec3 xs = x0 + (dx * (static_cast<double>(first)));
+    const dgi::section_math::Vec3 xs = x0 + (dx * (static_cast<double>(first + lattice.First[0])));
     if (interpolators.size() == 1)
     {
       interpolators[0]->GetFunction().SurfaceDistanceRow(
@@ -481,7 +582,8 @@ DiscGuidedInterpolationSurfaceFilter<TLabelImage>::EvaluateRow(const dgi::BCCLat
     {
       for (std::size_t i = first; i < last; ++i)
       {
-        row[i] = static_cast<float>(this->GetDistance()->SurfaceDistance(x0 + (dx * (static_cast<double>(i))), l));
+        row[i] = static_cast<float>(
+          this->GetDistance()->SurfaceDistance(x0 + (dx * (static_cast<double>(i + lattice.First[0]))), l));
       }
     }
     count += last - first;
@@ -514,14 +616,15 @@ DiscGuidedInterpolationSurfaceFilter<TLabelImage>::StoreRow(const Frame &       
   const std::size_t       nk = centre ? lattice.Size[2] - 1 : lattice.Size[2];
   const double            off = centre ? 0.5 : 0.0;
   const double            h = frame.Cell;
-  const auto &            lo = labelLattice.Lo;
   for (std::size_t i = 0; i < ni; ++i)
   {
     float v = row[i];
     // The grid's border closes objects that touch it half a voxel beyond the last
     // voxels, where their voxels end (the far-point rule would extend them): the
     // field is capped by the signed distance to the grid's box.
-    const double u[3] = { lo[0] + (i + off) * h, lo[1] + (j + off) * h, lo[2] + (k + off) * h };
+    const double u[3] = { labelLattice.Coordinate(0, i + off),
+                          labelLattice.Coordinate(1, j + off),
+                          labelLattice.Coordinate(2, k + off) };
     double       box = std::numeric_limits<double>::max();
     for (unsigned int d = 0; d < 3; ++d)
     {

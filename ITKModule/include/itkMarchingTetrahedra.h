@@ -70,8 +70,9 @@ struct TriangleMesh
  * \brief A body-centred cubic lattice: the corners of a cubic grid of cell size Spacing and the
  * centres of its cells, in physical space along three orthonormal axes. Each lattice point has
  * 14 neighbours (6 at distance Spacing, 8 at sqrt(3)/2 Spacing). Corner (i, j, k) lies at
- * Origin + Spacing (i Axes[0] + j Axes[1] + k Axes[2]); the centre of cell (i, j, k) half a cell
- * further along each axis.
+ * Origin + Spacing ((First[0] + i) Axes[0] + (First[1] + j) Axes[1] + (First[2] + k) Axes[2]);
+ * the centre of cell (i, j, k) half a cell further along each axis. First places the lattice
+ * in a larger one from the same Origin, whose points it then computes to the same bits.
  * \ingroup DiscGuidedInterpolation */
 struct BCCLattice
 {
@@ -82,7 +83,8 @@ struct BCCLattice
                                      section_math::MakeVec3(0.0, 1.0, 0.0),
                                      section_math::MakeVec3(0.0, 0.0, 1.0) } };
   double                     Spacing{ 1.0 };
-  std::array<std::size_t, 3> Size{ { 0, 0, 0 } }; // corners per axis (cells: Size - 1)
+  std::array<std::size_t, 3> Size{ { 0, 0, 0 } };  // corners per axis (cells: Size - 1)
+  std::array<std::size_t, 3> First{ { 0, 0, 0 } }; // index of corner (0, 0, 0) from Origin
 
   std::size_t
   NumberOfCorners() const
@@ -108,10 +110,12 @@ struct BCCLattice
   Vec3
   Position(double i, double j, double k) const
   {
-    Vec3 p = Origin;
+    Vec3         p = Origin;
+    const double u = static_cast<double>(First[0]) + i, v = static_cast<double>(First[1]) + j,
+                 w = static_cast<double>(First[2]) + k;
     for (unsigned int r = 0; r < 3; ++r)
     {
-      p[r] += Spacing * (i * Axes[0][r] + j * Axes[1][r] + k * Axes[2][r]);
+      p[r] += Spacing * (u * Axes[0][r] + v * Axes[1][r] + w * Axes[2][r]);
     }
     return p;
   }

@@ -289,11 +289,12 @@ TEST(Surfaces, SparseSamplingGivesTheMeshesOfSamplingEverywhere)
     }
     SCOPED_TRACE("shape " + std::to_string(static_cast<int>(c.shape)) + " every " + std::to_string(c.every) +
                  ", lattice " + std::to_string(c.spacing));
-    EXPECT_EQ(points[0], points[1]);
+    // The sparse sampling's lattice is the part of the whole lattice around the evaluated blocks.
+    EXPECT_LE(points[0], points[1]);
     EXPECT_EQ(evaluated[1], points[1]) << "sampling everywhere evaluates every point";
     // Blocks grow with the lattice cell (at least one cell and a voxel): on a 56-voxel grid a
     // 2.5 mm lattice's band covers most of the box.
-    EXPECT_LT(evaluated[0], c.spacing > 1.0 ? points[0] : points[0] * 3 / 4) << "the sparse sampling skips far points";
+    EXPECT_LT(evaluated[0], c.spacing > 1.0 ? points[1] : points[1] * 3 / 4) << "the sparse sampling skips far points";
     ASSERT_EQ(meshes[0].size(), meshes[1].size());
     for (std::size_t l = 0; l < meshes[0].size(); ++l)
     {
