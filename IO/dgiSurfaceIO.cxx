@@ -167,6 +167,9 @@ WritePolyData(vtkPolyData * polyData, const std::string & path)
       auto w = vtkSmartPointer<vtkXMLPolyDataWriter>::New();
       w->SetFileName(file.c_str());
       w->SetInputData(polyData);
+      // zlib's fastest level: a mesh of a 189-label atlas (55 MB) took a sixth of the whole run
+      // at VTK's default level 5, for files about a tenth smaller.
+      w->SetCompressionLevel(1);
       ok = w->Write();
     }
     else if (ext == ".stl")

@@ -1,10 +1,26 @@
 // DiscGuidedInterpolationSurfaceBenchmark: the filter's surfaces (regularised and plain marching
 // tetrahedra on its BCC lattice) against VTK's vtkDiscreteFlyingEdges3D on the filter's dense
-// label map: size, volume, closedness, triangle quality and time, in one table.
+// label map: size, volume, closedness, triangle quality and time, in one table; then, per case,
+// the seconds of all the labels' surfaces beside those of the pipeline with which 3D Slicer shows
+// a segmentation in 3-D, and their ratio.
 //
-//   DiscGuidedInterpolationSurfaceBenchmark [--phantoms sphere,..] [--sizes 128,256] [--every 8]
-//                                           [--threads 2] [--tsv FILE]
+//   DiscGuidedInterpolationSurfaceBenchmark [--phantoms sphere,..|none] [--sizes 128,256] [--every 8]
+//                                           [--maps FILE,..] [--threads 2] [--tsv FILE]
 //   DiscGuidedInterpolationSurfaceBenchmark --quick   (smoke run: the first phantom at 48^3)
+//
+// --maps adds label maps (8-bit labels), made sparse the same way; their direction matrix is
+// set to the identity before the interpolation (the VTK bridge below needs it; the algorithm
+// does not depend on it).
+//
+// The summary table (after the per-label one), one row per case:
+//   labels             interpolated labels
+//   ours_s             the surface filter's Update() with regularisation, all labels
+//   vtk_fe_s           vtkDiscreteFlyingEdges3D, every label as a contour value, one Update()
+//   vtk_fe_sinc_s      that, then vtkWindowedSincPolyDataFilter (20 iterations, pass band 0.1,
+//                      non-manifold smoothing, normalised coordinates): Slicer's closed-surface
+//                      display of a label map (its smoothing factor 0.5)
+//   ratio              ours_s / vtk_fe_sinc_s
+//   ours_triangles, vtk_triangles   all labels' triangles
 //
 // Cases: each phantom of --phantoms (dgiPhantoms.h) at each of --sizes (1 mm voxels), made
 // sparse by dgi::phantom::KeepEveryKthSlice along axis 2 (every --every-th slice kept from the
@@ -70,6 +86,7 @@
 #include <vtkSMPTools.h>
 #include <vtkSmartPointer.h>
 #include <vtkUnsignedCharArray.h>
+#include <vtkWindowedSincPolyDataFilter.h>
 
 #include <algorithm>
 #include <chrono>
@@ -77,6 +94,7 @@
 #include <cstdint>
 #include <cstring>
 #include <fstream>
+#include <functional>
 #include <iomanip>
 #include <iostream>
 #include <sstream>
@@ -308,24 +326,62 @@ RunFilter(const LabelImage * sparse, Filter::MethodEnum method, double surfaceSp
   return run;
 }
 
-/** Runs one case; appends its rows. */
-void
-RunCase(const std::string & name,
-        dgi::phantom::Shape shape,
-        int                 size,
-        int                 every,
-        Filter::MethodEnum  method,
-        double              surfaceSpacingOption,
-        int                 threads,
-        std::vector<Row> &  rows)
+/** Per case: all labels' seconds, ours and VTK's (see the summary table). */
+struct Summary
 {
-  const double voxelSpacing = 1.0;
-  auto         sparse = dgi::phantom::Rasterise(shape, static_cast<unsigned int>(size), voxelSpacing);
-  const auto   kept = dgi::phantom::KeepEveryKthSlice(sparse.GetPointer(), 2, static_cast<unsigned int>(every));
-  if (kept.size() < 2)
+  std::string Case;
+  int         Size = 0;
+  std::size_t Labels = 0;
+  double      Ours = 0.0;
+  double      FlyingEdges = 0.0;
+  double      FlyingEdgesSinc = 0.0;
+  std::size_t OursTriangles = 0;
+  std::size_t VtkTriangles = 0;
+};
+
+/** VTK's display pipeline on the dense map, all labels at once: its seconds and triangles. */
+void
+RunVtkPipeline(vtkImageData * image, const std::vector<unsigned char> & labels, Summary & summary)
+{
+  auto flyingEdges = vtkSmartPointer<vtkDiscreteFlyingEdges3D>::New();
+  flyingEdges->SetInputData(image);
+  for (std::size_t l = 0; l < labels.size(); ++l)
   {
-    throw dgi::InputError("fewer than two kept slices hold a label");
+    flyingEdges->SetValue(static_cast<int>(l), static_cast<double>(labels[l]));
   }
+  flyingEdges->ComputeNormalsOff();
+  flyingEdges->ComputeGradientsOff();
+  auto sinc = vtkSmartPointer<vtkWindowedSincPolyDataFilter>::New();
+  sinc->SetInputConnection(flyingEdges->GetOutputPort());
+  sinc->SetNumberOfIterations(20);
+  sinc->SetPassBand(0.1);
+  sinc->NonManifoldSmoothingOn();
+  sinc->NormalizeCoordinatesOn();
+  sinc->BoundarySmoothingOff();
+  sinc->FeatureEdgeSmoothingOff();
+  const auto start = std::chrono::steady_clock::now();
+  flyingEdges->Update();
+  const auto edges = std::chrono::steady_clock::now();
+  sinc->Update();
+  const auto end = std::chrono::steady_clock::now();
+  summary.FlyingEdges = std::chrono::duration<double>(edges - start).count();
+  summary.FlyingEdgesSinc = std::chrono::duration<double>(end - start).count();
+  summary.VtkTriangles = static_cast<std::size_t>(sinc->GetOutput()->GetNumberOfPolys());
+}
+
+/** Runs one case (a sparse label map); appends its rows and its summary. */
+void
+RunCase(const std::string &    name,
+        const LabelImage *     sparse,
+        int                    size,
+        Filter::MethodEnum     method,
+        double                 surfaceSpacingOption,
+        int                    threads,
+        std::vector<Row> &     rows,
+        std::vector<Summary> & summaries)
+{
+  const auto   voxelSpacings = sparse->GetSpacing();
+  const double voxelSpacing = std::min({ voxelSpacings[0], voxelSpacings[1], voxelSpacings[2] });
   const double surfaceSpacing = surfaceSpacingOption > 0.0 ? surfaceSpacingOption : voxelSpacing;
 
   const auto         regularised = RunFilter(sparse, method, surfaceSpacing, true, threads);
@@ -349,6 +405,17 @@ RunCase(const std::string & name,
   const double voxelVolume = spacing[0] * spacing[1] * spacing[2];
 
   const auto vtkImage = ShareAsVtkImage(dense);
+  Summary    summary;
+  summary.Case = name;
+  summary.Size = size;
+  summary.Labels = labels.size();
+  summary.Ours = regularised.SurfaceSeconds;
+  for (const auto & mesh : regularisedSurfaces)
+  {
+    summary.OursTriangles += mesh.Triangles.size();
+  }
+  RunVtkPipeline(vtkImage, std::vector<unsigned char>(labels.begin(), labels.end()), summary);
+  summaries.push_back(summary);
   for (std::size_t l = 0; l < labels.size(); ++l)
   {
     const auto   label = labels[l];
@@ -412,6 +479,20 @@ PrintTable(std::ostream & out, const std::vector<Row> & rows)
 }
 
 void
+PrintSummary(std::ostream & out, const std::vector<Summary> & summaries)
+{
+  out << "\ncase  size  labels  ours_s  vtk_fe_s  vtk_fe_sinc_s  ratio  ours_triangles  vtk_triangles\n";
+  for (const auto & s : summaries)
+  {
+    out << s.Case << "  " << s.Size << "  " << s.Labels << "  " << Fixed(s.Ours, 3) << "  " << Fixed(s.FlyingEdges, 3)
+        << "  " << Fixed(s.FlyingEdgesSinc, 3) << "  "
+        << Fixed(s.FlyingEdgesSinc > 0.0 ? s.Ours / s.FlyingEdgesSinc : std::numeric_limits<double>::quiet_NaN(), 2)
+        << "  " << s.OursTriangles << "  " << s.VtkTriangles << '\n';
+  }
+  out.flush();
+}
+
+void
 WriteTsv(const std::string & path, const std::vector<Row> & rows)
 {
   std::ofstream out(path);
@@ -451,6 +532,14 @@ Run(int argc, char * argv[])
                                            "sphere,torus-lying,torus-standing,y-branch,ellipsoid",
                                            "LIST",
                                            cmd);
+  TCLAP::ValueArg<std::string> mapsArg(
+    "",
+    "maps",
+    "Label maps (8-bit labels), comma-separated, also made sparse along axis 2 (their direction set to the identity).",
+    false,
+    "",
+    "LIST",
+    cmd);
   TCLAP::ValueArg<std::string> sizesArg(
     "", "sizes", "Phantom sizes in voxels, comma-separated (default 128,256).", false, "128,256", "LIST", cmd);
   TCLAP::ValueArg<int> everyArg("", "every", "Keep every K-th slice along axis 2 (default 8).", false, 8, "K", cmd);
@@ -472,7 +561,7 @@ Run(int argc, char * argv[])
   cmd.parse(argc, argv);
 
   std::vector<std::pair<std::string, dgi::phantom::Shape>> phantoms;
-  for (const auto & name : SplitList(phantomsArg.getValue()))
+  for (const auto & name : SplitList(phantomsArg.getValue() == "none" ? "" : phantomsArg.getValue()))
   {
     dgi::phantom::Shape shape;
     if (!dgi::phantom::FromName(name, shape))
@@ -481,9 +570,25 @@ Run(int argc, char * argv[])
     }
     phantoms.emplace_back(name, shape);
   }
-  if (phantoms.empty())
+  std::vector<std::pair<std::string, LabelImage::Pointer>> maps;
+  for (const auto & path : SplitList(mapsArg.getValue()))
   {
-    throw dgi::InputError("--phantoms is empty");
+    const auto header = dgi::ReadLabelMapHeader(path, "map");
+    if (header.ComponentType != itk::IOComponentEnum::UCHAR)
+    {
+      throw dgi::InputError(path + " has " + dgi::ComponentName(header.ComponentType) +
+                            " labels; this benchmark takes 8-bit label maps");
+    }
+    auto                      image = dgi::ReadImage<LabelImage>(header);
+    LabelImage::DirectionType identity;
+    identity.SetIdentity();
+    image->SetDirection(identity);
+    auto name = path.substr(path.find_last_of('/') + 1);
+    maps.emplace_back(name.substr(0, name.find('.')), image);
+  }
+  if (phantoms.empty() && maps.empty())
+  {
+    throw dgi::InputError("no case: --phantoms is empty (or none) and no --maps");
   }
   std::vector<int> sizes;
   for (const auto & item : SplitList(sizesArg.getValue()))
@@ -502,7 +607,7 @@ Run(int argc, char * argv[])
     {
       throw dgi::InputError("--quick fixes the size (48); leave out --sizes");
     }
-    phantoms.resize(1);
+    phantoms.resize(std::min<std::size_t>(phantoms.size(), 1));
     sizes = { 48 };
   }
   if (sizes.empty())
@@ -547,31 +652,50 @@ Run(int argc, char * argv[])
             << ", threads " << threads << " (VTK SMP backend " << vtkSMPTools::GetBackend() << ", "
             << vtkSMPTools::GetEstimatedNumberOfThreads() << " threads)" << std::endl;
 
-  std::vector<Row> rows;
-  bool             failed = false;
+  std::vector<Row>     rows;
+  std::vector<Summary> summaries;
+  bool                 failed = false;
+  auto run = [&](const std::string & name, int size, const std::function<LabelImage::Pointer()> & make) {
+    std::cerr << ToolName << ": " << name << " " << size << " ..." << std::endl;
+    try
+    {
+      const auto sparse = make();
+      const auto kept = dgi::phantom::KeepEveryKthSlice(sparse.GetPointer(), 2, static_cast<unsigned int>(every));
+      if (kept.size() < 2)
+      {
+        throw dgi::InputError("fewer than two kept slices hold a label");
+      }
+      RunCase(name, sparse, size, method, surfaceSpacing, threads, rows, summaries);
+    }
+    catch (const itk::ExceptionObject & e)
+    {
+      std::cerr << ToolName << ": " << name << " " << size << ": " << dgi::OneLine(e.GetDescription()) << std::endl;
+      failed = true;
+    }
+    catch (const std::exception & e)
+    {
+      std::cerr << ToolName << ": " << name << " " << size << ": " << dgi::OneLine(e.what()) << std::endl;
+      failed = true;
+    }
+  };
   for (const auto & phantom : phantoms)
   {
     for (const int size : sizes)
     {
-      std::cerr << ToolName << ": " << phantom.first << " " << size << "^3 ..." << std::endl;
-      try
-      {
-        RunCase(phantom.first, phantom.second, size, every, method, surfaceSpacing, threads, rows);
-      }
-      catch (const itk::ExceptionObject & e)
-      {
-        std::cerr << ToolName << ": " << phantom.first << " " << size << ": " << dgi::OneLine(e.GetDescription())
-                  << std::endl;
-        failed = true;
-      }
-      catch (const std::exception & e)
-      {
-        std::cerr << ToolName << ": " << phantom.first << " " << size << ": " << dgi::OneLine(e.what()) << std::endl;
-        failed = true;
-      }
+      run(phantom.first, size, [&] {
+        return dgi::phantom::Rasterise(phantom.second, static_cast<unsigned int>(size), 1.0);
+      });
     }
   }
+  for (const auto & map : maps)
+  {
+    run(map.first, static_cast<int>(map.second->GetLargestPossibleRegion().GetSize()[2]), [&] {
+      LabelImage::Pointer copy = dgi::phantom::DeepCopy(map.second.GetPointer());
+      return copy;
+    });
+  }
   PrintTable(std::cout, rows);
+  PrintSummary(std::cout, summaries);
   if (!tsvPath.empty())
   {
     WriteTsv(tsvPath, rows);
