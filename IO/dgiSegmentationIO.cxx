@@ -131,7 +131,6 @@ void
 CheckSegments(const NamedLabels &                         segments,
               unsigned int                                layers,
               const std::vector<std::vector<long long>> & present,
-              long long                                   lowest,
               unsigned long long                          highest,
               const std::string &                         path)
 {
@@ -156,7 +155,6 @@ CheckSegments(const NamedLabels &                         segments,
                        std::to_string(segment.Layer) + ", as an earlier segment does");
     }
   }
-  (void)lowest;
   if (segments.empty())
   {
     return; // a plain label map named .seg.nrrd: every value is its own segment (handled by the caller)

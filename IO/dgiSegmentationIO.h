@@ -41,9 +41,18 @@ void
 CheckSegments(const NamedLabels &                         segments,
               unsigned int                                layers,
               const std::vector<std::vector<long long>> & present,
-              long long                                   lowest,
               unsigned long long                          highest,
               const std::string &                         path);
+
+/** The segmentation-wide header keys of a segmentation made from scratch (not read): a binary
+ * label map representation, its extent from the first voxel. */
+inline std::map<std::string, std::string>
+NewSegmentationFields()
+{
+  return { { "Segmentation_MasterRepresentation", "Binary labelmap" },
+           { "Segmentation_ContainedRepresentationNames", "Binary labelmap|" },
+           { "Segmentation_ReferenceImageExtentOffset", "0 0 0" } };
+}
 
 /** The header keys of a written segmentation: `other` as read, each segment's keys (its Fields
  * and Name, Color, LabelValue, Layer, ID) with its Extent "i0 i1 j0 j1 k0 k1" from `extents`
@@ -100,12 +109,8 @@ ReadSegmentation(const ImageHeader & header)
     seg.Layers.push_back(layer);
   }
   seg.Segments = ReadSegments(all->GetMetaDataDictionary(), header.Path, seg.Other);
-  CheckSegments(seg.Segments,
-                layers,
-                present,
-                static_cast<long long>(std::numeric_limits<TPixel>::lowest()),
-                static_cast<unsigned long long>(std::numeric_limits<TPixel>::max()),
-                header.Path);
+  CheckSegments(
+    seg.Segments, layers, present, static_cast<unsigned long long>(std::numeric_limits<TPixel>::max()), header.Path);
   return seg;
 }
 

@@ -952,12 +952,7 @@ RunStructureSet(const Options & options)
       segment.Fields.clear();
       segment.Id = "ROI_" + segment.Id;
     }
-    dgi::WriteSegmentation<Pixel>(layerMaps,
-                                  segments,
-                                  { { "Segmentation_MasterRepresentation", "Binary labelmap" },
-                                    { "Segmentation_ContainedRepresentationNames", "Binary labelmap|" },
-                                    { "Segmentation_ReferenceImageExtentOffset", "0 0 0" } },
-                                  options.output);
+    dgi::WriteSegmentation<Pixel>(layerMaps, segments, dgi::NewSegmentationFields(), options.output);
     return;
   }
   dgi::WriteImage(dense.GetPointer(), options.output);

@@ -15,25 +15,6 @@ namespace discinterp
 {
 namespace
 {
-std::string
-PathOf(const py::handle & path)
-{
-  py::object p;
-  try
-  {
-    p = py::module_::import("os").attr("fspath")(path);
-  }
-  catch (py::error_already_set &)
-  {
-    throw py::type_error("path must be a str or os.PathLike; got " + Repr(path));
-  }
-  if (!py::isinstance<py::str>(p))
-  {
-    throw py::type_error("path must be a str or os.PathLike; got " + Repr(path));
-  }
-  return p.cast<std::string>();
-}
-
 [[noreturn]] void
 Fail(const std::string & path, const std::exception & e)
 {
@@ -51,7 +32,7 @@ Colour(const dgi::NamedLabel & l)
 py::dict
 ReadStructureSetFile(const py::handle & pathObject, const py::handle & contourSpacing, bool skipInvalidContours)
 {
-  const std::string path = PathOf(pathObject);
+  const std::string path = PathString(pathObject);
   if (contourSpacing.is_none() || py::isinstance<py::bool_>(contourSpacing) || !PyNumber_Check(contourSpacing.ptr()))
   {
     throw py::type_error("contour_spacing must be a number of mm (the pixel size at which the contours are "
@@ -119,7 +100,7 @@ ReadStructureSetFile(const py::handle & pathObject, const py::handle & contourSp
 py::dict
 ReadSegmentationFile(const py::handle & pathObject)
 {
-  const std::string path = PathOf(pathObject);
+  const std::string path = PathString(pathObject);
   if (!dgi::IsSegmentationFile(path))
   {
     throw py::value_error("read_segmentation reads Slicer segmentations (.seg.nrrd); got " + path);
@@ -191,7 +172,7 @@ WriteSegmentationFile(const py::handle & pathObject,
                       const py::handle & origin,
                       const py::handle & direction)
 {
-  const std::string path = PathOf(pathObject);
+  const std::string path = PathString(pathObject);
   if (!dgi::IsSegmentationFile(path))
   {
     throw py::value_error("segments are written to a Slicer segmentation (.seg.nrrd); got " + path);
@@ -274,12 +255,7 @@ WriteSegmentationFile(const py::handle & pathObject,
     try
     {
       dgi::CheckOutputPath(path, {});
-      dgi::WriteSegmentation<TPixel>(images,
-                                     segments,
-                                     { { "Segmentation_MasterRepresentation", "Binary labelmap" },
-                                       { "Segmentation_ContainedRepresentationNames", "Binary labelmap|" },
-                                       { "Segmentation_ReferenceImageExtentOffset", "0 0 0" } },
-                                     path);
+      dgi::WriteSegmentation<TPixel>(images, segments, dgi::NewSegmentationFields(), path);
     }
     catch (const dgi::InputError & e)
     {

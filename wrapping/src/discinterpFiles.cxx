@@ -30,6 +30,8 @@ ConsoleMutex()
   return mutex;
 }
 
+} // namespace
+
 std::string
 PathString(const py::handle & path)
 {
@@ -49,8 +51,6 @@ PathString(const py::handle & path)
   }
   return p.cast<std::string>();
 }
-
-} // namespace
 
 py::tuple
 ReadImage(const py::handle & pathObject)

@@ -32,6 +32,10 @@ private:
   bool m_Missing;
 };
 
+/** A path argument (str or os.PathLike) as a string; TypeError otherwise. */
+std::string
+PathString(const py::handle & path);
+
 /** discinterp.read_image: (array, spacing, origin, direction) of a label map or image file. */
 py::tuple
 ReadImage(const py::handle & pathObject);
