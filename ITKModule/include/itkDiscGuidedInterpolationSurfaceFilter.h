@@ -233,6 +233,14 @@ private:
     double                     Reach = 0.0;
     double                     Cap = 0.0;
     double                     Pixel = 0.0;
+
+    /** The voxel index along axis d nearest to frame coordinate u (mm), clamped to the grid. */
+    std::size_t
+    VoxelOf(double u, unsigned int d) const
+    {
+      const double x = std::round(u / Spacing[d]);
+      return x <= 0.0 ? 0 : std::min(Size[d] - 1, static_cast<std::size_t>(x));
+    }
   };
 
   /** A label's lattice and its box in frame coordinates (mm along the axes from the origin);

@@ -358,11 +358,8 @@ DiscGuidedInterpolationSurfaceFilter<TLabelImage>::BlockStates(const Frame &    
     blocks[d] = (size[d] + block[d] - 1) / block[d];
     // The blocks of the label's lattice box and two more on each side (the near blocks and
     // their neighbours below need them); the others are outside.
-    auto blockOf = [&](double u) {
-      const double x = std::floor(u / spacing[d] + 0.5);
-      return x <= 0.0 ? std::size_t{ 0 } : std::min(size[d] - 1, static_cast<std::size_t>(x)) / block[d];
-    };
-    const std::size_t from = blockOf(labelLattice.Lo[d]), to = blockOf(labelLattice.Hi[d]) + 1;
+    const std::size_t from = frame.VoxelOf(labelLattice.Lo[d], d) / block[d];
+    const std::size_t to = frame.VoxelOf(labelLattice.Hi[d], d) / block[d] + 1;
     result.From[d] = from > 2 ? from - 2 : 0;
     result.To[d] = std::min(blocks[d], to + 2);
   }
@@ -511,11 +508,7 @@ DiscGuidedInterpolationSurfaceFilter<TLabelImage>::SampleLattice(const Frame &  
       std::vector<float>        row(ni);
       std::vector<std::uint8_t> kind(ni, 4); // the block state of each point of the row
       std::size_t               count = 0;
-      auto                      blockOf = [&](double u, unsigned int d) {
-        const double      x = std::round(u / spacing[d]);
-        const std::size_t v = x <= 0.0 ? 0 : std::min(size[d] - 1, static_cast<std::size_t>(x));
-        return v / block[d];
-      };
+      auto                      blockOf = [&](double u, unsigned int d) { return frame.VoxelOf(u, d) / block[d]; };
       for (std::size_t j = 0; j < nj; ++j)
       {
         // The row's points from the whole lattice's first point of the row, so that a smaller box

@@ -762,10 +762,55 @@ private:
   /** Slack on the candidates' bounds for the rounding of the samples (mm). */
   static constexpr double BoundSlack = 1e-6;
 
+  static constexpr std::size_t NoLabel = std::numeric_limits<std::size_t>::max();
+
+  /** The largest distance along the ray over the candidates other than label `excluded`
+   * (NoLabel: none), and in `which` the first label in label order that reaches it;
+   * -infinity (and NoLabel) without such candidates. The candidate of largest bound is sampled
+   * first; after it, only candidates whose bound reaches the largest distance found: a label
+   * skipped lies below it, so it is neither the largest nor tied with it. */
+  double
+  LargestCandidate(const SectionSequence::Ray & ray,
+                   const Candidate *            candidates,
+                   std::size_t                  n,
+                   std::size_t                  excluded,
+                   std::size_t &                which) const
+  {
+    std::size_t seed = n;
+    for (std::size_t c = 0; c < n; ++c)
+    {
+      if (candidates[c].Label != excluded && (seed == n || candidates[c].Bound > candidates[seed].Bound))
+      {
+        seed = c;
+      }
+    }
+    which = NoLabel;
+    if (seed == n)
+    {
+      return -std::numeric_limits<double>::infinity();
+    }
+    const double seedValue = this->LabelDistance(ray, candidates[seed].Label);
+    double       largest = -std::numeric_limits<double>::infinity();
+    for (std::size_t c = 0; c < n; ++c)
+    {
+      if (candidates[c].Label == excluded || candidates[c].Bound < std::max(largest, seedValue) - BoundSlack)
+      {
+        continue;
+      }
+      const double v = c == seed ? seedValue : this->LabelDistance(ray, candidates[c].Label);
+      if (v > largest)
+      {
+        largest = v;
+        which = candidates[c].Label;
+      }
+    }
+    return largest;
+  }
+
   /** D_label - max over the other labels of D along a ray, or any value no smaller than
    * `limit` where that margin is at least `limit` (the caller takes the minimum with it). With
    * the candidates' index, only the labels whose bounds reach the largest distance found are
-   * sampled: the result is the same. */
+   * sampled (LargestCandidate): the result is the same. */
   double
   LabelMargin(const SectionSequence::Ray & ray, std::size_t labelIndex, double limit) const
   {
@@ -775,27 +820,8 @@ private:
     double       reach = 0.0;
     if (this->Candidates(ray, candidates, n, reach))
     {
-      // The other candidate of largest bound first, then those whose bound reaches what it gives.
-      std::size_t seed = n;
-      for (std::size_t c = 0; c < n; ++c)
-      {
-        if (candidates[c].Label != labelIndex && (seed == n || candidates[c].Bound > candidates[seed].Bound))
-        {
-          seed = c;
-        }
-      }
-      double other = -std::numeric_limits<double>::infinity();
-      if (seed < n)
-      {
-        other = this->LabelDistance(ray, candidates[seed].Label);
-        for (std::size_t c = 0; c < n; ++c)
-        {
-          if (c != seed && candidates[c].Label != labelIndex && candidates[c].Bound >= other - BoundSlack)
-          {
-            other = std::max(other, this->LabelDistance(ray, candidates[c].Label));
-          }
-        }
-      }
+      std::size_t  which;
+      const double other = this->LargestCandidate(ray, candidates, n, labelIndex, which);
       // The unlisted labels lie below -reach.
       if (other > -reach + BoundSlack)
       {
@@ -818,42 +844,19 @@ private:
   }
 
   /** The label of largest distance along the ray (the first on ties); with the candidates'
-   * index, only the labels whose bounds reach the distance of the candidate of largest bound
-   * are sampled: the same label. */
+   * index, only the labels whose bounds reach the largest distance found are sampled
+   * (LargestCandidate): the same label. */
   TLabel
   BestLabel(const SectionSequence::Ray & ray) const
   {
     Candidate   candidates[MaximumCandidates];
     std::size_t n = 0;
     double      reach = 0.0;
-    if (this->Candidates(ray, candidates, n, reach) && n > 0)
+    if (this->Candidates(ray, candidates, n, reach))
     {
-      std::size_t seed = 0;
-      for (std::size_t c = 1; c < n; ++c)
-      {
-        if (candidates[c].Bound > candidates[seed].Bound)
-        {
-          seed = c;
-        }
-      }
-      const double seedValue = this->LabelDistance(ray, candidates[seed].Label);
-      std::size_t  best = 0;
-      double       bestValue = -std::numeric_limits<double>::infinity();
-      for (std::size_t c = 0; c < n; ++c)
-      {
-        if (candidates[c].Bound < seedValue - BoundSlack)
-        {
-          continue;
-        }
-        const double v = c == seed ? seedValue : this->LabelDistance(ray, candidates[c].Label);
-        if (v > bestValue)
-        {
-          bestValue = v;
-          best = candidates[c].Label;
-        }
-      }
+      std::size_t best;
       // The unlisted labels lie below -reach.
-      if (bestValue > -reach + BoundSlack)
+      if (this->LargestCandidate(ray, candidates, n, NoLabel, best) > -reach + BoundSlack)
       {
         return m_Labels[best];
       }
