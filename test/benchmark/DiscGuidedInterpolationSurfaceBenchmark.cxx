@@ -689,10 +689,8 @@ Run(int argc, char * argv[])
   }
   for (const auto & map : maps)
   {
-    run(map.first, static_cast<int>(map.second->GetLargestPossibleRegion().GetSize()[2]), [&] {
-      LabelImage::Pointer copy = dgi::phantom::DeepCopy(map.second.GetPointer());
-      return copy;
-    });
+    // Each map is one case: it is made sparse in place.
+    run(map.first, static_cast<int>(map.second->GetLargestPossibleRegion().GetSize()[2]), [&] { return map.second; });
   }
   PrintTable(std::cout, rows);
   PrintSummary(std::cout, summaries);
