@@ -173,8 +173,27 @@ public:
 
   CrossSection() = default;
 
+  /** A mask value: a pixel outside the object that another object occupies (on a label's
+   * section of a map with several labels). It is outside, as 0 is, but no corner contact of the
+   * object passes through it (see the constructor). */
+  static constexpr unsigned char Occupied = 2;
+
+  /** Where two inside pixels touch only at a corner (an 8-connected step of a thin
+   * structure), the free outside pixels of that 2x2 block get this distance, in pixels of the
+   * finer spacing, instead of the chamfer transform's -1/2 (see the constructor). */
+  static constexpr double CornerContactPixels = 0.1;
+
   /** Signed chamfer distance of `mask` (the section grid of `pose`) on the box
-   * [boxIndex, boxIndex + boxSize). */
+   * [boxIndex, boxIndex + boxSize). A mask pixel is inside where it is neither 0 nor Occupied.
+   *
+   * Corner contacts: two inside pixels that touch only at a corner are one region (regions are
+   * 8-connected), but the pixel squares of the chamfer convention (zero level half a pixel
+   * outside) meet there in a point, and the interpolated slices next to the section, which
+   * follow its field, split the step into face-disconnected pieces (a thin skull cut across
+   * gave tens of one-pixel fragments). The two outside pixels of such a 2x2 block, where no
+   * other object occupies them, are given a distance just below zero (CornerContactPixels): the
+   * section itself stays as drawn, and a nearby interpolated slice joins the step wherever the
+   * other section's field supports it. */
   CrossSection(const SectionPose &                pose,
                const std::vector<unsigned char> & mask,
                const std::array<std::size_t, 2> & boxIndex,
@@ -186,7 +205,7 @@ public:
     , m_BoxSize(boxSize)
     , m_FarValue(farValue)
   {
-    std::vector<unsigned char> box(boxSize[0] * boxSize[1]);
+    std::vector<unsigned char> box(boxSize[0] * boxSize[1]), inside(box.size());
     bool                       any = false;
     for (std::size_t j = 0; j < boxSize[1]; ++j)
     {
@@ -194,7 +213,8 @@ public:
       {
         const unsigned char v = mask[(i + boxIndex[0]) + (j + boxIndex[1]) * pose.Size[0]];
         box[i + j * boxSize[0]] = v;
-        any = any || v;
+        inside[i + j * boxSize[0]] = v != 0 && v != Occupied ? 1 : 0;
+        any = any || inside[i + j * boxSize[0]];
       }
     }
     m_Empty = !any;
@@ -204,7 +224,9 @@ public:
     }
     m_Distance.resize(box.size());
     SignedChamferTransform<2>(
-      box.data(), boxSize, ChamferMetric<2>(chamferMask, pose.Spacing), farValue, m_Distance.data());
+      inside.data(), boxSize, ChamferMetric<2>(chamferMask, pose.Spacing), farValue, m_Distance.data());
+    this->JoinCornerContacts(
+      box, inside, static_cast<float>(-CornerContactPixels * std::min(pose.Spacing[0], pose.Spacing[1])));
     // Bilinear interpolation's slope along i (j) is a blend of the differences between
     // neighbours along i (j); the far-point rule adds a slope of 1 across the box's border.
     double gi = 0.0, gj = 0.0;
@@ -388,6 +410,35 @@ public:
   }
 
 private:
+  /** The corner contacts of the constructor: in every 2x2 block of the box whose inside pixels
+   * are exactly one diagonal pair, the free outside pixels (mask 0) take at least `value`. */
+  void
+  JoinCornerContacts(const std::vector<unsigned char> & mask, const std::vector<unsigned char> & inside, float value)
+  {
+    const std::size_t w = m_BoxSize[0];
+    for (std::size_t j = 0; j + 1 < m_BoxSize[1]; ++j)
+    {
+      for (std::size_t i = 0; i + 1 < w; ++i)
+      {
+        const std::size_t p[4] = { i + j * w, i + 1 + j * w, i + (j + 1) * w, i + 1 + (j + 1) * w };
+        const bool        main = inside[p[0]] && inside[p[3]] && !inside[p[1]] && !inside[p[2]];
+        const bool        anti = inside[p[1]] && inside[p[2]] && !inside[p[0]] && !inside[p[3]];
+        if (!main && !anti)
+        {
+          continue;
+        }
+        for (const std::size_t q :
+             main ? std::array<std::size_t, 2>{ p[1], p[2] } : std::array<std::size_t, 2>{ p[0], p[3] })
+        {
+          if (mask[q] == 0)
+          {
+            m_Distance[q] = std::max(m_Distance[q], value);
+          }
+        }
+      }
+    }
+  }
+
   double
   Bilinear(double x, double y) const
   {

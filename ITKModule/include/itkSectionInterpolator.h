@@ -345,10 +345,12 @@ private:
         const auto & b = it->second;
         const Size2  lo{ b[0] > margin ? b[0] - margin : 0, b[1] > margin ? b[1] - margin : 0 };
         const Size2  hi{ std::min(s.Pose.Size[0], b[2] + 1 + margin), std::min(s.Pose.Size[1], b[3] + 1 + margin) };
+        // Pixels of the other labels are occupied: no corner contact of this label runs
+        // through them (CrossSection).
         std::vector<unsigned char> mask(s.Pixels.size());
         for (std::size_t p = 0; p < mask.size(); ++p)
         {
-          mask[p] = s.Pixels[p] == labels[l] ? 1 : 0;
+          mask[p] = s.Pixels[p] == labels[l] ? 1 : this->LabelIndex(s.Pixels[p]) >= 0 ? CrossSection::Occupied : 0;
         }
         m_LabelSections[l][k] =
           CrossSection(s.Pose, mask, lo, { hi[0] - lo[0], hi[1] - lo[1] }, parameters.ChamferMask, farValue);

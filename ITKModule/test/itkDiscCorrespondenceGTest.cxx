@@ -486,6 +486,30 @@ TEST(CrossSection, LipschitzBoundHolds)
   }
 }
 
+TEST(CrossSection, CornerContactsLieJustOutside)
+{
+  // A diagonal step (pixels (10, 10) and (11, 11)): the two free pixels of its 2x2 block lie
+  // just below zero, so the section keeps its pixels (the same inside test) while the bilinear
+  // field along the step stays inside; an occupied pixel (another label) keeps the plain
+  // chamfer value, and so does a pixel that only borders the step.
+  const SectionPose          pose = Pose(24, 24, 0.0);
+  std::vector<unsigned char> mask(24 * 24, 0);
+  mask[10 + 10 * 24] = 1;
+  mask[11 + 11 * 24] = 1;
+  const CrossSection free(pose, mask, { 0, 0 }, pose.Size, Chamfer34, 1000.0f);
+  mask[11 + 10 * 24] = CrossSection::Occupied;
+  const CrossSection occupied(pose, mask, { 0, 0 }, pose.Size, Chamfer34, 1000.0f);
+  const double       contact = -CrossSection::CornerContactPixels * pose.Spacing[0];
+  EXPECT_FLOAT_EQ(free.SampleAtPixel(11, 10), contact);
+  EXPECT_FLOAT_EQ(free.SampleAtPixel(10, 11), contact);
+  EXPECT_LT(free.SampleAtPixel(11, 10), 0.0);
+  EXPECT_FLOAT_EQ(free.SampleAtPixel(9, 10), -0.5 * pose.Spacing[0]);
+  EXPECT_FLOAT_EQ(free.SampleAtPixel(10, 10), 0.5 * pose.Spacing[0]);
+  EXPECT_GT(free.Sample(10.5, 10.5), 0.0); // the middle of the step
+  EXPECT_FLOAT_EQ(occupied.SampleAtPixel(11, 10), -0.5 * pose.Spacing[0]);
+  EXPECT_FLOAT_EQ(occupied.SampleAtPixel(10, 11), contact);
+}
+
 TEST(CrossSection, DirectReadsEqualSampleBitForBit)
 {
   // SampleAtPixel and SampleOnPixel read the box directly where they can; everywhere they
@@ -799,6 +823,21 @@ TEST(DiscGuidedMethods, ThinTiltedTubeStaysConnected)
   const auto k4 = Evaluate(truth, 4, Method::DiscGuidedAligned);
   EXPECT_EQ(k4.ResultComponents, 1u);
   EXPECT_GE(k4.Dice, 0.96); // measured 0.970 (the target)
+}
+
+TEST(DiscGuidedMethods, ThinObliqueSheetStaysInOnePiece)
+{
+  // A plate one voxel thick, oblique to all three axes: its sections are lines of diagonal
+  // steps. Without the sections' corner contacts (CrossSection) the default method gave 98
+  // pieces at k = 3 (Dice 0.831) and 626 at k = 5 (Dice 0.514).
+  const auto truth = dgi::phantom::Rasterise(Shape::ThinObliqueSheet, 64);
+  const auto k3 = Evaluate(truth, 3, Method::DiscGuidedAligned);
+  EXPECT_EQ(k3.TruthComponents, 1u);
+  EXPECT_EQ(k3.ResultComponents, 1u);
+  EXPECT_GE(k3.Dice, 0.91); // measured 0.927
+  const auto k5 = Evaluate(truth, 5, Method::DiscGuidedAligned);
+  EXPECT_LE(k5.ResultComponents, 3u); // measured 2
+  EXPECT_GE(k5.Dice, 0.88);           // measured 0.893
 }
 
 TEST(DiscGuidedMethods, AtLeastShapeBasedOnSmoothPhantoms)

@@ -33,7 +33,8 @@ enum class Shape
   ThinTiltedTube,     // tube of radius `TubeRadiusVoxels`, tilted `TiltDegrees` from z towards x
   ThinShell,          // spherical shell `ShellVoxels` thick
   ShiftedCylinder,    // circular axial sections whose centre moves linearly with z
-  TwoLeaningTubes     // two tubes side by side along x, `GapVoxels` apart, leaning along x
+  TwoLeaningTubes,    // two tubes side by side along x, `GapVoxels` apart, leaning along x
+  ThinObliqueSheet    // a round plate `SheetVoxels` thick, oblique to all three axes
 };
 
 struct Parameters
@@ -44,6 +45,7 @@ struct Parameters
   double GapVoxels = 4.0;
   double LeanVoxelsPerSlice = 5.0 / 8.0; // each tube moves 5 voxels every 8 slices
   double LeaningTubeRadiusVoxels = 6.0;
+  double SheetVoxels = 1.0;
 };
 
 inline const std::vector<std::pair<std::string, Shape>> &
@@ -61,6 +63,7 @@ Names()
     { "thin-shell", Shape::ThinShell },
     { "shifted-cylinder", Shape::ShiftedCylinder },
     { "two-leaning-tubes", Shape::TwoLeaningTubes },
+    { "thin-oblique-sheet", Shape::ThinObliqueSheet },
   };
   return names;
 }
@@ -144,6 +147,12 @@ LabelAt(Shape shape, const Vec3 & u, double voxel, const Parameters & p)
       const double shift = p.LeanVoxelsPerSlice * z; // voxels per voxel along z
       const double half = r + 0.5 * p.GapVoxels * voxel;
       return std::pow(x - shift + half, 2) + y * y <= r * r || std::pow(x - shift - half, 2) + y * y <= r * r;
+    }
+    case Shape::ThinObliqueSheet: {
+      // Normal (1, 1, 0.6): every axial section is a line at 45 degrees, a chain of diagonal
+      // steps where the plate is a voxel thick (a thin skull cut across looks alike).
+      const double n = std::sqrt(2.36);
+      return std::abs(x + y + 0.6 * z) / n <= 0.5 * p.SheetVoxels * voxel && x * x + y * y + z * z <= 0.75 * 0.75;
     }
   }
   return 0;
