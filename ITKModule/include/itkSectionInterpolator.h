@@ -124,14 +124,20 @@ public:
     const bool  multiLabel = labels.size() > 1;
     const float span = progressEnd - progressBegin;
     {
-      itk::ProgressTransformer progress(progressBegin, progressBegin + span * (multiLabel ? 0.375f : 0.75f), filter);
-      this->ComputeUnionDistances(sections, parameters, farValue, filter, progress.GetProcessObject());
-    }
-    if (multiLabel)
-    {
-      itk::ProgressTransformer progress(progressBegin + span * 0.375f, progressBegin + span * 0.75f, filter);
-      this->ComputeLabelDistances(sections, parameters, farValue, filter, progress.GetProcessObject());
-      this->IndexLabelCandidates(farValue, filter);
+      // The union's masks, kept for the labels' distances (which mark the union's pixels of the
+      // other labels occupied).
+      std::vector<std::vector<unsigned char>> unionMasks;
+      {
+        itk::ProgressTransformer progress(progressBegin, progressBegin + span * (multiLabel ? 0.375f : 0.75f), filter);
+        this->ComputeUnionDistances(
+          sections, parameters, farValue, filter, progress.GetProcessObject(), multiLabel ? &unionMasks : nullptr);
+      }
+      if (multiLabel)
+      {
+        itk::ProgressTransformer progress(progressBegin + span * 0.375f, progressBegin + span * 0.75f, filter);
+        this->ComputeLabelDistances(sections, unionMasks, parameters, farValue, filter, progress.GetProcessObject());
+        this->IndexLabelCandidates(farValue, filter);
+      }
     }
     // Guidance between each pair of neighbouring sections: maximal discs of every section, then
     // the disc and point correspondences of each pair (or the centroid-guided contour pairs).
@@ -261,17 +267,23 @@ private:
     return v != TLabel{} && it != m_Labels.end() && *it == v ? static_cast<int>(it - m_Labels.begin()) : -1;
   }
 
-  /** The union's signed distance on every section: the pixels of the interpolated labels. */
+  /** The union's signed distance on every section: the pixels of the interpolated labels.
+   * `masks`, if given, receives each section's union mask (1 on those pixels). */
   void
-  ComputeUnionDistances(const SectionList &                    sections,
-                        const SectionInterpolationParameters & parameters,
-                        float                                  farValue,
-                        itk::ProcessObject *                   filter,
-                        itk::ProcessObject *                   progress)
+  ComputeUnionDistances(const SectionList &                       sections,
+                        const SectionInterpolationParameters &    parameters,
+                        float                                     farValue,
+                        itk::ProcessObject *                      filter,
+                        itk::ProcessObject *                      progress,
+                        std::vector<std::vector<unsigned char>> * masks)
   {
     const std::size_t        nSections = sections.size();
     itk::MultiThreaderBase * threader = filter->GetMultiThreader();
     m_Union.resize(nSections);
+    if (masks)
+    {
+      masks->assign(nSections, {});
+    }
     threader->ParallelizeArray(
       0,
       nSections,
@@ -284,18 +296,23 @@ private:
           mask[p] = this->LabelIndex(s.Pixels[p]) >= 0 ? 1 : 0;
         }
         m_Union[k] = CrossSection(s.Pose, mask, { 0, 0 }, s.Pose.Size, parameters.ChamferMask, farValue);
+        if (masks)
+        {
+          (*masks)[k] = std::move(mask);
+        }
       },
       progress);
   }
 
   /** Each label's signed distance on every section, over the label's box (empty where the label
-   * is absent). */
+   * is absent); `unionMasks` are ComputeUnionDistances' masks. */
   void
-  ComputeLabelDistances(const SectionList &                    sections,
-                        const SectionInterpolationParameters & parameters,
-                        float                                  farValue,
-                        itk::ProcessObject *                   filter,
-                        itk::ProcessObject *                   progress)
+  ComputeLabelDistances(const SectionList &                             sections,
+                        const std::vector<std::vector<unsigned char>> & unionMasks,
+                        const SectionInterpolationParameters &          parameters,
+                        float                                           farValue,
+                        itk::ProcessObject *                            filter,
+                        itk::ProcessObject *                            progress)
   {
     const std::size_t        nSections = sections.size();
     itk::MultiThreaderBase * threader = filter->GetMultiThreader();
@@ -345,12 +362,17 @@ private:
         const auto & b = it->second;
         const Size2  lo{ b[0] > margin ? b[0] - margin : 0, b[1] > margin ? b[1] - margin : 0 };
         const Size2  hi{ std::min(s.Pose.Size[0], b[2] + 1 + margin), std::min(s.Pose.Size[1], b[3] + 1 + margin) };
-        // Pixels of the other labels are occupied: no corner contact of this label runs
-        // through them (CrossSection).
+        // The label's pixels, over its box (all the section reads); the union's pixels of the
+        // other labels are occupied: no corner contact of this label runs through them
+        // (CrossSection).
+        const auto &               inUnion = unionMasks[k];
         std::vector<unsigned char> mask(s.Pixels.size());
-        for (std::size_t p = 0; p < mask.size(); ++p)
+        for (std::size_t j = lo[1]; j < hi[1]; ++j)
         {
-          mask[p] = s.Pixels[p] == labels[l] ? 1 : this->LabelIndex(s.Pixels[p]) >= 0 ? CrossSection::Occupied : 0;
+          for (std::size_t p = lo[0] + j * s.Pose.Size[0], end = hi[0] + j * s.Pose.Size[0]; p < end; ++p)
+          {
+            mask[p] = s.Pixels[p] == labels[l] ? 1 : inUnion[p] ? CrossSection::Occupied : 0;
+          }
         }
         m_LabelSections[l][k] =
           CrossSection(s.Pose, mask, lo, { hi[0] - lo[0], hi[1] - lo[1] }, parameters.ChamferMask, farValue);
