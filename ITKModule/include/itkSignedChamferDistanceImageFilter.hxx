@@ -371,15 +371,114 @@ private:
   std::vector<LinearStep> m_Forward;
   std::vector<LinearStep> m_All;
 };
-} // namespace chamfer_detail
+/** The 2-D transform (every section's distance runs through it) on a buffer padded by the
+ * mask's reach: pad pixels belong to neither class and stay at infinity, so that no step needs
+ * a bounds test. The same seeds, the same steps and the same raster order as RasterMask, so the
+ * same floats. */
+inline void
+SignedChamferTransform2D(const unsigned char *              inside,
+                         const std::array<std::size_t, 2> & size,
+                         const ChamferMetric<2> &           metric,
+                         float                              farValue,
+                         float *                            out)
+{
+  constexpr unsigned char Pad = 2;
+  constexpr float         inf = std::numeric_limits<float>::infinity();
+  int                     reach = 1;
+  for (const auto & s : metric.GetSteps())
+  {
+    reach = std::max({ reach, std::abs(s.offset[0]), std::abs(s.offset[1]) });
+  }
+  const std::size_t    r = static_cast<std::size_t>(reach);
+  const std::size_t    width = size[0] + 2 * r;
+  const std::size_t    height = size[1] + 2 * r;
+  const std::ptrdiff_t stride = static_cast<std::ptrdiff_t>(width);
+  struct PaddedStep
+  {
+    std::ptrdiff_t linear;
+    float          weight;
+  };
+  std::vector<PaddedStep> all, backward, forward;
+  for (const auto & s : metric.GetSteps())
+  {
+    const PaddedStep ps{ s.offset[0] + s.offset[1] * stride, static_cast<float>(s.weight) };
+    all.push_back(ps);
+    (ps.linear < 0 ? backward : forward).push_back(ps);
+  }
 
+  std::vector<unsigned char> cls(width * height, Pad);
+  for (std::size_t j = 0; j < size[1]; ++j)
+  {
+    for (std::size_t i = 0; i < size[0]; ++i)
+    {
+      cls[(i + r) + (j + r) * width] = inside[i + j * size[0]] != 0;
+    }
+  }
+  std::vector<float> din(width * height, inf), dout(width * height, inf);
+  for (std::size_t j = r; j < r + size[1]; ++j)
+  {
+    for (std::size_t p = j * width + r, end = p + size[0]; p < end; ++p)
+    {
+      const unsigned char c = cls[p];
+      float               seed = inf;
+      for (const auto & s : all)
+      {
+        const unsigned char q = cls[p + s.linear];
+        if (q != Pad && q != c)
+        {
+          seed = std::min(seed, 0.5f * s.weight);
+        }
+      }
+      (c ? din : dout)[p] = seed;
+    }
+  }
+  // Both fields propagate over the whole buffer (no obstacles), in one sweep each way.
+  for (std::size_t j = r; j < r + size[1]; ++j)
+  {
+    for (std::size_t p = j * width + r, end = p + size[0]; p < end; ++p)
+    {
+      float a = din[p], b = dout[p];
+      for (const auto & s : backward)
+      {
+        a = std::min(a, din[p + s.linear] + s.weight);
+        b = std::min(b, dout[p + s.linear] + s.weight);
+      }
+      din[p] = a;
+      dout[p] = b;
+    }
+  }
+  for (std::size_t j = r + size[1]; j-- > r;)
+  {
+    for (std::size_t p = j * width + r + size[0]; p-- > j * width + r;)
+    {
+      float a = din[p], b = dout[p];
+      for (const auto & s : forward)
+      {
+        a = std::min(a, din[p + s.linear] + s.weight);
+        b = std::min(b, dout[p + s.linear] + s.weight);
+      }
+      din[p] = a;
+      dout[p] = b;
+    }
+  }
+  for (std::size_t j = 0; j < size[1]; ++j)
+  {
+    for (std::size_t i = 0; i < size[0]; ++i)
+    {
+      const std::size_t p = (i + r) + (j + r) * width;
+      out[i + j * size[0]] = cls[p] ? (din[p] == inf ? farValue : din[p]) : (dout[p] == inf ? -farValue : -dout[p]);
+    }
+  }
+}
+
+/** The transform of any dimension, with bounds tests on every step. */
 template <unsigned int VDimension>
 void
-SignedChamferTransform(const unsigned char *                       inside,
-                       const std::array<std::size_t, VDimension> & size,
-                       const ChamferMetric<VDimension> &           metric,
-                       float                                       farValue,
-                       float *                                     out)
+RasterTransform(const unsigned char *                       inside,
+                const std::array<std::size_t, VDimension> & size,
+                const ChamferMetric<VDimension> &           metric,
+                float                                       farValue,
+                float *                                     out)
 {
   const chamfer_detail::RasterMask<VDimension> mask(size, metric);
   const std::size_t                            n = mask.GetNumberOfPixels();
@@ -403,6 +502,26 @@ SignedChamferTransform(const unsigned char *                       inside,
     {
       out[p] = dout[p] == inf ? -farValue : -dout[p];
     }
+  }
+}
+
+} // namespace chamfer_detail
+
+template <unsigned int VDimension>
+void
+SignedChamferTransform(const unsigned char *                       inside,
+                       const std::array<std::size_t, VDimension> & size,
+                       const ChamferMetric<VDimension> &           metric,
+                       float                                       farValue,
+                       float *                                     out)
+{
+  if constexpr (VDimension == 2)
+  {
+    chamfer_detail::SignedChamferTransform2D(inside, size, metric, farValue, out);
+  }
+  else
+  {
+    chamfer_detail::RasterTransform<VDimension>(inside, size, metric, farValue, out);
   }
 }
 

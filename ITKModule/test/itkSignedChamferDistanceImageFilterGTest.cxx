@@ -359,6 +359,42 @@ TEST(SignedChamferDistance, EmptyAndFullImagesGetTheFarValue)
   EXPECT_FLOAT_EQ(d->GetPixel({ { 3, 3 } }), static_cast<float>(std::hypot(8.0, 6.0)));
 }
 
+// The 2-D kernel (padded buffer, no bounds tests) gives the same floats as the transform of
+// any dimension, on random masks of every shape down to one pixel, with both 2-D masks and
+// anisotropic spacing.
+TEST(SignedChamferDistance, TwoDimensionalKernelEqualsTheGeneralTransform)
+{
+  std::mt19937                     rng(7);
+  const std::array<double, 2>      spacings[] = { { 1.0, 1.0 }, { 0.7, 2.3 } };
+  const std::array<std::size_t, 2> sizes[] = { { 1, 1 }, { 1, 9 }, { 9, 1 }, { 2, 3 }, { 17, 11 }, { 64, 40 } };
+  for (const Mask mask : { Mask::Chamfer34, Mask::Chamfer5711 })
+  {
+    for (const auto & spacing : spacings)
+    {
+      const dgi::ChamferMetric<2> metric(mask, spacing);
+      for (const auto & size : sizes)
+      {
+        for (const double fill : { 0.0, 0.1, 0.5, 0.9, 1.0 })
+        {
+          std::bernoulli_distribution inside(fill);
+          std::vector<unsigned char>  m(size[0] * size[1]);
+          for (auto & v : m)
+          {
+            v = inside(rng) ? 1 : 0;
+          }
+          std::vector<float> fast(m.size()), general(m.size());
+          dgi::SignedChamferTransform<2>(m.data(), size, metric, 99.0f, fast.data());
+          dgi::chamfer_detail::RasterTransform<2>(m.data(), size, metric, 99.0f, general.data());
+          for (std::size_t p = 0; p < m.size(); ++p)
+          {
+            ASSERT_EQ(fast[p], general[p]) << "pixel " << p << " of " << size[0] << "x" << size[1] << ", fill " << fill;
+          }
+        }
+      }
+    }
+  }
+}
+
 TEST(SignedChamferDistance, RejectsInvalidMasksAndSpacing)
 {
   auto image = MakeImage<Image2>({ { 8, 6 } }, Spacing(1.0, 1.0));
