@@ -205,50 +205,33 @@ public:
     , m_BoxSize(boxSize)
     , m_FarValue(farValue)
   {
-    std::vector<unsigned char> box(boxSize[0] * boxSize[1]), inside(box.size());
-    bool                       any = false;
+    std::vector<unsigned char> box(boxSize[0] * boxSize[1]);
     for (std::size_t j = 0; j < boxSize[1]; ++j)
     {
-      for (std::size_t i = 0; i < boxSize[0]; ++i)
-      {
-        const unsigned char v = mask[(i + boxIndex[0]) + (j + boxIndex[1]) * pose.Size[0]];
-        box[i + j * boxSize[0]] = v;
-        inside[i + j * boxSize[0]] = v != 0 && v != Occupied ? 1 : 0;
-        any = any || inside[i + j * boxSize[0]];
-      }
+      std::copy_n(mask.begin() + static_cast<std::ptrdiff_t>(boxIndex[0] + (j + boxIndex[1]) * pose.Size[0]),
+                  boxSize[0],
+                  box.begin() + static_cast<std::ptrdiff_t>(j * boxSize[0]));
     }
-    m_Empty = !any;
-    if (m_Empty)
-    {
-      return;
-    }
-    m_Distance.resize(box.size());
-    SignedChamferTransform<2>(
-      inside.data(), boxSize, ChamferMetric<2>(chamferMask, pose.Spacing), farValue, m_Distance.data());
-    this->JoinCornerContacts(
-      box, inside, static_cast<float>(-CornerContactPixels * std::min(pose.Spacing[0], pose.Spacing[1])));
-    // Bilinear interpolation's slope along i (j) is a blend of the differences between
-    // neighbours along i (j); the far-point rule adds a slope of 1 across the box's border.
-    double gi = 0.0, gj = 0.0;
-    for (std::size_t j = 0; j < boxSize[1]; ++j)
-    {
-      for (std::size_t i = 0; i < boxSize[0]; ++i)
-      {
-        const float v = m_Distance[i + j * boxSize[0]];
-        m_MaxDistance = std::max(m_MaxDistance, v);
-        if (i + 1 < boxSize[0])
-        {
-          gi = std::max(gi, static_cast<double>(std::abs(m_Distance[i + 1 + j * boxSize[0]] - v)));
-        }
-        if (j + 1 < boxSize[1])
-        {
-          gj = std::max(gj, static_cast<double>(std::abs(m_Distance[i + (j + 1) * boxSize[0]] - v)));
-        }
-      }
-    }
-    gi /= pose.Spacing[0];
-    gj /= pose.Spacing[1];
-    m_Lipschitz = std::sqrt(gi * gi + gj * gj + 1.0);
+    this->Transform(box, chamferMask);
+  }
+
+  /** The same section from the mask of its box alone (`box`: boxSize[0] x boxSize[1], first
+   * index fastest), for callers that never hold the whole grid's mask. */
+  static CrossSection
+  OfBox(const SectionPose &                pose,
+        const std::vector<unsigned char> & box,
+        const std::array<std::size_t, 2> & boxIndex,
+        const std::array<std::size_t, 2> & boxSize,
+        MaskEnum                           chamferMask,
+        float                              farValue)
+  {
+    CrossSection s;
+    s.m_Pose = pose;
+    s.m_BoxIndex = boxIndex;
+    s.m_BoxSize = boxSize;
+    s.m_FarValue = farValue;
+    s.Transform(box, chamferMask);
+    return s;
   }
 
   /** An empty section (the object is absent on it). */
@@ -410,6 +393,51 @@ public:
   }
 
 private:
+  /** The signed distance of the box's mask, its corner contacts, maximum and Lipschitz bound. */
+  void
+  Transform(const std::vector<unsigned char> & box, MaskEnum chamferMask)
+  {
+    std::vector<unsigned char> inside(box.size());
+    bool                       any = false;
+    for (std::size_t p = 0; p < box.size(); ++p)
+    {
+      inside[p] = box[p] != 0 && box[p] != Occupied ? 1 : 0;
+      any = any || inside[p];
+    }
+    m_Empty = !any;
+    if (m_Empty)
+    {
+      return;
+    }
+    m_Distance.resize(box.size());
+    SignedChamferTransform<2>(
+      inside.data(), m_BoxSize, ChamferMetric<2>(chamferMask, m_Pose.Spacing), m_FarValue, m_Distance.data());
+    this->JoinCornerContacts(
+      box, inside, static_cast<float>(-CornerContactPixels * std::min(m_Pose.Spacing[0], m_Pose.Spacing[1])));
+    // Bilinear interpolation's slope along i (j) is a blend of the differences between
+    // neighbours along i (j); the far-point rule adds a slope of 1 across the box's border.
+    double gi = 0.0, gj = 0.0;
+    for (std::size_t j = 0; j < m_BoxSize[1]; ++j)
+    {
+      for (std::size_t i = 0; i < m_BoxSize[0]; ++i)
+      {
+        const float v = m_Distance[i + j * m_BoxSize[0]];
+        m_MaxDistance = std::max(m_MaxDistance, v);
+        if (i + 1 < m_BoxSize[0])
+        {
+          gi = std::max(gi, static_cast<double>(std::abs(m_Distance[i + 1 + j * m_BoxSize[0]] - v)));
+        }
+        if (j + 1 < m_BoxSize[1])
+        {
+          gj = std::max(gj, static_cast<double>(std::abs(m_Distance[i + (j + 1) * m_BoxSize[0]] - v)));
+        }
+      }
+    }
+    gi /= m_Pose.Spacing[0];
+    gj /= m_Pose.Spacing[1];
+    m_Lipschitz = std::sqrt(gi * gi + gj * gj + 1.0);
+  }
+
   /** The corner contacts of the constructor: in every 2x2 block of the box whose inside pixels
    * are exactly one diagonal pair, the free outside pixels (mask 0) take at least `value`. */
   void

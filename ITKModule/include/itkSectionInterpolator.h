@@ -366,16 +366,16 @@ private:
         // other labels are occupied: no corner contact of this label runs through them
         // (CrossSection).
         const auto &               inUnion = unionMasks[k];
-        std::vector<unsigned char> mask(s.Pixels.size());
-        for (std::size_t j = lo[1]; j < hi[1]; ++j)
+        const Size2                size{ hi[0] - lo[0], hi[1] - lo[1] };
+        std::vector<unsigned char> box(size[0] * size[1]);
+        for (std::size_t j = lo[1], b = 0; j < hi[1]; ++j)
         {
-          for (std::size_t p = lo[0] + j * s.Pose.Size[0], end = hi[0] + j * s.Pose.Size[0]; p < end; ++p)
+          for (std::size_t p = lo[0] + j * s.Pose.Size[0], end = hi[0] + j * s.Pose.Size[0]; p < end; ++p, ++b)
           {
-            mask[p] = s.Pixels[p] == labels[l] ? 1 : inUnion[p] ? CrossSection::Occupied : 0;
+            box[b] = s.Pixels[p] == labels[l] ? 1 : inUnion[p] ? CrossSection::Occupied : 0;
           }
         }
-        m_LabelSections[l][k] =
-          CrossSection(s.Pose, mask, lo, { hi[0] - lo[0], hi[1] - lo[1] }, parameters.ChamferMask, farValue);
+        m_LabelSections[l][k] = CrossSection::OfBox(s.Pose, box, lo, size, parameters.ChamferMask, farValue);
       },
       progress);
   }

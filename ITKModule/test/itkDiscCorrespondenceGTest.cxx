@@ -510,6 +510,34 @@ TEST(CrossSection, CornerContactsLieJustOutside)
   EXPECT_FLOAT_EQ(occupied.SampleAtPixel(10, 11), contact);
 }
 
+TEST(CrossSection, FromItsBoxAloneEqualsFromTheWholeMask)
+{
+  // OfBox (the label sections: only the box's mask is built) and the constructor on the whole
+  // grid's mask give the same field, maximum and Lipschitz bound, bit for bit.
+  const SectionPose                pose = AnisotropicPose();
+  const std::vector<unsigned char> mask = EllipseAndBarMask(pose);
+  const std::array<std::size_t, 2> lo{ 5, 3 }, size{ 45, 44 };
+  std::vector<unsigned char>       box(size[0] * size[1]);
+  for (std::size_t j = 0; j < size[1]; ++j)
+  {
+    for (std::size_t i = 0; i < size[0]; ++i)
+    {
+      box[i + j * size[0]] = mask[(i + lo[0]) + (j + lo[1]) * pose.Size[0]];
+    }
+  }
+  const CrossSection whole(pose, mask, lo, size, Chamfer34, 1000.0f);
+  const CrossSection ofBox = CrossSection::OfBox(pose, box, lo, size, Chamfer34, 1000.0f);
+  EXPECT_EQ(ofBox.GetMaxDistance(), whole.GetMaxDistance());
+  EXPECT_EQ(ofBox.GetLipschitzBound(), whole.GetLipschitzBound());
+  for (std::size_t j = 0; j < pose.Size[1]; ++j)
+  {
+    for (std::size_t i = 0; i < pose.Size[0]; ++i)
+    {
+      ASSERT_EQ(ofBox.SampleAtPixel(i, j), whole.SampleAtPixel(i, j)) << "at pixel " << i << ", " << j;
+    }
+  }
+}
+
 TEST(CrossSection, DirectReadsEqualSampleBitForBit)
 {
   // SampleAtPixel and SampleOnPixel read the box directly where they can; everywhere they
