@@ -160,14 +160,14 @@ if(DGI_SANITIZE)
   file(WRITE ${CMAKE_BINARY_DIR}/sanitizer-environment.sh "${_dgi_env_script}")
 endif()
 
-# Only the ITK modules we use.
+# Only the ITK modules we use; these image IOs are the tools' (GDCM's is in the DICOM part,
+# IO/CMakeLists.txt, loaded when a DICOM image or series is read).
 find_package(ITK 5.2 REQUIRED COMPONENTS
   ITKCommon
   ITKIOImageBase
   ITKIONRRD
   ITKIONIFTI
   ITKIOMeta
-  ITKIOGDCM
   ITKZLIB
   ITKIOPNG
   ITKDistanceMap

@@ -2,19 +2,8 @@
 
 #include "dgiImageIO.h"
 #include "dgiLegacyPolyData.h"
+#include "dgiParts.h"
 
-#include <vtkAbstractArray.h>
-#include <vtkCellArray.h>
-#include <vtkCellData.h>
-#include <vtkDataArray.h>
-#include <vtkIdList.h>
-#include <vtkNew.h>
-#include <vtkObject.h>
-#include <vtkPolyData.h>
-#include <vtkSmartPointer.h>
-#include <vtkXMLDataElement.h>
-#include <vtkXMLDataParser.h>
-#include <vtkXMLPolyDataReader.h>
 
 #include <algorithm>
 #include <cmath>
@@ -116,117 +105,32 @@ ReadLegacyPolyLines(const std::string & path)
   return lines;
 }
 
-/** VTK 9.1's XML reader crashes (a null dereference in vtkXMLPolyDataReader::ReadArrayForCells,
- * a fuzzing find) on a piece whose CellData or cell block (Lines, ...) holds two arrays of one
- * name. This parses the file's XML structure with VTK's parser (as the reader does first; the
- * array data are not decoded) and throws InputError on an element holding two DataArray (or
- * Array) elements of one Name. A file the parser refuses is left to the reader, which refuses it
- * too. */
-void
-CheckXMLArrayNames(const std::string & path)
-{
-  vtkNew<vtkXMLDataParser> parser;
-  parser->SetFileName(path.c_str());
-  if (!parser->Parse() || !parser->GetRootElement())
-  {
-    return;
-  }
-  std::vector<vtkXMLDataElement *> pending{ parser->GetRootElement() }; // no recursion: any depth
-  while (!pending.empty())
-  {
-    vtkXMLDataElement * element = pending.back();
-    pending.pop_back();
-    std::set<std::string> names;
-    for (int k = 0; k < element->GetNumberOfNestedElements(); ++k)
-    {
-      vtkXMLDataElement * child = element->GetNestedElement(k);
-      if (!child)
-      {
-        continue;
-      }
-      pending.push_back(child);
-      const char * kind = child->GetName();
-      const char * name = child->GetAttribute("Name");
-      if (kind && name && (std::string(kind) == "DataArray" || std::string(kind) == "Array") &&
-          !names.insert(name).second)
-      {
-        std::string shown;
-        for (const char * c = name; *c && shown.size() < 40; ++c)
-        {
-          shown += (*c >= 32 && *c < 127 && *c != '"') ? *c : '?';
-        }
-        throw InputError(path + ": its <" + std::string(element->GetName() ? element->GetName() : "?") +
-                         "> element holds two arrays named \"" + shown + "\"");
-      }
-    }
-  }
-}
-
 PolyLines
 ReadXMLPolyLines(const std::string & path)
 {
-  vtkSmartPointer<vtkPolyData> polydata;
+  const VtkPart & vtk = LoadVtkPart("reading the contour file " + path);
+  XMLPolyLines    xml;
+  std::string     error;
   {
-    // VTK reports a bad file through its own log, not std::cerr: silence it while reading
-    // (the error below says what is wrong).
-    CaptureConsole console;
-    const int      display = vtkObject::GetGlobalWarningDisplay();
-    vtkObject::GlobalWarningDisplayOff();
-    struct Restore
-    {
-      int Display;
-      ~Restore() { vtkObject::SetGlobalWarningDisplay(Display); }
-    } restore{ display };
-    CheckXMLArrayNames(path); // before VTK's reader, which would crash on what it refuses
-    vtkNew<vtkXMLPolyDataReader> reader;
-    reader->SetFileName(path.c_str());
-    reader->Update();
-    if (reader->GetErrorCode() == 0)
-    {
-      polydata = reader->GetOutput();
-    }
+    CaptureConsole console; // VTK's messages on a bad file (the error below says what is wrong)
+    error = vtk.ReadXMLPolyLines(path, xml);
   }
+  ThrowPartError(error);
   PolyLines lines;
-  if (!polydata || !polydata->GetLines())
-  {
-    return lines;
-  }
-  for (vtkIdType k = 0; k < polydata->GetNumberOfPoints(); ++k)
-  {
-    double p[3];
-    polydata->GetPoint(k, p);
-    lines.Points.push_back({ p[0], p[1], p[2] });
-  }
-  vtkNew<vtkIdList> ids;
-  vtkCellArray *    cells = polydata->GetLines();
-  lines.Lines.Offsets.push_back(0);
-  cells->InitTraversal();
-  while (cells->GetNextCell(ids))
-  {
-    for (vtkIdType k = 0; k < ids->GetNumberOfIds(); ++k)
-    {
-      lines.Lines.Connectivity.push_back(ids->GetId(k));
-    }
-    lines.Lines.Offsets.push_back(static_cast<std::int64_t>(lines.Lines.Connectivity.size()));
-  }
-  lines.FirstLine = static_cast<std::size_t>(polydata->GetNumberOfVerts());
-  vtkCellData *            cellData = polydata->GetCellData();
+  lines.Points = std::move(xml.Points);
+  lines.Lines = std::move(xml.Lines);
+  lines.FirstLine = xml.FirstLine;
   std::vector<std::string> names;
   std::vector<bool>        numeric;
-  for (int k = 0; k < cellData->GetNumberOfArrays(); ++k)
+  for (const auto & a : xml.CellData)
   {
-    vtkAbstractArray * array = cellData->GetAbstractArray(k);
-    names.push_back(array && array->GetName() ? array->GetName() : "");
-    numeric.push_back(cellData->GetArray(k) != nullptr);
+    names.push_back(a.Name);
+    numeric.push_back(a.Numeric);
   }
   const int label = LabelArray(names, numeric);
   if (label >= 0)
   {
-    vtkDataArray * array = cellData->GetArray(label);
-    for (vtkIdType k = 0; k < array->GetNumberOfTuples(); ++k)
-    {
-      lines.Labels.push_back(array->GetComponent(k, 0));
-    }
+    lines.Labels = std::move(xml.CellData[static_cast<std::size_t>(label)].Values);
   }
   return lines;
 }

@@ -1,6 +1,8 @@
 #include "dgiImageIO.h"
 
+#include "dgiParts.h"
 #include "dgiProcess.h"
+#include "dgiStructureSetIO.h"
 
 #include "itkImageIOFactory.h"
 
@@ -96,6 +98,10 @@ void
 FindReaderAndReadHeader(ImageHeader & header, const std::string & role, const CaptureConsole & console)
 {
   const std::string & path = header.Path;
+  if (IsDicomFile(path))
+  {
+    LoadDicomPart("reading the DICOM image " + path); // it registers GDCM's image IO
+  }
   header.IO = itk::ImageIOFactory::CreateImageIO(path.c_str(), itk::IOFileModeEnum::ReadMode);
   if (!header.IO)
   {

@@ -1,24 +1,16 @@
-// Surfaces for VTK and Slicer users: an dgi::TriangleMesh as vtkPolyData, and model files
-// (.vtk, .vtp, .stl, .obj, .ply) written through VTK's writers in LPS coordinates with the
-// coordinate-system header Slicer reads ("SPACE=LPS").
+// Surfaces for VTK and Slicer users: model files (.vtk, .vtp, .stl, .obj, .ply) written
+// through VTK's writers (the VTK part, dgiParts.h) in LPS coordinates with the coordinate-system
+// header Slicer reads ("SPACE=LPS"), with point normals.
 #ifndef dgiSurfaceIO_h
 #define dgiSurfaceIO_h
 
 #include "itkMarchingTetrahedra.h"
 
-#include <vtkSmartPointer.h>
-
 #include <string>
 #include <vector>
 
-class vtkPolyData;
-
 namespace dgi
 {
-
-/** The mesh as vtkPolyData: points (physical LPS mm) and triangles, with point normals. */
-vtkSmartPointer<vtkPolyData>
-ToPolyData(const dgi::TriangleMesh & mesh);
 
 /** True for the model extensions we write: .vtk, .vtp, .stl, .obj, .ply (any case). */
 bool
@@ -33,13 +25,9 @@ WriteSurface(const dgi::TriangleMesh & mesh, const std::string & path);
 bool
 ModelFileHoldsLabels(const std::string & path);
 
-/** The meshes as one vtkPolyData (their triangles appended in order, point normals) with the
- * cell array "Label" (int, or long long for labels beyond int) giving each triangle's label.
- * Each label's surface stays closed: the meshes share no points. */
-vtkSmartPointer<vtkPolyData>
-ToLabelledPolyData(const std::vector<dgi::TriangleMesh> & meshes, const std::vector<long long> & labels);
-
-/** Writes every label's mesh into one model file (ToLabelledPolyData), atomically. Several
+/** Writes every label's mesh into one model file, atomically: their triangles appended in
+ * order, with the cell array "Label" (int, or long long for labels beyond int) giving each
+ * triangle's label; each label's surface stays closed (the meshes share no points). Several
  * labels need a format with cell data (.vtk, .vtp): other formats throw InputError, as do
  * write errors. */
 void

@@ -40,8 +40,9 @@ gtest_discover_tests(ReliabilityGTest DISCOVERY_TIMEOUT 60)
 # DICOM RT structure sets in and out (DCMTK's dcmrt checks what is written).
 add_executable(StructureSetGTest StructureSetGTest.cxx)
 find_package(DCMTK REQUIRED CONFIG)
+# ITKIOGDCM: the test writes CT series with ITK's GDCM IO (the tools' is in their DICOM part).
 target_link_libraries(StructureSetGTest PRIVATE DiscGuidedInterpolationIO DGIPhantoms nlohmann_json::nlohmann_json
-  DCMTK::dcmrt DCMTK::dcmdata GTest::gtest GTest::gtest_main)
+  DCMTK::dcmrt DCMTK::dcmdata ITKIOGDCM GTest::gtest GTest::gtest_main)
 target_compile_definitions(StructureSetGTest PRIVATE DGI_CLI="$<TARGET_FILE:DiscGuidedInterpolation>"
   DGI_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
 add_dependencies(StructureSetGTest DiscGuidedInterpolation)

@@ -57,12 +57,14 @@ protected:
     fs::remove_all(dir);
   }
 
+  // Runs the command line in the test's folder; `environment`: "NAME=value ..." for its run.
   Result
-  Run(const std::string & args) const
+  Run(const std::string & args, const std::string & environment = "") const
   {
     const std::string errFile = (dir / "stderr.txt").string();
-    const std::string command =
-      std::string("cd '") + dir.string() + "' && '" + DGI_CLI + "' " + args + " 2> '" + errFile + "' > /dev/null";
+    const std::string command = std::string("cd '") + dir.string() + "' && " +
+                                (environment.empty() ? "" : "env " + environment + " ") + "'" + DGI_CLI + "' " + args +
+                                " 2> '" + errFile + "' > /dev/null";
     const int         raw = std::system(command.c_str());
     Result            r{ WIFEXITED(raw) ? WEXITSTATUS(raw) : -1, "" };
     std::ifstream     in(errFile);
@@ -448,6 +450,41 @@ WriteFan(const fs::path & dir, unsigned int count)
   return sections;
 }
 } // namespace
+
+// The VTK and GDCM parts (IO/dgiParts.h) are loaded only by the runs that need them: a dense
+// map alone loads neither (glibc's loader reports every object it loads under LD_DEBUG=files),
+// a surface loads the VTK part, and a missing part is named in one line with no output left.
+TEST_F(CommandLine, PartsAreLoadedOnlyWhenNeeded)
+{
+#ifndef __linux__
+  GTEST_SKIP() << "LD_DEBUG is glibc's";
+#endif
+  Write(SparseSphere().GetPointer(), "sparse.nrrd");
+  const auto dense = Run("sparse.nrrd dense.nrrd", "LD_DEBUG=files");
+  ASSERT_EQ(dense.status, 0) << dense.err;
+  EXPECT_NE(dense.err.find("libITKCommon"), std::string::npos) << "LD_DEBUG reported nothing";
+  EXPECT_EQ(dense.err.find("libvtk"), std::string::npos);
+  EXPECT_EQ(dense.err.find("libgdcm"), std::string::npos);
+  EXPECT_EQ(dense.err.find("DiscGuidedInterpolationVTK"), std::string::npos);
+  const auto surface = Run("sparse.nrrd dense.nrrd --surface surface.vtp", "LD_DEBUG=files");
+  ASSERT_EQ(surface.status, 0) << surface.err;
+  EXPECT_NE(surface.err.find("DiscGuidedInterpolationVTK"), std::string::npos);
+  EXPECT_NE(surface.err.find("libvtkIOXML"), std::string::npos);
+  EXPECT_EQ(surface.err.find("libgdcm"), std::string::npos);
+  ASSERT_TRUE(fs::exists(dir / "surface.vtp"));
+  fs::remove(dir / "dense.nrrd");
+  fs::remove(dir / "surface.vtp");
+
+  const auto before = Files();
+  const auto missing = Run("sparse.nrrd dense.nrrd --surface surface.vtp", "DGI_PARTS_DIR=/nonexistent");
+  EXPECT_EQ(missing.status, 1);
+  EXPECT_EQ(std::count(missing.err.begin(), missing.err.end(), '\n'), 1) << missing.err;
+  EXPECT_NE(missing.err.find("writing the surface surface.vtp needs libDiscGuidedInterpolationVTK.so"),
+            std::string::npos)
+    << missing.err;
+  EXPECT_NE(missing.err.find("DGI_PARTS_DIR"), std::string::npos) << missing.err;
+  EXPECT_EQ(Files(), before);
+}
 
 TEST_F(CommandLine, OrientedSectionsFromAListOrATrackedSequence)
 {

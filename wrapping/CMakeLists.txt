@@ -88,9 +88,10 @@ pybind11_add_module(_discinterp MODULE NO_EXTRAS
   src/discinterpSections.cxx
   src/discinterpFiles.cxx
   src/discinterpClinical.cxx)
-target_link_libraries(_discinterp PRIVATE DiscGuidedInterpolationFilters DiscGuidedInterpolationIO)
-# Of the static library, dgiImageIO and the section readers (dgiSectionIO, dgiContourIO: VTK for
-# contour files) are used: link only the shared libraries they need.
+target_link_libraries(_discinterp PRIVATE DiscGuidedInterpolationFilters DiscGuidedInterpolationIO
+                                          DiscGuidedInterpolationVTKPart DiscGuidedInterpolationDICOMPart)
+# Of the static library, dgiImageIO and the section readers are used, and of the parts, VTK's
+# contour-file reader and GDCM's image IO: link only the shared libraries they need.
 if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang" AND NOT APPLE AND NOT WIN32)
   target_link_options(_discinterp PRIVATE "LINKER:--as-needed") # GNU ld and lld; not Apple's ld or MSVC
 endif()

@@ -71,6 +71,14 @@ endfunction()
 # The CLI.
 expect("CLI modules" "${RECORD_CLIS}" "DiscGuidedInterpolation")
 expect("CLI built as an executable (EXECUTABLE_ONLY)" "${RECORD_CLI_DiscGuidedInterpolation_EXECUTABLE_ONLY}" "TRUE")
+# The CLI's parts (IO/dgiParts.h), loaded from its own folder: installed into the CLI modules'
+# folder of Slicer's package.
+file(READ "${WORK}/build/IO/cmake_install.cmake" io_install)
+foreach(part VTK DICOM)
+  if(NOT io_install MATCHES "lib/Slicer-5.2/cli-modules\"[^\n]*TYPE MODULE[^\n]*DiscGuidedInterpolation${part}")
+    message(FATAL_ERROR "the ${part} part of the CLI is not installed beside it (lib/Slicer-5.2/cli-modules):\n${io_install}")
+  endif()
+endforeach()
 file(READ "${RECORD_CLI_DiscGuidedInterpolation_XML}" xml)
 string(REGEX MATCH "<version>([^<]*)</version>" _ "${xml}")
 expect("version in the CLI's XML" "${CMAKE_MATCH_1}" "${VERSION}")

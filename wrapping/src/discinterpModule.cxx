@@ -10,6 +10,7 @@
 #include "discinterpProgress.h"
 #include "discinterpSections.h"
 
+#include "dgiParts.h"
 #include "itkThreadSupport.h"
 
 #include <pybind11/pybind11.h>
@@ -31,6 +32,9 @@ namespace py = pybind11;
 PYBIND11_MODULE(_discinterp, m)
 {
   m.doc() = "Compiled part of discinterp (see the package docstring).";
+  // The I/O library's VTK and GDCM parts are linked in (the tools load them on first use).
+  dgi::ProvideParts(static_cast<const dgi::VtkPart *>(dgiVtkPart()),
+                    static_cast<const dgi::DicomPart *>(dgiDicomPart()));
 
   static py::exception<discinterp::CancelledError> cancelled(m, "Cancelled", PyExc_RuntimeError);
   cancelled.doc() = "Raised when the progress callback returns False (the filter is aborted).";

@@ -10,3 +10,5 @@ set(Slicer_EXTENSION_CPACK ${CMAKE_CURRENT_LIST_DIR}/ExtensionCPack.cmake)
 # Folders of a Slicer 5.2 build tree and package, as Slicer names them.
 set(Slicer_QTSCRIPTEDMODULES_LIB_DIR lib/Slicer-5.2/qt-scripted-modules)
 set(Slicer_INSTALL_QTSCRIPTEDMODULES_LIB_DIR lib/Slicer-5.2/qt-scripted-modules)
+set(Slicer_CLIMODULES_BIN_DIR lib/Slicer-5.2/cli-modules)
+set(Slicer_INSTALL_CLIMODULES_BIN_DIR lib/Slicer-5.2/cli-modules)

@@ -10,6 +10,14 @@ foreach(v EXTENSION_CATEGORY EXTENSION_CONTRIBUTORS EXTENSION_DESCRIPTION EXTENS
 endforeach()
 set_property(GLOBAL PROPERTY FAKE_SLICER_RECORD "set(RECORD_USE_FILE ON)\n")
 
+# The CLI modules' folders, as UseSlicer.cmake.in sets the build tree's (Slicer 583e9b3,
+# "Set SlicerExecutionModel_DEFAULT_CLI_*_OUTPUT_DIRECTORY variables") and as Slicer's build
+# of SlicerExecutionModel bakes the install destination into its config
+# (SuperBuild/External_SlicerExecutionModel.cmake: -DSlicerExecutionModel_DEFAULT_CLI_INSTALL_
+# RUNTIME_DESTINATION=${Slicer_INSTALL_CLIMODULES_BIN_DIR}; SlicerExecutionModelConfig.cmake.in).
+set(SlicerExecutionModel_DEFAULT_CLI_RUNTIME_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/${Slicer_CLIMODULES_BIN_DIR}")
+set(SlicerExecutionModel_DEFAULT_CLI_INSTALL_RUNTIME_DESTINATION "${Slicer_INSTALL_CLIMODULES_BIN_DIR}")
+
 function(fake_slicer_record text)
   set_property(GLOBAL APPEND_STRING PROPERTY FAKE_SLICER_RECORD "${text}\n")
 endfunction()

@@ -1,0 +1,432 @@
+// The VTK part of the I/O library (dgiParts.h): model files written with VTK's writers, .vtp
+// contour files read with VTK's XML reader, and contours traced with VTK's flying edges. Built
+// as the module DiscGuidedInterpolationVTK that the tools load on first use, and linked into the
+// Python module.
+#include "dgiInputError.h"
+#include "dgiParts.h"
+#include "dgiPartExport.h"
+
+#include <vtkAbstractArray.h>
+#include <vtkAppendPolyData.h>
+#include <vtkCellArray.h>
+#include <vtkCellData.h>
+#include <vtkDataArray.h>
+#include <vtkFloatArray.h>
+#include <vtkFlyingEdges2D.h>
+#include <vtkIdList.h>
+#include <vtkImageData.h>
+#include <vtkIntArray.h>
+#include <vtkLongLongArray.h>
+#include <vtkNew.h>
+#include <vtkOBJWriter.h>
+#include <vtkObject.h>
+#include <vtkPLYWriter.h>
+#include <vtkPointData.h>
+#include <vtkPoints.h>
+#include <vtkPolyData.h>
+#include <vtkPolyDataNormals.h>
+#include <vtkPolyDataWriter.h>
+#include <vtkSTLWriter.h>
+#include <vtkSmartPointer.h>
+#include <vtkStripper.h>
+#include <vtkXMLDataElement.h>
+#include <vtkXMLDataParser.h>
+#include <vtkXMLPolyDataReader.h>
+#include <vtkXMLPolyDataWriter.h>
+
+#include <algorithm>
+#include <cctype>
+#include <filesystem>
+#include <limits>
+#include <set>
+#include <stdexcept>
+
+namespace dgi
+{
+namespace
+{
+std::string
+Extension(const std::string & path)
+{
+  std::string ext = std::filesystem::path(path).extension().string();
+  std::transform(
+    ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  return ext;
+}
+
+/** The mesh as vtkPolyData: points (physical LPS mm) and triangles, with point normals. */
+vtkSmartPointer<vtkPolyData>
+ToPolyData(const TriangleMesh & mesh)
+{
+  auto points = vtkSmartPointer<vtkPoints>::New();
+  points->SetDataTypeToDouble();
+  points->SetNumberOfPoints(static_cast<vtkIdType>(mesh.Points.size()));
+  for (std::size_t i = 0; i < mesh.Points.size(); ++i)
+  {
+    points->SetPoint(static_cast<vtkIdType>(i), mesh.Points[i].data());
+  }
+  auto polys = vtkSmartPointer<vtkCellArray>::New();
+  polys->AllocateExact(static_cast<vtkIdType>(mesh.Triangles.size()),
+                       static_cast<vtkIdType>(3 * mesh.Triangles.size()));
+  for (const auto & t : mesh.Triangles)
+  {
+    const vtkIdType ids[3] = { t[0], t[1], t[2] };
+    polys->InsertNextCell(3, ids);
+  }
+  auto polyData = vtkSmartPointer<vtkPolyData>::New();
+  polyData->SetPoints(points);
+  polyData->SetPolys(polys);
+  // Point normals for shading; the triangles are already oriented outwards.
+  auto normals = vtkSmartPointer<vtkPolyDataNormals>::New();
+  normals->SetInputData(polyData);
+  normals->ComputePointNormalsOn();
+  normals->ComputeCellNormalsOff();
+  normals->SplittingOff();
+  normals->ConsistencyOff();
+  normals->AutoOrientNormalsOff();
+  normals->Update();
+  auto result = vtkSmartPointer<vtkPolyData>::New();
+  result->ShallowCopy(normals->GetOutput());
+  return result;
+}
+
+/** The meshes as one vtkPolyData (their triangles appended in order, point normals) with the
+ * cell array "Label" (int, or long long for labels beyond int) giving each triangle's label.
+ * Each label's surface stays closed: the meshes share no points. */
+vtkSmartPointer<vtkPolyData>
+ToLabelledPolyData(const std::vector<const TriangleMesh *> & meshes, const std::vector<long long> & labels)
+{
+  if (meshes.size() != labels.size())
+  {
+    throw std::invalid_argument("ToLabelledPolyData: one label per mesh");
+  }
+  const bool fitsInt = std::all_of(labels.begin(), labels.end(), [](long long l) {
+    return l >= std::numeric_limits<int>::min() && l <= std::numeric_limits<int>::max();
+  });
+  auto       append = vtkSmartPointer<vtkAppendPolyData>::New();
+  for (std::size_t m = 0; m < meshes.size(); ++m)
+  {
+    auto                          piece = ToPolyData(*meshes[m]);
+    const vtkIdType               cells = piece->GetNumberOfCells();
+    vtkSmartPointer<vtkDataArray> label;
+    if (fitsInt)
+    {
+      auto a = vtkSmartPointer<vtkIntArray>::New();
+      a->SetNumberOfValues(cells);
+      a->Fill(static_cast<double>(labels[m]));
+      label = a;
+    }
+    else
+    {
+      auto a = vtkSmartPointer<vtkLongLongArray>::New();
+      a->SetNumberOfValues(cells);
+      for (vtkIdType c = 0; c < cells; ++c)
+      {
+        a->SetValue(c, labels[m]);
+      }
+      label = a;
+    }
+    label->SetName("Label");
+    piece->GetCellData()->AddArray(label);
+    append->AddInputData(piece);
+  }
+  auto result = vtkSmartPointer<vtkPolyData>::New();
+  if (!meshes.empty())
+  {
+    append->Update();
+    result->ShallowCopy(append->GetOutput());
+  }
+  return result;
+}
+
+/** Writes polydata to `file` by its extension: an error message, or empty. */
+std::string
+WritePolyData(vtkPolyData * polyData, const std::string & file)
+{
+  const std::string ext = Extension(file);
+  int               ok = 1;
+  if (ext == ".vtk")
+  {
+    auto w = vtkSmartPointer<vtkPolyDataWriter>::New();
+    w->SetFileName(file.c_str());
+    w->SetInputData(polyData);
+    w->SetHeader("DiscGuidedInterpolation surface SPACE=LPS"); // Slicer reads the coordinate system here
+    w->SetFileTypeToBinary();
+    ok = w->Write();
+  }
+  else if (ext == ".vtp")
+  {
+    auto w = vtkSmartPointer<vtkXMLPolyDataWriter>::New();
+    w->SetFileName(file.c_str());
+    w->SetInputData(polyData);
+    // zlib's fastest level: a mesh of a 189-label atlas (55 MB) took a sixth of the whole run
+    // at VTK's default level 5, for files about a tenth smaller.
+    w->SetCompressionLevel(1);
+    ok = w->Write();
+  }
+  else if (ext == ".stl")
+  {
+    auto w = vtkSmartPointer<vtkSTLWriter>::New();
+    w->SetFileName(file.c_str());
+    w->SetInputData(polyData);
+    w->SetHeader("SPACE=LPS");
+    w->SetFileTypeToBinary();
+    ok = w->Write();
+  }
+  else if (ext == ".obj")
+  {
+    auto w = vtkSmartPointer<vtkOBJWriter>::New();
+    w->SetFileName(file.c_str());
+    w->SetInputData(polyData);
+    ok = w->Write();
+  }
+  else
+  {
+    auto w = vtkSmartPointer<vtkPLYWriter>::New();
+    w->SetFileName(file.c_str());
+    w->SetInputData(polyData);
+    w->AddComment("SPACE=LPS");
+    w->SetFileTypeToBinary();
+    ok = w->Write();
+  }
+  std::error_code ec;
+  if (!ok || !std::filesystem::exists(file, ec))
+  {
+    return "VTK could not write the surface";
+  }
+  return {};
+}
+
+/** VTK 9.1's XML reader crashes (a null dereference in vtkXMLPolyDataReader::ReadArrayForCells,
+ * a fuzzing find) on a piece whose CellData or cell block (Lines, ...) holds two arrays of one
+ * name. This parses the file's XML structure with VTK's parser (as the reader does first; the
+ * array data are not decoded) and throws InputError on an element holding two DataArray (or
+ * Array) elements of one Name. A file the parser refuses is left to the reader, which refuses it
+ * too. */
+void
+CheckXMLArrayNames(const std::string & path)
+{
+  vtkNew<vtkXMLDataParser> parser;
+  parser->SetFileName(path.c_str());
+  if (!parser->Parse() || !parser->GetRootElement())
+  {
+    return;
+  }
+  std::vector<vtkXMLDataElement *> pending{ parser->GetRootElement() }; // no recursion: any depth
+  while (!pending.empty())
+  {
+    vtkXMLDataElement * element = pending.back();
+    pending.pop_back();
+    std::set<std::string> names;
+    for (int k = 0; k < element->GetNumberOfNestedElements(); ++k)
+    {
+      vtkXMLDataElement * child = element->GetNestedElement(k);
+      if (!child)
+      {
+        continue;
+      }
+      pending.push_back(child);
+      const char * kind = child->GetName();
+      const char * name = child->GetAttribute("Name");
+      if (kind && name && (std::string(kind) == "DataArray" || std::string(kind) == "Array") &&
+          !names.insert(name).second)
+      {
+        std::string shown;
+        for (const char * c = name; *c && shown.size() < 40; ++c)
+        {
+          shown += (*c >= 32 && *c < 127 && *c != '"') ? *c : '?';
+        }
+        throw InputError(path + ": its <" + std::string(element->GetName() ? element->GetName() : "?") +
+                         "> element holds two arrays named \"" + shown + "\"");
+      }
+    }
+  }
+}
+
+void
+ReadXMLPolyLinesInto(const std::string & path, XMLPolyLines & lines)
+{
+  vtkSmartPointer<vtkPolyData> polydata;
+  {
+    // VTK reports a bad file through its own log, not std::cerr: silence it while reading
+    // (the caller's error says what is wrong; the caller also captures the console).
+    const int display = vtkObject::GetGlobalWarningDisplay();
+    vtkObject::GlobalWarningDisplayOff();
+    struct Restore
+    {
+      int Display;
+      ~Restore() { vtkObject::SetGlobalWarningDisplay(Display); }
+    } restore{ display };
+    CheckXMLArrayNames(path); // before VTK's reader, which would crash on what it refuses
+    vtkNew<vtkXMLPolyDataReader> reader;
+    reader->SetFileName(path.c_str());
+    reader->Update();
+    if (reader->GetErrorCode() == 0)
+    {
+      polydata = reader->GetOutput();
+    }
+  }
+  if (!polydata || !polydata->GetLines())
+  {
+    return;
+  }
+  for (vtkIdType k = 0; k < polydata->GetNumberOfPoints(); ++k)
+  {
+    double p[3];
+    polydata->GetPoint(k, p);
+    lines.Points.push_back({ p[0], p[1], p[2] });
+  }
+  vtkNew<vtkIdList> ids;
+  vtkCellArray *    cells = polydata->GetLines();
+  lines.Lines.Offsets.push_back(0);
+  cells->InitTraversal();
+  while (cells->GetNextCell(ids))
+  {
+    for (vtkIdType k = 0; k < ids->GetNumberOfIds(); ++k)
+    {
+      lines.Lines.Connectivity.push_back(ids->GetId(k));
+    }
+    lines.Lines.Offsets.push_back(static_cast<std::int64_t>(lines.Lines.Connectivity.size()));
+  }
+  lines.FirstLine = static_cast<std::size_t>(polydata->GetNumberOfVerts());
+  vtkCellData * cellData = polydata->GetCellData();
+  for (int k = 0; k < cellData->GetNumberOfArrays(); ++k)
+  {
+    vtkAbstractArray * abstract = cellData->GetAbstractArray(k);
+    LegacyArray        a;
+    a.Name = abstract && abstract->GetName() ? abstract->GetName() : "";
+    vtkDataArray * array = cellData->GetArray(k);
+    a.Numeric = array != nullptr;
+    if (array)
+    {
+      a.Components = static_cast<std::size_t>(array->GetNumberOfComponents());
+      for (vtkIdType t = 0; t < array->GetNumberOfTuples(); ++t)
+      {
+        a.Values.push_back(array->GetComponent(t, 0));
+      }
+    }
+    lines.CellData.push_back(std::move(a));
+  }
+}
+
+std::string
+WriteModel(const std::vector<const TriangleMesh *> & meshes,
+           const std::vector<long long> *            labels,
+           const std::string &                       file)
+{
+  try
+  {
+    if (labels)
+    {
+      return WritePolyData(ToLabelledPolyData(meshes, *labels), file);
+    }
+    if (meshes.size() != 1)
+    {
+      return "a surface file without labels holds one mesh";
+    }
+    return WritePolyData(ToPolyData(*meshes[0]), file);
+  }
+  catch (const std::exception & e)
+  {
+    return e.what();
+  }
+}
+
+std::string
+ReadXMLPolyLines(const std::string & path, XMLPolyLines & lines)
+{
+  try
+  {
+    lines = XMLPolyLines();
+    ReadXMLPolyLinesInto(path, lines);
+    return {};
+  }
+  catch (const std::exception & e)
+  {
+    return e.what();
+  }
+}
+
+std::string
+TraceZeroLevel(const std::vector<float> &  samples,
+               std::size_t                 width,
+               std::size_t                 height,
+               std::vector<PixelContour> & contours)
+{
+  try
+  {
+    contours.clear();
+    bool any = false;
+    for (const float s : samples)
+    {
+      any = any || s > 0.0f;
+    }
+    if (!any)
+    {
+      return {};
+    }
+    // The samples with a ring of outside around them, pixel (i, j) at (i - 1, j - 1).
+    const std::size_t    w = width + 2, h = height + 2;
+    vtkNew<vtkImageData> image;
+    image->SetDimensions(static_cast<int>(w), static_cast<int>(h), 1);
+    image->SetOrigin(-1.0, -1.0, 0.0);
+    image->SetSpacing(1.0, 1.0, 1.0);
+    vtkNew<vtkFloatArray> values;
+    values->SetNumberOfTuples(static_cast<vtkIdType>(w * h));
+    for (std::size_t j = 0; j < h; ++j)
+    {
+      for (std::size_t i = 0; i < w; ++i)
+      {
+        const bool inside = i > 0 && j > 0 && i <= width && j <= height;
+        values->SetValue(static_cast<vtkIdType>(i + j * w), inside ? samples[(i - 1) + (j - 1) * width] : -1.0f);
+      }
+    }
+    image->GetPointData()->SetScalars(values);
+    vtkNew<vtkFlyingEdges2D> edges;
+    edges->SetInputData(image);
+    edges->SetValue(0, 0.0);
+    vtkNew<vtkStripper> stripper;
+    stripper->SetInputConnection(edges->GetOutputPort());
+    stripper->JoinContiguousSegmentsOn();
+    stripper->Update();
+    vtkPolyData *     lines = stripper->GetOutput();
+    vtkCellArray *    cells = lines->GetLines();
+    vtkNew<vtkIdList> ids;
+    cells->InitTraversal();
+    while (cells->GetNextCell(ids))
+    {
+      vtkIdType n = ids->GetNumberOfIds();
+      if (n > 1 && ids->GetId(0) == ids->GetId(n - 1))
+      {
+        --n; // the loop's closing point
+      }
+      if (n < 3)
+      {
+        continue;
+      }
+      PixelContour contour;
+      for (vtkIdType p = 0; p < n; ++p)
+      {
+        double x[3];
+        lines->GetPoint(ids->GetId(p), x);
+        contour.push_back({ x[0], x[1] });
+      }
+      contours.push_back(std::move(contour));
+    }
+    return {};
+  }
+  catch (const std::exception & e)
+  {
+    return e.what();
+  }
+}
+
+const VtkPart Part{ PartsInterfaceVersion, &WriteModel, &ReadXMLPolyLines, &TraceZeroLevel };
+} // namespace
+} // namespace dgi
+
+extern "C" DGI_PART_EXPORT const void *
+dgiVtkPart()
+{
+  return &dgi::Part;
+}
