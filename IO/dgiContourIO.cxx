@@ -82,6 +82,21 @@ LabelArray(const std::vector<std::string> & names, const std::vector<bool> & num
   return names.size() == 1 && numeric[0] ? 0 : -1;
 }
 
+/** The values of the label array among the cell-data arrays (LabelArray), or none. */
+std::vector<double>
+LabelsOf(std::vector<LegacyArray> & cellData)
+{
+  std::vector<std::string> names;
+  std::vector<bool>        numeric;
+  for (const auto & a : cellData)
+  {
+    names.push_back(a.Name);
+    numeric.push_back(a.Numeric);
+  }
+  const int label = LabelArray(names, numeric);
+  return label >= 0 ? std::move(cellData[static_cast<std::size_t>(label)].Values) : std::vector<double>();
+}
+
 PolyLines
 ReadLegacyPolyLines(const std::string & path)
 {
@@ -90,18 +105,7 @@ ReadLegacyPolyLines(const std::string & path)
   lines.Points = std::move(data.Points);
   lines.Lines = std::move(data.Lines);
   lines.FirstLine = data.Vertices.Count();
-  std::vector<std::string> names;
-  std::vector<bool>        numeric;
-  for (const auto & a : data.CellData)
-  {
-    names.push_back(a.Name);
-    numeric.push_back(a.Numeric);
-  }
-  const int label = LabelArray(names, numeric);
-  if (label >= 0)
-  {
-    lines.Labels = std::move(data.CellData[static_cast<std::size_t>(label)].Values);
-  }
+  lines.Labels = LabelsOf(data.CellData);
   return lines;
 }
 
@@ -120,18 +124,7 @@ ReadXMLPolyLines(const std::string & path)
   lines.Points = std::move(xml.Points);
   lines.Lines = std::move(xml.Lines);
   lines.FirstLine = xml.FirstLine;
-  std::vector<std::string> names;
-  std::vector<bool>        numeric;
-  for (const auto & a : xml.CellData)
-  {
-    names.push_back(a.Name);
-    numeric.push_back(a.Numeric);
-  }
-  const int label = LabelArray(names, numeric);
-  if (label >= 0)
-  {
-    lines.Labels = std::move(xml.CellData[static_cast<std::size_t>(label)].Values);
-  }
+  lines.Labels = LabelsOf(xml.CellData);
   return lines;
 }
 
