@@ -38,13 +38,24 @@ using PixelContour = std::vector<std::array<double, 2>>;
 /** Raised when a part's layout changes; a module of another build is refused. */
 constexpr unsigned PartsInterfaceVersion = 1;
 
+/** The model file formats, by extension: .vtk (legacy, binary), .vtp (XML), .stl, .obj, .ply. */
+enum class ModelFormat
+{
+  Legacy,
+  XML,
+  STL,
+  OBJ,
+  PLY
+};
+
 struct VtkPart
 {
   unsigned Version;
-  /** Writes the meshes to `file` by its extension (.vtk, .vtp, .stl, .obj, .ply; checked by
-   * the caller), with point normals; with `labels` (one per mesh), a cell array "Label". */
+  /** Writes the meshes to `file` in `format`, with point normals; with `labels` (one per
+   * mesh), a cell array "Label". */
   std::string (*WriteModel)(const std::vector<const TriangleMesh *> & meshes,
                             const std::vector<long long> *            labels,
+                            ModelFormat                               format,
                             const std::string &                       file);
   /** Reads a VTK XML polydata (.vtp) file's points, lines and label array. */
   std::string (*ReadXMLPolyLines)(const std::string & path, XMLPolyLines & lines);

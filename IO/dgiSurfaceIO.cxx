@@ -26,13 +26,19 @@ WriteModel(const std::vector<const TriangleMesh *> & meshes,
            const std::vector<long long> *            labels,
            const std::string &                       path)
 {
+  const std::string ext = Extension(path);
+  const auto        format = ext == ".vtk"   ? ModelFormat::Legacy
+                             : ext == ".vtp" ? ModelFormat::XML
+                             : ext == ".stl" ? ModelFormat::STL
+                             : ext == ".obj" ? ModelFormat::OBJ
+                                             : ModelFormat::PLY;
   if (!IsModelFile(path))
   {
     throw InputError("surface " + path + " has an unsupported extension; use .vtk, .vtp, .stl, .obj or .ply");
   }
   const VtkPart & vtk = LoadVtkPart("writing the surface " + path);
   WriteAtomically(path, [&](const std::string & file) {
-    ThrowPartError(vtk.WriteModel(meshes, labels, file));
+    ThrowPartError(vtk.WriteModel(meshes, labels, format, file));
     std::error_code ec;
     if (!std::filesystem::exists(file, ec))
     {

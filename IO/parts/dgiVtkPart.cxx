@@ -35,7 +35,6 @@
 #include <vtkXMLPolyDataWriter.h>
 
 #include <algorithm>
-#include <cctype>
 #include <filesystem>
 #include <limits>
 #include <set>
@@ -45,15 +44,6 @@ namespace dgi
 {
 namespace
 {
-std::string
-Extension(const std::string & path)
-{
-  std::string ext = std::filesystem::path(path).extension().string();
-  std::transform(
-    ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-  return ext;
-}
-
 /** The mesh as vtkPolyData: points (physical LPS mm) and triangles, with point normals. */
 vtkSmartPointer<vtkPolyData>
 ToPolyData(const TriangleMesh & mesh)
@@ -139,13 +129,12 @@ ToLabelledPolyData(const std::vector<const TriangleMesh *> & meshes, const std::
   return result;
 }
 
-/** Writes polydata to `file` by its extension: an error message, or empty. */
+/** Writes polydata to `file` in `format`: an error message, or empty. */
 std::string
-WritePolyData(vtkPolyData * polyData, const std::string & file)
+WritePolyData(vtkPolyData * polyData, ModelFormat format, const std::string & file)
 {
-  const std::string ext = Extension(file);
-  int               ok = 1;
-  if (ext == ".vtk")
+  int ok = 1;
+  if (format == ModelFormat::Legacy)
   {
     auto w = vtkSmartPointer<vtkPolyDataWriter>::New();
     w->SetFileName(file.c_str());
@@ -154,7 +143,7 @@ WritePolyData(vtkPolyData * polyData, const std::string & file)
     w->SetFileTypeToBinary();
     ok = w->Write();
   }
-  else if (ext == ".vtp")
+  else if (format == ModelFormat::XML)
   {
     auto w = vtkSmartPointer<vtkXMLPolyDataWriter>::New();
     w->SetFileName(file.c_str());
@@ -164,7 +153,7 @@ WritePolyData(vtkPolyData * polyData, const std::string & file)
     w->SetCompressionLevel(1);
     ok = w->Write();
   }
-  else if (ext == ".stl")
+  else if (format == ModelFormat::STL)
   {
     auto w = vtkSmartPointer<vtkSTLWriter>::New();
     w->SetFileName(file.c_str());
@@ -173,7 +162,7 @@ WritePolyData(vtkPolyData * polyData, const std::string & file)
     w->SetFileTypeToBinary();
     ok = w->Write();
   }
-  else if (ext == ".obj")
+  else if (format == ModelFormat::OBJ)
   {
     auto w = vtkSmartPointer<vtkOBJWriter>::New();
     w->SetFileName(file.c_str());
@@ -312,19 +301,20 @@ ReadXMLPolyLinesInto(const std::string & path, XMLPolyLines & lines)
 std::string
 WriteModel(const std::vector<const TriangleMesh *> & meshes,
            const std::vector<long long> *            labels,
+           ModelFormat                               format,
            const std::string &                       file)
 {
   try
   {
     if (labels)
     {
-      return WritePolyData(ToLabelledPolyData(meshes, *labels), file);
+      return WritePolyData(ToLabelledPolyData(meshes, *labels), format, file);
     }
     if (meshes.size() != 1)
     {
       return "a surface file without labels holds one mesh";
     }
-    return WritePolyData(ToPolyData(*meshes[0]), file);
+    return WritePolyData(ToPolyData(*meshes[0]), format, file);
   }
   catch (const std::exception & e)
   {
