@@ -373,8 +373,8 @@ private:
 };
 /** The 2-D transform (every section's distance runs through it) on a buffer padded by the
  * mask's reach: pad pixels belong to neither class and stay at infinity, so that no step needs
- * a bounds test. The same seeds, the same steps and the same raster order as RasterMask, so the
- * same floats. */
+ * a bounds test. The same seeds and the same candidates per pixel as RasterMask's raster sweeps,
+ * so the same floats. */
 inline void
 SignedChamferTransform2D(const unsigned char *              inside,
                          const std::array<std::size_t, 2> & size,
@@ -398,67 +398,137 @@ SignedChamferTransform2D(const unsigned char *              inside,
     std::ptrdiff_t linear;
     float          weight;
   };
-  std::vector<PaddedStep> all, backward, forward;
+  // Steps within a row (the neighbour along i) make each sweep sequential along the row; the
+  // steps from other rows read rows already final, and run over whole rows (vectorised).
+  std::vector<PaddedStep> all, backwardRows, backwardInRow, forwardRows, forwardInRow;
   for (const auto & s : metric.GetSteps())
   {
     const PaddedStep ps{ s.offset[0] + s.offset[1] * stride, static_cast<float>(s.weight) };
     all.push_back(ps);
-    (ps.linear < 0 ? backward : forward).push_back(ps);
+    if (ps.linear < 0)
+    {
+      (s.offset[1] == 0 ? backwardInRow : backwardRows).push_back(ps);
+    }
+    else
+    {
+      (s.offset[1] == 0 ? forwardInRow : forwardRows).push_back(ps);
+    }
   }
 
-  std::vector<unsigned char> cls(width * height, Pad);
+  // Scratch buffers kept per thread: a map's sections call this thousands of times (every label
+  // on every section), and fresh buffers cost more than the transform. Every element is written
+  // before it is read: pad pixels (class Pad, distance infinity), then the seeds.
+  struct Scratch
+  {
+    std::vector<unsigned char> Class;
+    std::vector<float>         In, Out, Seed;
+  };
+  thread_local Scratch scratch;
+  const std::size_t    n0 = size[0];
+  const std::size_t    total = width * height;
+  for (auto * v : { &scratch.In, &scratch.Out })
+  {
+    if (v->size() < total)
+    {
+      v->resize(total);
+    }
+  }
+  if (scratch.Class.size() < total)
+  {
+    scratch.Class.resize(total);
+  }
+  if (scratch.Seed.size() < n0)
+  {
+    scratch.Seed.resize(n0);
+  }
+  unsigned char * cls = scratch.Class.data();
+  float *         din = scratch.In.data();
+  float *         dout = scratch.Out.data();
+  float *         seed = scratch.Seed.data();
+  auto            padRows = [&](std::size_t from, std::size_t to) {
+    std::fill(cls + from * width, cls + to * width, Pad);
+    std::fill(din + from * width, din + to * width, inf);
+    std::fill(dout + from * width, dout + to * width, inf);
+  };
+  padRows(0, r);
+  padRows(r + size[1], height);
   for (std::size_t j = 0; j < size[1]; ++j)
   {
-    for (std::size_t i = 0; i < size[0]; ++i)
+    const std::size_t row = (j + r) * width;
+    for (const std::size_t p : { row, row + r + n0 }) // the pad columns of the row
     {
-      cls[(i + r) + (j + r) * width] = inside[i + j * size[0]] != 0;
+      std::fill(cls + p, cls + p + r, Pad);
+      std::fill(din + p, din + p + r, inf);
+      std::fill(dout + p, dout + p + r, inf);
+    }
+    for (std::size_t i = 0; i < n0; ++i)
+    {
+      cls[row + r + i] = inside[i + j * n0] != 0;
     }
   }
-  std::vector<float> din(width * height, inf), dout(width * height, inf);
+  // Seeds: half the step to the nearest neighbour of the other class (a pad is neither); the
+  // other field is infinite there.
   for (std::size_t j = r; j < r + size[1]; ++j)
   {
-    for (std::size_t p = j * width + r, end = p + size[0]; p < end; ++p)
+    const std::size_t     row = j * width + r;
+    const unsigned char * c = cls + row;
+    std::fill(seed, seed + n0, inf);
+    for (const auto & st : all)
     {
-      const unsigned char c = cls[p];
-      float               seed = inf;
-      for (const auto & s : all)
+      const unsigned char * q = c + st.linear;
+      const float           half = 0.5f * st.weight;
+      for (std::size_t i = 0; i < n0; ++i)
       {
-        const unsigned char q = cls[p + s.linear];
-        if (q != Pad && q != c)
-        {
-          seed = std::min(seed, 0.5f * s.weight);
-        }
+        seed[i] = (q[i] != Pad && q[i] != c[i]) ? std::min(seed[i], half) : seed[i];
       }
-      (c ? din : dout)[p] = seed;
+    }
+    for (std::size_t i = 0; i < n0; ++i)
+    {
+      din[row + i] = c[i] ? seed[i] : inf;
+      dout[row + i] = c[i] ? inf : seed[i];
     }
   }
-  // Both fields propagate over the whole buffer (no obstacles), in one sweep each way.
+  // Both fields propagate over the whole buffer (no obstacles), in one sweep each way: each
+  // pixel takes the minimum over its steps of the neighbour's distance plus the step (the same
+  // candidates as a pixel-by-pixel sweep; the minimum does not depend on their order).
+  auto sweepRows = [&](std::size_t row, const std::vector<PaddedStep> & rows) {
+    float * a = din + row;
+    float * b = dout + row;
+    for (const auto & st : rows)
+    {
+      const float * qa = a + st.linear;
+      const float * qb = b + st.linear;
+      for (std::size_t i = 0; i < n0; ++i)
+      {
+        a[i] = std::min(a[i], qa[i] + st.weight);
+        b[i] = std::min(b[i], qb[i] + st.weight);
+      }
+    }
+  };
   for (std::size_t j = r; j < r + size[1]; ++j)
   {
-    for (std::size_t p = j * width + r, end = p + size[0]; p < end; ++p)
+    const std::size_t row = j * width + r;
+    sweepRows(row, backwardRows);
+    for (std::size_t p = row, end = row + n0; p < end; ++p)
     {
-      float a = din[p], b = dout[p];
-      for (const auto & s : backward)
+      for (const auto & st : backwardInRow)
       {
-        a = std::min(a, din[p + s.linear] + s.weight);
-        b = std::min(b, dout[p + s.linear] + s.weight);
+        din[p] = std::min(din[p], din[p + st.linear] + st.weight);
+        dout[p] = std::min(dout[p], dout[p + st.linear] + st.weight);
       }
-      din[p] = a;
-      dout[p] = b;
     }
   }
   for (std::size_t j = r + size[1]; j-- > r;)
   {
-    for (std::size_t p = j * width + r + size[0]; p-- > j * width + r;)
+    const std::size_t row = j * width + r;
+    sweepRows(row, forwardRows);
+    for (std::size_t p = row + n0; p-- > row;)
     {
-      float a = din[p], b = dout[p];
-      for (const auto & s : forward)
+      for (const auto & st : forwardInRow)
       {
-        a = std::min(a, din[p + s.linear] + s.weight);
-        b = std::min(b, dout[p + s.linear] + s.weight);
+        din[p] = std::min(din[p], din[p + st.linear] + st.weight);
+        dout[p] = std::min(dout[p], dout[p + st.linear] + st.weight);
       }
-      din[p] = a;
-      dout[p] = b;
     }
   }
   for (std::size_t j = 0; j < size[1]; ++j)
