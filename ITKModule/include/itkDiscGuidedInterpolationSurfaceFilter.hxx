@@ -473,8 +473,6 @@ DiscGuidedInterpolationSurfaceFilter<TLabelImage>::SampleLattice(const Frame &  
                                                                  float                to)
 {
   const auto &                       spacing = frame.Spacing;
-  const auto &                       size = frame.Size;
-  const double                       h = frame.Cell;
   const dgi::BCCLattice &            lattice = labelLattice.Lattice;
   const auto &                       n = lattice.Size;
   const std::array<std::size_t, 3> & block = blocks.Size;
