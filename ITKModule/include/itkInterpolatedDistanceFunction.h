@@ -549,6 +549,11 @@ public:
     double               stepA[2], stepB[2];
     if (m_Sequence->ComputeRowRays(x0, dx, row, stepA, stepB))
     {
+      // Along the row the plain blend changes by at most `perPoint` a point (the sections'
+      // Lipschitz bounds times the points' steps): a point outside by a margin m leaves the
+      // next m / perPoint points outside too, by the same test, and they need no samples (the
+      // same labels; most points of a large grid are far outside).
+      const double perPoint = m_Guidance.Centroid ? 0.0 : this->RowChangeBound(row, stepA, stepB);
       for (std::size_t s = 0; s < n; ++s)
       {
         if (keep(s))
@@ -557,13 +562,34 @@ public:
         }
         SectionSequence::Ray ray = SectionSequence::RayAt(row, stepA, stepB, static_cast<double>(s));
         PlainSamples         samples;
-        if (this->SurelyOutside(ray, samples))
+        double               margin = 0.0;
+        if (this->SurelyOutside(ray, samples, &margin))
         {
           out[s] = TLabel{};
-          continue;
         }
-        double unionDistance;
-        out[s] = this->EvaluateOnRay(ray, unionDistance, samples);
+        else
+        {
+          double unionDistance;
+          out[s] = this->EvaluateOnRay(ray, unionDistance, samples);
+          if (m_Guidance.Correspondence || m_Guidance.Centroid || !(unionDistance < 0.0))
+          {
+            continue;
+          }
+          margin = -unionDistance; // shape-based: the plain blend itself
+        }
+        margin -= this->QuantizationSlack(ray);
+        if (perPoint > 0.0 && margin > perPoint)
+        {
+          const auto skip = std::min<double>(std::floor(margin / perPoint), static_cast<double>(n - 1 - s));
+          for (const std::size_t last = s + static_cast<std::size_t>(skip); s < last;)
+          {
+            ++s;
+            if (!keep(s))
+            {
+              out[s] = TLabel{};
+            }
+          }
+        }
       }
       return;
     }
@@ -596,15 +622,47 @@ public:
   }
 
 private:
+  /** The most the plain blend (1 - t) d_A + t d_B can change from one point of a row to the next
+   * (ComputeRowRays' steps): each section's Lipschitz bound times its point's step in mm, with
+   * a relative margin for the rounding of the terms. */
+  double
+  RowChangeBound(const SectionSequence::Ray & row, const double stepA[2], const double stepB[2]) const
+  {
+    const auto & poses = m_Sequence->GetPoses();
+    const auto & pa = poses[row.Pair];
+    const auto & pb = poses[row.Pair + 1];
+    const double t = SectionSequence::Quantize(row.T);
+    const double moveA = std::hypot(stepA[0] * pa.Spacing[0], stepA[1] * pa.Spacing[1]);
+    const double moveB = std::hypot(stepB[0] * pb.Spacing[0], stepB[1] * pb.Spacing[1]);
+    return ((1.0 - t) * (*m_Union)[row.Pair].GetLipschitzBound() * moveA +
+            t * (*m_Union)[row.Pair + 1].GetLipschitzBound() * moveB) *
+           (1.0 + 1e-6);
+  }
+
+  /** What the quantization of the ray's points (QuantizeRay: 2^-24 pixel) can add to the plain
+   * blend at two points of a row, beyond RowChangeBound, plus the rounding of the blend. */
+  double
+  QuantizationSlack(const SectionSequence::Ray & ray) const
+  {
+    const auto &     poses = m_Sequence->GetPoses();
+    const auto &     pa = poses[ray.Pair];
+    const auto &     pb = poses[ray.Pair + 1];
+    constexpr double quantum = 1.0 / 8388608.0; // 2^-23: two roundings of 2^-25 per coordinate
+    return (1.0 - ray.T) * (*m_Union)[ray.Pair].GetLipschitzBound() * std::hypot(pa.Spacing[0], pa.Spacing[1]) *
+             quantum +
+           ray.T * (*m_Union)[ray.Pair + 1].GetLipschitzBound() * std::hypot(pb.Spacing[0], pb.Spacing[1]) * quantum +
+           1e-6;
+  }
+
   /** True where the ray's point is outside whatever the correspondence moves its samples to, so
    * that the label (background) needs no moved samples (for speed; the same labels). The
    * samples move by at most t |c| on A and (1 - t) |c| on B, and a section's distance changes by
    * at most its Lipschitz bound L per mm, so the moved value is at most the plain one plus
    * t (1 - t) |c| (L_A + L_B). Tried first with the pair's reach for |c| (no field read), then,
    * for a point between the sections, with the ray's own c (two field reads, kept in `samples`
-   * for the moved ray). */
+   * for the moved ray). `margin`, where the first test holds: how far below its threshold. */
   bool
-  SurelyOutside(const SectionSequence::Ray & ray, PlainSamples & samples) const
+  SurelyOutside(const SectionSequence::Ray & ray, PlainSamples & samples, double * margin = nullptr) const
   {
     if (!m_Guidance.Correspondence || m_Guidance.Centroid)
     {
@@ -620,6 +678,10 @@ private:
     auto outside = [&](double reach) { return plain + lipschitz * reach * (1.0 + 1e-6) < -1e-6; };
     if (outside(correspondence.Reach))
     {
+      if (margin)
+      {
+        *margin = -1e-6 - (plain + lipschitz * correspondence.Reach * (1.0 + 1e-6)); // > 0
+      }
       return true;
     }
     if (plain >= 0.0 || ray.T == 0.0 || ray.T == 1.0)

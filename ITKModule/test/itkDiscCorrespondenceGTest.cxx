@@ -634,6 +634,41 @@ TEST(PointCorrespondence, RowsSkipOnlyWhatIsOutside)
   EXPECT_GT(inside, 1000u);
 }
 
+TEST(PointCorrespondence, RowsJumpOnlyOverPointsOutside)
+{
+  // A row's points far outside let it jump ahead by the margin over the sections' Lipschitz
+  // bound: the labels still equal the point-by-point evaluation's, with the correspondence and
+  // shape-based, on rows that start far from the objects, step by a fraction of a pixel and
+  // graze the disc and the bar.
+  DiscAndBarPair             pair({ 18, 20, 8 }, { 50, 5, 70, 12 }, { 25, 21, 8 }, { 52, 6, 72, 13 });
+  dgi::InterpolationGuidance guided;
+  guided.Correspondence = &pair.Pairs;
+  for (const auto & guidance : { guided, dgi::InterpolationGuidance() })
+  {
+    const dgi::InterpolatedLabelFunction<unsigned char> function(
+      &pair.Sequence, &pair.Sections, { 1 }, nullptr, guidance);
+    std::size_t inside = 0;
+    for (double z = 0.25; z < 8.0; z += 0.75)
+    {
+      for (double y = -6.3; y < 46.0; y += 0.7)
+      {
+        std::vector<unsigned char> row(400, 7);
+        const auto                 x0 = dgi::section_math::MakeVec3(-30.1, y, z);
+        const auto                 dx = dgi::section_math::MakeVec3(0.37, 0.0, 0.0);
+        function.EvaluateRow(x0, dx, row.size(), row.data(), [](std::size_t) { return false; });
+        for (std::size_t i = 0; i < row.size(); ++i)
+        {
+          double d;
+          ASSERT_EQ(row[i], function.Evaluate(x0 + dx * static_cast<double>(i), d))
+            << i << ", " << y << ", " << z << (guidance.Correspondence ? " (guided)" : " (shape-based)");
+          inside += row[i] != 0;
+        }
+      }
+    }
+    EXPECT_GT(inside, 3000u);
+  }
+}
+
 TEST(PointCorrespondence, TheBandHoldsEveryPointThatCanBeInside)
 {
   // The fields are filled only on the band, where a ray can be inside at some t; filled over
