@@ -390,7 +390,7 @@ def test_callback_exception_propagates(ybranch):
 
 def test_gil_is_released(phantom):
     """A second Python thread runs while interpolate computes."""
-    _, sparse = phantom("y-branch", 112, 4)
+    _, sparse = phantom("y-branch", 192, 4)  # about 0.15 s on one thread
     array = discinterp.read_image(sparse)[0]
     stamps = []
     running = threading.Event()
@@ -425,7 +425,7 @@ def test_ctrl_c_stops_the_computation(phantom):
     """A signal handled while the filter runs stops it at the next progress step."""
     import signal
 
-    _, sparse = phantom("y-branch", 128, 4)
+    _, sparse = phantom("y-branch", 224, 4)  # about 0.2 s on one thread
     array = discinterp.read_image(sparse)[0]
     start = time.perf_counter()
     discinterp.interpolate(array, threads=1)
