@@ -5,6 +5,7 @@
 #ifndef itkCrossSection_h
 #define itkCrossSection_h
 
+#include "itkLargeArray.h"
 #include "itkSignedChamferDistanceImageFilter.h"
 #include "itkVector.h"
 
@@ -494,14 +495,14 @@ private:
            fy * ((1.0 - fx) * d[i0 + j1 * w] + fx * d[i1 + j1 * w]);
   }
 
-  SectionPose                m_Pose;
-  std::array<std::size_t, 2> m_BoxIndex{ { 0, 0 } };
-  std::array<std::size_t, 2> m_BoxSize{ { 0, 0 } };
-  std::vector<float>         m_Distance;
-  float                      m_FarValue{ 0.0f };
-  float                      m_MaxDistance{ -std::numeric_limits<float>::infinity() };
-  double                     m_Lipschitz{ 1.0 }; // an empty section is constant
-  bool                       m_Empty{ true };
+  SectionPose                                       m_Pose;
+  std::array<std::size_t, 2>                        m_BoxIndex{ { 0, 0 } };
+  std::array<std::size_t, 2>                        m_BoxSize{ { 0, 0 } };
+  std::vector<float, UninitialisedAllocator<float>> m_Distance; // written whole by Transform
+  float                                             m_FarValue{ 0.0f };
+  float                                             m_MaxDistance{ -std::numeric_limits<float>::infinity() };
+  double                                            m_Lipschitz{ 1.0 }; // an empty section is constant
+  bool                                              m_Empty{ true };
 };
 
 } // namespace dgi

@@ -35,6 +35,32 @@ Print(T v)
   return static_cast<typename NumericTraits<T>::PrintType>(v);
 }
 
+/** The first index from `i` on of row[0, n) that holds a non-zero value, or n: runs of zeros
+ * (most of a large sparse map) are passed 32 values at a time. */
+template <typename T>
+std::size_t
+NextNonZero(const T * row, std::size_t i, std::size_t n)
+{
+  constexpr std::size_t chunk = 32;
+  for (; i + chunk <= n; i += chunk)
+  {
+    bool any = false;
+    for (std::size_t t = 0; t < chunk; ++t)
+    {
+      any |= row[i + t] != T{};
+    }
+    if (any)
+    {
+      break;
+    }
+  }
+  while (i < n && row[i] == T{})
+  {
+    ++i;
+  }
+  return i;
+}
+
 /** Occupancy of every slice along every axis, per label, from one pass over the buffer. */
 template <typename TImage>
 struct LabelOccupancy
@@ -53,15 +79,11 @@ struct LabelOccupancy
     bool                             haveLast = false;
     for (std::size_t k = 0; k < size[2]; ++k)
     {
-      for (std::size_t j = 0; j < size[1]; ++j)
+      for (std::size_t j = 0; j < size[1]; ++j, p += size[0])
       {
-        for (std::size_t i = 0; i < size[0]; ++i, ++p)
+        for (std::size_t i = NextNonZero(p, 0, size[0]); i < size[0]; i = NextNonZero(p, i + 1, size[0]))
         {
-          const LabelType v = *p;
-          if (v == LabelType{})
-          {
-            continue;
-          }
+          const LabelType v = p[i];
           if (!haveLast || v != last)
           {
             auto it = index.find(v);
@@ -217,13 +239,14 @@ DetectSlicesPerAxis(const TImage *                                  image,
       total[a].assign(size[a], 0);
       isolated[a].assign(size[a], 0);
     }
-    std::size_t offset = 0;
     for (std::size_t k = 0; k < size[2]; ++k)
     {
       for (std::size_t j = 0; j < size[1]; ++j)
       {
-        for (std::size_t i = 0; i < size[0]; ++i, ++offset)
+        const std::size_t row = (k * size[1] + j) * size[0];
+        for (std::size_t i = NextNonZero(p + row, 0, size[0]); i < size[0]; i = NextNonZero(p + row, i + 1, size[0]))
         {
+          const std::size_t offset = row + i;
           if (!labelled(offset))
           {
             continue;

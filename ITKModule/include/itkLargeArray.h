@@ -8,6 +8,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <cstdlib>
+#include <memory>
 #include <new>
 #include <type_traits>
 #include <utility>
@@ -148,6 +149,37 @@ public:
 private:
   T *         m_Data{ nullptr };
   std::size_t m_Size{ 0 };
+};
+
+/** An allocator whose value-less construct leaves trivial elements uninitialised, so that
+ * std::vector::resize on floats a transform overwrites anyway costs no zeroing pass (a
+ * section's distance field: 512 x 512 floats per section of a 512^3 map). Otherwise
+ * std::allocator. */
+template <typename T>
+class UninitialisedAllocator : public std::allocator<T>
+{
+public:
+  template <typename U>
+  struct rebind
+  {
+    using other = UninitialisedAllocator<U>;
+  };
+  UninitialisedAllocator() = default;
+  template <typename U>
+  UninitialisedAllocator(const UninitialisedAllocator<U> &) noexcept
+  {}
+  template <typename U>
+  void
+  construct(U * p) noexcept(std::is_nothrow_default_constructible<U>::value)
+  {
+    ::new (static_cast<void *>(p)) U;
+  }
+  template <typename U, typename... Args>
+  void
+  construct(U * p, Args &&... args)
+  {
+    ::new (static_cast<void *>(p)) U(std::forward<Args>(args)...);
+  }
 };
 
 } // namespace dgi
