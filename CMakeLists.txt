@@ -69,6 +69,14 @@ if(Slicer_DIR)
   find_package(Slicer REQUIRED)
   include(${Slicer_USE_FILE})
   set(DGI_SLICER_EXTENSION ON)
+  set(DGI_SEM_CLI ON)
+elseif(SlicerExecutionModel_DIR)
+  # A standalone SlicerExecutionModel (-DSlicerExecutionModel_DIR=<its build or install>, no
+  # Slicer_DIR), as BRAINSTools builds its CLIs: SEMMacroBuildCLI builds the command line into
+  # SEM's CLI folders; the rest of the build is the standalone one.
+  find_package(SlicerExecutionModel REQUIRED)
+  include(${SlicerExecutionModel_USE_FILE})
+  set(DGI_SEM_CLI ON)
 endif()
 # The ExtensionsIndex entries for this extension, from the variables above: the JSON entry of
 # Slicer 5.8 and later (Schemas/slicer-extension-catalog-entry-schema-v1.0.2.json) and the

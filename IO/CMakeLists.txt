@@ -52,7 +52,7 @@ add_library(DiscGuidedInterpolationDICOMPart OBJECT parts/dgiDicomPart.cxx)
 target_link_libraries(DiscGuidedInterpolationDICOMPart PUBLIC DiscGuidedInterpolationFilters ${ITK_LIBRARIES})
 target_include_directories(DiscGuidedInterpolationDICOMPart PRIVATE ${ITK_INCLUDE_DIRS})
 set(DGI_PARTS_DIR ${CMAKE_BINARY_DIR}/lib/DiscGuidedInterpolation CACHE INTERNAL "The build tree's folder of the parts")
-if(DGI_SLICER_EXTENSION)
+if(DGI_SEM_CLI)
   if(DEFINED SlicerExecutionModel_CLI_RUNTIME_OUTPUT_DIRECTORY)
     set(_dgi_cli_output_dir ${SlicerExecutionModel_CLI_RUNTIME_OUTPUT_DIRECTORY})
   else()
@@ -64,10 +64,14 @@ if(DGI_SLICER_EXTENSION)
     set(_dgi_cli_install_dir ${SlicerExecutionModel_DEFAULT_CLI_INSTALL_RUNTIME_DESTINATION})
   endif()
   if(NOT _dgi_cli_output_dir OR NOT _dgi_cli_install_dir)
-    message(FATAL_ERROR "Slicer's SlicerExecutionModel gives no folder for CLI modules "
+    message(FATAL_ERROR "SlicerExecutionModel gives no folder for CLI modules "
                         "(SlicerExecutionModel_DEFAULT_CLI_RUNTIME_OUTPUT_DIRECTORY, "
                         "SlicerExecutionModel_DEFAULT_CLI_INSTALL_RUNTIME_DESTINATION)")
   endif()
+  # A standalone SEM's default is relative ("bin"), which CMake takes from the binary folder of
+  # the CLI's target, SlicerModule/ (Slicer's is absolute, and left as it is).
+  get_filename_component(_dgi_cli_output_dir ${_dgi_cli_output_dir} ABSOLUTE
+                         BASE_DIR ${PROJECT_BINARY_DIR}/SlicerModule)
 endif()
 foreach(_dgi_part VTK DICOM)
   target_include_directories(DiscGuidedInterpolation${_dgi_part}Part PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
@@ -75,7 +79,7 @@ foreach(_dgi_part VTK DICOM)
   set_target_properties(DiscGuidedInterpolation${_dgi_part}Part PROPERTIES POSITION_INDEPENDENT_CODE ON)
   add_library(DiscGuidedInterpolation${_dgi_part} MODULE)
   target_link_libraries(DiscGuidedInterpolation${_dgi_part} PRIVATE DiscGuidedInterpolation${_dgi_part}Part)
-  if(DGI_SLICER_EXTENSION)
+  if(DGI_SEM_CLI)
     # Beside the CLI module, where dgiParts.cxx looks first: the folders SEMMacroBuildCLI
     # chooses for the executable (SlicerExecutionModel's CMake/SEMMacroBuildCLI.cmake).
     set_target_properties(DiscGuidedInterpolation${_dgi_part} PROPERTIES

@@ -6,7 +6,10 @@
 
 #include "itkMacro.h"
 
-#include <tclap/CmdLine.h>
+// Its exceptions only: SlicerExecutionModel's copy of TCLAP defines CmdLine's members in
+// CmdLine.h without inline, so a program may include CmdLine.h in one file only (for the
+// command line, dgiCommandLineOptions.cxx).
+#include <tclap/ArgException.h>
 
 #include <iostream>
 #include <new>

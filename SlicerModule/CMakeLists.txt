@@ -25,12 +25,14 @@ target_compile_definitions(DiscGuidedInterpolationCommandLine PRIVATE DGI_VERSIO
 
 # The command-line tool; it doubles as the Slicer CLI module. Inside a Slicer extension build
 # (Slicer_DIR given, see the top-level CMakeLists.txt) Slicer's SEMMacroBuildCLI builds it, so
-# that it lands in Slicer's CLI module folder and is packaged; it stays an executable that
-# prints its own description (EXECUTABLE_ONLY), and GenerateCLP only checks the XML.
+# that it lands in Slicer's CLI module folder and is packaged; with a standalone
+# SlicerExecutionModel (SlicerExecutionModel_DIR given) SEM's own SEMMacroBuildCLI does, into
+# SEM's CLI folders. It stays an executable that prints its own description (EXECUTABLE_ONLY),
+# and GenerateCLP only checks the XML.
 set(DGI_CLI_LIBRARIES DiscGuidedInterpolationFilters DiscGuidedInterpolationIO DiscGuidedInterpolationCommandLine
                       nlohmann_json::nlohmann_json)
 set(DGI_CLI_LIBRARIES ${DGI_CLI_LIBRARIES} PARENT_SCOPE) # test/ builds the CLI as SEMMacroBuildCLI does
-if(DGI_SLICER_EXTENSION)
+if(DGI_SEM_CLI)
   SEMMacroBuildCLI(
     NAME DiscGuidedInterpolation
     EXECUTABLE_ONLY

@@ -31,7 +31,6 @@
 #include "itkMultiThreaderBase.h"
 
 #include <nlohmann/json.hpp>
-#include <tclap/CmdLine.h>
 
 #include <chrono>
 #include <memory>

@@ -8,7 +8,7 @@
 #include "dgiImageIO.h"
 #include "dgiSlicerCommandLine.h"
 
-#include <tclap/CmdLine.h>
+#include <tclap/ArgException.h> // not CmdLine.h: see IO/dgiCommandLine.h
 
 #include <cmath>
 #include <cstdint>
