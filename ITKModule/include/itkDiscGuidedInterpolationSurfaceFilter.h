@@ -214,6 +214,10 @@ protected:
 
   DataObject::Pointer
   MakeOutput(DataObjectPointerArraySizeType index) override;
+  // ProcessObject's overloads by name stay visible (protected here), as ITK's itkMeshSource.h and
+  // itkImageToVTKImageFilter.h do: no -Woverloaded-virtual.
+  using Superclass::MakeOutput;
+  using Superclass::SetInput;
 
   void
   PrintSelf(std::ostream & os, Indent indent) const override;
