@@ -4,7 +4,6 @@
 #include "dgiLegacyPolyData.h"
 #include "dgiParts.h"
 
-
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -82,10 +81,18 @@ LabelArray(const std::vector<std::string> & names, const std::vector<bool> & num
   return names.size() == 1 && numeric[0] ? 0 : -1;
 }
 
-/** The values of the label array among the cell-data arrays (LabelArray), or none. */
-std::vector<double>
-LabelsOf(std::vector<LegacyArray> & cellData)
+/** A file's points, lines (the first being cell `firstLine` of VTK's order) and the values of
+ * its label array among the cell-data arrays (LabelArray), if any. */
+PolyLines
+PolyLinesOf(std::vector<Vec3> &&       points,
+            LegacyCells &&             cells,
+            std::size_t                firstLine,
+            std::vector<LegacyArray> & cellData)
 {
+  PolyLines lines;
+  lines.Points = std::move(points);
+  lines.Lines = std::move(cells);
+  lines.FirstLine = firstLine;
   std::vector<std::string> names;
   std::vector<bool>        numeric;
   for (const auto & a : cellData)
@@ -94,19 +101,18 @@ LabelsOf(std::vector<LegacyArray> & cellData)
     numeric.push_back(a.Numeric);
   }
   const int label = LabelArray(names, numeric);
-  return label >= 0 ? std::move(cellData[static_cast<std::size_t>(label)].Values) : std::vector<double>();
+  if (label >= 0)
+  {
+    lines.Labels = std::move(cellData[static_cast<std::size_t>(label)].Values);
+  }
+  return lines;
 }
 
 PolyLines
 ReadLegacyPolyLines(const std::string & path)
 {
   LegacyPolyData data = ReadLegacyPolyData(path);
-  PolyLines      lines;
-  lines.Points = std::move(data.Points);
-  lines.Lines = std::move(data.Lines);
-  lines.FirstLine = data.Vertices.Count();
-  lines.Labels = LabelsOf(data.CellData);
-  return lines;
+  return PolyLinesOf(std::move(data.Points), std::move(data.Lines), data.Vertices.Count(), data.CellData);
 }
 
 PolyLines
@@ -120,12 +126,7 @@ ReadXMLPolyLines(const std::string & path)
     error = vtk.ReadXMLPolyLines(path, xml);
   }
   ThrowPartError(error);
-  PolyLines lines;
-  lines.Points = std::move(xml.Points);
-  lines.Lines = std::move(xml.Lines);
-  lines.FirstLine = xml.FirstLine;
-  lines.Labels = LabelsOf(xml.CellData);
-  return lines;
+  return PolyLinesOf(std::move(xml.Points), std::move(xml.Lines), xml.FirstLine, xml.CellData);
 }
 
 /** The points of line cell c, the closing point (a repeat of the first) dropped; it must be

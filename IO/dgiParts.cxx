@@ -129,28 +129,30 @@ LoadPart(const std::string & name, const char * entry, const std::string & purpo
   throw InputError(purpose + " needs " + file + ", which is in none of " + (searched.empty() ? "no folder" : searched) +
                    " (install it beside the tool, or set DGI_PARTS_DIR to its folder)");
 }
+/** The part in `slot`, loaded on the first call. */
+template <typename TPart>
+const TPart &
+LoadOnce(const TPart *& slot, const char * name, const char * entry, const std::string & purpose)
+{
+  std::lock_guard<std::mutex> lock(g_Mutex);
+  if (!slot)
+  {
+    slot = static_cast<const TPart *>(LoadPart(name, entry, purpose));
+  }
+  return *slot;
+}
 } // namespace
 
 const VtkPart &
 LoadVtkPart(const std::string & purpose)
 {
-  std::lock_guard<std::mutex> lock(g_Mutex);
-  if (!g_Vtk)
-  {
-    g_Vtk = static_cast<const VtkPart *>(LoadPart("DiscGuidedInterpolationVTK", "dgiVtkPart", purpose));
-  }
-  return *g_Vtk;
+  return LoadOnce(g_Vtk, "DiscGuidedInterpolationVTK", "dgiVtkPart", purpose);
 }
 
 const DicomPart &
 LoadDicomPart(const std::string & purpose)
 {
-  std::lock_guard<std::mutex> lock(g_Mutex);
-  if (!g_Dicom)
-  {
-    g_Dicom = static_cast<const DicomPart *>(LoadPart("DiscGuidedInterpolationDICOM", "dgiDicomPart", purpose));
-  }
-  return *g_Dicom;
+  return LoadOnce(g_Dicom, "DiscGuidedInterpolationDICOM", "dgiDicomPart", purpose);
 }
 
 void

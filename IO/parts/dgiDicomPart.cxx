@@ -129,15 +129,7 @@ ReadSeriesOrThrow(const std::string & folder, const std::string & wanted)
 std::string
 ReadSeries(const std::string & folder, const std::string & wanted, DicomSeries & series)
 {
-  try
-  {
-    series = ReadSeriesOrThrow(folder, wanted);
-    return {};
-  }
-  catch (const std::exception & e)
-  {
-    return e.what();
-  }
+  return PartError([&] { series = ReadSeriesOrThrow(folder, wanted); });
 }
 
 const DicomPart Part{ PartsInterfaceVersion, &ReadSeries };

@@ -129,8 +129,8 @@ ToLabelledPolyData(const std::vector<const TriangleMesh *> & meshes, const std::
   return result;
 }
 
-/** Writes polydata to `file` in `format`: an error message, or empty. */
-std::string
+/** Writes polydata to `file` in `format`; InputError if VTK could not. */
+void
 WritePolyData(vtkPolyData * polyData, ModelFormat format, const std::string & file)
 {
   int ok = 1;
@@ -181,9 +181,8 @@ WritePolyData(vtkPolyData * polyData, ModelFormat format, const std::string & fi
   std::error_code ec;
   if (!ok || !std::filesystem::exists(file, ec))
   {
-    return "VTK could not write the surface";
+    throw InputError("VTK could not write the surface");
   }
-  return {};
 }
 
 /** VTK 9.1's XML reader crashes (a null dereference in vtkXMLPolyDataReader::ReadArrayForCells,
@@ -304,36 +303,85 @@ WriteModel(const std::vector<const TriangleMesh *> & meshes,
            ModelFormat                               format,
            const std::string &                       file)
 {
-  try
-  {
+  return PartError([&] {
     if (labels)
     {
-      return WritePolyData(ToLabelledPolyData(meshes, *labels), format, file);
+      WritePolyData(ToLabelledPolyData(meshes, *labels), format, file);
     }
-    if (meshes.size() != 1)
+    else if (meshes.size() != 1)
     {
-      return "a surface file without labels holds one mesh";
+      throw std::invalid_argument("a surface file without labels holds one mesh");
     }
-    return WritePolyData(ToPolyData(*meshes[0]), format, file);
-  }
-  catch (const std::exception & e)
-  {
-    return e.what();
-  }
+    else
+    {
+      WritePolyData(ToPolyData(*meshes[0]), format, file);
+    }
+  });
 }
 
 std::string
 ReadXMLPolyLines(const std::string & path, XMLPolyLines & lines)
 {
-  try
-  {
+  return PartError([&] {
     lines = XMLPolyLines();
     ReadXMLPolyLinesInto(path, lines);
-    return {};
-  }
-  catch (const std::exception & e)
+  });
+}
+
+/** TraceZeroLevel's work (the caller skips a plane without inside samples). */
+void
+TraceInto(const std::vector<float> &  samples,
+          std::size_t                 width,
+          std::size_t                 height,
+          std::vector<PixelContour> & contours)
+{
+  // The samples with a ring of outside around them, pixel (i, j) at (i - 1, j - 1).
+  const std::size_t    w = width + 2, h = height + 2;
+  vtkNew<vtkImageData> image;
+  image->SetDimensions(static_cast<int>(w), static_cast<int>(h), 1);
+  image->SetOrigin(-1.0, -1.0, 0.0);
+  image->SetSpacing(1.0, 1.0, 1.0);
+  vtkNew<vtkFloatArray> values;
+  values->SetNumberOfTuples(static_cast<vtkIdType>(w * h));
+  for (std::size_t j = 0; j < h; ++j)
   {
-    return e.what();
+    for (std::size_t i = 0; i < w; ++i)
+    {
+      const bool inside = i > 0 && j > 0 && i <= width && j <= height;
+      values->SetValue(static_cast<vtkIdType>(i + j * w), inside ? samples[(i - 1) + (j - 1) * width] : -1.0f);
+    }
+  }
+  image->GetPointData()->SetScalars(values);
+  vtkNew<vtkFlyingEdges2D> edges;
+  edges->SetInputData(image);
+  edges->SetValue(0, 0.0);
+  vtkNew<vtkStripper> stripper;
+  stripper->SetInputConnection(edges->GetOutputPort());
+  stripper->JoinContiguousSegmentsOn();
+  stripper->Update();
+  vtkPolyData *     lines = stripper->GetOutput();
+  vtkCellArray *    cells = lines->GetLines();
+  vtkNew<vtkIdList> ids;
+  cells->InitTraversal();
+  while (cells->GetNextCell(ids))
+  {
+    vtkIdType n = ids->GetNumberOfIds();
+    if (n > 1 && ids->GetId(0) == ids->GetId(n - 1))
+    {
+      --n; // the loop's closing point
+    }
+    if (n < 3)
+    {
+      continue;
+    }
+    PixelContour contour;
+    for (vtkIdType p = 0; p < n; ++p)
+    {
+      double x[3];
+      lines->GetPoint(ids->GetId(p), x);
+      contour.push_back({ x[0], x[1] });
+    }
+    contours.push_back(std::move(contour));
   }
 }
 
@@ -343,72 +391,10 @@ TraceZeroLevel(const std::vector<float> &  samples,
                std::size_t                 height,
                std::vector<PixelContour> & contours)
 {
-  try
-  {
+  return PartError([&] {
     contours.clear();
-    bool any = false;
-    for (const float s : samples)
-    {
-      any = any || s > 0.0f;
-    }
-    if (!any)
-    {
-      return {};
-    }
-    // The samples with a ring of outside around them, pixel (i, j) at (i - 1, j - 1).
-    const std::size_t    w = width + 2, h = height + 2;
-    vtkNew<vtkImageData> image;
-    image->SetDimensions(static_cast<int>(w), static_cast<int>(h), 1);
-    image->SetOrigin(-1.0, -1.0, 0.0);
-    image->SetSpacing(1.0, 1.0, 1.0);
-    vtkNew<vtkFloatArray> values;
-    values->SetNumberOfTuples(static_cast<vtkIdType>(w * h));
-    for (std::size_t j = 0; j < h; ++j)
-    {
-      for (std::size_t i = 0; i < w; ++i)
-      {
-        const bool inside = i > 0 && j > 0 && i <= width && j <= height;
-        values->SetValue(static_cast<vtkIdType>(i + j * w), inside ? samples[(i - 1) + (j - 1) * width] : -1.0f);
-      }
-    }
-    image->GetPointData()->SetScalars(values);
-    vtkNew<vtkFlyingEdges2D> edges;
-    edges->SetInputData(image);
-    edges->SetValue(0, 0.0);
-    vtkNew<vtkStripper> stripper;
-    stripper->SetInputConnection(edges->GetOutputPort());
-    stripper->JoinContiguousSegmentsOn();
-    stripper->Update();
-    vtkPolyData *     lines = stripper->GetOutput();
-    vtkCellArray *    cells = lines->GetLines();
-    vtkNew<vtkIdList> ids;
-    cells->InitTraversal();
-    while (cells->GetNextCell(ids))
-    {
-      vtkIdType n = ids->GetNumberOfIds();
-      if (n > 1 && ids->GetId(0) == ids->GetId(n - 1))
-      {
-        --n; // the loop's closing point
-      }
-      if (n < 3)
-      {
-        continue;
-      }
-      PixelContour contour;
-      for (vtkIdType p = 0; p < n; ++p)
-      {
-        double x[3];
-        lines->GetPoint(ids->GetId(p), x);
-        contour.push_back({ x[0], x[1] });
-      }
-      contours.push_back(std::move(contour));
-    }
-    return {};
-  }
-  catch (const std::exception & e)
-  {
-    return e.what();
-  }
+    TraceInto(samples, width, height, contours);
+  });
 }
 
 const VtkPart Part{ PartsInterfaceVersion, &WriteModel, &ReadXMLPolyLines, &TraceZeroLevel };
