@@ -549,11 +549,11 @@ public:
     double               stepA[2], stepB[2];
     if (m_Sequence->ComputeRowRays(x0, dx, row, stepA, stepB))
     {
-      // Along the row the plain blend changes by at most `perPoint` a point (the sections'
+      // Along the row the plain blend changes by at most bound.PerPoint a point (the sections'
       // Lipschitz bounds times the points' steps): a point outside by a margin m leaves the
-      // next m / perPoint points outside too, by the same test, and they need no samples (the
+      // next m / PerPoint points outside too, by the same test, and they need no samples (the
       // same labels; most points of a large grid are far outside).
-      const double perPoint = m_Guidance.Centroid ? 0.0 : this->RowChangeBound(row, stepA, stepB);
+      const RowBound bound = m_Guidance.Centroid ? RowBound{ 0.0, 0.0 } : this->RowChangeBound(row, stepA, stepB);
       for (std::size_t s = 0; s < n; ++s)
       {
         if (keep(s))
@@ -577,10 +577,10 @@ public:
           }
           margin = -unionDistance; // shape-based: the plain blend itself
         }
-        margin -= this->QuantizationSlack(ray);
-        if (perPoint > 0.0 && margin > perPoint)
+        margin -= bound.Slack;
+        if (bound.PerPoint > 0.0 && margin > bound.PerPoint)
         {
-          const auto skip = std::min<double>(std::floor(margin / perPoint), static_cast<double>(n - 1 - s));
+          const auto skip = std::min<double>(std::floor(margin / bound.PerPoint), static_cast<double>(n - 1 - s));
           for (const std::size_t last = s + static_cast<std::size_t>(skip); s < last;)
           {
             ++s;
@@ -622,36 +622,35 @@ public:
   }
 
 private:
-  /** The most the plain blend (1 - t) d_A + t d_B can change from one point of a row to the next
-   * (ComputeRowRays' steps): each section's Lipschitz bound times its point's step in mm, with
-   * a relative margin for the rounding of the terms. */
-  double
+  /** How far a row's points can be passed over (EvaluateRow): PerPoint, the most the plain
+   * blend (1 - t) d_A + t d_B can change from one point to the next (each section's Lipschitz
+   * bound times its point's step in mm, with a relative margin for the rounding of the terms);
+   * Slack, what the quantization of the points (QuantizeRay: 2^-24 pixel; two roundings of
+   * 2^-25 per coordinate) can add at two points beyond that, plus the rounding of the blend. */
+  struct RowBound
+  {
+    double PerPoint;
+    double Slack;
+  };
+
+  RowBound
   RowChangeBound(const SectionSequence::Ray & row, const double stepA[2], const double stepB[2]) const
   {
     const auto & poses = m_Sequence->GetPoses();
     const auto & pa = poses[row.Pair];
     const auto & pb = poses[row.Pair + 1];
-    const double t = SectionSequence::Quantize(row.T);
-    const double moveA = std::hypot(stepA[0] * pa.Spacing[0], stepA[1] * pa.Spacing[1]);
-    const double moveB = std::hypot(stepB[0] * pb.Spacing[0], stepB[1] * pb.Spacing[1]);
-    return ((1.0 - t) * (*m_Union)[row.Pair].GetLipschitzBound() * moveA +
-            t * (*m_Union)[row.Pair + 1].GetLipschitzBound() * moveB) *
-           (1.0 + 1e-6);
-  }
-
-  /** What the quantization of the ray's points (QuantizeRay: 2^-24 pixel) can add to the plain
-   * blend at two points of a row, beyond RowChangeBound, plus the rounding of the blend. */
-  double
-  QuantizationSlack(const SectionSequence::Ray & ray) const
-  {
-    const auto &     poses = m_Sequence->GetPoses();
-    const auto &     pa = poses[ray.Pair];
-    const auto &     pb = poses[ray.Pair + 1];
-    constexpr double quantum = 1.0 / 8388608.0; // 2^-23: two roundings of 2^-25 per coordinate
-    return (1.0 - ray.T) * (*m_Union)[ray.Pair].GetLipschitzBound() * std::hypot(pa.Spacing[0], pa.Spacing[1]) *
-             quantum +
-           ray.T * (*m_Union)[ray.Pair + 1].GetLipschitzBound() * std::hypot(pb.Spacing[0], pb.Spacing[1]) * quantum +
-           1e-6;
+    const double t = SectionSequence::Quantize(row.T); // every point's t (RayAt)
+    // (1 - t) L_A a + t L_B b: a change of a mm on A and b mm on B.
+    auto blend = [&](double a, double b) {
+      return (1.0 - t) * (*m_Union)[row.Pair].GetLipschitzBound() * a +
+             t * (*m_Union)[row.Pair + 1].GetLipschitzBound() * b;
+    };
+    constexpr double quantum = 1.0 / 8388608.0; // 2^-23 pixel
+    return { blend(std::hypot(stepA[0] * pa.Spacing[0], stepA[1] * pa.Spacing[1]),
+                   std::hypot(stepB[0] * pb.Spacing[0], stepB[1] * pb.Spacing[1])) *
+               (1.0 + 1e-6),
+             blend(std::hypot(pa.Spacing[0], pa.Spacing[1]), std::hypot(pb.Spacing[0], pb.Spacing[1])) * quantum +
+               1e-6 };
   }
 
   /** True where the ray's point is outside whatever the correspondence moves its samples to, so
@@ -675,12 +674,15 @@ private:
     samples = { a.SampleOnPixel(ray.A[0], ray.A[1]), b.SampleOnPixel(ray.B[0], ray.B[1]), true };
     const double plain = BlendAlongRay(ray, samples.A, samples.B);
     // The margin covers the rounding of the bound's terms.
-    auto outside = [&](double reach) { return plain + lipschitz * reach * (1.0 + 1e-6) < -1e-6; };
+    // How far below the threshold the moved value's bound is (outside where positive; exact in
+    // floating point: x - y > 0 exactly when x > y).
+    auto below = [&](double reach) { return -1e-6 - (plain + lipschitz * reach * (1.0 + 1e-6)); };
+    auto outside = [&](double reach) { return below(reach) > 0.0; };
     if (outside(correspondence.Reach))
     {
       if (margin)
       {
-        *margin = -1e-6 - (plain + lipschitz * correspondence.Reach * (1.0 + 1e-6)); // > 0
+        *margin = below(correspondence.Reach);
       }
       return true;
     }
