@@ -505,17 +505,20 @@ SignedChamferTransform2D(const unsigned char *              inside,
       }
     }
   };
+  auto relax = [&](std::size_t p, const std::vector<PaddedStep> & inRow) {
+    for (const auto & st : inRow)
+    {
+      din[p] = std::min(din[p], din[p + st.linear] + st.weight);
+      dout[p] = std::min(dout[p], dout[p + st.linear] + st.weight);
+    }
+  };
   for (std::size_t j = r; j < r + size[1]; ++j)
   {
     const std::size_t row = j * width + r;
     sweepRows(row, backwardRows);
     for (std::size_t p = row, end = row + n0; p < end; ++p)
     {
-      for (const auto & st : backwardInRow)
-      {
-        din[p] = std::min(din[p], din[p + st.linear] + st.weight);
-        dout[p] = std::min(dout[p], dout[p + st.linear] + st.weight);
-      }
+      relax(p, backwardInRow);
     }
   }
   for (std::size_t j = r + size[1]; j-- > r;)
@@ -524,11 +527,7 @@ SignedChamferTransform2D(const unsigned char *              inside,
     sweepRows(row, forwardRows);
     for (std::size_t p = row + n0; p-- > row;)
     {
-      for (const auto & st : forwardInRow)
-      {
-        din[p] = std::min(din[p], din[p + st.linear] + st.weight);
-        dout[p] = std::min(dout[p], dout[p + st.linear] + st.weight);
-      }
+      relax(p, forwardInRow);
     }
   }
   for (std::size_t j = 0; j < size[1]; ++j)
