@@ -1,6 +1,7 @@
-// Checks that an image file holds every byte of pixel data its header announces, before ITK
-// reads it: ITK's NIfTI and MetaImage readers read a short or cut-off file without complaint
-// (the missing voxels zero), so a partial copy would be interpolated silently.
+// Checks that an image file holds every byte of pixel data its header announces (ReadImage runs
+// it beside ITK's read, and refuses the image when it fails): ITK's NIfTI and MetaImage readers
+// read a short or cut-off file without complaint (the missing voxels zero), so a partial copy
+// would be interpolated silently.
 #ifndef dgiCompleteness_h
 #define dgiCompleteness_h
 

@@ -13,6 +13,7 @@
 #include "itkImageIOBase.h"
 
 #include <functional>
+#include <future>
 #include <iostream>
 #include <sstream>
 #include <stdexcept>
@@ -79,23 +80,40 @@ private:
 };
 
 /** Reads the image of a checked header. Throws InputError when the pixels cannot be read
- * (a truncated file, say: checked first, dgiCompleteness.h). */
+ * (a truncated file, say: dgiCompleteness.h). The completeness check runs on a thread of its
+ * own while ITK reads, since both inflate a compressed file, the larger part of reading one
+ * (doc/performance.md); its verdict comes before ITK's result is used or ITK's error is
+ * reported, so a truncated file is refused as such whatever ITK made of it. */
 template <typename TImage>
 typename TImage::Pointer
 ReadImage(const ImageHeader & header)
 {
-  CheckPixelDataComplete(header.Path, static_cast<double>(header.IO->GetImageSizeInBytes()), header.Role);
+  auto complete =
+    std::async(std::launch::async,
+               [path = header.Path, bytes = static_cast<double>(header.IO->GetImageSizeInBytes()), role = header.Role] {
+                 CheckPixelDataComplete(path, bytes, role);
+               });
   auto reader = itk::ImageFileReader<TImage>::New();
   reader->SetFileName(header.Path);
   reader->SetImageIO(header.IO);
-  CaptureConsole console;
-  try
+  bool        failed = false;
+  std::string failure;
   {
-    reader->Update();
+    CaptureConsole console;
+    try
+    {
+      reader->Update();
+    }
+    catch (const itk::ExceptionObject & e)
+    {
+      failed = true;
+      failure = OneLine(e.GetDescription());
+    }
   }
-  catch (const itk::ExceptionObject & e)
+  complete.get(); // throws the check's InputError
+  if (failed)
   {
-    throw InputError("cannot read the pixels of " + header.Path + ": " + OneLine(e.GetDescription()));
+    throw InputError("cannot read the pixels of " + header.Path + ": " + failure);
   }
   return reader->GetOutput();
 }

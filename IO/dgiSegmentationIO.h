@@ -78,7 +78,7 @@ ReadSegmentation(const ImageHeader & header)
 {
   using Vector = itk::VectorImage<TPixel, 3>;
   using Image = itk::Image<TPixel, 3>;
-  // The layers as the voxels' components, read (completeness checked first) as any image is.
+  // The layers as the voxels' components, read (completeness checked) as any image is.
   const auto                          image = ReadImage<Vector>(header);
   const Vector *                      all = image.GetPointer();
   Segmentation<TPixel>                seg;
