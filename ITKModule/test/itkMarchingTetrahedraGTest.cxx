@@ -199,6 +199,38 @@ TEST(Surfaces, OneClosedSurfacePerLabelAndCoarseLattice)
   }
 }
 
+// Labels that tile a body, as in an atlas: the labels' meshes should fill the body's mesh, with
+// neither gaps nor overlaps between neighbours. Each label's surface is the zero level of its
+// margin over the other labels, which changes sign with the neighbour's, so two labels' meshes
+// share their crossings; where two labels meet the background, each cuts its own corner (its
+// margin and the union's distance cross between lattice points), which leaves a thin gap along
+// those lines (doc/methods.md, "Surfaces"). Measured: the labels' meshes hold 0.19% less than
+// the union's; meshed each from its own distance alone, 2.2% less (the test fails).
+TEST(Surfaces, TilingLabelsMeshesFillTheirUnionsMesh)
+{
+  const auto truth = dgi::phantom::Rasterise(Shape::TiledBall, 64);
+  const auto r = Extract(truth, 4);
+  ASSERT_EQ(r.surfaces.size(), 6u);
+  double sum = 0.0;
+  for (std::size_t l = 0; l < r.surfaces.size(); ++l)
+  {
+    SCOPED_TRACE("label " + std::to_string(l + 1));
+    const auto t = r.surfaces[l].ComputeTopology(1e-10);
+    EXPECT_EQ(t.BadEdges, 0u) << "boundary or non-manifold edges";
+    EXPECT_EQ(t.MisorientedEdges, 0u);
+    sum += r.surfaces[l].Volume();
+  }
+  LabelImage::Pointer body = dgi::phantom::DeepCopy(truth.GetPointer());
+  auto *              p = body->GetBufferPointer();
+  std::transform(p, p + body->GetBufferedRegion().GetNumberOfPixels(), p, [](unsigned char v) {
+    return static_cast<unsigned char>(v != 0);
+  });
+  const auto   u = Extract(body, 4);
+  const double whole = u.surfaces.at(0).Volume();
+  std::cout << "tiled ball: labels' meshes " << sum << " mm3, their union's mesh " << whole << " mm3" << std::endl;
+  EXPECT_NEAR(sum, whole, 0.005 * whole);
+}
+
 TEST(Surfaces, ObjectTouchingTheImageBorderStillCloses)
 {
   auto image = LabelImage::New();

@@ -21,6 +21,10 @@
 //                      display of a label map (its smoothing factor 0.5)
 //   ratio              ours_s / vtk_fe_sinc_s
 //   ours_triangles, vtk_triangles   all labels' triangles
+//   labels_vs_union_pct   with several labels, 100 (sum of the labels' regularised mesh
+//                      volumes / mesh volume of their union - 1); the union is the sparse map
+//                      with every label set to 1, interpolated and meshed the same way. 0 when
+//                      neighbouring labels' meshes meet without gaps or overlaps; "-" for one label
 //
 // Cases: each phantom of --phantoms (dgiPhantoms.h) at each of --sizes (1 mm voxels), made
 // sparse by dgi::phantom::KeepEveryKthSlice along axis 2 (every --every-th slice kept from the
@@ -337,6 +341,11 @@ struct Summary
   double      FlyingEdgesSinc = 0.0;
   std::size_t OursTriangles = 0;
   std::size_t VtkTriangles = 0;
+  // With several labels: the sum of the labels' mesh volumes and the mesh volume of their union
+  // (the sparse map with every label as 1, interpolated and meshed the same way). Meshes that
+  // meet without gaps or overlaps make the two equal.
+  double LabelMeshes = 0.0;
+  double UnionMesh = std::numeric_limits<double>::quiet_NaN();
 };
 
 /** VTK's display pipeline on the dense map, all labels at once: its seconds and triangles. */
@@ -413,6 +422,16 @@ RunCase(const std::string &    name,
   for (const auto & mesh : regularisedSurfaces)
   {
     summary.OursTriangles += mesh.Triangles.size();
+    summary.LabelMeshes += mesh.Volume();
+  }
+  if (labels.size() > 1)
+  {
+    LabelImage::Pointer union_ = dgi::phantom::DeepCopy(sparse);
+    auto *              p = union_->GetBufferPointer();
+    std::transform(
+      p, p + voxels, p, [](LabelImage::PixelType v) { return static_cast<LabelImage::PixelType>(v != 0); });
+    const auto unionRun = RunFilter(union_, method, surfaceSpacing, true, threads);
+    summary.UnionMesh = unionRun.Surfaces->GetSurfaces().at(0).Volume();
   }
   RunVtkPipeline(vtkImage, std::vector<unsigned char>(labels.begin(), labels.end()), summary);
   summaries.push_back(summary);
@@ -481,13 +500,17 @@ PrintTable(std::ostream & out, const std::vector<Row> & rows)
 void
 PrintSummary(std::ostream & out, const std::vector<Summary> & summaries)
 {
-  out << "\ncase  size  labels  ours_s  vtk_fe_s  vtk_fe_sinc_s  ratio  ours_triangles  vtk_triangles\n";
+  out << "\ncase  size  labels  ours_s  vtk_fe_s  vtk_fe_sinc_s  ratio  ours_triangles  vtk_triangles  "
+         "labels_vs_union_pct\n";
   for (const auto & s : summaries)
   {
     out << s.Case << "  " << s.Size << "  " << s.Labels << "  " << Fixed(s.Ours, 3) << "  " << Fixed(s.FlyingEdges, 3)
         << "  " << Fixed(s.FlyingEdgesSinc, 3) << "  "
         << Fixed(s.FlyingEdgesSinc > 0.0 ? s.Ours / s.FlyingEdgesSinc : std::numeric_limits<double>::quiet_NaN(), 2)
-        << "  " << s.OursTriangles << "  " << s.VtkTriangles << '\n';
+        << "  " << s.OursTriangles << "  " << s.VtkTriangles << "  "
+        << (std::isnan(s.UnionMesh) ? std::string("-")
+                                    : Fixed(100.0 * (s.LabelMeshes - s.UnionMesh) / s.UnionMesh, 3, true))
+        << '\n';
   }
   out.flush();
 }
@@ -526,10 +549,10 @@ Run(int argc, char * argv[])
   TCLAP::ValueArg<std::string> phantomsArg("",
                                            "phantoms",
                                            "Phantoms, comma-separated (default sphere,torus-lying,torus-standing,"
-                                           "y-branch,ellipsoid). Known: " +
+                                           "y-branch,ellipsoid,tiled-ball). Known: " +
                                              PhantomNames() + ".",
                                            false,
-                                           "sphere,torus-lying,torus-standing,y-branch,ellipsoid",
+                                           "sphere,torus-lying,torus-standing,y-branch,ellipsoid,tiled-ball",
                                            "LIST",
                                            cmd);
   TCLAP::ValueArg<std::string> mapsArg(

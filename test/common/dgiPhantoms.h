@@ -34,7 +34,8 @@ enum class Shape
   ThinShell,          // spherical shell `ShellVoxels` thick
   ShiftedCylinder,    // circular axial sections whose centre moves linearly with z
   TwoLeaningTubes,    // two tubes side by side along x, `GapVoxels` apart, leaning along x
-  ThinObliqueSheet    // a round plate `SheetVoxels` thick, oblique to all three axes
+  ThinObliqueSheet,   // a round plate `SheetVoxels` thick, oblique to all three axes
+  TiledBall           // a ball tiled by labels: a core (6) and five wedges (1-5) that twist along z
 };
 
 struct Parameters
@@ -64,6 +65,7 @@ Names()
     { "shifted-cylinder", Shape::ShiftedCylinder },
     { "two-leaning-tubes", Shape::TwoLeaningTubes },
     { "thin-oblique-sheet", Shape::ThinObliqueSheet },
+    { "tiled-ball", Shape::TiledBall },
   };
   return names;
 }
@@ -153,6 +155,23 @@ LabelAt(Shape shape, const Vec3 & u, double voxel, const Parameters & p)
       // steps where the plate is a voxel thick (a thin skull cut across looks alike).
       const double n = std::sqrt(2.36);
       return std::abs(x + y + 0.6 * z) / n <= 0.5 * p.SheetVoxels * voxel && x * x + y * y + z * z <= 0.75 * 0.75;
+    }
+    case Shape::TiledBall: {
+      // Every voxel of the ball belongs to a label, as in an atlas: labels meet labels inside
+      // and the background along lines on the sphere. The wedges' borders turn by 0.8 rad per
+      // unit of z, so they move between slices.
+      const double r2 = x * x + y * y + z * z;
+      if (r2 > 0.75 * 0.75)
+      {
+        return 0;
+      }
+      if (r2 <= 0.3 * 0.3)
+      {
+        return 6;
+      }
+      const double turn = std::atan2(y, x) + 0.8 * z + M_PI; // in [-0.6, 2 pi + 0.6]
+      const int    wedge = static_cast<int>(std::floor(turn / (2.0 * M_PI) * 5.0));
+      return static_cast<unsigned char>(1 + (wedge % 5 + 5) % 5);
     }
   }
   return 0;
