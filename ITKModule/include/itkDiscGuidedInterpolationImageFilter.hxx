@@ -17,6 +17,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <type_traits>
 #include <chrono>
 #include <cmath>
 #include <set>
@@ -60,6 +61,46 @@ NextNonZero(const T * row, std::size_t i, std::size_t n)
   }
   return i;
 }
+
+/** Membership in a sorted list of labels, asked once or more per voxel by the whole-map passes:
+ * a table over every value for 8- and 16-bit labels, a binary search for wider ones. */
+template <typename T>
+class LabelSet
+{
+public:
+  explicit LabelSet(const std::vector<T> & sorted)
+  {
+    if constexpr (Tabled)
+    {
+      m_Table.assign(std::size_t{ 1 } << (8 * sizeof(T)), 0);
+      for (const T v : sorted)
+      {
+        m_Table[static_cast<std::make_unsigned_t<T>>(v)] = 1;
+      }
+    }
+    else
+    {
+      m_Sorted = sorted;
+    }
+  }
+  bool
+  Contains(T v) const
+  {
+    if constexpr (Tabled)
+    {
+      return m_Table[static_cast<std::make_unsigned_t<T>>(v)] != 0;
+    }
+    else
+    {
+      return std::binary_search(m_Sorted.begin(), m_Sorted.end(), v);
+    }
+  }
+
+private:
+  static constexpr bool Tabled = std::is_integral<T>::value && !std::is_same<T, bool>::value && sizeof(T) <= 2;
+  std::vector<char>     m_Table;
+  std::vector<T>        m_Sorted;
+};
 
 /** Occupancy of every slice along every axis, per label, from one pass over the buffer. */
 template <typename TImage>
@@ -223,13 +264,14 @@ DetectSlicesPerAxis(const TImage *                                  image,
                     std::size_t                                     minimumVoxels = 4)
 {
   using LabelType = typename TImage::PixelType;
-  const auto &      region = image->GetBufferedRegion();
-  const auto &      size = region.GetSize();
-  const LabelType * p = image->GetBufferPointer();
-  const std::size_t stride[3] = { 1, size[0], size[0] * size[1] };
-  auto              labelled = [&](std::size_t offset) {
+  const auto &              region = image->GetBufferedRegion();
+  const auto &              size = region.GetSize();
+  const LabelType *         p = image->GetBufferPointer();
+  const std::size_t         stride[3] = { 1, size[0], size[0] * size[1] };
+  const LabelSet<LabelType> set(labels);
+  auto                      labelled = [&](std::size_t offset) {
     const LabelType v = p[offset];
-    return v != LabelType{} && std::binary_search(labels.begin(), labels.end(), v);
+    return v != LabelType{} && set.Contains(v);
   };
   // found[a][s]: slice s along a was found by the first count (empty: the first count).
   auto count = [&](const std::array<std::vector<char>, 3> & found) {
@@ -927,15 +969,16 @@ DiscGuidedInterpolationImageFilter<TLabelImage>::SampleDenseMap(
   // advances steadily and an abort is honoured promptly. Voxels of labels that are not
   // interpolated keep their value. Several sequences are combined by EvaluateSequences (one
   // per orientation) or EvaluateLabelGroups (one per group of labels).
+  const interpolation_detail::LabelSet<LabelType> interpolated(labels);
   auto keepOriginal = [&](const typename LabelImageType::IndexType & index, LabelType * out) {
     const LabelType * original = input ? input->GetBufferPointer() + input->ComputeOffset(index) : nullptr;
-    return [original, out, &labels](std::size_t s) {
+    return [original, out, &interpolated](std::size_t s) {
       if (!original)
       {
         return false;
       }
       const LabelType v = original[s];
-      if (v != LabelType{} && !std::binary_search(labels.begin(), labels.end(), v))
+      if (v != LabelType{} && !interpolated.Contains(v))
       {
         out[s] = v;
         return true;
@@ -1017,13 +1060,12 @@ DiscGuidedInterpolationImageFilter<TLabelImage>::RestoreAnnotatedSlices(const La
 {
   // Slices along several axes: each sequence interpolates between its own slices only, so the
   // annotated slices of the other axes get their voxels back.
+  const interpolation_detail::LabelSet<LabelType> set(labels);
   for (unsigned int a = 0; a < ImageDimension; ++a)
   {
     for (const IndexValueType s : m_UsedAxisSlices[a])
     {
-      this->CopySliceVoxels(input, a, s, [&labels](LabelType v) {
-        return v == LabelType{} || std::binary_search(labels.begin(), labels.end(), v);
-      });
+      this->CopySliceVoxels(input, a, s, [&set](LabelType v) { return v == LabelType{} || set.Contains(v); });
     }
   }
 }
@@ -1035,11 +1077,10 @@ DiscGuidedInterpolationImageFilter<TLabelImage>::RestoreGroupSlices(const LabelI
   const unsigned int axis = static_cast<unsigned int>(m_UsedSliceAxis);
   for (const auto & group : m_LabelGroups)
   {
+    const interpolation_detail::LabelSet<LabelType> set(group.first);
     for (const IndexValueType s : group.second)
     {
-      this->CopySliceVoxels(input, axis, s, [&group](LabelType v) {
-        return v != LabelType{} && std::binary_search(group.first.begin(), group.first.end(), v);
-      });
+      this->CopySliceVoxels(input, axis, s, [&set](LabelType v) { return v != LabelType{} && set.Contains(v); });
     }
   }
 }
