@@ -1066,9 +1066,12 @@ FilterCases()
                                    Filter::MethodEnum::DiscGuided,
                                    Filter::MethodEnum::DiscGuidedAligned })
         {
+          // The kept distance function makes the update compute every section, which must give
+          // the input back too (without it the update copies the input: nothing to interpolate).
           const auto out = Interpolate<LabelImage>(full, [method](Filter * f) {
             f->SetMethod(method);
             f->SetSliceAxis(2);
+            f->KeepDistanceFunctionOn();
           });
           EXPECT_TRUE(SamePixels(out.GetPointer(), full.GetPointer())) << method;
         }

@@ -258,7 +258,7 @@ public:
   }
 
   /** After an update: number of internal and external discs of each union section (disc-guided
-   * methods), in sweep order. */
+   * methods), in sweep order; empty where every slice was annotated and nothing computed. */
   const std::vector<std::array<std::size_t, 2>> &
   GetDiscCounts() const
   {
@@ -421,7 +421,8 @@ private:
 
   /** The annotated slices across the given or detected axis: one sequence for all labels (shared
    * slices), or one per group of labels with the same slices and at least two of them
-   * (per-label slices, whose groups are kept in m_LabelGroups). */
+   * (per-label slices, whose groups are kept in m_LabelGroups); none where there is nothing to
+   * interpolate (NothingToInterpolate). */
   std::vector<SectionSequenceType>
   OneAxisSequences(const LabelImageType *                                       input,
                    const interpolation_detail::LabelOccupancy<LabelImageType> & occupancy,
@@ -462,6 +463,12 @@ private:
    * those of a group annotated on one slice only, which has no sequence). */
   void
   RestoreGroupSlices(const LabelImageType * input);
+
+  /** After LabelMapSequences: whether the label map's update would give back its input, every
+   * slice from the first to the last annotated one being annotated (for every group of labels),
+   * with nothing kept that needs the computation (distance function, intermediates). */
+  bool
+  NothingToInterpolate() const;
 
   /** How the sequences of the update are combined: one per group of labels where there are
    * groups, else one per orientation. */

@@ -683,6 +683,20 @@ DiscGuidedInterpolationImageFilter<TLabelImage>::GenerateData()
     sequences.push_back(this->OrientedSections(labels));
   }
   m_UsedLabels = labels;
+  if (input && this->NothingToInterpolate())
+  {
+    // Every slice between the first and the last annotated one is annotated: the interpolation
+    // would give back the input (each section thresholds to what was drawn), after computing
+    // every section's distances, discs and correspondences for nothing (1.7 GB and 6 s on a
+    // fully labelled 512^3 map). The caller warns (the used slices say why).
+    this->AllocateOutputs();
+    const auto n = input->GetBufferedRegion().GetNumberOfPixels();
+    std::copy(input->GetBufferPointer(), input->GetBufferPointer() + n, this->GetOutput()->GetBufferPointer());
+    m_DiscCounts.clear();
+    m_KeptSections.clear();
+    m_KeptCorrespondences.clear();
+    return;
+  }
   // Nothing large is allocated yet: the sections' pixels only. Estimate the run, then allocate.
   this->CheckMemoryOfRun(sequences, labels);
   this->AllocateOutputs();
@@ -736,6 +750,31 @@ DiscGuidedInterpolationImageFilter<TLabelImage>::GenerateData()
   {
     this->GetDistanceOutput()->SetSequences(std::move(interpolators), labels, this->Combination(), m_RunMemory);
   }
+}
+
+template <typename TLabelImage>
+bool
+DiscGuidedInterpolationImageFilter<TLabelImage>::NothingToInterpolate() const
+{
+  // Slices found in the map itself hold every voxel of the labels (listed slices may leave
+  // some out, which the interpolation then overwrites); the kept distance function and the
+  // intermediates need the whole computation.
+  if (m_UsedSectionLayout != SectionLayoutEnum::SlicesAlongOneAxis || m_KeepDistanceFunction || m_KeepIntermediates ||
+      !m_AnnotatedSlices.empty() || !m_LabelAnnotatedSlices.empty())
+  {
+    return false;
+  }
+  auto consecutive = [](const SliceListType & slices) {
+    return std::adjacent_find(slices.begin(), slices.end(), [](IndexValueType a, IndexValueType b) {
+             return b != a + 1;
+           }) == slices.end();
+  };
+  if (m_LabelGroups.empty())
+  {
+    return consecutive(m_UsedSlices);
+  }
+  return std::all_of(
+    m_LabelGroups.begin(), m_LabelGroups.end(), [&](const auto & group) { return consecutive(group.second); });
 }
 
 template <typename TLabelImage>
@@ -882,12 +921,19 @@ DiscGuidedInterpolationImageFilter<TLabelImage>::OneAxisSequences(
       group->first.push_back(labels[l]);
     }
   }
+  if (std::none_of(m_LabelGroups.begin(), m_LabelGroups.end(), [](const auto & g) { return g.second.size() >= 2; }))
+  {
+    itkExceptionMacro("Per-label slices: every label is annotated on one slice only along axis "
+                      << axis << ", so no label can be interpolated (set the label slices to shared to interpolate "
+                      << "between the slices of different labels).");
+  }
+  const bool                       nothing = this->NothingToInterpolate();
   std::vector<SectionSequenceType> sequences;
   for (const auto & group : m_LabelGroups)
   {
-    if (group.second.size() < 2)
+    if (group.second.size() < 2 || nothing)
     {
-      continue; // one slice: kept as drawn (RestoreGroupSlices)
+      continue; // one slice: kept as drawn (RestoreGroupSlices); nothing to interpolate: no sections
     }
     SectionSequenceType sections;
     for (const IndexValueType s : group.second)
@@ -895,12 +941,6 @@ DiscGuidedInterpolationImageFilter<TLabelImage>::OneAxisSequences(
       sections.push_back(interpolation_detail::SliceSection(input, axis, s));
     }
     sequences.push_back(std::move(sections));
-  }
-  if (sequences.empty())
-  {
-    itkExceptionMacro("Per-label slices: every label is annotated on one slice only along axis "
-                      << axis << ", so no label can be interpolated (set the label slices to shared to interpolate "
-                      << "between the slices of different labels).");
   }
   if (m_LabelGroups.size() == 1)
   {

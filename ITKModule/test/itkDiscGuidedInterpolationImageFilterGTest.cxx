@@ -585,6 +585,46 @@ TEST(DiscGuidedInterpolationLabelSlices, TheRuleCanBeForced)
   EXPECT_EQ(CountOnSlice(b, 4, 1), 48u * 48u);
 }
 
+// Every slice from the first to the last annotated one is annotated: the update gives the input
+// back without computing the sections (no disc counts), as the whole computation does (kept
+// distance function: every section computed); with per-label slices too, and with listed slices
+// that leave labelled voxels out, which the interpolation overwrites.
+TEST(DiscGuidedInterpolationLabelSlices, EverySliceAnnotatedGivesTheInputWithoutComputing)
+{
+  const auto full = dgi::phantom::Rasterise(Shape::TwoBodiesTwoLabels, 32);
+  auto       same = [](const LabelImage * a, const LabelImage * b) {
+    const auto n = a->GetBufferedRegion().GetNumberOfPixels();
+    return std::equal(a->GetBufferPointer(), a->GetBufferPointer() + n, b->GetBufferPointer());
+  };
+  for (const auto slices : { Filter::LabelSlicesEnum::Shared, Filter::LabelSlicesEnum::PerLabel })
+  {
+    SCOPED_TRACE(slices == Filter::LabelSlicesEnum::Shared ? "shared" : "per-label");
+    auto quick = Filter::New();
+    quick->SetLabelSlices(slices);
+    const auto a = Interpolate(full, 2, 0, quick);
+    EXPECT_TRUE(same(a, full));
+    EXPECT_TRUE(quick->GetDiscCounts().empty());
+    auto whole = Filter::New();
+    whole->SetMethod(Filter::MethodEnum::DiscGuidedAligned);
+    whole->SetLabelSlices(slices);
+    whole->KeepDistanceFunctionOn();
+    const auto b = Interpolate(full, 2, 0, whole);
+    EXPECT_TRUE(same(b, full));
+    EXPECT_FALSE(whole->GetDiscCounts().empty());
+  }
+  // Slices 6 to 20 listed: the voxels of slices 21 to 25 lie beyond the last one, outside.
+  auto                  listed = Filter::New();
+  Filter::SliceListType first;
+  for (itk::IndexValueType z = 6; z <= 20; ++z)
+  {
+    first.push_back(z);
+  }
+  listed->SetAnnotatedSlices(first);
+  const auto c = Interpolate(full, 2, 0, listed);
+  EXPECT_FALSE(same(c, full));
+  EXPECT_EQ(CountOnSlice(c, 23, 1) + CountOnSlice(c, 23, 2), 0u);
+}
+
 // One annotated slice whose outline has gaps in-plane (two blobs): the labelled voxels lie on one
 // slice along z, so that is the axis, and the filter refuses instead of choosing an in-plane axis
 // along which every slice is annotated and returning the input.
