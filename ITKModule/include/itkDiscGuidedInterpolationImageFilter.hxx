@@ -17,11 +17,11 @@
 
 #include <algorithm>
 #include <atomic>
-#include <type_traits>
 #include <chrono>
 #include <cmath>
 #include <set>
 #include <sstream>
+#include <type_traits>
 
 namespace itk
 {
