@@ -15,6 +15,7 @@
 #include <functional>
 #include <future>
 #include <iostream>
+#include <optional>
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -96,8 +97,7 @@ ReadImage(const ImageHeader & header)
   auto reader = itk::ImageFileReader<TImage>::New();
   reader->SetFileName(header.Path);
   reader->SetImageIO(header.IO);
-  bool        failed = false;
-  std::string failure;
+  std::optional<std::string> failure; // ITK's error, reported after the check's verdict
   {
     CaptureConsole console;
     try
@@ -106,14 +106,13 @@ ReadImage(const ImageHeader & header)
     }
     catch (const itk::ExceptionObject & e)
     {
-      failed = true;
       failure = OneLine(e.GetDescription());
     }
   }
   complete.get(); // throws the check's InputError
-  if (failed)
+  if (failure)
   {
-    throw InputError("cannot read the pixels of " + header.Path + ": " + failure);
+    throw InputError("cannot read the pixels of " + header.Path + ": " + *failure);
   }
   return reader->GetOutput();
 }

@@ -220,12 +220,7 @@ TEST(Surfaces, TilingLabelsMeshesFillTheirUnionsMesh)
     EXPECT_EQ(t.MisorientedEdges, 0u);
     sum += r.surfaces[l].Volume();
   }
-  LabelImage::Pointer body = dgi::phantom::DeepCopy(truth.GetPointer());
-  auto *              p = body->GetBufferPointer();
-  std::transform(p, p + body->GetBufferedRegion().GetNumberOfPixels(), p, [](unsigned char v) {
-    return static_cast<unsigned char>(v != 0);
-  });
-  const auto   u = Extract(body, 4);
+  const auto   u = Extract(dgi::phantom::UnionOfLabels(truth.GetPointer()), 4);
   const double whole = u.surfaces.at(0).Volume();
   std::cout << "tiled ball: labels' meshes " << sum << " mm3, their union's mesh " << whole << " mm3" << std::endl;
   EXPECT_NEAR(sum, whole, 0.005 * whole);

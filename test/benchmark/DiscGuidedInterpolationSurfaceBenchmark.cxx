@@ -426,11 +426,7 @@ RunCase(const std::string &    name,
   }
   if (labels.size() > 1)
   {
-    LabelImage::Pointer union_ = dgi::phantom::DeepCopy(sparse);
-    auto *              p = union_->GetBufferPointer();
-    std::transform(
-      p, p + voxels, p, [](LabelImage::PixelType v) { return static_cast<LabelImage::PixelType>(v != 0); });
-    const auto unionRun = RunFilter(union_, method, surfaceSpacing, true, threads);
+    const auto unionRun = RunFilter(dgi::phantom::UnionOfLabels(sparse), method, surfaceSpacing, true, threads);
     summary.UnionMesh = unionRun.Surfaces->GetSurfaces().at(0).Volume();
   }
   RunVtkPipeline(vtkImage, std::vector<unsigned char>(labels.begin(), labels.end()), summary);

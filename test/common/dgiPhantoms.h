@@ -229,6 +229,20 @@ DeepCopy(const TImage * image)
   return duplicator->GetOutput();
 }
 
+/** A copy of a label map with every label set to 1: the union of its labels. */
+template <typename TImage>
+typename TImage::Pointer
+UnionOfLabels(const TImage * image)
+{
+  using Pixel = typename TImage::PixelType;
+  typename TImage::Pointer result = DeepCopy(image);
+  Pixel *                  p = result->GetBufferPointer();
+  std::transform(p, p + result->GetBufferedRegion().GetNumberOfPixels(), p, [](Pixel v) {
+    return static_cast<Pixel>(v != Pixel{});
+  });
+  return result;
+}
+
 /** Keeps every k-th slice along `axis`, starting at the first slice that holds a label (or
  * at `first` when >= 0), and zeroes the others. Returns the kept slices that hold a label. */
 template <typename TImage>
