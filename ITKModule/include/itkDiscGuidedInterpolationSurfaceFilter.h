@@ -8,6 +8,7 @@
 #include "itkDiscGuidedInterpolatedDistance.h"
 #include "itkDiscGuidedInterpolationMemory.h"
 #include "itkMarchingTetrahedra.h"
+#include "itkMultiMaterialMarchingTetrahedra.h"
 #include "itkProcessObject.h"
 
 #include <array>
@@ -86,6 +87,13 @@ private:
  * largest correspondence (LabelLattice), its memory (CheckLatticeMemory), the blocks of the
  * dense map near the label's boundary (BlockStates), the distance sampled on the lattice near
  * them (SampleLattice), then MarchingTetrahedra.
+ *
+ * With SharedSurfaces on (the default) and several labels interpolated as one sequence, the
+ * same passes run once for all labels (GenerateSharedSurfaces): one lattice over all of them,
+ * the blocks near any boundary between labels or with the outside (BlockMaterials), the label
+ * and the union's distance sampled at each lattice point (SampleMaterials), then
+ * MultiMaterialMarchingTetrahedra. Two labels that touch then share their interface: no gap and
+ * no overlap between their meshes, whose volumes add up to the union's.
  * \ingroup DiscGuidedInterpolation
  */
 template <typename TLabelImage>
@@ -161,6 +169,18 @@ public:
   itkSetMacro(SparseSurfaceSampling, bool);
   itkGetConstMacro(SparseSurfaceSampling, bool);
   itkBooleanMacro(SparseSurfaceSampling);
+
+  /** Make the surfaces of all labels together, from one lattice whose points take the label of
+   * the dense map's rule (the union's distance, then the label of largest distance), so that
+   * neighbouring labels' meshes share the interface between them (MultiMaterialMarchingTetrahedra).
+   * Default on; it applies to maps of several labels interpolated as one sequence (slices along
+   * one axis, or one set of oriented sections, with shared label slices). Off, or otherwise,
+   * each label's surface is the zero level of its own surface distance, min(D_union, D_label -
+   * max of the others), made on its own lattice: the meshes of two touching labels then leave
+   * thin gaps along the lines where they meet the outside. */
+  itkSetMacro(SharedSurfaces, bool);
+  itkGetConstMacro(SharedSurfaces, bool);
+  itkBooleanMacro(SharedSurfaces);
 
   /** Memory budget in bytes (0, the default: no limit). Before each label's lattice is
    * allocated, its lattice and mesh, the meshes before it and the interpolation the distance
@@ -274,12 +294,54 @@ private:
     std::array<std::size_t, 3> From;
     std::array<std::size_t, 3> To;
     std::vector<std::uint8_t>  State;
+    std::vector<std::uint16_t> Material; // BlockMaterials: the material of a block of one material
   };
+
+  /** The material of a label map block that holds voxels of several (BlockMaterials). */
+  static constexpr std::uint16_t Mixed = 0xFFFF;
+  /** All labels at once, for MakeLabelLattice. */
+  static constexpr std::size_t AllLabels = std::numeric_limits<std::size_t>::max();
 
   Frame
   MakeFrame() const;
 
-  /** The lattice of label l, or false where no section holds it. */
+  /** The surfaces of all labels together (see SharedSurfaces); true where they apply. */
+  bool
+  GenerateSharedSurfaces(const Frame & frame, MeshListType & meshes);
+
+  /** Blocks around every boundary of the dense map (between labels, or with the outside): 4
+   * near one, 5 the ring around them, 0 skipped; with the material of each block that holds only
+   * one (0 outside, label index + 1). */
+  Blocks
+  BlockMaterials(const Frame & frame, const LabelLattice & lattice);
+
+  /** The union's distance and the material (0, or label index + 1) of every lattice point:
+   * evaluated on the points of near and ring blocks (every point where `everywhere`), the
+   * block's material elsewhere; capped by the grid's box and outside on the lattice's border as
+   * in SampleLattice. Returns false where a ring point's material is not its block's. */
+  bool
+  SampleMaterials(const Frame &        frame,
+                  const LabelLattice & lattice,
+                  const Blocks &       blocks,
+                  bool                 everywhere,
+                  float *              values,
+                  std::uint16_t *      materials,
+                  std::size_t &        evaluatedPoints,
+                  float                from,
+                  float                to);
+
+  /** 3 x 3 x 3 minimum or maximum of one value per block, over the blocks of `blocks`' range (the
+   * others keep `in`'s value). */
+  template <typename T>
+  std::vector<T>
+  FilterBlocks(const Blocks & blocks, const std::vector<T> & in, bool max) const;
+
+  /** The signed distance of a frame point (mm along the axes) to the label map's box, where the
+   * surfaces close half a voxel beyond the last voxels. */
+  double
+  BoxDistance(const Frame & frame, const double u[3]) const;
+
+  /** The lattice of label l (AllLabels: of all labels), or false where no section holds it. */
   bool
   MakeLabelLattice(const Frame & frame, std::size_t l, LabelLattice & result) const;
 
@@ -292,9 +354,15 @@ private:
   void
   CropToEvaluatedBlocks(const Frame & frame, const Blocks & blocks, LabelLattice & result) const;
 
-  /** Refuses a lattice (and its mesh, with the meshes of the labels before it) above the budget. */
+  /** Refuses a lattice (and its mesh, with the meshes of the labels before it) above the budget;
+   * l: the label (AllLabels: all labels' lattice, with a material per point). */
   void
   CheckLatticeMemory(const Frame & frame, const LabelLattice & lattice, std::size_t l, const MeshListType & meshes);
+
+  /** The blocks of the label map (of at least 2 voxels, and one lattice cell and a voxel) and the
+   * range of them around a lattice's box, two more on each side; no states. */
+  Blocks
+  BlockGrid(const Frame & frame, const LabelLattice & lattice) const;
 
   /** The label map's blocks around label l's boundary, within its lattice's box: 4 near it, 5
    * and 6 the ring around them (outside, inside), 0 and 1 skipped (outside, inside). */
@@ -348,6 +416,7 @@ private:
   double                            m_SurfaceSpacing{ 0.0 };
   dgi::MarchingTetrahedraParameters m_SurfaceParameters;
   bool                              m_SparseSurfaceSampling{ true };
+  bool                              m_SharedSurfaces{ true };
   SizeValueType                     m_MemoryBudget{ 0 };
   SizeValueType                     m_EstimatedMemory{ 0 };
   MemoryEstimate                    m_MemoryEstimate;

@@ -77,6 +77,11 @@ DiscGuidedInterpolationSurfaceFilter<TLabelImage>::GenerateData()
   m_SurfaceLatticePoints = 0;
   const Frame       frame = this->MakeFrame();
   const std::size_t nLabels = m_Labels.size();
+  if (this->GenerateSharedSurfaces(frame, meshes))
+  {
+    this->GetOutput()->Set(std::move(meshes));
+    return;
+  }
   for (std::size_t l = 0; l < nLabels; ++l)
   {
     LabelLattice labelLattice;
@@ -118,19 +123,12 @@ DiscGuidedInterpolationSurfaceFilter<TLabelImage>::GenerateData()
     const dgi::BCCLattice & lattice = labelLattice.Lattice;
     m_SurfaceEvaluatedPoints += evaluated;
     m_SurfaceLatticePoints += values.size();
-    const auto & spacing = frame.Spacing;
-    const auto & size = frame.Size;
     // The function the lattice samples, for the crossings' refinement: the label's distance
-    // capped by the signed distance to the grid's box (as above).
+    // capped by the signed distance to the grid's box (as StoreRow).
     const auto function = [&](const dgi::section_math::Vec3 & x) {
-      double                        v = distance->SurfaceDistance(x, l);
       const dgi::section_math::Vec3 r = x - frame.Origin;
-      for (unsigned int d = 0; d < 3; ++d)
-      {
-        const double u = r * frame.Axes[d];
-        v = std::min({ v, u + 0.5 * spacing[d], (static_cast<double>(size[d]) - 0.5) * spacing[d] - u });
-      }
-      return v;
+      const double                  u[3] = { r * frame.Axes[0], r * frame.Axes[1], r * frame.Axes[2] };
+      return std::min(distance->SurfaceDistance(x, l), this->BoxDistance(frame, u));
     };
     // The mesh's passes report the rest of the label's share, and stop on an abort.
     const dgi::SurfaceProgress progress = [this, l, nLabels](double f) {
@@ -196,7 +194,10 @@ DiscGuidedInterpolationSurfaceFilter<TLabelImage>::MakeLabelLattice(const Frame 
   bool any = false;
   for (const auto * interpolator : this->GetDistance()->GetSequences())
   {
-    any = interpolator->GrowLabelBox(l, frame.Origin, frame.Axes, lo, hi) || any;
+    for (std::size_t label = l == AllLabels ? 0 : l; label < (l == AllLabels ? m_Labels.size() : l + 1); ++label)
+    {
+      any = interpolator->GrowLabelBox(label, frame.Origin, frame.Axes, lo, hi) || any;
+    }
   }
   if (!any)
   {
@@ -320,7 +321,7 @@ DiscGuidedInterpolationSurfaceFilter<TLabelImage>::CheckLatticeMemory(const Fram
   // the labels before it; and the interpolation the distance holds.
   const double a = static_cast<double>(lattice.Size[0]), b = static_cast<double>(lattice.Size[1]),
                c = static_cast<double>(lattice.Size[2]);
-  const double lattice_bytes = 4.0 * points;
+  const double lattice_bytes = (l == AllLabels ? 6.0 : 4.0) * points; // a float, and a material
   const double mesh_bytes = 300.0 * 3.0 * 2.0 * (a * b + b * c + c * a);
   double       held = 0.0;
   for (const auto & mesh : meshes)
@@ -329,9 +330,17 @@ DiscGuidedInterpolationSurfaceFilter<TLabelImage>::CheckLatticeMemory(const Fram
   }
   const double       run = this->GetDistance()->GetRunBytes();
   std::ostringstream lattice_name;
-  lattice_name << "the surface lattice of label "
-               << static_cast<typename NumericTraits<LabelType>::PrintType>(m_Labels[l]) << " (" << lattice.Size[0]
-               << " x " << lattice.Size[1] << " x " << lattice.Size[2] << " cells of " << h << " mm)";
+  if (l == AllLabels)
+  {
+    lattice_name << "the surface lattice of all " << m_Labels.size() << " labels";
+  }
+  else
+  {
+    lattice_name << "the surface lattice of label "
+                 << static_cast<typename NumericTraits<LabelType>::PrintType>(m_Labels[l]);
+  }
+  lattice_name << " (" << lattice.Size[0] << " x " << lattice.Size[1] << " x " << lattice.Size[2] << " cells of " << h
+               << " mm)";
   MemoryEstimate estimate;
   estimate.Bytes = run + 1.1 * (lattice_bytes + mesh_bytes + held);
   estimate.Parts = { { "the interpolation", run },
@@ -342,9 +351,8 @@ DiscGuidedInterpolationSurfaceFilter<TLabelImage>::CheckLatticeMemory(const Fram
 
 template <typename TLabelImage>
 auto
-DiscGuidedInterpolationSurfaceFilter<TLabelImage>::BlockStates(const Frame &        frame,
-                                                               const LabelLattice & labelLattice,
-                                                               std::size_t          l) -> Blocks
+DiscGuidedInterpolationSurfaceFilter<TLabelImage>::BlockGrid(const Frame &        frame,
+                                                             const LabelLattice & labelLattice) const -> Blocks
 {
   Blocks                       result;
   std::array<std::size_t, 3> & block = result.Size;
@@ -363,6 +371,19 @@ DiscGuidedInterpolationSurfaceFilter<TLabelImage>::BlockStates(const Frame &    
     result.From[d] = from > 2 ? from - 2 : 0;
     result.To[d] = std::min(blocks[d], to + 2);
   }
+  return result;
+}
+
+template <typename TLabelImage>
+auto
+DiscGuidedInterpolationSurfaceFilter<TLabelImage>::BlockStates(const Frame &        frame,
+                                                               const LabelLattice & labelLattice,
+                                                               std::size_t          l) -> Blocks
+{
+  Blocks                             result = this->BlockGrid(frame, labelLattice);
+  const std::array<std::size_t, 3> & block = result.Size;
+  const std::array<std::size_t, 3> & blocks = result.Count;
+  const auto &                       size = frame.Size;
   // Block states: 0 outside, 1 inside, 2 both; then as below.
   std::vector<std::uint8_t> & state = result.State;
   const LabelType             label = m_Labels[l];
@@ -408,55 +429,19 @@ DiscGuidedInterpolationSurfaceFilter<TLabelImage>::BlockStates(const Frame &    
     nullptr);
   // Near: a block with both sides, or next to a block in another state (26 neighbours:
   // the smallest and largest state over them differ); evaluated: near or next to a near
-  // block. 3 x 3 x 3 minima and maxima, axis by axis, over the blocks of the box (the others
-  // stay 0, outside).
-  auto forEachBlock = [&](auto && fn) {
-    this->GetMultiThreader()->ParallelizeArray(
-      from[2],
-      to[2],
-      [&](SizeValueType z) {
-        for (std::size_t y = from[1]; y < to[1]; ++y)
-        {
-          for (std::size_t x = from[0]; x < to[0]; ++x)
-          {
-            fn(x, y, static_cast<std::size_t>(z), x + blocks[0] * (y + blocks[1] * static_cast<std::size_t>(z)));
-          }
-        }
-      },
-      nullptr);
-  };
-  auto pass = [&](const std::vector<std::uint8_t> & in, std::vector<std::uint8_t> & out, unsigned int axis, bool max) {
-    const std::size_t stride = axis == 0 ? 1 : axis == 1 ? blocks[0] : blocks[0] * blocks[1];
-    forEachBlock([&](std::size_t x, std::size_t y, std::size_t z, std::size_t b) {
-      const std::size_t at[3] = { x, y, z };
-      std::uint8_t      v = in[b];
-      if (at[axis] > 0)
-      {
-        v = max ? std::max(v, in[b - stride]) : std::min(v, in[b - stride]);
-      }
-      if (at[axis] + 1 < blocks[axis])
-      {
-        v = max ? std::max(v, in[b + stride]) : std::min(v, in[b + stride]);
-      }
-      out[b] = v;
-    });
-  };
-  auto filter3 = [&](const std::vector<std::uint8_t> & in, bool max) {
-    std::vector<std::uint8_t> a(in.size()), b(in.size());
-    pass(in, a, 0, max);
-    pass(a, b, 1, max);
-    pass(b, a, 2, max);
-    return a;
-  };
-  const auto                lowest = filter3(state, false);
-  std::vector<std::uint8_t> near = filter3(state, true);
-  forEachBlock(
-    [&](std::size_t, std::size_t, std::size_t, std::size_t b) { near[b] = state[b] == 2 || lowest[b] != near[b]; });
-  const auto evaluated = filter3(near, true);
-  forEachBlock([&](std::size_t, std::size_t, std::size_t, std::size_t b) {
+  // block.
+  const auto                lowest = this->FilterBlocks(result, state, false);
+  std::vector<std::uint8_t> near = this->FilterBlocks(result, state, true);
+  for (std::size_t b = 0; b < state.size(); ++b)
+  {
+    near[b] = state[b] == 2 || lowest[b] != near[b];
+  }
+  const auto evaluated = this->FilterBlocks(result, near, true);
+  for (std::size_t b = 0; b < state.size(); ++b)
+  {
     // 4: near; 5, 6: ring, outside or inside; 0, 1: skipped, outside or inside.
     state[b] = near[b] ? 4 : evaluated[b] ? static_cast<std::uint8_t>(5 + state[b]) : state[b];
-  });
+  }
   return result;
 }
 
@@ -616,13 +601,7 @@ DiscGuidedInterpolationSurfaceFilter<TLabelImage>::StoreRow(const Frame &       
     const double u[3] = { labelLattice.Coordinate(0, i + off),
                           labelLattice.Coordinate(1, j + off),
                           labelLattice.Coordinate(2, k + off) };
-    double       box = std::numeric_limits<double>::max();
-    for (unsigned int d = 0; d < 3; ++d)
-    {
-      box = std::min(
-        { box, u[d] + 0.5 * frame.Spacing[d], (static_cast<double>(frame.Size[d]) - 0.5) * frame.Spacing[d] - u[d] });
-    }
-    v = std::min(v, static_cast<float>(box));
+    v = std::min(v, static_cast<float>(this->BoxDistance(frame, u)));
     // Two layers of corners and of centres: the tetrahedra end at the outer cells'
     // centres, whose faces reach the second layer of corners.
     const bool border = i < 2 || j < 2 || k < 2 || i + 2 >= ni || j + 2 >= nj || k + 2 >= nk;
@@ -635,6 +614,329 @@ DiscGuidedInterpolationSurfaceFilter<TLabelImage>::StoreRow(const Frame &       
 }
 
 template <typename TLabelImage>
+template <typename T>
+std::vector<T>
+DiscGuidedInterpolationSurfaceFilter<TLabelImage>::FilterBlocks(const Blocks &         blocks,
+                                                                const std::vector<T> & in,
+                                                                bool                   max) const
+{
+  // Axis by axis, each pass parallel over block layers.
+  const auto &   count = blocks.Count;
+  const auto &   from = blocks.From;
+  const auto &   to = blocks.To;
+  std::vector<T> a = in, b = in;
+  auto           pass = [&](const std::vector<T> & src, std::vector<T> & dst, unsigned int axis) {
+    const std::size_t stride = axis == 0 ? 1 : axis == 1 ? count[0] : count[0] * count[1];
+    this->GetMultiThreader()->ParallelizeArray(
+      from[2],
+      to[2],
+      [&](SizeValueType z) {
+        for (std::size_t y = from[1]; y < to[1]; ++y)
+        {
+          for (std::size_t x = from[0]; x < to[0]; ++x)
+          {
+            const std::size_t at[3] = { x, y, static_cast<std::size_t>(z) };
+            const std::size_t i = x + count[0] * (y + count[1] * static_cast<std::size_t>(z));
+            T                 v = src[i];
+            if (at[axis] > 0)
+            {
+              v = max ? std::max(v, src[i - stride]) : std::min(v, src[i - stride]);
+            }
+            if (at[axis] + 1 < count[axis])
+            {
+              v = max ? std::max(v, src[i + stride]) : std::min(v, src[i + stride]);
+            }
+            dst[i] = v;
+          }
+        }
+      },
+      nullptr);
+  };
+  pass(in, a, 0);
+  pass(a, b, 1);
+  pass(b, a, 2);
+  return a;
+}
+
+template <typename TLabelImage>
+double
+DiscGuidedInterpolationSurfaceFilter<TLabelImage>::BoxDistance(const Frame & frame, const double u[3]) const
+{
+  double box = std::numeric_limits<double>::max();
+  for (unsigned int d = 0; d < 3; ++d)
+  {
+    box = std::min(
+      { box, u[d] + 0.5 * frame.Spacing[d], (static_cast<double>(frame.Size[d]) - 0.5) * frame.Spacing[d] - u[d] });
+  }
+  return box;
+}
+
+template <typename TLabelImage>
+bool
+DiscGuidedInterpolationSurfaceFilter<TLabelImage>::GenerateSharedSurfaces(const Frame & frame, MeshListType & meshes)
+{
+  const DistanceType * distance = this->GetDistance();
+  const std::size_t    nLabels = m_Labels.size();
+  if (!m_SharedSurfaces || nLabels < 2 || nLabels >= Mixed - 1 || distance->GetSequences().size() != 1)
+  {
+    return false;
+  }
+  const auto & interpolator = *distance->GetSequences()[0];
+  const auto & function = interpolator.GetFunction();
+  const double cap = interpolator.GetCap();
+  LabelLattice labelLattice;
+  if (!this->MakeLabelLattice(frame, AllLabels, labelLattice))
+  {
+    meshes.assign(nLabels, dgi::TriangleMesh()); // no label on any section
+    return true;
+  }
+  const Blocks       blocks = this->BlockMaterials(frame, labelLattice);
+  const LabelLattice whole = labelLattice;
+  if (m_SparseSurfaceSampling)
+  {
+    this->CropToEvaluatedBlocks(frame, blocks, labelLattice);
+  }
+  this->CheckLatticeMemory(frame, labelLattice, AllLabels, meshes);
+  auto points = [](const LabelLattice & l) { return l.Lattice.NumberOfCorners() + l.Lattice.NumberOfCentres(); };
+  dgi::LargeArray<float>         values(points(labelLattice)); // every point written below
+  dgi::LargeArray<std::uint16_t> materials(points(labelLattice));
+  std::size_t                    evaluated = 0;
+  if (!this->SampleMaterials(
+        frame, labelLattice, blocks, !m_SparseSurfaceSampling, values.data(), materials.data(), evaluated, 0.0f, 0.5f))
+  {
+    labelLattice = whole;
+    this->CheckLatticeMemory(frame, labelLattice, AllLabels, meshes);
+    values = dgi::LargeArray<float>(points(labelLattice));
+    materials = dgi::LargeArray<std::uint16_t>(points(labelLattice));
+    this->SampleMaterials(frame, labelLattice, blocks, true, values.data(), materials.data(), evaluated, 0.5f, 0.5f);
+  }
+  m_SurfaceEvaluatedPoints = evaluated;
+  m_SurfaceLatticePoints = values.size();
+  // The crossings' function: between a label and the outside, the union's distance capped by the
+  // grid's box (as the lattice's values); between two labels, the difference of their distances.
+  const dgi::MaterialFunction crossing = [&](const Vec3 & x, std::uint32_t a, std::uint32_t b) {
+    if (b == 0)
+    {
+      const Vec3   r = x - frame.Origin;
+      const double u[3] = { r * frame.Axes[0], r * frame.Axes[1], r * frame.Axes[2] };
+      return std::min(function.SurfaceUnionDistance(x, cap), this->BoxDistance(frame, u));
+    }
+    return function.SurfaceLabelDifference(x, cap, a - 1, b - 1);
+  };
+  const dgi::SurfaceProgress progress = [this](double f) {
+    this->UpdateProgress(0.5f + 0.5f * static_cast<float>(f));
+    dgi::ThrowIfAborted(this);
+  };
+  meshes = dgi::MultiMaterialMarchingTetrahedra(labelLattice.Lattice,
+                                                materials.data(),
+                                                values.data(),
+                                                nLabels,
+                                                crossing,
+                                                m_SurfaceParameters,
+                                                this->GetMultiThreader(),
+                                                progress);
+  this->UpdateProgress(1.0f);
+  return true;
+}
+
+template <typename TLabelImage>
+auto
+DiscGuidedInterpolationSurfaceFilter<TLabelImage>::BlockMaterials(const Frame &        frame,
+                                                                  const LabelLattice & labelLattice) -> Blocks
+{
+  // The blocks of BlockStates, over the box of all labels' lattice.
+  Blocks result = this->BlockGrid(frame, labelLattice);
+  if (!m_SparseSurfaceSampling)
+  {
+    return result;
+  }
+  result.State.assign(result.Count[0] * result.Count[1] * result.Count[2], 0);
+  const auto & block = result.Size;
+  const auto & count = result.Count;
+  const auto & from = result.From;
+  const auto & to = result.To;
+  const auto & size = frame.Size;
+  // Each block's material: 0 outside, label index + 1, Mixed where it holds several.
+  std::vector<std::uint16_t> & material = result.Material;
+  material.assign(count[0] * count[1] * count[2], 0);
+  const LabelType * map = this->GetInput()->GetBufferPointer();
+  this->GetMultiThreader()->ParallelizeArray(
+    from[2],
+    to[2],
+    [&](SizeValueType bz) {
+      // Per block of the layer: its first material, or Mixed.
+      std::vector<std::uint16_t> seen(count[0] * count[1], Mixed - 1);
+      LabelType                  last = m_Labels[0];
+      std::uint16_t              lastMaterial = 1;
+      for (std::size_t z = bz * block[2]; z < std::min(size[2], (bz + 1) * block[2]); ++z)
+      {
+        for (std::size_t y = from[1] * block[1]; y < std::min(size[1], to[1] * block[1]); ++y)
+        {
+          const LabelType * row = map + size[0] * (y + size[1] * z);
+          std::uint16_t *   seenRow = seen.data() + count[0] * (y / block[1]);
+          for (std::size_t bx = from[0], x = from[0] * block[0]; bx < to[0]; ++bx)
+          {
+            std::uint16_t & here = seenRow[bx];
+            for (const std::size_t end = std::min(size[0], x + block[0]); x < end; ++x)
+            {
+              if (row[x] != last)
+              {
+                const auto it = std::lower_bound(m_Labels.begin(), m_Labels.end(), row[x]);
+                last = row[x];
+                lastMaterial =
+                  it != m_Labels.end() && *it == row[x] ? static_cast<std::uint16_t>(it - m_Labels.begin() + 1) : 0;
+              }
+              here = here == Mixed - 1 ? lastMaterial : here == lastMaterial ? here : Mixed;
+            }
+          }
+        }
+      }
+      for (std::size_t by = from[1]; by < to[1]; ++by)
+      {
+        for (std::size_t bx = from[0]; bx < to[0]; ++bx)
+        {
+          const std::size_t b = bx + count[0] * by;
+          material[b + seen.size() * bz] = seen[b] == Mixed - 1 ? 0 : seen[b];
+        }
+      }
+    },
+    nullptr);
+  // Near: a block of several materials, or next to a block of another material or of several
+  // (the smallest and largest material over the 26 neighbours differ); evaluated: near or next to
+  // a near block. 4 near, 5 ring, 0 skipped.
+  const auto                lowest = this->FilterBlocks(result, material, false);
+  const auto                highest = this->FilterBlocks(result, material, true);
+  std::vector<std::uint8_t> near(material.size());
+  for (std::size_t b = 0; b < material.size(); ++b)
+  {
+    near[b] = material[b] == Mixed || lowest[b] != highest[b];
+  }
+  const auto evaluated = this->FilterBlocks(result, near, true);
+  for (std::size_t b = 0; b < material.size(); ++b)
+  {
+    result.State[b] = near[b] ? 4 : evaluated[b] ? 5 : 0;
+  }
+  return result;
+}
+
+template <typename TLabelImage>
+bool
+DiscGuidedInterpolationSurfaceFilter<TLabelImage>::SampleMaterials(const Frame &        frame,
+                                                                   const LabelLattice & labelLattice,
+                                                                   const Blocks &       blocks,
+                                                                   bool                 everywhere,
+                                                                   float *              values,
+                                                                   std::uint16_t *      materials,
+                                                                   std::size_t &        evaluatedPoints,
+                                                                   float                from,
+                                                                   float                to)
+{
+  const auto &            spacing = frame.Spacing;
+  const dgi::BCCLattice & lattice = labelLattice.Lattice;
+  const auto &            n = lattice.Size;
+  const auto &            block = blocks.Size;
+  const auto &            count = blocks.Count;
+  const auto &            interpolator = *this->GetDistance()->GetSequences()[0];
+  const auto &            function = interpolator.GetFunction();
+  const double            cap = interpolator.GetCap();
+  const double            h = frame.Cell;
+  // A skipped point's distance: no larger than its distance to a boundary (see SampleLattice).
+  const float far =
+    static_cast<float>(std::min({ block[0] * spacing[0], block[1] * spacing[1], block[2] * spacing[2] }));
+  std::atomic<bool>          disagreed{ false };
+  std::atomic<std::size_t>   evaluated{ 0 };
+  const dgi::SurfaceProgress progress = [this, from, to](double f) {
+    this->UpdateProgress(from + (to - from) * static_cast<float>(f));
+    dgi::ThrowIfAborted(this);
+  };
+  dgi::marching_detail::ForEachJobReporting(
+    this->GetMultiThreader(),
+    2 * n[2],
+    [&](std::size_t job) {
+      dgi::ThrowIfAborted(this);
+      const bool        centre = job >= n[2];
+      const std::size_t k = centre ? job - n[2] : job;
+      if (centre && k + 1 >= n[2])
+      {
+        return;
+      }
+      const std::size_t             ni = centre ? n[0] - 1 : n[0], nj = centre ? n[1] - 1 : n[1];
+      const std::size_t             nk = centre ? n[2] - 1 : n[2];
+      const double                  off = centre ? 0.5 : 0.0;
+      std::vector<float>            row(ni);
+      std::vector<std::uint16_t>    rowMaterial(ni);
+      std::size_t                   counted = 0;
+      auto                          blockOf = [&](double u, unsigned int d) { return frame.VoxelOf(u, d) / block[d]; };
+      const dgi::section_math::Vec3 dx = lattice.Axes[0] * lattice.Spacing;
+      for (std::size_t j = 0; j < nj; ++j)
+      {
+        const dgi::section_math::Vec3 x0 =
+          lattice.Position(off - static_cast<double>(lattice.First[0]), j + off, k + off);
+        const std::size_t by = blockOf(labelLattice.Coordinate(1, j + off), 1),
+                          bz = blockOf(labelLattice.Coordinate(2, k + off), 2);
+        auto blockAt = [&](std::size_t i) {
+          return blockOf(labelLattice.Coordinate(0, i + off), 0) + count[0] * (by + count[1] * bz);
+        };
+        // Runs of points to evaluate; the others take their block's material.
+        for (std::size_t first = 0; first < ni;)
+        {
+          if (!everywhere && blocks.State[blockAt(first)] < 2)
+          {
+            const std::uint16_t m = blocks.Material[blockAt(first)];
+            rowMaterial[first] = m;
+            row[first] = m != 0 ? far : -far;
+            ++first;
+            continue;
+          }
+          std::size_t last = first + 1;
+          while (last < ni && (everywhere || blocks.State[blockAt(last)] >= 2))
+          {
+            ++last;
+          }
+          const dgi::section_math::Vec3 xs = x0 + (dx * (static_cast<double>(first + lattice.First[0])));
+          function.SurfaceLabelRow(xs, dx, last - first, cap, row.data() + first, rowMaterial.data() + first);
+          counted += last - first;
+          first = last;
+        }
+        // Capped by the grid's box, outside on the lattice's two outer layers (as StoreRow).
+        // Ring points within the box must have their block's material (beyond the box every
+        // point is outside, whatever the block of its nearest voxel holds).
+        for (std::size_t i = 0; i < ni; ++i)
+        {
+          const double u[3] = { labelLattice.Coordinate(0, i + off),
+                                labelLattice.Coordinate(1, j + off),
+                                labelLattice.Coordinate(2, k + off) };
+          const double box = this->BoxDistance(frame, u);
+          float        v = std::min(row[i], static_cast<float>(box));
+          if (!everywhere && box >= 0.0)
+          {
+            const std::size_t   b = blockAt(i);
+            const std::uint16_t m = v >= 0.0f ? rowMaterial[i] : std::uint16_t{ 0 };
+            if (blocks.State[b] == 5 && m != blocks.Material[b])
+            {
+              disagreed = true;
+            }
+          }
+          const bool border = i < 2 || j < 2 || k < 2 || i + 2 >= ni || j + 2 >= nj || k + 2 >= nk;
+          if (border || !std::isfinite(v))
+          {
+            v = std::min(std::isfinite(v) ? v : -static_cast<float>(h), -static_cast<float>(h));
+          }
+          const std::uint32_t id = centre ? lattice.CentreId(i, j, k) : lattice.CornerId(i, j, k);
+          values[id] = v;
+          materials[id] = v >= 0.0f ? rowMaterial[i] : std::uint16_t{ 0 };
+        }
+      }
+      evaluated += counted;
+    },
+    progress,
+    0.0,
+    1.0);
+  evaluatedPoints = evaluated;
+  return !disagreed;
+}
+
+template <typename TLabelImage>
 void
 DiscGuidedInterpolationSurfaceFilter<TLabelImage>::PrintSelf(std::ostream & os, Indent indent) const
 {
@@ -642,6 +944,7 @@ DiscGuidedInterpolationSurfaceFilter<TLabelImage>::PrintSelf(std::ostream & os, 
   os << indent << "SurfaceSpacing: " << m_SurfaceSpacing << std::endl;
   os << indent << "Regularise: " << m_SurfaceParameters.Regularise << std::endl;
   os << indent << "SparseSurfaceSampling: " << m_SparseSurfaceSampling << std::endl;
+  os << indent << "SharedSurfaces: " << m_SharedSurfaces << std::endl;
   os << indent << "MemoryBudget: " << m_MemoryBudget << std::endl;
   os << indent << "EstimatedMemory: " << m_EstimatedMemory << std::endl;
   os << indent << "SurfaceLatticePoints: " << m_SurfaceLatticePoints << std::endl;

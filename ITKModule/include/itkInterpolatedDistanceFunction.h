@@ -448,37 +448,121 @@ public:
     {
       return this->SurfaceDistanceOnRay(ray, labelIndex);
     }
-    const auto & poses = m_Sequence->GetPoses();
-    if (poses.empty())
+    SectionSequence::Ray flat;
+    double               limit;
+    if (!this->EndRay(x, cap, flat, limit))
     {
       return -std::numeric_limits<double>::infinity();
     }
-    const double         before = -poses.front().Height(x);
-    const double         after = poses.back().Height(x);
-    const std::size_t    end = (before > 0.0 && (after <= 0.0 || before <= after)) ? 0 : poses.size() - 1;
-    const double         beyond = std::max(0.0, end == 0 ? before : after);
-    SectionSequence::Ray flat;
-    flat.Pair = static_cast<unsigned int>(end == 0 ? 0 : end - 1);
-    flat.T = end == 0 ? 0.0 : 1.0;
-    poses[end].ToPixel(x, end == 0 ? flat.A[0] : flat.B[0], end == 0 ? flat.A[1] : flat.B[1]);
-    if (end == 0)
-    {
-      flat.B[0] = flat.A[0];
-      flat.B[1] = flat.A[1];
-    }
-    else
-    {
-      flat.A[0] = flat.B[0];
-      flat.A[1] = flat.B[1];
-    }
-    SectionSequence::QuantizeRay(flat);
     double d = InterpolateAlongRay(flat, (*m_Union)[flat.Pair], (*m_Union)[flat.Pair + 1]);
     if (m_Labels.size() > 1)
     {
       d = std::min(d, this->LabelMargin(flat, labelIndex, d));
     }
-    return std::min(d, cap - beyond);
+    return std::min(d, limit);
   }
+
+  /** The field all labels' surfaces are made from at once (MultiMaterialMarchingTetrahedra):
+   * returns the union's surface distance at x (SurfaceDistance of the union alone, with its
+   * extrusion beyond the end sections), and gives in `labelIndex` the label of largest distance
+   * along the same ray (the first on ties) where that is >= 0, NoLabel elsewhere. So
+   * labelIndex is l exactly where SurfaceDistance(x, l) >= 0 (the first such l on ties). */
+  double
+  SurfaceLabel(const Vec3 & x, double cap, std::size_t & labelIndex) const
+  {
+    SectionSequence::Ray ray;
+    if (m_Sequence->ComputeRay(x, ray))
+    {
+      return this->SurfaceLabelOnRay(ray, labelIndex);
+    }
+    labelIndex = NoLabel;
+    SectionSequence::Ray flat;
+    double               limit;
+    if (!this->EndRay(x, cap, flat, limit))
+    {
+      return -std::numeric_limits<double>::infinity();
+    }
+    const double d = std::min(InterpolateAlongRay(flat, (*m_Union)[flat.Pair], (*m_Union)[flat.Pair + 1]), limit);
+    if (d >= 0.0)
+    {
+      labelIndex = m_Labels.size() == 1 ? 0 : this->BestLabelIndex(flat);
+    }
+    return d;
+  }
+
+  /** SurfaceLabel along a row of points x0 + s dx, s = 0 .. n-1 (the rays of SurfaceDistanceRow):
+   * the union's distance in `distance`, and in `material` the label index + 1 where it is >= 0,
+   * 0 elsewhere. */
+  void
+  SurfaceLabelRow(const Vec3 &    x0,
+                  const Vec3 &    dx,
+                  std::size_t     n,
+                  double          cap,
+                  float *         distance,
+                  std::uint16_t * material) const
+  {
+    SectionSequence::Ray row;
+    double               stepA[2], stepB[2];
+    const bool           rows = m_Sequence->ComputeRowRays(x0, dx, row, stepA, stepB);
+    for (std::size_t s = 0; s < n; ++s)
+    {
+      std::size_t label;
+      double      d;
+      if (rows)
+      {
+        SectionSequence::Ray ray = SectionSequence::RayAt(row, stepA, stepB, static_cast<double>(s));
+        d = this->SurfaceLabelOnRay(ray, label);
+      }
+      else
+      {
+        d = this->SurfaceLabel(x0 + (dx * (static_cast<double>(s))), cap, label);
+      }
+      distance[s] = static_cast<float>(d);
+      material[s] = label == NoLabel ? std::uint16_t{ 0 } : static_cast<std::uint16_t>(label + 1);
+    }
+  }
+
+  /** D_a - D_b at x along the ray SurfaceLabel samples there: where it changes sign, labels a and
+   * b meet (the interfaces of MultiMaterialMarchingTetrahedra). */
+  double
+  SurfaceLabelDifference(const Vec3 & x, double cap, std::size_t a, std::size_t b) const
+  {
+    SectionSequence::Ray ray;
+    if (m_Sequence->ComputeRay(x, ray))
+    {
+      const SectionSequence::Ray plain = ray;
+      this->UnionDistanceOnRay(ray, true);
+      const SectionSequence::Ray & r = m_Guidance.Centroid ? plain : ray;
+      return this->LabelDistance(r, a) - this->LabelDistance(r, b);
+    }
+    SectionSequence::Ray flat;
+    double               limit;
+    if (!this->EndRay(x, cap, flat, limit))
+    {
+      return 0.0;
+    }
+    return this->LabelDistance(flat, a) - this->LabelDistance(flat, b);
+  }
+
+  /** The union's surface distance at x: SurfaceDistance with the labels' margins left out. */
+  double
+  SurfaceUnionDistance(const Vec3 & x, double cap) const
+  {
+    SectionSequence::Ray ray;
+    if (m_Sequence->ComputeRay(x, ray))
+    {
+      return this->UnionDistanceOnRay(ray, true);
+    }
+    SectionSequence::Ray flat;
+    double               limit;
+    if (!this->EndRay(x, cap, flat, limit))
+    {
+      return -std::numeric_limits<double>::infinity();
+    }
+    return std::min(InterpolateAlongRay(flat, (*m_Union)[flat.Pair], (*m_Union)[flat.Pair + 1]), limit);
+  }
+
+  static constexpr std::size_t NoLabel = std::numeric_limits<std::size_t>::max();
 
   /** SurfaceDistance along a row of points x0 + s dx, s = 0 .. n-1; rows parallel to the
    * planes of a parallel sequence reuse one pair of sections (as EvaluateRow). */
@@ -621,7 +705,52 @@ public:
     return m_Labels.size() == 1 ? u : std::min(u, this->LabelMargin(m_Guidance.Centroid ? plain : ray, labelIndex, u));
   }
 
+  /** SurfaceLabel from the ray of a point within the span of the sections. */
+  double
+  SurfaceLabelOnRay(SectionSequence::Ray & ray, std::size_t & labelIndex) const
+  {
+    const SectionSequence::Ray plain = ray;
+    const double               u = this->UnionDistanceOnRay(ray, true);
+    labelIndex = !(u >= 0.0)            ? NoLabel
+                 : m_Labels.size() == 1 ? 0
+                                        : this->BestLabelIndex(m_Guidance.Centroid ? plain : ray);
+    return u;
+  }
+
 private:
+  /** Beyond the span of the sections: the ray onto the nearer end section (its point
+   * projected there) and `limit`, cap - the distance beyond its plane, where the extrusion
+   * closes; false without sections. */
+  bool
+  EndRay(const Vec3 & x, double cap, SectionSequence::Ray & flat, double & limit) const
+  {
+    const auto & poses = m_Sequence->GetPoses();
+    if (poses.empty())
+    {
+      return false;
+    }
+    const double      before = -poses.front().Height(x);
+    const double      after = poses.back().Height(x);
+    const std::size_t end = (before > 0.0 && (after <= 0.0 || before <= after)) ? 0 : poses.size() - 1;
+    const double      beyond = std::max(0.0, end == 0 ? before : after);
+    flat.Pair = static_cast<unsigned int>(end == 0 ? 0 : end - 1);
+    flat.T = end == 0 ? 0.0 : 1.0;
+    poses[end].ToPixel(x, end == 0 ? flat.A[0] : flat.B[0], end == 0 ? flat.A[1] : flat.B[1]);
+    if (end == 0)
+    {
+      flat.B[0] = flat.A[0];
+      flat.B[1] = flat.A[1];
+    }
+    else
+    {
+      flat.A[0] = flat.B[0];
+      flat.A[1] = flat.B[1];
+    }
+    SectionSequence::QuantizeRay(flat);
+    limit = cap - beyond;
+    return true;
+  }
+
   /** How far a row's points can be passed over (EvaluateRow): PerPoint, the most the plain
    * blend (1 - t) d_A + t d_B can change from one point to the next (each section's Lipschitz
    * bound times its point's step in mm, with a relative margin for the rounding of the terms);
@@ -826,8 +955,6 @@ private:
   /** Slack on the candidates' bounds for the rounding of the samples (mm). */
   static constexpr double BoundSlack = 1e-6;
 
-  static constexpr std::size_t NoLabel = std::numeric_limits<std::size_t>::max();
-
   /** The largest distance along the ray over the candidates other than label `excluded`
    * (NoLabel: none), and in `which` the first label in label order that reaches it;
    * -infinity (and NoLabel) without such candidates. The candidate of largest bound is sampled
@@ -913,6 +1040,13 @@ private:
   TLabel
   BestLabel(const SectionSequence::Ray & ray) const
   {
+    return m_Labels[this->BestLabelIndex(ray)];
+  }
+
+  /** The index of BestLabel. */
+  std::size_t
+  BestLabelIndex(const SectionSequence::Ray & ray) const
+  {
     Candidate   candidates[MaximumCandidates];
     std::size_t n = 0;
     double      reach = 0.0;
@@ -922,18 +1056,18 @@ private:
       // The unlisted labels lie below -reach.
       if (this->LargestCandidate(ray, candidates, n, NoLabel, best) > -reach + BoundSlack)
       {
-        return m_Labels[best];
+        return best;
       }
     }
-    TLabel best = m_Labels[0];
-    double bestValue = -std::numeric_limits<double>::infinity();
+    std::size_t best = 0;
+    double      bestValue = -std::numeric_limits<double>::infinity();
     for (std::size_t l = 0; l < m_Labels.size(); ++l)
     {
       const double v = this->LabelDistance(ray, l);
       if (v > bestValue)
       {
         bestValue = v;
-        best = m_Labels[l];
+        best = l;
       }
     }
     return best;

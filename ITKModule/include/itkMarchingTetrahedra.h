@@ -239,13 +239,18 @@ public:
   static constexpr std::size_t SlabLayers = 8;
 
   /** Builds the incidence lists of `mesh` (changed in place by Run); owner[v] is the lattice
-   * point crossing v is assigned to. Triangles of area at most minimumArea are slivers. */
+   * point crossing v is assigned to. Triangles of area at most minimumArea are slivers. For a
+   * mesh of several interfaces (MultiMaterialMarchingTetrahedra): no merge joins two vertices
+   * that are both marked in `junction` (where interfaces meet; a merged vertex is marked where
+   * either was), and `tags`, one per triangle, follow their triangles through Compact. */
   Regulariser(TriangleMesh &                     mesh,
               const std::vector<std::uint32_t> & owner,
               const BCCLattice &                 lattice,
               double                             maximumNormalChangeDegrees,
               double                             minimumArea,
-              itk::MultiThreaderBase *           threader);
+              itk::MultiThreaderBase *           threader,
+              std::vector<char> *                junction = nullptr,
+              std::vector<std::uint32_t> *       tags = nullptr);
 
   /** The passes: MergeSlabs, RemoveSlivers, Compact; progress (see SurfaceProgress) from 0 to 1
    * between them and between batches of slabs. */
@@ -327,6 +332,8 @@ private:
   double                             m_CosLimit;
   double                             m_MinimumArea;
   itk::MultiThreaderBase *           m_Threader;
+  std::vector<char> *                m_Junction;
+  std::vector<std::uint32_t> *       m_Tags;
   LargeArray<std::uint32_t>          m_Start; // each vertex's own triangles: m_Flat[m_Start[v] ..]
   LargeArray<std::uint32_t>          m_Flat;
   LargeArray<std::uint32_t>          m_Next; // the vertex whose list follows v's in its chain

@@ -132,13 +132,17 @@ Regulariser::Regulariser(TriangleMesh &                     mesh,
                          const BCCLattice &                 lattice,
                          double                             maximumNormalChangeDegrees,
                          double                             minimumArea,
-                         itk::MultiThreaderBase *           threader)
+                         itk::MultiThreaderBase *           threader,
+                         std::vector<char> *                junction,
+                         std::vector<std::uint32_t> *       tags)
   : m_Mesh(mesh)
   , m_Owner(owner)
   , m_Lattice(lattice)
   , m_CosLimit(std::cos(maximumNormalChangeDegrees * M_PI / 180.0))
   , m_MinimumArea(minimumArea)
   , m_Threader(threader)
+  , m_Junction(junction)
+  , m_Tags(tags)
 {
   // Incidence lists: each vertex's triangles in one flat array; a merge chains the list of
   // the vertex merged away behind the list of the one it goes into.
@@ -412,6 +416,12 @@ Regulariser::Collapse(std::uint32_t from, std::uint32_t into, Scratch & scratch)
 bool
 Regulariser::KeepsTopology(std::uint32_t from, std::uint32_t into, Scratch & scratch) const
 {
+  // Two vertices where interfaces meet may lie on different labels' surfaces without an edge of
+  // theirs between them: merging them could pinch one of those surfaces.
+  if (m_Junction && (*m_Junction)[from] && (*m_Junction)[into])
+  {
+    return false;
+  }
   // Cheap test first: most pairs of a cluster share no edge.
   bool adjacent = false;
   this->ForIncident(from, [&](std::uint32_t t) {
@@ -502,6 +512,10 @@ Regulariser::ApplyCollapse(std::uint32_t from, std::uint32_t into, const std::ar
   });
   m_Next[m_Tail[into]] = from;
   m_Tail[into] = m_Tail[from];
+  if (m_Junction && (*m_Junction)[from])
+  {
+    (*m_Junction)[into] = 1; // the merged vertex lies where the interfaces meet
+  }
   m_Count[into] += m_Count[from];
   m_Mesh.Points[into] = position;
 }
@@ -513,11 +527,16 @@ Regulariser::Compact()
   TriangleMesh               out;
   out.Points.reserve(m_Mesh.Points.size());
   out.Triangles.reserve(m_Mesh.Triangles.size());
+  std::size_t kept = 0;
   for (std::uint32_t t = 0; t < m_Mesh.Triangles.size(); ++t)
   {
     if (!m_Alive[t])
     {
       continue;
+    }
+    if (m_Tags)
+    {
+      (*m_Tags)[kept++] = (*m_Tags)[t];
     }
     std::array<std::uint32_t, 3> tri;
     for (int k = 0; k < 3; ++k)
@@ -534,6 +553,10 @@ Regulariser::Compact()
   }
   out.Points.shrink_to_fit();
   out.Triangles.shrink_to_fit();
+  if (m_Tags)
+  {
+    m_Tags->resize(kept);
+  }
   m_Mesh = std::move(out);
 }
 } // namespace marching_detail

@@ -11,8 +11,10 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <iostream>
+#include <iterator>
 #include <string>
 
 namespace
@@ -41,7 +43,12 @@ struct Result
 };
 
 Result
-Extract(const LabelImage * truth, unsigned int k, bool regularise = true, double spacing = 0.0, bool refine = true)
+Extract(const LabelImage * truth,
+        unsigned int       k,
+        bool               regularise = true,
+        double             spacing = 0.0,
+        bool               refine = true,
+        bool               shared = true)
 {
   LabelImage::Pointer sparse = dgi::phantom::DeepCopy(truth);
   if (k > 1)
@@ -57,6 +64,7 @@ Extract(const LabelImage * truth, unsigned int k, bool regularise = true, double
   p.Regularise = regularise;
   p.RefineCrossings = refine;
   surfaceFilter->SetSurfaceParameters(p);
+  surfaceFilter->SetSharedSurfaces(shared);
   surfaceFilter->Update();
   Result r;
   r.surfaces = surfaceFilter->GetSurfaces();
@@ -199,31 +207,85 @@ TEST(Surfaces, OneClosedSurfacePerLabelAndCoarseLattice)
   }
 }
 
-// Labels that tile a body, as in an atlas: the labels' meshes should fill the body's mesh, with
-// neither gaps nor overlaps between neighbours. Each label's surface is the zero level of its
-// margin over the other labels, which changes sign with the neighbour's, so two labels' meshes
-// share their crossings; where two labels meet the background, each cuts its own corner (its
-// margin and the union's distance cross between lattice points), which leaves a thin gap along
-// those lines (doc/methods.md, "Surfaces"). Measured: the labels' meshes hold 0.19% less than
-// the union's; meshed each from its own distance alone, 2.2% less (the test fails).
-TEST(Surfaces, TilingLabelsMeshesFillTheirUnionsMesh)
+/** The sum of the labels' mesh volumes against the volume of their union's mesh (the map with
+ * every label set to 1, run the same way), after checking each label's mesh is closed,
+ * manifold and consistently oriented; relative difference. */
+double
+LabelsAgainstUnion(const LabelImage * truth, unsigned int k, bool shared, const std::string & name)
 {
-  const auto truth = dgi::phantom::Rasterise(Shape::TiledBall, 64);
-  const auto r = Extract(truth, 4);
-  ASSERT_EQ(r.surfaces.size(), 6u);
-  double sum = 0.0;
+  const auto r = Extract(truth, k, true, 0.0, true, shared);
+  double     sum = 0.0;
   for (std::size_t l = 0; l < r.surfaces.size(); ++l)
   {
-    SCOPED_TRACE("label " + std::to_string(l + 1));
+    SCOPED_TRACE(name + " label " + std::to_string(l + 1));
     const auto t = r.surfaces[l].ComputeTopology(1e-10);
     EXPECT_EQ(t.BadEdges, 0u) << "boundary or non-manifold edges";
     EXPECT_EQ(t.MisorientedEdges, 0u);
+    EXPECT_EQ(t.DegenerateTriangles, 0u);
     sum += r.surfaces[l].Volume();
   }
-  const auto   u = Extract(dgi::phantom::UnionOfLabels(truth.GetPointer()), 4);
+  const auto   u = Extract(dgi::phantom::UnionOfLabels(truth), k);
   const double whole = u.surfaces.at(0).Volume();
-  std::cout << "tiled ball: labels' meshes " << sum << " mm3, their union's mesh " << whole << " mm3" << std::endl;
-  EXPECT_NEAR(sum, whole, 0.005 * whole);
+  std::cout << name << (shared ? ", shared surfaces" : ", surfaces label by label") << ": labels' meshes " << sum
+            << " mm3, their union's mesh " << whole << " mm3 (" << 100.0 * (sum - whole) / whole << "%)" << std::endl;
+  return (sum - whole) / whole;
+}
+
+// Labels that tile a body, as in an atlas: the labels' meshes should fill the body's mesh, with
+// neither gaps nor overlaps between neighbours. Made together (SharedSurfaces, the default), two
+// labels' meshes share the triangles of their interface, and the meshes of the labels and of
+// their union have the same crossings with the outside: measured -0.03% on the tiled ball,
+// -0.19% on the atlas block. Made label by label, each label's surface is the zero level of its
+// margin over the other labels: where two labels meet the outside each cuts its own corner,
+// which leaves a thin gap along those lines (doc/methods.md, "Where labels meet"): -0.19% and
+// -1.45%, and the atlas misses the 0.5% that the shared surfaces hold.
+TEST(Surfaces, TilingLabelsMeshesFillTheirUnionsMesh)
+{
+  const auto ball = dgi::phantom::Rasterise(Shape::TiledBall, 64);
+  EXPECT_LT(std::abs(LabelsAgainstUnion(ball, 4, true, "tiled ball")), 0.005);
+  EXPECT_LT(std::abs(LabelsAgainstUnion(ball, 4, false, "tiled ball")), 0.005);
+  auto reader = itk::ImageFileReader<LabelImage>::New();
+  reader->SetFileName(std::string(DGI_TEST_DATA_DIR) + "/jhu189_crop40.nii.gz");
+  reader->Update();
+  const LabelImage * atlas = reader->GetOutput();
+  EXPECT_LT(std::abs(LabelsAgainstUnion(atlas, 4, true, "atlas block")), 0.005);
+  EXPECT_GT(std::abs(LabelsAgainstUnion(atlas, 4, false, "atlas block")), 0.005); // what the shared surfaces fix
+}
+
+// Made together, the meshes of two touching labels have the same triangles where they meet, in
+// opposite orientations.
+TEST(Surfaces, SharedSurfacesMeetOnTheSameTriangles)
+{
+  const auto truth = dgi::phantom::Rasterise(Shape::TwoBodiesTwoLabels, 48);
+  const auto r = Extract(truth, 4);
+  ASSERT_EQ(r.surfaces.size(), 2u);
+  using Key = std::array<std::array<double, 3>, 3>;
+  auto keys = [](const dgi::TriangleMesh & mesh, bool turn) {
+    std::vector<Key> out;
+    for (auto t : mesh.Triangles)
+    {
+      if (turn)
+      {
+        std::swap(t[1], t[2]);
+      }
+      // Rotated to start at the smallest point, so that equal triangles compare equal.
+      Key k{ { mesh.Points[t[0]], mesh.Points[t[1]], mesh.Points[t[2]] } };
+      std::rotate(k.begin(), std::min_element(k.begin(), k.end()), k.end());
+      out.push_back(k);
+    }
+    std::sort(out.begin(), out.end());
+    return out;
+  };
+  const auto       a = keys(r.surfaces[0], false), b = keys(r.surfaces[1], true);
+  std::vector<Key> common;
+  std::set_intersection(a.begin(), a.end(), b.begin(), b.end(), std::back_inserter(common));
+  std::cout << "two touching bodies: " << a.size() << " and " << b.size() << " triangles, " << common.size()
+            << " shared" << std::endl;
+  EXPECT_GT(common.size(), 200u);
+  for (std::size_t l = 0; l < 2; ++l)
+  {
+    ExpectClosedManifold(r.surfaces[l], 2);
+  }
 }
 
 TEST(Surfaces, ObjectTouchingTheImageBorderStillCloses)
