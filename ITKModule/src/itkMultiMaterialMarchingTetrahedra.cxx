@@ -112,6 +112,7 @@ public:
   std::vector<TriangleMesh>
   Run()
   {
+    this->ClassifyRows();
     this->FindCrossings(0.0, 0.35);
     this->NumberCrossings();
     this->MakeTriangles(0.35, 0.5);
@@ -178,6 +179,57 @@ private:
     return x == 0.0 ? m_Zero : x;
   }
 
+  /** Pass 0: the material of every row of corners and of centres that holds only one (Mixed
+   * where it holds several), so that the passes below pass over the rows where nothing changes. */
+  void
+  ClassifyRows()
+  {
+    const std::size_t n0 = m_N[0], n1 = m_N[1], n2 = m_N[2];
+    m_CornerRows.assign(n1 * n2, 0);
+    m_CentreRows.assign((n1 - 1) * (n2 - 1), 0);
+    ForEachJob(m_Threader, 2 * n2 - 1, [&](std::size_t job) {
+      const bool        centre = job >= n2;
+      const std::size_t k = centre ? job - n2 : job;
+      const std::size_t ni = centre ? n0 - 1 : n0, nj = centre ? n1 - 1 : n1;
+      for (std::size_t j = 0; j < nj; ++j)
+      {
+        const std::uint16_t * row = m_Materials + (centre ? this->CentreId(0, j, k) : this->CornerId(0, j, k));
+        const std::uint16_t   first = row[0];
+        const bool            one = std::all_of(row + 1, row + ni, [first](std::uint16_t m) { return m == first; });
+        (centre ? m_CentreRows[j + nj * k] : m_CornerRows[j + nj * k]) = one ? first : MixedRow;
+      }
+    });
+  }
+
+  /** Whether the rows (j, k) .. (j + 1, k + 1) of corners and of centres that exist all hold one
+   * and the same material: then no edge of a point of corner row (j, k) or centre row (j, k),
+   * and no tetrahedron of cell row (j, k), crosses between materials. */
+  bool
+  UniformAround(std::size_t j, std::size_t k) const
+  {
+    const std::size_t   n1 = m_N[1], n2 = m_N[2];
+    const std::uint32_t m = m_CornerRows[j + n1 * k];
+    if (m == MixedRow)
+    {
+      return false;
+    }
+    for (std::size_t b = 0; b < 2; ++b)
+    {
+      for (std::size_t a = 0; a < 2; ++a)
+      {
+        if (j + a < n1 && k + b < n2 && m_CornerRows[j + a + n1 * (k + b)] != m)
+        {
+          return false;
+        }
+        if (j + a + 1 < n1 && k + b + 1 < n2 && m_CentreRows[j + a + (n1 - 1) * (k + b)] != m)
+        {
+          return false;
+        }
+      }
+    }
+    return true;
+  }
+
   /** Pass 1: per layer of corners (jobs 0 .. n2-1) and centres (n2 .. 2 n2-2), the crossings of
    * the edges its points own (corner: +x, +y, +z corners; centre: +x, +y, +z centres, then the
    * eight corners of its cell, edge 3 + a + 2b + 4c for corner (i + a, j + b, k + c)). */
@@ -197,6 +249,10 @@ private:
         MaterialCrossingLayer & layer = m_Layers[job];
         for (std::size_t j = 0; j < nj; ++j)
         {
+          if (this->UniformAround(j, k))
+          {
+            continue;
+          }
           for (std::size_t i = 0; i < ni; ++i)
           {
             const std::uint32_t p = centre ? this->CentreId(i, j, k) : this->CornerId(i, j, k);
@@ -375,6 +431,10 @@ private:
           const unsigned int u = (axis + 1) % 3, v = (axis + 2) % 3;
           for (std::size_t j = 0; j < cells[1]; ++j)
           {
+            if (this->UniformAround(j, k))
+            {
+              continue;
+            }
             for (std::size_t i = 0; i < cells[0]; ++i)
             {
               std::size_t c1[3] = { i, j, k };
@@ -752,6 +812,8 @@ private:
   const std::size_t                    m_N[3];
   const std::size_t                    m_Corners;
   const double                         m_Zero;
+  static constexpr std::uint32_t       MixedRow = 0x10000;
+  std::vector<std::uint32_t>           m_CornerRows, m_CentreRows; // ClassifyRows
   std::vector<MaterialCrossingLayer>   m_Layers;
   std::vector<std::array<double, 3>>   m_Points;
   std::vector<std::uint32_t>           m_Owner;

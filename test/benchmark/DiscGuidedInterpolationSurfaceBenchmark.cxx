@@ -305,6 +305,9 @@ struct FilterRun
   double                 SurfaceSeconds = 0.0;
 };
 
+/** SharedSurfaces of the surface filter (--label-by-label turns it off). */
+bool sharedSurfaces = true;
+
 FilterRun
 RunFilter(const LabelImage * sparse, Filter::MethodEnum method, double surfaceSpacing, bool regularise, int threads)
 {
@@ -324,6 +327,7 @@ RunFilter(const LabelImage * sparse, Filter::MethodEnum method, double surfaceSp
   dgi::MarchingTetrahedraParameters parameters;
   parameters.Regularise = regularise;
   run.Surfaces->SetSurfaceParameters(parameters);
+  run.Surfaces->SetSharedSurfaces(sharedSurfaces);
   const auto start = std::chrono::steady_clock::now();
   run.Surfaces->Update();
   run.SurfaceSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -577,7 +581,14 @@ Run(int argc, char * argv[])
   TCLAP::ValueArg<std::string> tsvArg(
     "", "tsv", "Also write the table as tab-separated values.", false, "", "FILE", cmd);
   TCLAP::SwitchArg quickArg("", "quick", "Smoke run: the first phantom of --phantoms only, at size 48.", cmd);
+  TCLAP::SwitchArg labelByLabelArg(
+    "",
+    "label-by-label",
+    "Make each label's surface on its own lattice (the surface filter's SharedSurfaces off), to compare with the "
+    "default, all labels' surfaces together.",
+    cmd);
   cmd.parse(argc, argv);
+  sharedSurfaces = !labelByLabelArg.getValue();
 
   std::vector<std::pair<std::string, dgi::phantom::Shape>> phantoms;
   for (const auto & name : SplitList(phantomsArg.getValue() == "none" ? "" : phantomsArg.getValue()))
