@@ -385,6 +385,13 @@ private:
                 float                from,
                 float                to);
 
+  /** fn(centre, k) for every slice k of the lattice's corners (centre false) and of its centres,
+   * in parallel, with progress from `from` to `to` between batches of slices (and an abort
+   * honoured). */
+  template <typename TFunction>
+  void
+  ForEachLatticeSlice(const dgi::BCCLattice & lattice, float from, float to, TFunction && fn);
+
   /** The distance of label l along one lattice row (`row`, one value a point; point i at x0 +
    * (First[0] + i) cells, x0 the whole lattice's first point of the row): points of
    * skipped blocks (`kind` 0 or 1) get the block's side as -far or far, the others the distance, in

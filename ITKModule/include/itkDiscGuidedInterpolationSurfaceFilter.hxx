@@ -446,6 +446,33 @@ DiscGuidedInterpolationSurfaceFilter<TLabelImage>::BlockStates(const Frame &    
 }
 
 template <typename TLabelImage>
+template <typename TFunction>
+void
+DiscGuidedInterpolationSurfaceFilter<TLabelImage>::ForEachLatticeSlice(const dgi::BCCLattice & lattice,
+                                                                       float                   from,
+                                                                       float                   to,
+                                                                       TFunction &&            fn)
+{
+  // One lattice slice of corners (jobs 0 .. n2-1) or of centres (n2 .. 2 n2-2) per job; progress
+  // between batches of slices, from this thread.
+  const std::size_t          n2 = lattice.Size[2];
+  const dgi::SurfaceProgress progress = [this, from, to](double f) {
+    this->UpdateProgress(from + (to - from) * static_cast<float>(f));
+    dgi::ThrowIfAborted(this);
+  };
+  dgi::marching_detail::ForEachJobReporting(
+    this->GetMultiThreader(),
+    2 * n2 - 1,
+    [&](std::size_t job) {
+      dgi::ThrowIfAborted(this);
+      fn(job >= n2, job >= n2 ? job - n2 : job);
+    },
+    progress,
+    0.0,
+    1.0);
+}
+
+template <typename TLabelImage>
 bool
 DiscGuidedInterpolationSurfaceFilter<TLabelImage>::SampleLattice(const Frame &        frame,
                                                                  const LabelLattice & labelLattice,
@@ -468,54 +495,36 @@ DiscGuidedInterpolationSurfaceFilter<TLabelImage>::SampleLattice(const Frame &  
     static_cast<float>(std::min({ block[0] * spacing[0], block[1] * spacing[1], block[2] * spacing[2] }));
   std::atomic<bool>        disagreed{ false };
   std::atomic<std::size_t> evaluated{ 0 };
-  // Corners and centres, one lattice slice per job; the lattice's outer layer is forced
-  // outside so that every surface closes (objects touching the grid's border included).
-  // Progress between batches of slices, from this thread.
-  const dgi::SurfaceProgress progress = [this, from, to](double f) {
-    this->UpdateProgress(from + (to - from) * static_cast<float>(f));
-    dgi::ThrowIfAborted(this);
-  };
-  dgi::marching_detail::ForEachJobReporting(
-    this->GetMultiThreader(),
-    2 * n[2],
-    [&](std::size_t job) {
-      dgi::ThrowIfAborted(this);
-      const bool        centre = job >= n[2];
-      const std::size_t k = centre ? job - n[2] : job;
-      if (centre && k + 1 >= n[2])
+  // The lattice's outer layer is forced outside so that every surface closes (objects touching
+  // the grid's border included).
+  this->ForEachLatticeSlice(lattice, from, to, [&](bool centre, std::size_t k) {
+    const std::size_t         ni = centre ? n[0] - 1 : n[0], nj = centre ? n[1] - 1 : n[1];
+    const double              off = centre ? 0.5 : 0.0;
+    std::vector<float>        row(ni);
+    std::vector<std::uint8_t> kind(ni, 4); // the block state of each point of the row
+    std::size_t               count = 0;
+    auto                      blockOf = [&](double u, unsigned int d) { return frame.VoxelOf(u, d) / block[d]; };
+    for (std::size_t j = 0; j < nj; ++j)
+    {
+      // The row's points from the whole lattice's first point of the row, so that a smaller box
+      // of the lattice evaluates the same points to the same bits.
+      const dgi::section_math::Vec3 x0 =
+        lattice.Position(off - static_cast<double>(lattice.First[0]), j + off, k + off);
+      if (!everywhere)
       {
-        return;
-      }
-      const std::size_t         ni = centre ? n[0] - 1 : n[0], nj = centre ? n[1] - 1 : n[1];
-      const double              off = centre ? 0.5 : 0.0;
-      std::vector<float>        row(ni);
-      std::vector<std::uint8_t> kind(ni, 4); // the block state of each point of the row
-      std::size_t               count = 0;
-      auto                      blockOf = [&](double u, unsigned int d) { return frame.VoxelOf(u, d) / block[d]; };
-      for (std::size_t j = 0; j < nj; ++j)
-      {
-        // The row's points from the whole lattice's first point of the row, so that a smaller box
-        // of the lattice evaluates the same points to the same bits.
-        const dgi::section_math::Vec3 x0 =
-          lattice.Position(off - static_cast<double>(lattice.First[0]), j + off, k + off);
-        if (!everywhere)
+        const std::size_t by = blockOf(labelLattice.Coordinate(1, j + off), 1),
+                          bz = blockOf(labelLattice.Coordinate(2, k + off), 2);
+        for (std::size_t i = 0; i < ni; ++i)
         {
-          const std::size_t by = blockOf(labelLattice.Coordinate(1, j + off), 1),
-                            bz = blockOf(labelLattice.Coordinate(2, k + off), 2);
-          for (std::size_t i = 0; i < ni; ++i)
-          {
-            kind[i] =
-              state[blockOf(labelLattice.Coordinate(0, i + off), 0) + blocksCount[0] * (by + blocksCount[1] * bz)];
-          }
+          kind[i] =
+            state[blockOf(labelLattice.Coordinate(0, i + off), 0) + blocksCount[0] * (by + blocksCount[1] * bz)];
         }
-        this->EvaluateRow(lattice, x0, kind, l, far, row, count, disagreed);
-        this->StoreRow(frame, labelLattice, centre, j, k, row, values);
       }
-      evaluated += count;
-    },
-    progress,
-    0.0,
-    1.0);
+      this->EvaluateRow(lattice, x0, kind, l, far, row, count, disagreed);
+      this->StoreRow(frame, labelLattice, centre, j, k, row, values);
+    }
+    evaluated += count;
+  });
   evaluatedPoints = evaluated;
   return !disagreed;
 }
@@ -843,95 +852,78 @@ DiscGuidedInterpolationSurfaceFilter<TLabelImage>::SampleMaterials(const Frame &
   // A skipped point's distance: no larger than its distance to a boundary (see SampleLattice).
   const float far =
     static_cast<float>(std::min({ block[0] * spacing[0], block[1] * spacing[1], block[2] * spacing[2] }));
-  std::atomic<bool>          disagreed{ false };
-  std::atomic<std::size_t>   evaluated{ 0 };
-  const dgi::SurfaceProgress progress = [this, from, to](double f) {
-    this->UpdateProgress(from + (to - from) * static_cast<float>(f));
-    dgi::ThrowIfAborted(this);
-  };
-  dgi::marching_detail::ForEachJobReporting(
-    this->GetMultiThreader(),
-    2 * n[2],
-    [&](std::size_t job) {
-      dgi::ThrowIfAborted(this);
-      const bool        centre = job >= n[2];
-      const std::size_t k = centre ? job - n[2] : job;
-      if (centre && k + 1 >= n[2])
+  std::atomic<bool>        disagreed{ false };
+  std::atomic<std::size_t> evaluated{ 0 };
+  this->ForEachLatticeSlice(lattice, from, to, [&](bool centre, std::size_t k) {
+    const std::size_t             ni = centre ? n[0] - 1 : n[0], nj = centre ? n[1] - 1 : n[1];
+    const std::size_t             nk = centre ? n[2] - 1 : n[2];
+    const double                  off = centre ? 0.5 : 0.0;
+    std::vector<float>            row(ni);
+    std::vector<std::uint16_t>    rowMaterial(ni);
+    std::size_t                   counted = 0;
+    auto                          blockOf = [&](double u, unsigned int d) { return frame.VoxelOf(u, d) / block[d]; };
+    const dgi::section_math::Vec3 dx = lattice.Axes[0] * lattice.Spacing;
+    for (std::size_t j = 0; j < nj; ++j)
+    {
+      const dgi::section_math::Vec3 x0 =
+        lattice.Position(off - static_cast<double>(lattice.First[0]), j + off, k + off);
+      const std::size_t by = blockOf(labelLattice.Coordinate(1, j + off), 1),
+                        bz = blockOf(labelLattice.Coordinate(2, k + off), 2);
+      auto blockAt = [&](std::size_t i) {
+        return blockOf(labelLattice.Coordinate(0, i + off), 0) + count[0] * (by + count[1] * bz);
+      };
+      // Runs of points to evaluate; the others take their block's material.
+      for (std::size_t first = 0; first < ni;)
       {
-        return;
+        if (!everywhere && blocks.State[blockAt(first)] < 2)
+        {
+          const std::uint16_t m = blocks.Material[blockAt(first)];
+          rowMaterial[first] = m;
+          row[first] = m != 0 ? far : -far;
+          ++first;
+          continue;
+        }
+        std::size_t last = first + 1;
+        while (last < ni && (everywhere || blocks.State[blockAt(last)] >= 2))
+        {
+          ++last;
+        }
+        const dgi::section_math::Vec3 xs = x0 + (dx * (static_cast<double>(first + lattice.First[0])));
+        function.SurfaceLabelRow(xs, dx, last - first, cap, row.data() + first, rowMaterial.data() + first);
+        counted += last - first;
+        first = last;
       }
-      const std::size_t             ni = centre ? n[0] - 1 : n[0], nj = centre ? n[1] - 1 : n[1];
-      const std::size_t             nk = centre ? n[2] - 1 : n[2];
-      const double                  off = centre ? 0.5 : 0.0;
-      std::vector<float>            row(ni);
-      std::vector<std::uint16_t>    rowMaterial(ni);
-      std::size_t                   counted = 0;
-      auto                          blockOf = [&](double u, unsigned int d) { return frame.VoxelOf(u, d) / block[d]; };
-      const dgi::section_math::Vec3 dx = lattice.Axes[0] * lattice.Spacing;
-      for (std::size_t j = 0; j < nj; ++j)
+      // Capped by the grid's box, outside on the lattice's two outer layers (as StoreRow).
+      // Ring points within the box must have their block's material (beyond the box every
+      // point is outside, whatever the block of its nearest voxel holds).
+      for (std::size_t i = 0; i < ni; ++i)
       {
-        const dgi::section_math::Vec3 x0 =
-          lattice.Position(off - static_cast<double>(lattice.First[0]), j + off, k + off);
-        const std::size_t by = blockOf(labelLattice.Coordinate(1, j + off), 1),
-                          bz = blockOf(labelLattice.Coordinate(2, k + off), 2);
-        auto blockAt = [&](std::size_t i) {
-          return blockOf(labelLattice.Coordinate(0, i + off), 0) + count[0] * (by + count[1] * bz);
-        };
-        // Runs of points to evaluate; the others take their block's material.
-        for (std::size_t first = 0; first < ni;)
+        const double u[3] = { labelLattice.Coordinate(0, i + off),
+                              labelLattice.Coordinate(1, j + off),
+                              labelLattice.Coordinate(2, k + off) };
+        const double box = this->BoxDistance(frame, u);
+        float        v = std::min(row[i], static_cast<float>(box));
+        if (!everywhere && box >= 0.0)
         {
-          if (!everywhere && blocks.State[blockAt(first)] < 2)
+          const std::size_t   b = blockAt(i);
+          const std::uint16_t m = v >= 0.0f ? rowMaterial[i] : std::uint16_t{ 0 };
+          if (blocks.State[b] == 5 && m != blocks.Material[b])
           {
-            const std::uint16_t m = blocks.Material[blockAt(first)];
-            rowMaterial[first] = m;
-            row[first] = m != 0 ? far : -far;
-            ++first;
-            continue;
+            disagreed = true;
           }
-          std::size_t last = first + 1;
-          while (last < ni && (everywhere || blocks.State[blockAt(last)] >= 2))
-          {
-            ++last;
-          }
-          const dgi::section_math::Vec3 xs = x0 + (dx * (static_cast<double>(first + lattice.First[0])));
-          function.SurfaceLabelRow(xs, dx, last - first, cap, row.data() + first, rowMaterial.data() + first);
-          counted += last - first;
-          first = last;
         }
-        // Capped by the grid's box, outside on the lattice's two outer layers (as StoreRow).
-        // Ring points within the box must have their block's material (beyond the box every
-        // point is outside, whatever the block of its nearest voxel holds).
-        for (std::size_t i = 0; i < ni; ++i)
+        const bool border = i < 2 || j < 2 || k < 2 || i + 2 >= ni || j + 2 >= nj || k + 2 >= nk;
+        if (border || !std::isfinite(v))
         {
-          const double u[3] = { labelLattice.Coordinate(0, i + off),
-                                labelLattice.Coordinate(1, j + off),
-                                labelLattice.Coordinate(2, k + off) };
-          const double box = this->BoxDistance(frame, u);
-          float        v = std::min(row[i], static_cast<float>(box));
-          if (!everywhere && box >= 0.0)
-          {
-            const std::size_t   b = blockAt(i);
-            const std::uint16_t m = v >= 0.0f ? rowMaterial[i] : std::uint16_t{ 0 };
-            if (blocks.State[b] == 5 && m != blocks.Material[b])
-            {
-              disagreed = true;
-            }
-          }
-          const bool border = i < 2 || j < 2 || k < 2 || i + 2 >= ni || j + 2 >= nj || k + 2 >= nk;
-          if (border || !std::isfinite(v))
-          {
-            v = std::min(std::isfinite(v) ? v : -static_cast<float>(h), -static_cast<float>(h));
-          }
-          const std::uint32_t id = centre ? lattice.CentreId(i, j, k) : lattice.CornerId(i, j, k);
-          values[id] = v;
-          materials[id] = v >= 0.0f ? rowMaterial[i] : std::uint16_t{ 0 };
+          v = std::min(std::isfinite(v) ? v : -static_cast<float>(h), -static_cast<float>(h));
         }
+        const std::uint32_t id = centre ? lattice.CentreId(i, j, k) : lattice.CornerId(i, j, k);
+        values[id] = v;
+        materials[id] = v >= 0.0f ? rowMaterial[i] : std::uint16_t{ 0 };
       }
-      evaluated += counted;
-    },
-    progress,
-    0.0,
-    1.0);
+    }
+    evaluated += counted;
+  });
   evaluatedPoints = evaluated;
   return !disagreed;
 }
