@@ -410,7 +410,9 @@ private:
   /** Writes a row of the lattice's values (row j of layer k, of corners or of centres): capped by
    * the signed distance to the label map's box, which closes objects that touch the grid's
    * border half a voxel beyond its last voxels, and forced outside on the lattice's two outer
-   * layers, where the tetrahedra end. */
+   * layers, where the tetrahedra end. capped(i, box, v) sees each point's value v once it is
+   * capped by the point's distance `box` to the grid's box, before the border forces it outside. */
+  template <typename TCapped>
   void
   StoreRow(const Frame &              frame,
            const LabelLattice &       labelLattice,
@@ -418,7 +420,8 @@ private:
            std::size_t                j,
            std::size_t                k,
            const std::vector<float> & row,
-           float *                    values) const;
+           float *                    values,
+           TCapped &&                 capped) const;
 
   double                            m_SurfaceSpacing{ 0.0 };
   dgi::MarchingTetrahedraParameters m_SurfaceParameters;

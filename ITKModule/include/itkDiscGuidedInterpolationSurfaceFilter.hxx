@@ -521,7 +521,7 @@ DiscGuidedInterpolationSurfaceFilter<TLabelImage>::SampleLattice(const Frame &  
         }
       }
       this->EvaluateRow(lattice, x0, kind, l, far, row, count, disagreed);
-      this->StoreRow(frame, labelLattice, centre, j, k, row, values);
+      this->StoreRow(frame, labelLattice, centre, j, k, row, values, [](std::size_t, double, float) {});
     }
     evaluated += count;
   });
@@ -585,6 +585,7 @@ DiscGuidedInterpolationSurfaceFilter<TLabelImage>::EvaluateRow(const dgi::BCCLat
 }
 
 template <typename TLabelImage>
+template <typename TCapped>
 void
 DiscGuidedInterpolationSurfaceFilter<TLabelImage>::StoreRow(const Frame &              frame,
                                                             const LabelLattice &       labelLattice,
@@ -592,7 +593,8 @@ DiscGuidedInterpolationSurfaceFilter<TLabelImage>::StoreRow(const Frame &       
                                                             std::size_t                j,
                                                             std::size_t                k,
                                                             const std::vector<float> & row,
-                                                            float *                    values) const
+                                                            float *                    values,
+                                                            TCapped &&                 capped) const
 {
   // The row's extent on the lattice, and its points' frame coordinates (mm from the frame's origin).
   const dgi::BCCLattice & lattice = labelLattice.Lattice;
@@ -610,7 +612,9 @@ DiscGuidedInterpolationSurfaceFilter<TLabelImage>::StoreRow(const Frame &       
     const double u[3] = { labelLattice.Coordinate(0, i + off),
                           labelLattice.Coordinate(1, j + off),
                           labelLattice.Coordinate(2, k + off) };
-    v = std::min(v, static_cast<float>(this->BoxDistance(frame, u)));
+    const double box = this->BoxDistance(frame, u);
+    v = std::min(v, static_cast<float>(box));
+    capped(i, box, v);
     // Two layers of corners and of centres: the tetrahedra end at the outer cells'
     // centres, whose faces reach the second layer of corners.
     const bool border = i < 2 || j < 2 || k < 2 || i + 2 >= ni || j + 2 >= nj || k + 2 >= nk;
@@ -848,7 +852,6 @@ DiscGuidedInterpolationSurfaceFilter<TLabelImage>::SampleMaterials(const Frame &
   const auto &            interpolator = *this->GetDistance()->GetSequences()[0];
   const auto &            function = interpolator.GetFunction();
   const double            cap = interpolator.GetCap();
-  const double            h = frame.Cell;
   // A skipped point's distance: no larger than its distance to a boundary (see SampleLattice).
   const float far =
     static_cast<float>(std::min({ block[0] * spacing[0], block[1] * spacing[1], block[2] * spacing[2] }));
@@ -856,7 +859,6 @@ DiscGuidedInterpolationSurfaceFilter<TLabelImage>::SampleMaterials(const Frame &
   std::atomic<std::size_t> evaluated{ 0 };
   this->ForEachLatticeSlice(lattice, from, to, [&](bool centre, std::size_t k) {
     const std::size_t             ni = centre ? n[0] - 1 : n[0], nj = centre ? n[1] - 1 : n[1];
-    const std::size_t             nk = centre ? n[2] - 1 : n[2];
     const double                  off = centre ? 0.5 : 0.0;
     std::vector<float>            row(ni);
     std::vector<std::uint16_t>    rowMaterial(ni);
@@ -893,16 +895,9 @@ DiscGuidedInterpolationSurfaceFilter<TLabelImage>::SampleMaterials(const Frame &
         counted += last - first;
         first = last;
       }
-      // Capped by the grid's box, outside on the lattice's two outer layers (as StoreRow).
-      // Ring points within the box must have their block's material (beyond the box every
+      // Ring points within the grid's box must have their block's material (beyond the box every
       // point is outside, whatever the block of its nearest voxel holds).
-      for (std::size_t i = 0; i < ni; ++i)
-      {
-        const double u[3] = { labelLattice.Coordinate(0, i + off),
-                              labelLattice.Coordinate(1, j + off),
-                              labelLattice.Coordinate(2, k + off) };
-        const double box = this->BoxDistance(frame, u);
-        float        v = std::min(row[i], static_cast<float>(box));
+      this->StoreRow(frame, labelLattice, centre, j, k, row, values, [&](std::size_t i, double box, float v) {
         if (!everywhere && box >= 0.0)
         {
           const std::size_t   b = blockAt(i);
@@ -912,14 +907,11 @@ DiscGuidedInterpolationSurfaceFilter<TLabelImage>::SampleMaterials(const Frame &
             disagreed = true;
           }
         }
-        const bool border = i < 2 || j < 2 || k < 2 || i + 2 >= ni || j + 2 >= nj || k + 2 >= nk;
-        if (border || !std::isfinite(v))
-        {
-          v = std::min(std::isfinite(v) ? v : -static_cast<float>(h), -static_cast<float>(h));
-        }
+      });
+      for (std::size_t i = 0; i < ni; ++i)
+      {
         const std::uint32_t id = centre ? lattice.CentreId(i, j, k) : lattice.CornerId(i, j, k);
-        values[id] = v;
-        materials[id] = v >= 0.0f ? rowMaterial[i] : std::uint16_t{ 0 };
+        materials[id] = values[id] >= 0.0f ? rowMaterial[i] : std::uint16_t{ 0 };
       }
     }
     evaluated += counted;

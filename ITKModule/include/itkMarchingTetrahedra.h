@@ -119,6 +119,23 @@ struct BCCLattice
     }
     return p;
   }
+  /** A lattice point's kind and integer coordinates (a centre's: those of its cell). */
+  struct PointIndex
+  {
+    bool        Centre;
+    std::size_t I, J, K;
+  };
+  /** The kind and coordinates of a lattice point by id (corners first, then centres). */
+  PointIndex
+  IndexOf(std::uint32_t id) const
+  {
+    if (id < NumberOfCorners())
+    {
+      return { false, id % Size[0], (id / Size[0]) % Size[1], id / (Size[0] * Size[1]) };
+    }
+    const std::size_t c = id - NumberOfCorners(), nx = Size[0] - 1, ny = Size[1] - 1;
+    return { true, c % nx, (c / nx) % ny, c / (nx * ny) };
+  }
   /** Position of a lattice point by id (corners first, then centres). */
   Vec3
   PointPosition(std::uint32_t id) const;

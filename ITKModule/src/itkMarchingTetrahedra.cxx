@@ -100,15 +100,9 @@ TriangleMesh::MinimumAngles() const
 BCCLattice::Vec3
 BCCLattice::PointPosition(std::uint32_t id) const
 {
-  if (id < NumberOfCorners())
-  {
-    const std::size_t i = id % Size[0], j = (id / Size[0]) % Size[1], k = id / (Size[0] * Size[1]);
-    return Position(static_cast<double>(i), static_cast<double>(j), static_cast<double>(k));
-  }
-  const std::size_t c = id - NumberOfCorners();
-  const std::size_t nx = Size[0] - 1, ny = Size[1] - 1;
-  const std::size_t i = c % nx, j = (c / nx) % ny, k = c / (nx * ny);
-  return Position(i + 0.5, j + 0.5, k + 0.5);
+  const PointIndex p = IndexOf(id);
+  const double     off = p.Centre ? 0.5 : 0.0;
+  return Position(static_cast<double>(p.I) + off, static_cast<double>(p.J) + off, static_cast<double>(p.K) + off);
 }
 
 namespace marching_detail

@@ -17,13 +17,6 @@ using marching_detail::ForEachJob;
 using marching_detail::ForEachJobReporting;
 using section_math::Vec3;
 
-/** A lattice point's kind and integer coordinates (centres: of their cell). */
-struct LatticePoint
-{
-  bool        Centre;
-  std::size_t I, J, K;
-};
-
 /** The crossings of the edges owned by the points of one layer (corners or centres) whose
  * materials differ (the edges a point owns: see CrossingLayer). Points in id order. */
 struct MaterialCrossingLayer
@@ -105,7 +98,6 @@ public:
     , m_Threader(threader)
     , m_Progress(progress)
     , m_N{ lattice.Size[0], lattice.Size[1], lattice.Size[2] }
-    , m_Corners(lattice.NumberOfCorners())
     , m_Zero(1e-4 * lattice.Spacing)
   {}
 
@@ -150,27 +142,6 @@ private:
     }
   }
 
-  std::uint32_t
-  CornerId(std::size_t i, std::size_t j, std::size_t k) const
-  {
-    return static_cast<std::uint32_t>(i + m_N[0] * (j + m_N[1] * k));
-  }
-  std::uint32_t
-  CentreId(std::size_t i, std::size_t j, std::size_t k) const
-  {
-    return static_cast<std::uint32_t>(m_Corners + i + (m_N[0] - 1) * (j + (m_N[1] - 1) * k));
-  }
-  LatticePoint
-  Decode(std::uint32_t id) const
-  {
-    if (id < m_Corners)
-    {
-      return { false, id % m_N[0], (id / m_N[0]) % m_N[1], id / (m_N[0] * m_N[1]) };
-    }
-    const std::size_t c = id - m_Corners, nx = m_N[0] - 1, ny = m_N[1] - 1;
-    return { true, c % nx, (c / nx) % ny, c / (nx * ny) };
-  }
-
   /** The value of a lattice point for the crossings with the outside; 0 counts as just inside. */
   double
   Value(std::uint32_t id) const
@@ -193,7 +164,7 @@ private:
       const std::size_t ni = centre ? n0 - 1 : n0, nj = centre ? n1 - 1 : n1;
       for (std::size_t j = 0; j < nj; ++j)
       {
-        const std::uint16_t * row = m_Materials + (centre ? this->CentreId(0, j, k) : this->CornerId(0, j, k));
+        const std::uint16_t * row = m_Materials + (centre ? m_Lattice.CentreId(0, j, k) : m_Lattice.CornerId(0, j, k));
         const std::uint16_t   first = row[0];
         const bool            one = std::all_of(row + 1, row + ni, [first](std::uint16_t m) { return m == first; });
         (centre ? m_CentreRows[j + nj * k] : m_CornerRows[j + nj * k]) = one ? first : MixedRow;
@@ -255,7 +226,7 @@ private:
           }
           for (std::size_t i = 0; i < ni; ++i)
           {
-            const std::uint32_t p = centre ? this->CentreId(i, j, k) : this->CornerId(i, j, k);
+            const std::uint32_t p = centre ? m_Lattice.CentreId(i, j, k) : m_Lattice.CornerId(i, j, k);
             const std::uint16_t mp = m_Materials[p];
             std::uint32_t       q[11];
             std::uint16_t       mask = 0;
@@ -265,7 +236,7 @@ private:
               if (at[d] + 1 < n[d])
               {
                 const std::size_t s[3] = { i + (d == 0), j + (d == 1), k + (d == 2) };
-                q[d] = centre ? this->CentreId(s[0], s[1], s[2]) : this->CornerId(s[0], s[1], s[2]);
+                q[d] = centre ? m_Lattice.CentreId(s[0], s[1], s[2]) : m_Lattice.CornerId(s[0], s[1], s[2]);
                 mask |= static_cast<std::uint16_t>((m_Materials[q[d]] != mp) << d);
               }
             }
@@ -273,7 +244,7 @@ private:
             {
               for (unsigned int e = 0; e < 8; ++e)
               {
-                q[3 + e] = this->CornerId(i + (e & 1u), j + ((e >> 1) & 1u), k + ((e >> 2) & 1u));
+                q[3 + e] = m_Lattice.CornerId(i + (e & 1u), j + ((e >> 1) & 1u), k + ((e >> 2) & 1u));
                 mask |= static_cast<std::uint16_t>((m_Materials[q[3 + e]] != mp) << (3 + e));
               }
             }
@@ -381,23 +352,23 @@ private:
   std::uint32_t
   CrossingOf(std::uint32_t p, std::uint32_t q) const
   {
-    const LatticePoint a = this->Decode(p), b = this->Decode(q);
-    std::uint32_t      owner;
-    unsigned int       edge;
-    LatticePoint       o;
+    const BCCLattice::PointIndex a = m_Lattice.IndexOf(p), b = m_Lattice.IndexOf(q);
+    std::uint32_t                owner;
+    unsigned int                 edge;
+    BCCLattice::PointIndex       o;
     if (a.Centre == b.Centre)
     {
       const bool aFirst = p < q;
       owner = aFirst ? p : q;
       o = aFirst ? a : b;
-      const LatticePoint & other = aFirst ? b : a;
+      const BCCLattice::PointIndex & other = aFirst ? b : a;
       edge = other.I != o.I ? 0 : other.J != o.J ? 1 : 2;
     }
     else
     {
       o = a.Centre ? a : b;
       owner = a.Centre ? p : q;
-      const LatticePoint & c = a.Centre ? b : a;
+      const BCCLattice::PointIndex & c = a.Centre ? b : a;
       edge = 3 + static_cast<unsigned int>((c.I - o.I) + 2 * (c.J - o.J) + 4 * (c.K - o.K));
     }
     const MaterialCrossingLayer & layer = m_Layers[o.Centre ? m_N[2] + o.K : o.K];
@@ -444,14 +415,14 @@ private:
                 continue;
               }
               std::uint32_t ids[6];
-              ids[0] = this->CentreId(i, j, k);
-              ids[1] = this->CentreId(c1[0], c1[1], c1[2]);
+              ids[0] = m_Lattice.CentreId(i, j, k);
+              ids[1] = m_Lattice.CentreId(c1[0], c1[1], c1[2]);
               for (unsigned int m = 0; m < 4; ++m)
               {
                 std::size_t f[3] = { c1[0], c1[1], c1[2] };
                 f[u] += (m == 1 || m == 2);
                 f[v] += (m >= 2);
-                ids[2 + m] = this->CornerId(f[0], f[1], f[2]);
+                ids[2 + m] = m_Lattice.CornerId(f[0], f[1], f[2]);
               }
               const std::uint16_t m0 = m_Materials[ids[0]];
               bool                same = true;
@@ -810,7 +781,6 @@ private:
   itk::MultiThreaderBase *             m_Threader;
   const SurfaceProgress &              m_Progress;
   const std::size_t                    m_N[3];
-  const std::size_t                    m_Corners;
   const double                         m_Zero;
   static constexpr std::uint32_t       MixedRow = 0x10000;
   std::vector<std::uint32_t>           m_CornerRows, m_CentreRows; // ClassifyRows
