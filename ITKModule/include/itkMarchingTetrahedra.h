@@ -204,7 +204,9 @@ ForEachJobReporting(itk::MultiThreaderBase * threader,
     ForEachJob(threader, n, fn);
     return;
   }
-  const std::size_t batches = std::max<std::size_t>(1, std::min<std::size_t>(n, 16));
+  // Each batch holds at least a job per thread: a batch is a barrier.
+  const std::size_t threads = threader != nullptr ? std::max<std::size_t>(1, threader->GetMaximumNumberOfThreads()) : 1;
+  const std::size_t batches = std::max<std::size_t>(1, std::min<std::size_t>(n / threads, 16));
   for (std::size_t b = 0; b < batches; ++b)
   {
     const std::size_t begin = n * b / batches, end = n * (b + 1) / batches;
@@ -277,7 +279,13 @@ public:
 private:
   struct Scratch
   {
-    std::vector<std::uint32_t> From, Into, Common, Members;
+    std::vector<std::uint32_t>              From, Into, Common, Members, Table;
+    std::vector<std::uint32_t>              TrianglesFrom, TrianglesInto; // live, of a collapse's two vertices
+    const std::vector<std::uint32_t> *      LiveFrom = nullptr;           // those, or the lists given
+    const std::vector<std::uint32_t> *      LiveInto = nullptr;
+    std::vector<std::vector<std::uint32_t>> Live; // per member of the cluster being merged
+    std::vector<std::size_t>                Local;
+    std::vector<std::uint64_t>              Adjacent, Failed, Dirty;
   };
 
   /** Pass 1. In: the crossings' owners. Merges the clusters of the even slabs in parallel, then
@@ -288,6 +296,10 @@ private:
   /** Merges the clusters of one slab (crossings sorted by lattice point). */
   void
   MergeClusters(const std::vector<std::uint32_t> & order);
+
+  /** Merges one cluster: its n crossings, ascending. */
+  void
+  MergeCluster(const std::uint32_t * cluster, std::size_t n, Scratch & scratch);
 
   /** Pass 2. Slivers left (crossings of different lattice points that nearly coincide): their
    * shortest edge is collapsed, under the same guard; in triangle order, pass after pass until
@@ -311,9 +323,13 @@ private:
   void
   ForIncident(std::uint32_t v, TFunction && fn) const;
 
-  /** The vertices sharing a live triangle with v, sorted, in n. */
+  /** The live triangles of v, in incidence order. */
   void
-  Neighbours(std::uint32_t v, std::vector<std::uint32_t> & n) const;
+  LiveTriangles(std::uint32_t v, std::vector<std::uint32_t> & triangles) const;
+
+  /** The vertices other than v of `triangles` (v's live ones), sorted, in n. */
+  void
+  Neighbours(std::uint32_t v, const std::vector<std::uint32_t> & triangles, std::vector<std::uint32_t> & n) const;
 
   /** Normal of triangle (a, b, c), of length twice its area. */
   static std::array<double, 3>
@@ -323,21 +339,36 @@ private:
    * common neighbours are exactly the two vertices opposite the edge: the surface's topology is
    * kept) and no surviving triangle turns over or flattens at the merged position. */
   bool
-  Collapse(std::uint32_t from, std::uint32_t into, Scratch & scratch);
+  Collapse(std::uint32_t                      from,
+           std::uint32_t                      into,
+           Scratch &                          scratch,
+           const std::vector<std::uint32_t> * liveFrom = nullptr,
+           const std::vector<std::uint32_t> * liveInto = nullptr);
 
-  /** Whether `from` and `into` share an edge and its collapse keeps the surface's topology. */
+  /** Whether `from` and `into` share an edge and its collapse keeps the surface's topology; finds
+   * the live triangles of `from` (and of `into` if they share an edge) in the scratch. */
   bool
-  KeepsTopology(std::uint32_t from, std::uint32_t into, Scratch & scratch) const;
+  KeepsTopology(std::uint32_t                      from,
+                std::uint32_t                      into,
+                Scratch &                          scratch,
+                const std::vector<std::uint32_t> * liveFrom,
+                const std::vector<std::uint32_t> * liveInto) const;
 
-  /** Whether no surviving triangle of `from` or `into` turns by more than the limit or flattens
-   * when both move to `position`. */
+  /** Whether no surviving triangle of `from` or `into` (their live triangles in the scratch)
+   * turns by more than the limit or flattens when both move to `position`. */
   bool
-  KeepsTriangles(std::uint32_t from, std::uint32_t into, const std::array<double, 3> & position) const;
+  KeepsTriangles(std::uint32_t                 from,
+                 std::uint32_t                 into,
+                 const std::array<double, 3> & position,
+                 const Scratch &               scratch) const;
 
   /** Makes the collapse: triangles of `from` now use `into`; those holding both die; `from`'s
    * list joins `into`'s, and `into` moves to `position`. */
   void
-  ApplyCollapse(std::uint32_t from, std::uint32_t into, const std::array<double, 3> & position);
+  ApplyCollapse(std::uint32_t                 from,
+                std::uint32_t                 into,
+                const std::array<double, 3> & position,
+                const Scratch &               scratch);
 
   /** Pass 3. The live triangles and their vertices, renumbered in order of first use. */
   void

@@ -223,7 +223,6 @@ void
 Regulariser::MergeClusters(const std::vector<std::uint32_t> & order)
 {
   Scratch scratch;
-  auto &  members = scratch.Members;
   for (std::size_t first = 0; first < order.size();)
   {
     std::size_t last = first;
@@ -231,41 +230,151 @@ Regulariser::MergeClusters(const std::vector<std::uint32_t> & order)
     {
       ++last;
     }
-    members.assign(order.begin() + static_cast<std::ptrdiff_t>(first),
-                   order.begin() + static_cast<std::ptrdiff_t>(last));
-    first = last;
-    if (members.size() < 2)
+    if (last - first >= 2)
     {
-      continue;
+      this->MergeCluster(order.data() + first, last - first, scratch);
     }
-    // Merge members connected by mesh edges, pass after pass, while merges succeed.
-    for (bool merged = true; merged;)
+    first = last;
+  }
+}
+
+void
+Regulariser::MergeCluster(const std::uint32_t * cluster, std::size_t n, Scratch & scratch)
+{
+  // Members connected by mesh edges are merged, pair after pair in member order, pass after pass
+  // while merges succeed; a pass ends by sorting the members left. Two tables over the cluster's
+  // crossings (in ascending order, as they come) spare the pairs whose test cannot succeed:
+  // `adjacent` (which members share a live edge) and `failed` (pairs whose collapse was refused
+  // and whose neighbourhoods have not changed since, so that it would be refused again). A
+  // collapse of g into k changes only the triangles around g and k and k's position, so it
+  // makes dirty exactly the members then adjacent to g or k, and k. The merges are those of
+  // trying every pair.
+  auto &              members = scratch.Members;
+  const std::uint32_t owner = m_Owner[cluster[0]];
+  const std::size_t   words = (n + 63) / 64;
+  scratch.Table.assign(cluster, cluster + n);
+  scratch.Adjacent.assign(n * words, 0);
+  scratch.Failed.assign(n * words, 0);
+  scratch.Dirty.resize(words);
+  const auto & table = scratch.Table;
+  auto *       adjacent = scratch.Adjacent.data();
+  auto *       failed = scratch.Failed.data();
+  auto *       dirty = scratch.Dirty.data();
+  const auto   index = [&table](std::uint32_t v) {
+    return static_cast<std::size_t>(std::lower_bound(table.begin(), table.end(), v) - table.begin());
+  };
+  const auto test = [words](const std::uint64_t * bits, std::size_t i, std::size_t j) {
+    return (bits[i * words + j / 64] >> (j % 64)) & 1u;
+  };
+  const auto set = [words](std::uint64_t * bits, std::size_t i, std::size_t j) {
+    bits[i * words + j / 64] |= std::uint64_t{ 1 } << (j % 64);
+  };
+  // The live triangles of each member (kept up to date through the merges), and the members
+  // sharing one with member i as its row of `adjacent`.
+  auto & live = scratch.Live;
+  if (live.size() < n)
+  {
+    live.resize(n);
+  }
+  const auto findAdjacent = [&](std::size_t i) {
+    std::fill_n(adjacent + i * words, words, 0);
+    for (const auto t : live[i])
     {
-      merged = false;
-      for (std::size_t a = 0; a < members.size(); ++a)
+      for (const auto w : m_Mesh.Triangles[t])
       {
-        for (std::size_t b = a + 1; b < members.size(); ++b)
+        if (w != table[i] && m_Owner[w] == owner)
         {
-          if (members[a] == members[b])
+          set(adjacent, i, index(w));
+        }
+      }
+    }
+  };
+  for (std::size_t i = 0; i < n; ++i)
+  {
+    this->LiveTriangles(table[i], live[i]);
+    findAdjacent(i);
+  }
+  members.assign(cluster, cluster + n);
+  auto & local = scratch.Local; // members[s] is table[local[s]]
+  local.resize(n);
+  for (std::size_t s = 0; s < n; ++s)
+  {
+    local[s] = s;
+  }
+  for (bool merged = true; merged;)
+  {
+    merged = false;
+    for (std::size_t a = 0; a < members.size(); ++a)
+    {
+      for (std::size_t b = a + 1; b < members.size(); ++b)
+      {
+        const std::size_t k = local[a], g = local[b];
+        if (k == g || !test(adjacent, k, g) || test(failed, k, g))
+        {
+          continue;
+        }
+        if (!this->Collapse(members[b], members[a], scratch, &live[g], &live[k]))
+        {
+          set(failed, k, g);
+          set(failed, g, k);
+          continue;
+        }
+        merged = true;
+        for (std::size_t w = 0; w < words; ++w)
+        {
+          dirty[w] = adjacent[k * words + w] | adjacent[g * words + w];
+        }
+        dirty[k / 64] |= std::uint64_t{ 1 } << (k % 64);
+        dirty[g / 64] |= std::uint64_t{ 1 } << (g % 64);
+        // g is gone: its row and column are cleared; k's triangles are those of both left alive.
+        std::fill_n(adjacent + g * words, words, 0);
+        // The triangles that died held g and k: they leave the lists of k and of the members
+        // next to either.
+        live[k].insert(live[k].end(), live[g].begin(), live[g].end());
+        live[g].clear();
+        for (std::size_t i = 0; i < n; ++i)
+        {
+          if ((dirty[i / 64] >> (i % 64)) & 1u)
           {
-            continue;
+            live[i].erase(
+              std::remove_if(live[i].begin(), live[i].end(), [this](std::uint32_t t) { return !m_Alive[t]; }),
+              live[i].end());
           }
-          if (this->Collapse(members[b], members[a], scratch))
+        }
+        findAdjacent(k);
+        for (std::size_t i = 0; i < n; ++i)
+        {
+          auto * row = adjacent + i * words;
+          row[g / 64] &= ~(std::uint64_t{ 1 } << (g % 64));
+          if (i != k)
           {
-            const std::uint32_t gone = members[b];
-            for (auto & m : members)
-            {
-              if (m == gone)
-              {
-                m = members[a];
-              }
-            }
-            merged = true;
+            row[k / 64] &= ~(std::uint64_t{ 1 } << (k % 64));
+            row[k / 64] |= static_cast<std::uint64_t>(test(adjacent, k, i)) << (k % 64);
+          }
+          auto *     f = failed + i * words;
+          const bool clean = !((dirty[i / 64] >> (i % 64)) & 1u);
+          for (std::size_t w = 0; w < words; ++w)
+          {
+            f[w] = clean ? (f[w] & ~dirty[w]) : 0;
+          }
+        }
+        const std::uint32_t gone = members[b];
+        for (std::size_t s = 0; s < members.size(); ++s)
+        {
+          if (members[s] == gone)
+          {
+            members[s] = members[a];
+            local[s] = k;
           }
         }
       }
-      std::sort(members.begin(), members.end());
-      members.erase(std::unique(members.begin(), members.end()), members.end());
+    }
+    std::sort(members.begin(), members.end());
+    members.erase(std::unique(members.begin(), members.end()), members.end());
+    local.resize(members.size());
+    for (std::size_t s = 0; s < members.size(); ++s)
+    {
+      local[s] = index(members[s]);
     }
   }
 }
@@ -358,21 +467,33 @@ Regulariser::ForIncident(std::uint32_t v, TFunction && fn) const
 }
 
 void
-Regulariser::Neighbours(std::uint32_t v, std::vector<std::uint32_t> & n) const
+Regulariser::LiveTriangles(std::uint32_t v, std::vector<std::uint32_t> & triangles) const
 {
-  n.clear();
+  triangles.clear();
   this->ForIncident(v, [&](std::uint32_t t) {
     if (m_Alive[t])
     {
-      for (const auto w : m_Mesh.Triangles[t])
-      {
-        if (w != v)
-        {
-          n.push_back(w);
-        }
-      }
+      triangles.push_back(t);
     }
   });
+}
+
+void
+Regulariser::Neighbours(std::uint32_t                      v,
+                        const std::vector<std::uint32_t> & triangles,
+                        std::vector<std::uint32_t> &       n) const
+{
+  n.clear();
+  for (const auto t : triangles)
+  {
+    for (const auto w : m_Mesh.Triangles[t])
+    {
+      if (w != v)
+      {
+        n.push_back(w);
+      }
+    }
+  }
   std::sort(n.begin(), n.end());
   n.erase(std::unique(n.begin(), n.end()), n.end());
 }
@@ -386,9 +507,13 @@ Regulariser::Normal(const std::array<double, 3> & a, const std::array<double, 3>
 }
 
 bool
-Regulariser::Collapse(std::uint32_t from, std::uint32_t into, Scratch & scratch)
+Regulariser::Collapse(std::uint32_t                      from,
+                      std::uint32_t                      into,
+                      Scratch &                          scratch,
+                      const std::vector<std::uint32_t> * liveFrom,
+                      const std::vector<std::uint32_t> * liveInto)
 {
-  if (!this->KeepsTopology(from, into, scratch))
+  if (!this->KeepsTopology(from, into, scratch, liveFrom, liveInto))
   {
     return false;
   }
@@ -399,16 +524,20 @@ Regulariser::Collapse(std::uint32_t from, std::uint32_t into, Scratch & scratch)
   const std::array<double, 3> position{ (cf * pf[0] + ci * pi[0]) / (cf + ci),
                                         (cf * pf[1] + ci * pi[1]) / (cf + ci),
                                         (cf * pf[2] + ci * pi[2]) / (cf + ci) };
-  if (!this->KeepsTriangles(from, into, position))
+  if (!this->KeepsTriangles(from, into, position, scratch))
   {
     return false;
   }
-  this->ApplyCollapse(from, into, position);
+  this->ApplyCollapse(from, into, position, scratch);
   return true;
 }
 
 bool
-Regulariser::KeepsTopology(std::uint32_t from, std::uint32_t into, Scratch & scratch) const
+Regulariser::KeepsTopology(std::uint32_t                      from,
+                           std::uint32_t                      into,
+                           Scratch &                          scratch,
+                           const std::vector<std::uint32_t> * liveFrom,
+                           const std::vector<std::uint32_t> * liveInto) const
 {
   // Two vertices where interfaces meet may lie on different labels' surfaces without an edge of
   // theirs between them: merging them could pinch one of those surfaces.
@@ -416,25 +545,35 @@ Regulariser::KeepsTopology(std::uint32_t from, std::uint32_t into, Scratch & scr
   {
     return false;
   }
+  // The live triangles of both, found once (or given) for all the tests and the collapse.
+  if (liveFrom == nullptr)
+  {
+    this->LiveTriangles(from, scratch.TrianglesFrom);
+    liveFrom = &scratch.TrianglesFrom;
+  }
+  scratch.LiveFrom = liveFrom;
   // Cheap test first: most pairs of a cluster share no edge.
   bool adjacent = false;
-  this->ForIncident(from, [&](std::uint32_t t) {
+  for (const auto t : *liveFrom)
+  {
     const auto & tri = m_Mesh.Triangles[t];
-    adjacent = adjacent || (m_Alive[t] && (tri[0] == into || tri[1] == into || tri[2] == into));
-  });
+    adjacent = adjacent || tri[0] == into || tri[1] == into || tri[2] == into;
+  }
   if (!adjacent)
   {
     return false;
   }
+  if (liveInto == nullptr)
+  {
+    this->LiveTriangles(into, scratch.TrianglesInto);
+    liveInto = &scratch.TrianglesInto;
+  }
+  scratch.LiveInto = liveInto;
   auto & nf = scratch.From;
   auto & ni = scratch.Into;
   auto & common = scratch.Common;
-  this->Neighbours(from, nf);
-  this->Neighbours(into, ni);
-  if (!std::binary_search(nf.begin(), nf.end(), into))
-  {
-    return false;
-  }
+  this->Neighbours(from, *liveFrom, nf);
+  this->Neighbours(into, *liveInto, ni);
   common.clear();
   std::set_intersection(nf.begin(), nf.end(), ni.begin(), ni.end(), std::back_inserter(common));
   // Otherwise it would pinch the surface, or collapse a tetrahedron-like piece.
@@ -442,22 +581,21 @@ Regulariser::KeepsTopology(std::uint32_t from, std::uint32_t into, Scratch & scr
 }
 
 bool
-Regulariser::KeepsTriangles(std::uint32_t from, std::uint32_t into, const std::array<double, 3> & position) const
+Regulariser::KeepsTriangles(std::uint32_t                 from,
+                            std::uint32_t                 into,
+                            const std::array<double, 3> & position,
+                            const Scratch &               scratch) const
 {
-  bool allowed = true;
-  for (const std::uint32_t v : { from, into })
+  for (const auto * triangles : { scratch.LiveFrom, scratch.LiveInto })
   {
-    this->ForIncident(v, [&](std::uint32_t t) {
-      if (!allowed || !m_Alive[t])
-      {
-        return;
-      }
+    for (const auto t : *triangles)
+    {
       const auto & tri = m_Mesh.Triangles[t];
       const bool   hasFrom = tri[0] == from || tri[1] == from || tri[2] == from;
       const bool   hasInto = tri[0] == into || tri[1] == into || tri[2] == into;
       if (hasFrom && hasInto)
       {
-        return; // disappears
+        continue; // disappears
       }
       std::array<std::array<double, 3>, 3> before, after;
       for (int k = 0; k < 3; ++k)
@@ -475,26 +613,26 @@ Regulariser::KeepsTriangles(std::uint32_t from, std::uint32_t into, const std::a
       if (l0 > 2.0 * m_MinimumArea &&
           (!(l1 > 2.0 * m_MinimumArea) || (n0[0] * n1[0] + n0[1] * n1[1] + n0[2] * n1[2]) < m_CosLimit * l0 * l1))
       {
-        allowed = false;
+        return false;
       }
-    });
+    }
   }
-  return allowed;
+  return true;
 }
 
 void
-Regulariser::ApplyCollapse(std::uint32_t from, std::uint32_t into, const std::array<double, 3> & position)
+Regulariser::ApplyCollapse(std::uint32_t                 from,
+                           std::uint32_t                 into,
+                           const std::array<double, 3> & position,
+                           const Scratch &               scratch)
 {
-  this->ForIncident(from, [&](std::uint32_t t) {
-    if (!m_Alive[t])
-    {
-      return;
-    }
+  for (const auto t : *scratch.LiveFrom)
+  {
     auto & tri = m_Mesh.Triangles[t];
     if (tri[0] == into || tri[1] == into || tri[2] == into)
     {
       m_Alive[t] = 0;
-      return;
+      continue;
     }
     for (auto & w : tri)
     {
@@ -503,7 +641,7 @@ Regulariser::ApplyCollapse(std::uint32_t from, std::uint32_t into, const std::ar
         w = into;
       }
     }
-  });
+  }
   m_Next[m_Tail[into]] = from;
   m_Tail[into] = m_Tail[from];
   if (m_Junction && (*m_Junction)[from])

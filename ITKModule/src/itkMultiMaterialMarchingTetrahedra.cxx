@@ -5,6 +5,7 @@
 #include "itkMultiMaterialMarchingTetrahedra.h"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <limits>
 #include <unordered_map>
@@ -22,6 +23,7 @@ using section_math::Vec3;
 struct MaterialCrossingLayer
 {
   std::vector<std::uint32_t>         Point; // lattice ids, increasing
+  std::vector<std::uint32_t>         Row;   // per row j of the layer, its first entry in Point; then the end
   std::vector<std::uint16_t>         Mask;  // crossing edges of each
   std::vector<std::uint32_t>         First; // its first crossing (layer-local, then global)
   std::vector<std::array<double, 3>> Points;
@@ -218,8 +220,10 @@ private:
         const std::size_t       ni = centre ? m_N[0] - 1 : m_N[0], nj = centre ? m_N[1] - 1 : m_N[1];
         const std::size_t       nk = centre ? m_N[2] - 1 : m_N[2];
         MaterialCrossingLayer & layer = m_Layers[job];
+        layer.Row.resize(nj + 1);
         for (std::size_t j = 0; j < nj; ++j)
         {
+          layer.Row[j] = static_cast<std::uint32_t>(layer.Point.size());
           if (this->UniformAround(j, k))
           {
             continue;
@@ -264,6 +268,7 @@ private:
             }
           }
         }
+        layer.Row[nj] = static_cast<std::uint32_t>(layer.Point.size());
       },
       m_Progress,
       from,
@@ -372,9 +377,10 @@ private:
       edge = 3 + static_cast<unsigned int>((c.I - o.I) + 2 * (c.J - o.J) + 4 * (c.K - o.K));
     }
     const MaterialCrossingLayer & layer = m_Layers[o.Centre ? m_N[2] + o.K : o.K];
-    const auto                    it = std::lower_bound(layer.Point.begin(), layer.Point.end(), owner);
-    const std::size_t             e = static_cast<std::size_t>(it - layer.Point.begin());
-    const std::uint32_t           below = static_cast<std::uint32_t>(layer.Mask[e]) & ((1u << edge) - 1u);
+    const auto                    it =
+      std::lower_bound(layer.Point.begin() + layer.Row[o.J], layer.Point.begin() + layer.Row[o.J + 1], owner);
+    const std::size_t   e = static_cast<std::size_t>(it - layer.Point.begin());
+    const std::uint32_t below = static_cast<std::uint32_t>(layer.Mask[e]) & ((1u << edge) - 1u);
     return layer.First[e] + static_cast<std::uint32_t>(__builtin_popcount(below));
   }
 
@@ -733,40 +739,54 @@ private:
       list[fill[tags[t] >> 16]++] = t << 1;
       list[fill[tags[t] & 0xFFFFu]++] = (t << 1) | 1u;
     }
+    // The labels are dealt to one job per thread, each with a point table as large as the
+    // mesh's: a label's points are found, sorted (mesh order) and renumbered through it.
     std::vector<TriangleMesh> meshes(m_Labels);
-    ForEachJob(m_Threader, m_Labels, [&](std::size_t l) {
-      const std::size_t          begin = count[l + 1], end = count[l + 2];
+    const std::size_t         threads =
+      m_Threader != nullptr ? std::max<std::size_t>(1, m_Threader->GetMaximumNumberOfThreads()) : 1;
+    std::atomic<std::size_t> next{ 0 };
+    constexpr std::uint32_t  None = std::numeric_limits<std::uint32_t>::max();
+    ForEachJob(m_Threader, std::min(threads, m_Labels), [&](std::size_t) {
+      std::vector<std::uint32_t> local(mesh.Points.size(), None);
       std::vector<std::uint32_t> used;
-      used.reserve(3 * (end - begin));
-      for (std::size_t e = begin; e < end; ++e)
+      for (std::size_t l = next++; l < m_Labels; l = next++)
       {
-        for (const auto w : mesh.Triangles[list[e] >> 1])
+        const std::size_t begin = count[l + 1], end = count[l + 2];
+        used.clear();
+        for (std::size_t e = begin; e < end; ++e)
         {
-          used.push_back(w);
+          for (const auto w : mesh.Triangles[list[e] >> 1])
+          {
+            if (local[w] == None)
+            {
+              local[w] = 0;
+              used.push_back(w);
+            }
+          }
         }
-      }
-      std::sort(used.begin(), used.end());
-      used.erase(std::unique(used.begin(), used.end()), used.end());
-      TriangleMesh & out = meshes[l];
-      out.Points.resize(used.size());
-      for (std::size_t q = 0; q < used.size(); ++q)
-      {
-        out.Points[q] = mesh.Points[used[q]];
-      }
-      out.Triangles.reserve(end - begin);
-      for (std::size_t e = begin; e < end; ++e)
-      {
-        const auto &                 tri = mesh.Triangles[list[e] >> 1];
-        std::array<std::uint32_t, 3> local;
-        for (int q = 0; q < 3; ++q)
+        std::sort(used.begin(), used.end());
+        TriangleMesh & out = meshes[l];
+        out.Points.resize(used.size());
+        for (std::size_t q = 0; q < used.size(); ++q)
         {
-          local[q] = static_cast<std::uint32_t>(std::lower_bound(used.begin(), used.end(), tri[q]) - used.begin());
+          out.Points[q] = mesh.Points[used[q]];
+          local[used[q]] = static_cast<std::uint32_t>(q);
         }
-        if (list[e] & 1u)
+        out.Triangles.resize(end - begin);
+        for (std::size_t e = begin; e < end; ++e)
         {
-          std::swap(local[1], local[2]);
+          const auto & tri = mesh.Triangles[list[e] >> 1];
+          auto &       o = out.Triangles[e - begin];
+          o = { local[tri[0]], local[tri[1]], local[tri[2]] };
+          if (list[e] & 1u)
+          {
+            std::swap(o[1], o[2]);
+          }
         }
-        out.Triangles.push_back(local);
+        for (const auto w : used)
+        {
+          local[w] = None;
+        }
       }
     });
     return meshes;
