@@ -21,7 +21,8 @@ namespace dgi
 /** The function that places the crossings of a lattice edge whose two points hold different
  * materials a >= 1 and b (0: outside): positive on a's side, negative on b's, zero on their
  * interface. For b = 0, the union's signed distance (inside > 0); for two labels, the
- * difference of their interpolated distances D_a - D_b.
+ * difference of their interpolated distances D_a - D_b, so f(x, b, a) = -f(x, a, b) (each
+ * lattice point's difference is evaluated once for both orders).
  * \ingroup DiscGuidedInterpolation */
 using MaterialFunction = std::function<double(const section_math::Vec3 &, std::uint32_t, std::uint32_t)>;
 

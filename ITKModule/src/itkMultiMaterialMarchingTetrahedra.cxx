@@ -220,6 +220,7 @@ private:
         const std::size_t       ni = centre ? m_N[0] - 1 : m_N[0], nj = centre ? m_N[1] - 1 : m_N[1];
         const std::size_t       nk = centre ? m_N[2] - 1 : m_N[2];
         MaterialCrossingLayer & layer = m_Layers[job];
+        DifferenceCache         cache;
         layer.Row.resize(nj + 1);
         for (std::size_t j = 0; j < nj; ++j)
         {
@@ -263,7 +264,7 @@ private:
             {
               if (mask & (1u << e))
               {
-                this->PlaceCrossing(layer, p, q[e]);
+                this->PlaceCrossing(layer, p, q[e], cache);
               }
             }
           }
@@ -275,9 +276,28 @@ private:
       to);
   }
 
+  /** D_a - D_b at lattice points, for a < b, by (point, a, b): a point next to another label
+   * ends several edges between the two, owned by one layer's points. */
+  using DifferenceCache = std::unordered_map<std::uint64_t, double>;
+
+  /** m_Function(x of lattice point p, a, b) for two labels, through the cache (D_b - D_a is the
+   * negated D_a - D_b, exactly). */
+  double
+  LatticeDifference(std::uint32_t p, const Vec3 & x, std::uint32_t a, std::uint32_t b, DifferenceCache & cache) const
+  {
+    const std::uint64_t key = (static_cast<std::uint64_t>(p) << 32) | (std::min(a, b) << 16) | std::max(a, b);
+    const auto          found = cache.find(key);
+    const double        d = found != cache.end() ? found->second : m_Function(x, std::min(a, b), std::max(a, b));
+    if (found == cache.end())
+    {
+      cache.emplace(key, d);
+    }
+    return a < b ? d : -d;
+  }
+
   /** The crossing of the edge (p, q), whose materials differ, with the nearer point as owner. */
   void
-  PlaceCrossing(MaterialCrossingLayer & layer, std::uint32_t p, std::uint32_t q) const
+  PlaceCrossing(MaterialCrossingLayer & layer, std::uint32_t p, std::uint32_t q, DifferenceCache & cache) const
   {
     const std::uint16_t mp = m_Materials[p], mq = m_Materials[q];
     // `in` holds label a, `out` the other material b (0: outside).
@@ -293,8 +313,8 @@ private:
     }
     else
     {
-      vi = m_Function(xi, a, b);
-      vo = m_Function(xo, a, b);
+      vi = this->LatticeDifference(in, xi, a, b, cache);
+      vo = this->LatticeDifference(out, xo, a, b, cache);
     }
     // The points' materials say which side each is on; values that disagree by a rounding (or a
     // tie) are moved just to their side.
