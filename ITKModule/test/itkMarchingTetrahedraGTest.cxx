@@ -596,3 +596,71 @@ TEST(Surfaces, ProgressInSmallStepsAndAbortAnywhere)
   }
   EXPECT_GT(triangles, 1000u);
 }
+
+// A cluster (the crossings of one lattice point) can hold more than 64 crossings where many
+// interfaces meet: face and inner points join the edge crossings. The regulariser's tables over a
+// cluster then take several words. A UV sphere whose north cap (101 vertices) and whose other
+// vertices form two such clusters must merge into a closed manifold sphere (of a few vertices: the
+// guard bounds each collapse's turn, not the drift of many), the same with and without threads.
+TEST(Regulariser, ClustersOfMoreThan64CrossingsMergeIntoAClosedSurface)
+{
+  const std::size_t rings = 19, segments = 20; // rings of latitude between the poles
+  auto              sphere = [&] {
+    dgi::TriangleMesh mesh;
+    mesh.Points.push_back({ 0.0, 0.0, 10.0 });
+    for (std::size_t r = 1; r <= rings; ++r)
+    {
+      const double theta = M_PI * static_cast<double>(r) / static_cast<double>(rings + 1);
+      for (std::size_t s = 0; s < segments; ++s)
+      {
+        const double phi = 2.0 * M_PI * static_cast<double>(s) / static_cast<double>(segments);
+        mesh.Points.push_back(
+          { 10.0 * std::sin(theta) * std::cos(phi), 10.0 * std::sin(theta) * std::sin(phi), 10.0 * std::cos(theta) });
+      }
+    }
+    mesh.Points.push_back({ 0.0, 0.0, -10.0 });
+    const auto at = [&](std::size_t r, std::size_t s) {
+      return static_cast<std::uint32_t>(1 + (r - 1) * segments + s % segments);
+    };
+    const auto south = static_cast<std::uint32_t>(mesh.Points.size() - 1);
+    for (std::size_t s = 0; s < segments; ++s)
+    {
+      mesh.Triangles.push_back({ 0, at(1, s), at(1, s + 1) });
+      for (std::size_t r = 1; r < rings; ++r)
+      {
+        mesh.Triangles.push_back({ at(r, s), at(r + 1, s), at(r + 1, s + 1) });
+        mesh.Triangles.push_back({ at(r, s), at(r + 1, s + 1), at(r, s + 1) });
+      }
+      mesh.Triangles.push_back({ at(rings, s), south, at(rings, s + 1) });
+    }
+    return mesh;
+  };
+  const dgi::TriangleMesh before = sphere();
+  ASSERT_GT(before.Volume(), 0.0);
+  ExpectClosedManifold(before, 2);
+  dgi::BCCLattice lattice;
+  lattice.Size = { 4, 4, 4 };
+  std::vector<std::uint32_t> owner(before.Points.size(), lattice.CornerId(2, 2, 2));
+  std::fill(owner.begin(), owner.begin() + 1 + 5 * segments, lattice.CornerId(1, 1, 1));
+  std::vector<dgi::TriangleMesh> results;
+  for (const bool threads : { false, true })
+  {
+    dgi::TriangleMesh mesh = before;
+    auto              threader = itk::MultiThreaderBase::New();
+    threader->SetMaximumNumberOfThreads(2);
+    dgi::marching_detail::Regulariser(mesh, owner, lattice, 30.0, 1e-9, threads ? threader.GetPointer() : nullptr)
+      .Run();
+    const auto t = mesh.ComputeTopology(1e-10);
+    EXPECT_EQ(t.BadEdges, 0u) << "boundary or non-manifold edges";
+    EXPECT_EQ(t.MisorientedEdges, 0u);
+    EXPECT_EQ(t.DegenerateTriangles, 0u);
+    EXPECT_EQ(t.EulerCharacteristic, 2);
+    EXPECT_GT(mesh.Volume(), 0.0);
+    EXPECT_GE(mesh.Points.size(), 4u);
+    EXPECT_LT(mesh.Points.size(), before.Points.size() / 4) << "the clusters merged too little";
+    std::cout << "vertices " << before.Points.size() << " -> " << mesh.Points.size() << "\n";
+    results.push_back(mesh);
+  }
+  EXPECT_EQ(results[0].Points, results[1].Points);
+  EXPECT_EQ(results[0].Triangles, results[1].Triangles);
+}
