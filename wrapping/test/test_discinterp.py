@@ -422,7 +422,11 @@ def test_gil_is_released(phantom):
 
 
 def test_ctrl_c_stops_the_computation(phantom):
-    """A signal handled while the filter runs stops it at the next progress step."""
+    """A signal that arrives while the filter runs is handled at its next progress step, well
+    before the end; the handler's exception comes out of interpolate and the callback sees no
+    step after it. (That the filter stops when aborted is the C++ tests' ProgressAndAbort.)
+    Progress is compared, not time: the steps are uneven, and on a loaded machine one step can
+    take a third of the run."""
     import signal
 
     _, sparse = phantom("y-branch", 224, 4)  # about 0.2 s on one thread
@@ -434,23 +438,26 @@ def test_ctrl_c_stops_the_computation(phantom):
     class Interrupted(Exception):
         pass
 
+    steps = []
+    handled = []
+
     def handler(signum, frame):
+        handled.append(list(steps))
         raise Interrupted()
 
     previous = signal.signal(signal.SIGINT, handler)
     try:
-        delay = full / 4
-        timer = threading.Timer(delay, signal.raise_signal, (signal.SIGINT,))
-        start = time.perf_counter()
+        timer = threading.Timer(full / 4, signal.raise_signal, (signal.SIGINT,))
         timer.start()
         with pytest.raises(Interrupted):
-            discinterp.interpolate(array, threads=1)
-        elapsed = time.perf_counter() - start
+            discinterp.interpolate(array, threads=1, progress=steps.append)
         timer.join()
     finally:
         signal.signal(signal.SIGINT, previous)
-    # Stopped well before the end (a run is about 30 progress steps).
-    assert elapsed < delay + full / 3, (elapsed, delay, full)
+    assert len(handled) == 1
+    # Handled while computing (a run is about 30 progress steps), and no step after it.
+    assert not handled[0] or handled[0][-1] < 0.9, handled[0]
+    assert steps == handled[0], (steps, handled[0])
 
 
 def test_c_order_input_and_the_result_are_not_copied(ybranch, reference):
