@@ -286,13 +286,12 @@ private:
   LatticeDifference(std::uint32_t p, const Vec3 & x, std::uint32_t a, std::uint32_t b, DifferenceCache & cache) const
   {
     const std::uint64_t key = (static_cast<std::uint64_t>(p) << 32) | (std::min(a, b) << 16) | std::max(a, b);
-    const auto          found = cache.find(key);
-    const double        d = found != cache.end() ? found->second : m_Function(x, std::min(a, b), std::max(a, b));
-    if (found == cache.end())
+    const auto          entry = cache.try_emplace(key, 0.0);
+    if (entry.second)
     {
-      cache.emplace(key, d);
+      entry.first->second = m_Function(x, std::min(a, b), std::max(a, b));
     }
-    return a < b ? d : -d;
+    return a < b ? entry.first->second : -entry.first->second;
   }
 
   /** The crossing of the edge (p, q), whose materials differ, with the nearer point as owner. */
