@@ -660,5 +660,11 @@ TEST_F(StructureSets, TiltedPlanesTracedAcrossTheirNormal)
   ASSERT_EQ(Run("--sections back.dcm --reference out.nrrd again.nrrd --report again.json").Status, 0);
   const double first_volume = Report("r.json")["labels"][0]["voxel_volume_mm3"];
   const double again = Report("again.json")["labels"][0]["voxel_volume_mm3"];
-  EXPECT_NEAR(again, first_volume, 0.02 * first_volume); // measured 6434 against 6490
+  // The drawn contours cut a ball of radius 12 at heights -10..10: pi (2880 - 2000 / 3) mm^3.
+  // The curvature term bends the first interpolation's chords between the 5 mm planes outwards
+  // (6490 -> 6638, nearer the ball); between the traced planes, 2 mm apart, it is too small to
+  // act, so the round trip keeps the linear blend's shortfall there: measured 6489 against
+  // 6638 (2.2%; linear both times: 6434 against 6490).
+  EXPECT_GT(first_volume, 0.94 * Pi * (2880.0 - 2000.0 / 3.0)); // measured 0.955 of it
+  EXPECT_NEAR(again, first_volume, 0.025 * first_volume);
 }

@@ -514,14 +514,23 @@ FillBandWithPointCorrespondence(const SectionPose &                    self,
 
 /** Builds the fields of a pair from the discs (with their priors, if any, already set):
  * disc correspondences (equations 1-3) first, then the point correspondence on each
- * section's band (equations 4-7), or the local-centroid vectors of the earlier method. */
+ * section's band (equations 4-7), or the local-centroid vectors of the earlier method. The
+ * band also holds the rays that only the curvature term, at most `curvature` times the gap
+ * times t (1 - t) (InterpolationGuidance::Curvature), can bring inside. */
 PairCorrespondence
 BuildPairCorrespondence(const CrossSection &           sectionA,
                         const CrossSection &           sectionB,
                         std::vector<CorrespondingDisc> discsA,
                         std::vector<CorrespondingDisc> discsB,
                         CorrespondenceFieldKind        kind,
-                        double                         bandMarginPixels = 2.0);
+                        double                         bandMarginPixels = 2.0,
+                        double                         curvature = 0.0);
+
+/** The largest gap (mm) between two sections' planes along their average normal, over the
+ * boxes of both sections' distances (0 where both are empty): the gap at a point of one plane
+ * is affine in the point, so the largest is at a corner of a box. */
+double
+LargestGap(const CrossSection & sectionA, const CrossSection & sectionB);
 
 } // namespace dgi
 

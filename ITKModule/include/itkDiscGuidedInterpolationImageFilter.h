@@ -339,6 +339,14 @@ public:
   itkGetConstMacro(KeepIntersection, bool);
   itkBooleanMacro(KeepIntersection);
 
+  /** Disc-guided methods: between two neighbouring sections the distance follows a quadratic
+   * along the correspondence where the sections before and after the pair agree on how it
+   * bends (doc/methods.md, "Curvature between sections"), instead of the paper's straight
+   * blend, which cuts every convex body's chords short. Default on. */
+  itkSetMacro(Curvature, bool);
+  itkGetConstMacro(Curvature, bool);
+  itkBooleanMacro(Curvature);
+
   /** Memory budget in bytes (0, the default: no limit). Before allocating, GenerateData
    * estimates what the run needs (its inputs, the output image, the sections and their distance
    * fields, the correspondence fields); above the budget it throws itk::MemoryAllocationError
@@ -516,6 +524,7 @@ private:
   double                                               m_OutputSpacing{ 0.0 };
   double                                               m_MaximumDirectionAngle{ 80.0 };
   bool                                                 m_KeepIntersection{ true };
+  bool                                                 m_Curvature{ true };
   std::array<SliceListType, 3>                         m_UsedAxisSlices;
   SliceListType                                        m_UsedSectionOrder;
   SizeValueType                                        m_MemoryBudget{ 0 };

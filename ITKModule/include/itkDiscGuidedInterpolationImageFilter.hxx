@@ -967,10 +967,14 @@ DiscGuidedInterpolationImageFilter<TLabelImage>::InterpolateSequences(std::vecto
   // slices of one grid project pixel onto pixel, and the grid's voxels lie on the slices'
   // pixels. The band's margin, which covers the bilinear cells of reads between pixels, is then
   // not needed: a smaller band, the same labels.
-  const bool readsOnPixels = fromLabelMap && !m_KeepDistanceFunction && !m_KeepIntermediates;
+  // The curvature term reads the fields of the neighbouring pairs at moved points, between
+  // pixels: it needs the margin.
+  const bool curved = m_Curvature && m_Method != MethodEnum::ShapeBased && m_Method != MethodEnum::CentroidGuided;
+  const bool readsOnPixels = fromLabelMap && !m_KeepDistanceFunction && !m_KeepIntermediates && !curved;
   parameters.BandMarginPixels = readsOnPixels ? 0.0 : m_BandMarginPixels;
   parameters.MaximumDirectionAngle = m_MaximumDirectionAngle;
   parameters.KeepIntersection = m_KeepIntersection;
+  parameters.Curvature = m_Curvature;
   this->GetMultiThreader()->SetNumberOfWorkUnits(this->GetNumberOfWorkUnits());
   // The labels of each sequence: those of its group (per-label slices), else every label.
   std::vector<LabelListType> sequenceLabels;
@@ -1393,6 +1397,7 @@ DiscGuidedInterpolationImageFilter<TLabelImage>::PrintSelf(std::ostream & os, In
      << std::endl;
   os << indent << "MaximumDirectionAngle: " << m_MaximumDirectionAngle << std::endl;
   os << indent << "KeepIntersection: " << m_KeepIntersection << std::endl;
+  os << indent << "Curvature: " << m_Curvature << std::endl;
   os << indent << "BandMarginPixels: " << m_BandMarginPixels << std::endl;
   os << indent << "KeepIntermediates: " << m_KeepIntermediates << std::endl;
   os << indent << "KeepDistanceFunction: " << m_KeepDistanceFunction << std::endl;

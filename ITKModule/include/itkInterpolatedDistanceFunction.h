@@ -369,6 +369,16 @@ struct InterpolationGuidance
    * label distance is found without sampling every label (LabelCandidates); one per section,
    * or none (every label is sampled). */
   const std::vector<LabelCandidates> * Candidates{ nullptr };
+  /** With a correspondence: the largest curvature term (CurvatureTerm) as a fraction of the
+   * gap between the two sections along the ray; 0 blends the two sections linearly, as the
+   * paper does. The term is at most t (1 - t) Curvature Gap at parameter t, a shape the bounds
+   * of the band (BuildPairCorrespondence) and of SurelyOutside share with the correspondence's
+   * own slack. */
+  double Curvature{ 0.0 };
+  /** The curvature term's amplitude is at most CurvatureDepth times the deeper section's largest
+   * distance, and is shrunk towards 0 by CurvatureNoise pixels (CurvatureTerm). */
+  double CurvatureDepth{ 0.5 };
+  double CurvatureNoise{ 0.5 };
 };
 
 /** \class InterpolatedLabelFunction
@@ -786,7 +796,8 @@ private:
    * that the label (background) needs no moved samples (for speed; the same labels). The
    * samples move by at most t |c| on A and (1 - t) |c| on B, and a section's distance changes by
    * at most its Lipschitz bound L per mm, so the moved value is at most the plain one plus
-   * t (1 - t) |c| (L_A + L_B). Tried first with the pair's reach for |c| (no field read), then,
+   * t (1 - t) |c| (L_A + L_B), and the curvature term adds at most t (1 - t) Curvature Gap
+   * (CurvatureTerm). Tried first with the pair's reach for |c| (no field read), then,
    * for a point between the sections, with the ray's own c (two field reads, kept in `samples`
    * for the moved ray). `margin`, where the first test holds: how far below its threshold. */
   bool
@@ -800,12 +811,13 @@ private:
     const auto & a = (*m_Union)[ray.Pair];
     const auto & b = (*m_Union)[ray.Pair + 1];
     const double lipschitz = ray.T * (1.0 - ray.T) * (a.GetLipschitzBound() + b.GetLipschitzBound());
+    const double curvature = ray.T * (1.0 - ray.T) * m_Guidance.Curvature * ray.Gap; // CurvatureTerm's bound
     samples = { a.SampleOnPixel(ray.A[0], ray.A[1]), b.SampleOnPixel(ray.B[0], ray.B[1]), true };
     const double plain = BlendAlongRay(ray, samples.A, samples.B);
     // The margin covers the rounding of the bound's terms.
     // How far below the threshold the moved value's bound is (outside where positive; exact in
     // floating point: x - y > 0 exactly when x > y).
-    auto below = [&](double reach) { return -1e-6 - (plain + lipschitz * reach * (1.0 + 1e-6)); };
+    auto below = [&](double reach) { return -1e-6 - (plain + (lipschitz * reach + curvature) * (1.0 + 1e-6)); };
     auto outside = [&](double reach) { return below(reach) > 0.0; };
     if (outside(correspondence.Reach))
     {
@@ -854,7 +866,16 @@ private:
             ray, (*m_Guidance.Correspondence)[ray.Pair], poses[ray.Pair], poses[ray.Pair + 1], m_Guidance.MaximumSlope),
       poses[ray.Pair],
       poses[ray.Pair + 1]);
-    const double moved = InterpolateAlongRay(ray, a, b);
+    const double movedA = a.SampleOnPixel(ray.A[0], ray.A[1]);
+    const double movedB = b.SampleOnPixel(ray.B[0], ray.B[1]);
+    double       moved = BlendAlongRay(ray, movedA, movedB);
+    // The curvature term changes the value by at most t (1 - t) Curvature Gap: where the linear
+    // value is farther from 0 than that and only its sign is asked for, it cannot matter.
+    if (m_Guidance.Curvature > 0.0 &&
+        (exact || std::abs(moved) <= ray.T * (1.0 - ray.T) * m_Guidance.Curvature * ray.Gap * (1.0 + 1e-6)))
+    {
+      moved += this->CurvatureTerm(ray, movedA, movedB);
+    }
     // The sections' intersection (see InterpolationGuidance::KeepIntersection): the value is
     // max(moved, min(d_A, d_B) on the plain ray), and where the intersection decides, the
     // labels are read along the plain ray. Labels need only the sign: a point already inside,
@@ -878,6 +899,106 @@ private:
       return both;
     }
     return moved;
+  }
+
+  /** The distance of the section before the ray's pair (side -1) or after it (side +1) at the
+   * point that corresponds to the ray's moved point on its nearer section, and the gap to it
+   * along that pair's direction (mm); false where there is no such section, it is empty (the
+   * object ends there), or the two planes face each other. The point is the near point moved
+   * by the near section's field towards the far one and projected onto the far plane along
+   * that pair's direction. */
+  bool
+  NeighbourSample(const SectionSequence::Ray & moved, int side, double & distance, double & gap) const
+  {
+    const auto &      poses = m_Sequence->GetPoses();
+    const std::size_t nearIndex = side < 0 ? moved.Pair : moved.Pair + 1;
+    if ((side < 0 && nearIndex == 0) || (side > 0 && nearIndex + 1 >= poses.size()))
+    {
+      return false;
+    }
+    const std::size_t farIndex = side < 0 ? nearIndex - 1 : nearIndex + 1;
+    const auto &      farSection = (*m_Union)[farIndex];
+    if (farSection.IsEmpty())
+    {
+      return false;
+    }
+    const SectionPose & nearPose = poses[nearIndex];
+    const SectionPose & farPose = poses[farIndex];
+    const Vec3          d = nearPose.Normal + farPose.Normal;
+    const double        along = farPose.Normal * d;
+    if (!(along > 0.0))
+    {
+      return false;
+    }
+    const double ni = side < 0 ? moved.A[0] : moved.B[0];
+    const double nj = side < 0 ? moved.A[1] : moved.B[1];
+    const Vec3   x = nearPose.ToPhysical(ni, nj);
+    gap = std::abs(farPose.Height(x)) / along * std::sqrt(d * d);
+    if (!(gap > 0.0))
+    {
+      return false;
+    }
+    // The pair (far, near) or (near, far): its field on the near section points to the far one.
+    const PairCorrespondence & pair = (*m_Guidance.Correspondence)[std::min(nearIndex, farIndex)];
+    const Vec3                 target = x + (side < 0 ? pair.OnB.Sample(ni, nj) : pair.OnA.Sample(ni, nj));
+    double                     i, j;
+    farPose.ToPixel(target - (d * (farPose.Height(target) / along)), i, j);
+    distance = farSection.Sample(i, j);
+    return true;
+  }
+
+  /** The curvature term of a moved ray whose two sections' distances are dA and dB
+   * (doc/methods.md, "Curvature between sections"). Along the path that the correspondences
+   * give through four sections (NeighbourSample), the second differences at A (the section
+   * before, A and B) and at B (A, B and the section after) estimate how the distance bends, k
+   * (mm^-1); the term -k Gap^2 t (1 - t) / 2 makes the blend the quadratic through the two
+   * samples with that curvature. With both estimates, k is the smaller where they have the same
+   * sign and 0 where they differ (minmod: a bend both sides agree on, not one a branching or a
+   * body's end suggests); at the first and last pair, the one estimate there is. The amplitude
+   * -k Gap^2 / 2 is then
+   * - shrunk towards 0 by CurvatureNoise pixels, what the sections' pixelated distances alone
+   *   give a second difference (without it, every method's middle slices at k = 2, full of
+   *   exact ties, moved by noise: two tubes 0.987 -> 0.976);
+   * - limited to CurvatureDepth times the deeper section's largest distance: a body a few
+   *   pixels thick cannot bulge by more than a part of its thickness, and on thin bodies whose
+   *   correspondence lands beside them on the neighbouring sections the estimate is wrong
+   *   (a thin tilted tube every 8th slice lost 0.10 of Dice without the limit);
+   * - limited to Curvature Gap, the bound the band and SurelyOutside assume. */
+  double
+  CurvatureTerm(const SectionSequence::Ray & ray, double dA, double dB) const
+  {
+    const double h = ray.Gap;
+    if (!(h > 0.0))
+    {
+      return 0.0;
+    }
+    const double slope = (dB - dA) / h;
+    double       before, hBefore, after, hAfter;
+    const bool   hasBefore = this->NeighbourSample(ray, -1, before, hBefore);
+    const bool   hasAfter = this->NeighbourSample(ray, +1, after, hAfter);
+    if (!hasBefore && !hasAfter)
+    {
+      return 0.0;
+    }
+    const double kA = hasBefore ? 2.0 * (slope - (dA - before) / hBefore) / (hBefore + h) : 0.0;
+    const double kB = hasAfter ? 2.0 * ((after - dB) / hAfter - slope) / (h + hAfter) : 0.0;
+    double       k = hasBefore ? kA : kB;
+    if (hasBefore && hasAfter)
+    {
+      k = (kA > 0.0) != (kB > 0.0) ? 0.0 : (std::abs(kA) < std::abs(kB) ? kA : kB);
+    }
+    const CrossSection & a = (*m_Union)[ray.Pair];
+    const CrossSection & b = (*m_Union)[ray.Pair + 1];
+    const double         pixel =
+      std::min({ a.GetPose().Spacing[0], a.GetPose().Spacing[1], b.GetPose().Spacing[0], b.GetPose().Spacing[1] });
+    const double depth = std::max({ a.IsEmpty() ? 0.0 : static_cast<double>(a.GetMaxDistance()),
+                                    b.IsEmpty() ? 0.0 : static_cast<double>(b.GetMaxDistance()),
+                                    0.0 });
+    const double limit = std::min(m_Guidance.Curvature * h, m_Guidance.CurvatureDepth * depth);
+    const double noise = m_Guidance.CurvatureNoise * pixel;
+    const double amplitude = -0.5 * k * h * h;
+    const double shrunk = amplitude > 0.0 ? std::max(0.0, amplitude - noise) : std::min(0.0, amplitude + noise);
+    return std::min(limit, std::max(-limit, shrunk)) * ray.T * (1.0 - ray.T);
   }
 
   /** One label's interpolated distance along a ray. */

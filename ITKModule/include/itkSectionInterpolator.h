@@ -48,6 +48,11 @@ struct SectionInterpolationParameters
    * RegionPairs). */
   bool   KeepIntersection{ true };
   double IntersectionOverlap{ 0.5 };
+  /** With a correspondence: a curvature term where the sections before and after a pair agree
+   * on how the distance bends (InterpolatedLabelFunction::CurvatureTerm), at most
+   * CurvatureLimit times the gap; false blends each pair linearly, as the paper does. */
+  bool   Curvature{ true };
+  double CurvatureLimit{ 1.0 };
 };
 
 /** \class AnnotatedSection
@@ -152,6 +157,7 @@ public:
       this->ComputeDiscsAndRegions(sections, parameters, filter, discs, discsOfPairAfter);
       this->ComputePairCorrespondences(parameters, filter, discs, discsOfPairAfter);
     }
+    m_Guidance.Curvature = this->CurvatureLimit(parameters);
     m_Guidance.MaximumSlope = std::tan(parameters.MaximumDirectionAngle * 3.14159265358979323846 / 180.0);
     m_Guidance.KeepIntersection = parameters.KeepIntersection;
     m_Function = std::make_unique<InterpolatedLabelFunction<TLabel>>(
@@ -190,8 +196,8 @@ public:
   {
     return m_DiscCounts;
   }
-  /** Length of the largest disc correspondence vector (mm): how far the interpolated shape can
-   * move away from the sections' objects. */
+  /** How far the interpolated shape can move away from the sections' objects (mm): the length
+   * of the largest disc correspondence vector, plus what the curvature term can add. */
   double
   GetReach() const
   {
@@ -535,8 +541,13 @@ private:
         SetAlignmentPriors(discsA, matches, true);
         SetAlignmentPriors(discsB, matches, false);
       }
-      m_Correspondences[k] = BuildPairCorrespondence(
-        m_Union[k], m_Union[k + 1], std::move(discsA), std::move(discsB), kind, parameters.BandMarginPixels);
+      m_Correspondences[k] = BuildPairCorrespondence(m_Union[k],
+                                                     m_Union[k + 1],
+                                                     std::move(discsA),
+                                                     std::move(discsB),
+                                                     kind,
+                                                     parameters.BandMarginPixels,
+                                                     this->CurvatureLimit(parameters));
     });
     m_Guidance.Correspondence = &m_Correspondences;
     if (!m_Bodies.empty())
@@ -554,6 +565,25 @@ private:
         }
       }
     }
+    // The curvature term raises a value by at most Curvature Gap / 4 (at mid-gap), and outside
+    // an object a section's distance falls by at least 0.94 mm per mm (the chamfer metric's
+    // shortest diagonal against the Euclidean): half of it bounds how far the term moves the
+    // zero level.
+    double gap = 0.0;
+    for (std::size_t k = 0; k + 1 < nSections; ++k)
+    {
+      gap = std::max(gap, LargestGap(m_Union[k], m_Union[k + 1]));
+    }
+    m_Reach += 0.5 * this->CurvatureLimit(parameters) * gap;
+  }
+
+  /** The curvature term's limit (InterpolationGuidance::Curvature): 0 where it is off, and for
+   * the methods without a correspondence (shape-based, centroid-guided). */
+  static double
+  CurvatureLimit(const SectionInterpolationParameters & parameters)
+  {
+    const bool guided = parameters.Method != MethodEnum::ShapeBased && parameters.Method != MethodEnum::CentroidGuided;
+    return parameters.Curvature && guided ? parameters.CurvatureLimit : 0.0;
   }
 
   /** fn(k) for k in [0, n) on the threader's work units, the jobs dealt to the units in turn

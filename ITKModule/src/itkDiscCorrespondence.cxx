@@ -956,13 +956,45 @@ FillBandWithPointCorrespondence(const SectionPose &                    self,
 }
 } // namespace correspondence_detail
 
+double
+LargestGap(const CrossSection & sectionA, const CrossSection & sectionB)
+{
+  const SectionPose &      poseA = sectionA.GetPose();
+  const SectionPose &      poseB = sectionB.GetPose();
+  const section_math::Vec3 d = poseA.Normal + poseB.Normal;
+  const double             length = std::sqrt(d * d);
+  double                   gap = 0.0;
+  // From a point x of one plane along d to the other plane: |h_other(x)| / (n_other . d) |d|.
+  auto corners = [&](const CrossSection & self, const SectionPose & other) {
+    const double along = other.Normal * d;
+    if (self.IsEmpty() || !(along > 0.0))
+    {
+      return;
+    }
+    const auto & index = self.GetBoxIndex();
+    const auto & size = self.GetBoxSize();
+    for (const std::size_t i : { index[0], index[0] + size[0] })
+    {
+      for (const std::size_t j : { index[1], index[1] + size[1] })
+      {
+        const section_math::Vec3 x = self.GetPose().ToPhysical(static_cast<double>(i), static_cast<double>(j));
+        gap = std::max(gap, std::abs(other.Height(x)) / along * length);
+      }
+    }
+  };
+  corners(sectionA, poseB);
+  corners(sectionB, poseA);
+  return gap;
+}
+
 PairCorrespondence
 BuildPairCorrespondence(const CrossSection &           sectionA,
                         const CrossSection &           sectionB,
                         std::vector<CorrespondingDisc> discsA,
                         std::vector<CorrespondingDisc> discsB,
                         CorrespondenceFieldKind        kind,
-                        double                         bandMarginPixels)
+                        double                         bandMarginPixels,
+                        double                         curvature)
 {
   PairCorrespondence        result;
   const SectionPose &       poseA = sectionA.GetPose();
@@ -977,9 +1009,10 @@ BuildPairCorrespondence(const CrossSection &           sectionA,
     bandMarginPixels * std::max({ poseA.Spacing[0], poseA.Spacing[1], poseB.Spacing[0], poseB.Spacing[1] });
 
   const double lipschitz = sectionA.GetLipschitzBound() + sectionB.GetLipschitzBound();
+  const double curved = curvature > 0.0 ? curvature * LargestGap(sectionA, sectionB) : 0.0;
   auto         bandBound = [&](double reach) {
     // The relative margin covers the rounding of the bound's terms.
-    return correspondence_detail::BandBound{ reach * lipschitz * (1.0 + 1e-6), margin };
+    return correspondence_detail::BandBound{ (reach * lipschitz + curved) * (1.0 + 1e-6), margin };
   };
 
   if (kind == CorrespondenceFieldKind::PointCorrespondence)

@@ -8,6 +8,7 @@
 
 #include "itkImageDuplicator.h"
 #include "itkImageFileReader.h"
+#include "itkImageRegionConstIteratorWithIndex.h"
 
 #include <gtest/gtest.h>
 
@@ -88,7 +89,7 @@ Copy(const LabelImage * image)
 // Keeps every k-th axial slice of the truth and interpolates; returns the result and the slab
 // between the first and last kept slices.
 std::pair<LabelImage::Pointer, itk::ImageRegion<3>>
-Interpolate(const LabelImage * truth, unsigned int k, Method method)
+Interpolate(const LabelImage * truth, unsigned int k, Method method, bool curvature = true)
 {
   auto sparse = Copy(truth);
   auto kept = dgi::phantom::KeepEveryKthSlice(sparse.GetPointer(), 2, k);
@@ -96,14 +97,19 @@ Interpolate(const LabelImage * truth, unsigned int k, Method method)
   filter->SetInput(sparse);
   filter->SetMethod(method);
   filter->SetSliceAxis(2);
+  filter->SetCurvature(curvature);
   filter->Update();
   return { filter->GetOutput(), dgi::evaluation::Slab(truth, 2, kept.front(), kept.back()) };
 }
 
 dgi::evaluation::Scores
-Evaluate(const LabelImage * truth, unsigned int k, Method method, LabelImage::PixelType label = 1)
+Evaluate(const LabelImage *    truth,
+         unsigned int          k,
+         Method                method,
+         LabelImage::PixelType label = 1,
+         bool                  curvature = true)
 {
-  const auto r = Interpolate(truth, k, method);
+  const auto r = Interpolate(truth, k, method, curvature);
   return dgi::evaluation::Compare(r.first.GetPointer(), truth, label, r.second);
 }
 } // namespace
@@ -901,6 +907,105 @@ TEST(DiscGuidedMethods, ThinObliqueSheetStaysInOnePiece)
   const auto k5 = Evaluate(truth, 5, Method::DiscGuidedAligned);
   EXPECT_LE(k5.ResultComponents, 3u); // measured 2
   EXPECT_GE(k5.Dice, 0.88);           // measured 0.893
+}
+
+TEST(DiscGuidedMethods, CurvatureRestoresTheChordsOfConvexBodies)
+{
+  // Linear blending along the correspondence cuts a convex body's chords short between the
+  // sections; the curvature term bends them where the neighbouring sections agree (64^3,
+  // linear -> curved, measured: sphere k=8 0.978 -> 0.984, volume -4.1% -> -2.3%; k=12
+  // 0.952 -> 0.977, -9.1% -> -4.1%; two touching bodies of two labels k=8 0.910 -> 0.935).
+  struct Case
+  {
+    Shape        shape;
+    unsigned int k;
+    double       gain; // least Dice gain
+  };
+  for (const Case & c : { Case{ Shape::Sphere, 8, 0.004 },
+                          Case{ Shape::Sphere, 12, 0.02 },
+                          Case{ Shape::TwoBodiesTwoLabels, 8, 0.015 } })
+  {
+    // All labels as one: the union's outline is what the term bends.
+    auto binary = [](LabelImage * image) {
+      for (std::size_t v = 0; v < image->GetLargestPossibleRegion().GetNumberOfPixels(); ++v)
+      {
+        image->GetBufferPointer()[v] = image->GetBufferPointer()[v] != 0;
+      }
+    };
+    const auto truth = dgi::phantom::Rasterise(c.shape, 64);
+    auto       truthUnion = Copy(truth);
+    binary(truthUnion);
+    auto union1 = [&](bool curvature) {
+      auto r = Interpolate(truth, c.k, Method::DiscGuidedAligned, curvature);
+      binary(r.first);
+      return dgi::evaluation::Compare(r.first.GetPointer(), truthUnion.GetPointer(), 1, r.second);
+    };
+    const auto linear = union1(false);
+    const auto curved = union1(true);
+    std::cout << static_cast<int>(c.shape) << " k=" << c.k << ": Dice " << linear.Dice << " -> " << curved.Dice
+              << ", volume " << linear.VolumeErrorPercent << "% -> " << curved.VolumeErrorPercent << "%" << std::endl;
+    EXPECT_GE(curved.Dice, linear.Dice + c.gain) << c.k;
+    EXPECT_LT(std::abs(curved.VolumeErrorPercent), 0.7 * std::abs(linear.VolumeErrorPercent)) << c.k;
+    EXPECT_EQ(curved.ResultComponents, linear.ResultComponents) << c.k;
+  }
+}
+
+TEST(DiscGuidedMethods, CurvatureLeavesThinBodiesAndTiesAlone)
+{
+  // On bodies a few voxels thick the neighbouring sections' correspondence can land beside
+  // the body, and the middle slices of a gap of 2 are full of exact ties: the term's depth
+  // limit and its noise margin keep both as the linear blend has them (measured, linear ->
+  // curved: thin tilted tube k=8 0.7742 -> 0.7748; two leaning tubes k=2 0.9873 -> 0.9873;
+  // without the limits 0.677 and 0.976).
+  const auto tube = dgi::phantom::Rasterise(Shape::ThinTiltedTube, 64);
+  EXPECT_GE(Evaluate(tube, 8, Method::DiscGuidedAligned).Dice,
+            Evaluate(tube, 8, Method::DiscGuidedAligned, 1, false).Dice - 0.002);
+  const auto tubes = dgi::phantom::Rasterise(Shape::TwoLeaningTubes, 64);
+  EXPECT_GE(Evaluate(tubes, 2, Method::DiscGuidedAligned).Dice,
+            Evaluate(tubes, 2, Method::DiscGuidedAligned, 1, false).Dice - 0.0005);
+}
+
+TEST(DiscGuidedMethods, TheCurvatureTermsBoundsHoldForTheDenseMap)
+{
+  // The dense map asks only the sign, skips the term where the linear value is farther from 0
+  // than the term's bound, and passes over points whose bound (SurelyOutside, the rows' jumps)
+  // is below 0: every voxel's label must still be the sign of the full distance (the ellipsoid
+  // and the standing torus, whose sections split and join, at every 8th slice, 64^3).
+  for (Shape shape : { Shape::Ellipsoid, Shape::TorusStanding })
+  {
+    auto sparse = dgi::phantom::Rasterise(shape, 64);
+    dgi::phantom::KeepEveryKthSlice(sparse.GetPointer(), 2, 8);
+    auto filter = Filter::New();
+    filter->SetInput(sparse);
+    filter->SetSliceAxis(2);
+    filter->KeepDistanceFunctionOn();
+    filter->Update();
+    const auto * output = filter->GetOutput();
+    const auto & function = filter->GetDistanceOutput()->GetSequences()[0]->GetFunction();
+    std::size_t  inside = 0, differ = 0, curved = 0;
+    auto         linearFilter = Filter::New();
+    linearFilter->SetInput(sparse);
+    linearFilter->SetSliceAxis(2);
+    linearFilter->SetCurvature(false);
+    linearFilter->Update();
+    for (itk::ImageRegionConstIteratorWithIndex<LabelImage> it(output, output->GetLargestPossibleRegion());
+         !it.IsAtEnd();
+         ++it)
+    {
+      LabelImage::PointType p;
+      output->TransformIndexToPhysicalPoint(it.GetIndex(), p);
+      dgi::SectionSequence::Ray ray;
+      const double              d = function.UnionDistance(dgi::section_math::MakeVec3(p[0], p[1], p[2]), ray);
+      const bool                in = it.Get() != 0;
+      inside += in;
+      differ += in != (d >= 0.0);
+      curved += in != (linearFilter->GetOutput()->GetPixel(it.GetIndex()) != 0);
+    }
+    EXPECT_EQ(differ, 0u) << static_cast<int>(shape);
+    EXPECT_GT(inside, 3000u) << static_cast<int>(shape);
+    EXPECT_GT(curved, 200u) << static_cast<int>(shape); // the term changed voxels
+    std::cout << static_cast<int>(shape) << ": " << curved << " voxels changed by the curvature term" << std::endl;
+  }
 }
 
 TEST(DiscGuidedMethods, AtLeastShapeBasedOnSmoothPhantoms)
