@@ -957,12 +957,12 @@ private:
    * body's end suggests); at the first and last pair, the one estimate there is. The amplitude
    * -k Gap^2 / 2 is then
    * - shrunk towards 0 by CurvatureNoise pixels, what the sections' pixelated distances alone
-   *   give a second difference (without it, every method's middle slices at k = 2, full of
-   *   exact ties, moved by noise: two tubes 0.987 -> 0.976);
+   *   give a second difference (without it, the middle slices of gaps of 2, full of exact ties,
+   *   moved by noise: two leaning tubes 0.987 -> 0.976);
    * - limited to CurvatureDepth times the deeper section's largest distance: a body a few
    *   pixels thick cannot bulge by more than a part of its thickness, and on thin bodies whose
    *   correspondence lands beside them on the neighbouring sections the estimate is wrong
-   *   (a thin tilted tube every 8th slice lost 0.10 of Dice without the limit);
+   *   (a thin tilted tube at 64^3 every 8th slice lost 0.10 of Dice without the limit);
    * - limited to Curvature Gap, the bound the band and SurelyOutside assume. */
   double
   CurvatureTerm(const SectionSequence::Ray & ray, double dA, double dB) const
