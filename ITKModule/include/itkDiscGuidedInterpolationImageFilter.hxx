@@ -969,7 +969,7 @@ DiscGuidedInterpolationImageFilter<TLabelImage>::InterpolateSequences(std::vecto
   // not needed: a smaller band, the same labels.
   // The curvature term reads the fields of the neighbouring pairs at moved points, between
   // pixels: it needs the margin.
-  const bool curved = m_Curvature && m_Method != MethodEnum::ShapeBased && m_Method != MethodEnum::CentroidGuided;
+  const bool curved = m_Curvature && DiscGuidedInterpolationImageFilterEnums::MovesAlongCorrespondence(m_Method);
   const bool readsOnPixels = fromLabelMap && !m_KeepDistanceFunction && !m_KeepIntermediates && !curved;
   parameters.BandMarginPixels = readsOnPixels ? 0.0 : m_BandMarginPixels;
   parameters.MaximumDirectionAngle = m_MaximumDirectionAngle;
@@ -1299,7 +1299,7 @@ DiscGuidedInterpolationImageFilter<TLabelImage>::CheckMemoryOfRun(
   const double output = label * static_cast<double>(this->GetOutput()->GetRequestedRegion().GetNumberOfPixels());
   // The sections: their pixels, the union's distance field (a float per pixel), each label's
   // distance field over its box (with several labels), the temporary masks of each worker.
-  const bool disc = m_Method != MethodEnum::ShapeBased && m_Method != MethodEnum::CentroidGuided;
+  const bool disc = DiscGuidedInterpolationImageFilterEnums::MovesAlongCorrespondence(m_Method);
   double     sectionBytes = 0.0, fieldBytes = 0.0, largest = 0.0;
   for (const auto & sequence : sequences)
   {

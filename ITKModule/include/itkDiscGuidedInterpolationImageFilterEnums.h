@@ -32,6 +32,15 @@ public:
     DiscGuidedAligned = 4
   };
 
+  /** True for the methods that move along a point correspondence between two sections (the
+   * three disc-guided ones): they have correspondence fields, keep the sections' intersection
+   * and bend the blend by the curvature term. */
+  static constexpr bool
+  MovesAlongCorrespondence(Method method)
+  {
+    return method != Method::ShapeBased && method != Method::CentroidGuided;
+  }
+
   /** What the sections of the last update were: slices of a label map across one axis, slices
    * of a label map across more than one axis (each axis's slices interpolated as a sequence of
    * their own), or oriented cross-sections given one by one (AddSection). */

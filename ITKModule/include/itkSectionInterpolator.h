@@ -582,7 +582,7 @@ private:
   static double
   CurvatureLimit(const SectionInterpolationParameters & parameters)
   {
-    const bool guided = parameters.Method != MethodEnum::ShapeBased && parameters.Method != MethodEnum::CentroidGuided;
+    const bool guided = itk::DiscGuidedInterpolationImageFilterEnums::MovesAlongCorrespondence(parameters.Method);
     return parameters.Curvature && guided ? parameters.CurvatureLimit : 0.0;
   }
 
