@@ -161,11 +161,12 @@ public:
   }
 
   /** Evaluate the interpolated distance only on the lattice points near the boundary of each
-   * label in the dense map (blocks of at least 2 voxels that hold or touch the boundary, and
-   * their neighbours); every other point takes its block's side. A ring of evaluated points
-   * around that band is checked against the label map, and a label whose check fails is
-   * sampled everywhere, so the surfaces are those of sampling everywhere (a test compares
-   * them). Default on; off samples every lattice point. */
+   * label in the dense map (blocks of at least 2 voxels that hold it or touch it from the other
+   * side); every other point takes its block's side. The band grows block by block wherever an
+   * evaluated point has a lattice neighbour that took the other side, within the blocks around
+   * the boundary (a label whose band would grow beyond them is sampled everywhere), so the
+   * surfaces are those of sampling everywhere (a test compares them). Default on; off samples
+   * every lattice point. */
   itkSetMacro(SparseSurfaceSampling, bool);
   itkGetConstMacro(SparseSurfaceSampling, bool);
   itkBooleanMacro(SparseSurfaceSampling);
@@ -309,16 +310,19 @@ private:
   bool
   GenerateSharedSurfaces(const Frame & frame, MeshListType & meshes);
 
-  /** Blocks around every boundary of the dense map (between labels, or with the outside): 4
-   * near one, 5 the ring around them, 0 skipped; with the material of each block that holds only
-   * one (0 outside, label index + 1). */
+  /** Blocks around every boundary of the dense map (between labels, or with the outside): 4 on
+   * one (several materials, or one next to a block of another), 5 around them (where the band
+   * may grow), 0 skipped; with the material of each block that holds only one (0 outside, label
+   * index + 1). */
   Blocks
   BlockMaterials(const Frame & frame, const LabelLattice & lattice);
 
   /** The union's distance and the material (0, or label index + 1) of every lattice point:
-   * evaluated on the points of near and ring blocks (every point where `everywhere`), the
-   * block's material elsewhere; capped by the grid's box and outside on the lattice's border as
-   * in SampleLattice. Returns false where a ring point's material is not its block's. */
+   * evaluated on the points of the blocks on a boundary and of those the band grows into
+   * (GrowBand: where a lattice edge joins an evaluated point to one of another material that
+   * took its block's; every point where `everywhere`), the block's material elsewhere; capped by
+   * the grid's box and outside on the lattice's border as in SampleLattice. Returns false where
+   * the band would grow beyond the blocks around the boundaries. */
   bool
   SampleMaterials(const Frame &        frame,
                   const LabelLattice & lattice,
@@ -364,16 +368,18 @@ private:
   Blocks
   BlockGrid(const Frame & frame, const LabelLattice & lattice) const;
 
-  /** The label map's blocks around label l's boundary, within its lattice's box: 4 near it, 5
-   * and 6 the ring around them (outside, inside), 0 and 1 skipped (outside, inside). */
+  /** The label map's blocks around label l's boundary, within its lattice's box: 4 on it (both
+   * sides, or next to a block of the other side), 5 and 6 the blocks around them (outside,
+   * inside) that SampleLattice may add, 0 and 1 skipped (outside, inside). */
   Blocks
   BlockStates(const Frame & frame, const LabelLattice & lattice, std::size_t l);
 
-  /** The distance of label l on every lattice point: evaluated on the points of near and ring
-   * blocks (every point where `everywhere`), the block's side elsewhere, capped by the grid's
-   * box and forced outside on the lattice's border. Returns false where a ring point disagrees
-   * with its block's side. Progress from `from` to `to` in batches of lattice slices (and an
-   * abort stops it). */
+  /** The distance of label l on every lattice point: evaluated on the points of the blocks on
+   * its boundary and of the blocks that the band grows into (GrowBand; every point where
+   * `everywhere`), the block's side elsewhere, capped by the grid's box and forced outside on the
+   * lattice's border. Returns false where the band would grow into a block beyond those around
+   * the boundary. Progress from `from` to `to` in batches of lattice slices (and an abort stops
+   * it). */
   bool
   SampleLattice(const Frame &        frame,
                 const LabelLattice & lattice,
@@ -393,10 +399,9 @@ private:
   ForEachLatticeSlice(const dgi::BCCLattice & lattice, float from, float to, TFunction && fn);
 
   /** The distance of label l along one lattice row (`row`, one value a point; point i at x0 +
-   * (First[0] + i) cells, x0 the whole lattice's first point of the row): points of
-   * skipped blocks (`kind` 0 or 1) get the block's side as -far or far, the others the distance, in
-   * runs. Adds the evaluated points to `count`; sets `disagreed` where a ring point (`kind` 5 or 6)
-   * lies on the other side of its block. */
+   * (First[0] + i) cells, x0 the whole lattice's first point of the row): points of blocks on the
+   * boundary (`kind` 4) get the distance, in runs; the others their block's side as far (`kind`
+   * 1 or 6) or -far. Adds the evaluated points to `count`. */
   void
   EvaluateRow(const dgi::BCCLattice &           lattice,
               const Vec3 &                      x0,
@@ -404,8 +409,70 @@ private:
               std::size_t                       l,
               float                             far,
               std::vector<float> &              row,
-              std::size_t &                     count,
-              std::atomic<bool> &               disagreed) const;
+              std::size_t &                     count) const;
+
+  /** The distance of label l on points first .. last-1 of a lattice row (x0 as in EvaluateRow). */
+  void
+  EvaluateRun(const dgi::BCCLattice & lattice,
+              const Vec3 &            x0,
+              std::size_t             first,
+              std::size_t             last,
+              std::size_t             l,
+              float *                 out) const;
+
+  /** The block of each lattice point, axis by axis (corners and centres), the points of each
+   * block along each axis ([CornerFrom, CornerTo) of corners, and of centres), and the smaller
+   * distance of each point's coordinate to the grid box's two faces across that axis (the box
+   * distance of a point is the smallest of its three: BoxDistance). */
+  struct PointBlocks
+  {
+    std::array<std::vector<std::size_t>, 3> Corner, Centre;
+    std::array<std::vector<std::size_t>, 3> CornerFrom, CornerTo, CentreFrom, CentreTo;
+    std::array<std::vector<double>, 3>      CornerBox, CentreBox;
+  };
+  PointBlocks
+  MakePointBlocks(const Frame & frame, const LabelLattice & lattice, const Blocks & blocks) const;
+
+  /** Whether lattice point (i, j, k) (of corners or of centres) is outside whatever its distance:
+   * beyond the grid's box or on the lattice's border (see StoredValue). */
+  static bool
+  Fixed(const PointBlocks &     pointBlocks,
+        const dgi::BCCLattice & lattice,
+        bool                    centre,
+        std::size_t             i,
+        std::size_t             j,
+        std::size_t             k);
+
+  /** Grows the evaluated band until no lattice edge joins an evaluated point to a point that is
+   * not evaluated of another class (classOf(id): the side, or the material). `added` holds the
+   * blocks evaluated last (all marked in `evaluated`); evaluate(centre, first, last, j, k)
+   * evaluates and stores points first .. last-1 of row j of layer k; grows only into blocks that
+   * `mayAdd`(block) allows, and returns false where it would have to grow into another (a point
+   * that is outside whatever its distance, Fixed, does not ask for its block). */
+  template <typename TClassOf, typename TMayAdd, typename TEvaluate>
+  bool
+  GrowBand(const LabelLattice &        lattice,
+           const Blocks &              blocks,
+           const PointBlocks &         pointBlocks,
+           std::vector<std::uint8_t> & evaluated,
+           std::vector<std::size_t>    added,
+           TClassOf &&                 classOf,
+           TMayAdd &&                  mayAdd,
+           TEvaluate &&                evaluate);
+
+  /** The stored value of lattice point (i, j, k) (of corners or of centres) whose distance is v,
+   * as StoreRow stores it; capped(box, v) as there. */
+  template <typename TCapped>
+  float
+  StoredValue(const Frame &        frame,
+              const LabelLattice & labelLattice,
+              const PointBlocks &  pointBlocks,
+              bool                 centre,
+              std::size_t          i,
+              std::size_t          j,
+              std::size_t          k,
+              float                v,
+              TCapped &&           capped) const;
 
   /** Writes a row of the lattice's values (row j of layer k, of corners or of centres): capped by
    * the signed distance to the label map's box, which closes objects that touch the grid's
@@ -416,6 +483,7 @@ private:
   void
   StoreRow(const Frame &              frame,
            const LabelLattice &       labelLattice,
+           const PointBlocks &        pointBlocks,
            bool                       centre,
            std::size_t                j,
            std::size_t                k,

@@ -91,14 +91,15 @@ DiscGuidedInterpolationSurfaceFilter<TLabelImage>::GenerateData()
       continue;
     }
     // For speed (SparseSurfaceSampling): the surface of a label lies where its dense label
-    // map has a boundary. The output grid is cut into blocks of `block` voxels; blocks holding
-    // or touching a boundary of the label, and their neighbours, are "evaluated"; a lattice
-    // point in any other block takes the block's side (inside or outside) without evaluating
-    // the distance. The neighbours that touch no boundary form a ring around the evaluated
-    // band: every lattice point there is evaluated and must come out on its block's side, or
-    // the label is sampled everywhere after all. With that check, every lattice edge whose
-    // ends lie on different sides has both ends evaluated, so the mesh is the one that
-    // sampling everywhere gives. The lattice then needs to cover only the evaluated blocks.
+    // map has a boundary. The output grid is cut into blocks of `block` voxels; the points of
+    // the blocks on a boundary of the label are evaluated, and a lattice point in any other
+    // block takes the block's side (inside or outside) without evaluating the distance. The
+    // band then grows block by block wherever a lattice edge joins an evaluated point to one
+    // on the other side that was not evaluated (SampleLattice, GrowBand), within the blocks
+    // around the boundary; where it would grow beyond them, the label is sampled everywhere
+    // after all. Every lattice edge whose ends lie on different sides then has both ends
+    // evaluated, so the mesh is the one that sampling everywhere gives. The lattice needs to
+    // cover only the blocks around the boundary.
     const Blocks       blocks = this->BlockStates(frame, labelLattice, l);
     const LabelLattice whole = labelLattice;
     if (m_SparseSurfaceSampling)
@@ -257,8 +258,10 @@ DiscGuidedInterpolationSurfaceFilter<TLabelImage>::CropToEvaluatedBlocks(const F
                                                                          const Blocks & blocks,
                                                                          LabelLattice & result) const
 {
-  // The box of the blocks that are evaluated (near or ring), grown by 3 cells: beyond them every
-  // point takes an outside block's side, and the lattice's border, forced outside, lies there.
+  // The box of the blocks that may be evaluated (on a boundary or around one) and of the blocks
+  // inside (those of an object that meets the grid's faces reach beyond the others), grown by 3
+  // cells: beyond them every point takes an outside block's side, and the lattice's border,
+  // forced outside, lies there.
   std::array<std::size_t, 3> first{ { blocks.Count[0], blocks.Count[1], blocks.Count[2] } }, last{ { 0, 0, 0 } };
   bool                       any = false;
   for (std::size_t z = blocks.From[2]; z < blocks.To[2]; ++z)
@@ -267,7 +270,9 @@ DiscGuidedInterpolationSurfaceFilter<TLabelImage>::CropToEvaluatedBlocks(const F
     {
       for (std::size_t x = blocks.From[0]; x < blocks.To[0]; ++x)
       {
-        if (blocks.State[x + blocks.Count[0] * (y + blocks.Count[1] * z)] >= 2)
+        const std::size_t b = x + blocks.Count[0] * (y + blocks.Count[1] * z);
+        // Single label: 1, 4, 5, 6 (see BlockStates); several: 4, 5 or a label's material.
+        if (blocks.State[b] >= 1 || (!blocks.Material.empty() && blocks.Material[b] != 0))
         {
           const std::size_t at[3] = { x, y, z };
           for (unsigned int d = 0; d < 3; ++d)
@@ -427,20 +432,30 @@ DiscGuidedInterpolationSurfaceFilter<TLabelImage>::BlockStates(const Frame &    
       }
     },
     nullptr);
-  // Near: a block with both sides, or next to a block in another state (26 neighbours:
-  // the smallest and largest state over them differ); evaluated: near or next to a near
-  // block.
-  const auto                lowest = this->FilterBlocks(result, state, false);
-  std::vector<std::uint8_t> near = this->FilterBlocks(result, state, true);
+  // On the boundary: a block with both sides, or one side next to a block of the other (26
+  // neighbours). Around it, where the band may grow (see SampleLattice): the blocks next to a
+  // block in another state (the smallest and largest state over the 26 neighbours differ), and
+  // their neighbours.
+  // States ordered outside (0), both (1), inside (2): a block has a neighbour of the other side
+  // where the largest (outside) or the smallest (inside) over its neighbours is the other.
+  std::vector<std::uint8_t> order(state.size());
   for (std::size_t b = 0; b < state.size(); ++b)
   {
-    near[b] = state[b] == 2 || lowest[b] != near[b];
+    order[b] = state[b] == 0 ? 0 : state[b] == 1 ? 2 : 1;
   }
-  const auto evaluated = this->FilterBlocks(result, near, true);
+  const auto                lowest = this->FilterBlocks(result, order, false);
+  const auto                highest = this->FilterBlocks(result, order, true);
+  std::vector<std::uint8_t> around(state.size());
   for (std::size_t b = 0; b < state.size(); ++b)
   {
-    // 4: near; 5, 6: ring, outside or inside; 0, 1: skipped, outside or inside.
-    state[b] = near[b] ? 4 : evaluated[b] ? static_cast<std::uint8_t>(5 + state[b]) : state[b];
+    around[b] = lowest[b] != highest[b];
+  }
+  around = this->FilterBlocks(result, around, true);
+  for (std::size_t b = 0; b < state.size(); ++b)
+  {
+    const bool on = state[b] == 2 || (state[b] == 0 && highest[b] == 2) || (state[b] == 1 && lowest[b] == 0);
+    // 4: on the boundary; 5, 6: around it, outside or inside; 0, 1: skipped, outside or inside.
+    state[b] = on ? 4 : around[b] ? static_cast<std::uint8_t>(5 + state[b]) : state[b];
   }
   return result;
 }
@@ -493,17 +508,18 @@ DiscGuidedInterpolationSurfaceFilter<TLabelImage>::SampleLattice(const Frame &  
   // The side of a skipped point, as a distance no larger than its distance to the boundary.
   const float far =
     static_cast<float>(std::min({ block[0] * spacing[0], block[1] * spacing[1], block[2] * spacing[2] }));
-  std::atomic<bool>        disagreed{ false };
   std::atomic<std::size_t> evaluated{ 0 };
-  // The lattice's outer layer is forced outside so that every surface closes (objects touching
-  // the grid's border included).
+  const PointBlocks        pointBlocks = this->MakePointBlocks(frame, labelLattice, blocks);
+  // First the blocks on the boundary; every other point takes its block's side. The lattice's
+  // outer layer is forced outside so that every surface closes (objects touching the grid's
+  // border included).
   this->ForEachLatticeSlice(lattice, from, to, [&](bool centre, std::size_t k) {
     const std::size_t         ni = centre ? n[0] - 1 : n[0], nj = centre ? n[1] - 1 : n[1];
     const double              off = centre ? 0.5 : 0.0;
     std::vector<float>        row(ni);
     std::vector<std::uint8_t> kind(ni, 4); // the block state of each point of the row
     std::size_t               count = 0;
-    auto                      blockOf = [&](double u, unsigned int d) { return frame.VoxelOf(u, d) / block[d]; };
+    const auto &              blockOf = centre ? pointBlocks.Centre : pointBlocks.Corner;
     for (std::size_t j = 0; j < nj; ++j)
     {
       // The row's points from the whole lattice's first point of the row, so that a smaller box
@@ -512,21 +528,280 @@ DiscGuidedInterpolationSurfaceFilter<TLabelImage>::SampleLattice(const Frame &  
         lattice.Position(off - static_cast<double>(lattice.First[0]), j + off, k + off);
       if (!everywhere)
       {
-        const std::size_t by = blockOf(labelLattice.Coordinate(1, j + off), 1),
-                          bz = blockOf(labelLattice.Coordinate(2, k + off), 2);
+        const std::size_t rowBlock = blocksCount[0] * (blockOf[1][j] + blocksCount[1] * blockOf[2][k]);
         for (std::size_t i = 0; i < ni; ++i)
         {
-          kind[i] =
-            state[blockOf(labelLattice.Coordinate(0, i + off), 0) + blocksCount[0] * (by + blocksCount[1] * bz)];
+          kind[i] = state[blockOf[0][i] + rowBlock];
         }
       }
-      this->EvaluateRow(lattice, x0, kind, l, far, row, count, disagreed);
-      this->StoreRow(frame, labelLattice, centre, j, k, row, values, [](std::size_t, double, float) {});
+      this->EvaluateRow(lattice, x0, kind, l, far, row, count);
+      this->StoreRow(frame, labelLattice, pointBlocks, centre, j, k, row, values, [](std::size_t, double, float) {});
     }
     evaluated += count;
   });
+  if (everywhere)
+  {
+    evaluatedPoints = evaluated;
+    return true;
+  }
+  // Then the band grows block by block wherever a lattice edge joins an evaluated point to one
+  // that took its block's side and lies on the other side, until none does: every edge whose
+  // ends lie on different sides then has both ends evaluated, and the mesh is the one that
+  // sampling everywhere gives, from far fewer points than a fixed band wide enough for every
+  // case.
+  std::vector<std::uint8_t> done(state.size(), 0);
+  std::vector<std::size_t>  seeds;
+  for (std::size_t b = 0; b < state.size(); ++b)
+  {
+    if (state[b] == 4)
+    {
+      done[b] = 1;
+      seeds.push_back(b);
+    }
+  }
+  const bool grown = this->GrowBand(
+    labelLattice,
+    blocks,
+    pointBlocks,
+    done,
+    std::move(seeds),
+    [values](std::uint32_t id) { return values[id] >= 0.0f; },
+    [&state](std::size_t b) { return state[b] >= 5; },
+    [&](bool centre, std::size_t first, std::size_t last, std::size_t j, std::size_t k) {
+      const double       off = centre ? 0.5 : 0.0;
+      std::vector<float> row(last - first);
+      this->EvaluateRun(lattice,
+                        lattice.Position(off - static_cast<double>(lattice.First[0]), j + off, k + off),
+                        first,
+                        last,
+                        l,
+                        row.data());
+      for (std::size_t i = first; i < last; ++i)
+      {
+        values[centre ? lattice.CentreId(i, j, k) : lattice.CornerId(i, j, k)] =
+          this->StoredValue(frame, labelLattice, pointBlocks, centre, i, j, k, row[i - first], [](double, float) {});
+      }
+      evaluated += last - first;
+    });
   evaluatedPoints = evaluated;
-  return !disagreed;
+  return grown;
+}
+
+template <typename TLabelImage>
+auto
+DiscGuidedInterpolationSurfaceFilter<TLabelImage>::MakePointBlocks(const Frame &        frame,
+                                                                   const LabelLattice & labelLattice,
+                                                                   const Blocks &       blocks) const -> PointBlocks
+{
+  PointBlocks  result;
+  const auto & n = labelLattice.Lattice.Size;
+  for (unsigned int d = 0; d < 3; ++d)
+  {
+    const std::size_t count = blocks.Count[d];
+    for (const bool centre : { false, true })
+    {
+      auto &            of = centre ? result.Centre[d] : result.Corner[d];
+      auto &            first = centre ? result.CentreFrom[d] : result.CornerFrom[d];
+      auto &            last = centre ? result.CentreTo[d] : result.CornerTo[d];
+      const std::size_t points = centre ? n[d] - 1 : n[d];
+      auto &            box = centre ? result.CentreBox[d] : result.CornerBox[d];
+      of.resize(points);
+      box.resize(points);
+      first.assign(count, 0);
+      last.assign(count, 0);
+      for (std::size_t i = 0; i < points; ++i)
+      {
+        // BoxDistance's two terms for axis d.
+        const double u = labelLattice.Coordinate(d, static_cast<double>(i) + (centre ? 0.5 : 0.0));
+        box[i] =
+          std::min(u + 0.5 * frame.Spacing[d], (static_cast<double>(frame.Size[d]) - 0.5) * frame.Spacing[d] - u);
+        // Non-decreasing in i: each block's points along the axis are a range.
+        const std::size_t b =
+          frame.VoxelOf(labelLattice.Coordinate(d, static_cast<double>(i) + (centre ? 0.5 : 0.0)), d) / blocks.Size[d];
+        of[i] = b;
+        if (first[b] == last[b])
+        {
+          first[b] = i;
+        }
+        last[b] = i + 1;
+      }
+    }
+  }
+  return result;
+}
+
+template <typename TLabelImage>
+bool
+DiscGuidedInterpolationSurfaceFilter<TLabelImage>::Fixed(const PointBlocks &     pointBlocks,
+                                                         const dgi::BCCLattice & lattice,
+                                                         bool                    centre,
+                                                         std::size_t             i,
+                                                         std::size_t             j,
+                                                         std::size_t             k)
+{
+  // On or beyond the grid box's faces (capped to 0 or below) or on the lattice's two outer layers
+  // (see StoredValue).
+  const auto &      axisBox = centre ? pointBlocks.CentreBox : pointBlocks.CornerBox;
+  const std::size_t e = centre ? 1 : 0;
+  return std::min({ axisBox[0][i], axisBox[1][j], axisBox[2][k] }) <= 0.0 || i < 2 || j < 2 || k < 2 ||
+         i + 2 + e >= lattice.Size[0] || j + 2 + e >= lattice.Size[1] || k + 2 + e >= lattice.Size[2];
+}
+
+template <typename TLabelImage>
+template <typename TClassOf, typename TMayAdd, typename TEvaluate>
+bool
+DiscGuidedInterpolationSurfaceFilter<TLabelImage>::GrowBand(const LabelLattice &        labelLattice,
+                                                            const Blocks &              blocks,
+                                                            const PointBlocks &         pointBlocks,
+                                                            std::vector<std::uint8_t> & evaluated,
+                                                            std::vector<std::size_t>    added,
+                                                            TClassOf &&                 classOf,
+                                                            TMayAdd &&                  mayAdd,
+                                                            TEvaluate &&                evaluate)
+{
+  const dgi::BCCLattice & lattice = labelLattice.Lattice;
+  const auto &            n = lattice.Size;
+  const auto &            count = blocks.Count;
+  const std::size_t       jobs = 64;
+  // The blocks of the points of block b (corners, or centres), along each axis.
+  auto range = [&](std::size_t b, bool centre, unsigned int d, std::size_t & first, std::size_t & last) {
+    const std::size_t at = d == 0 ? b % count[0] : d == 1 ? (b / count[0]) % count[1] : b / (count[0] * count[1]);
+    first = (centre ? pointBlocks.CentreFrom : pointBlocks.CornerFrom)[d][at];
+    last = (centre ? pointBlocks.CentreTo : pointBlocks.CornerTo)[d][at];
+  };
+  auto blockOf = [&](bool centre, std::size_t i, std::size_t j, std::size_t k) {
+    const auto & of = centre ? pointBlocks.Centre : pointBlocks.Corner;
+    return of[0][i] + count[0] * (of[1][j] + count[1] * of[2][k]);
+  };
+  for (bool first = true;; first = false)
+  {
+    dgi::ThrowIfAborted(this);
+    if (!first)
+    {
+      // The points of the blocks added, row run by row run.
+      this->GetMultiThreader()->ParallelizeArray(
+        0,
+        jobs,
+        [&](SizeValueType job) {
+          for (std::size_t a = job * added.size() / jobs; a < (job + 1) * added.size() / jobs; ++a)
+          {
+            for (const bool centre : { false, true })
+            {
+              std::size_t i0, i1, j0, j1, k0, k1;
+              range(added[a], centre, 0, i0, i1);
+              range(added[a], centre, 1, j0, j1);
+              range(added[a], centre, 2, k0, k1);
+              for (std::size_t k = k0; k < k1; ++k)
+              {
+                for (std::size_t j = j0; j < j1; ++j)
+                {
+                  if (i1 > i0)
+                  {
+                    evaluate(centre, i0, i1, j, k);
+                  }
+                }
+              }
+            }
+          }
+        },
+        nullptr);
+    }
+    // The blocks, not evaluated, of the points across an edge from the added blocks' points of
+    // another class.
+    std::vector<std::vector<std::size_t>> found(jobs);
+    std::atomic<bool>                     beyond{ false };
+    this->GetMultiThreader()->ParallelizeArray(
+      0,
+      jobs,
+      [&](SizeValueType job) {
+        auto & out = found[job];
+        auto   check = [&](const auto pClass, bool centre, std::size_t i, std::size_t j, std::size_t k) {
+          const std::uint32_t q = centre ? lattice.CentreId(i, j, k) : lattice.CornerId(i, j, k);
+          const std::size_t   b = blockOf(centre, i, j, k);
+          if (!evaluated[b] && classOf(q) != pClass)
+          {
+            if (mayAdd(b))
+            {
+              out.push_back(b);
+            }
+            else if (!Fixed(pointBlocks, lattice, centre, i, j, k))
+            {
+              beyond = true;
+            }
+          }
+        };
+        for (std::size_t a = job * added.size() / jobs; a < (job + 1) * added.size() / jobs && !beyond; ++a)
+        {
+          for (const bool centre : { false, true })
+          {
+            std::size_t i0, i1, j0, j1, k0, k1;
+            range(added[a], centre, 0, i0, i1);
+            range(added[a], centre, 1, j0, j1);
+            range(added[a], centre, 2, k0, k1);
+            const std::size_t ni = centre ? n[0] - 1 : n[0], nj = centre ? n[1] - 1 : n[1],
+                              nk = centre ? n[2] - 1 : n[2];
+            for (std::size_t k = k0; k < k1; ++k)
+            {
+              for (std::size_t j = j0; j < j1; ++j)
+              {
+                for (std::size_t i = i0; i < i1; ++i)
+                {
+                  const auto p = classOf(centre ? lattice.CentreId(i, j, k) : lattice.CornerId(i, j, k));
+                  // The six neighbours of the same kind along the axes.
+                  if (i > 0)
+                    check(p, centre, i - 1, j, k);
+                  if (i + 1 < ni)
+                    check(p, centre, i + 1, j, k);
+                  if (j > 0)
+                    check(p, centre, i, j - 1, k);
+                  if (j + 1 < nj)
+                    check(p, centre, i, j + 1, k);
+                  if (k > 0)
+                    check(p, centre, i, j, k - 1);
+                  if (k + 1 < nk)
+                    check(p, centre, i, j, k + 1);
+                  // The eight of the other kind: a corner's centres are the cells i-1 or i (each
+                  // axis), a centre's corners the points i or i+1.
+                  for (unsigned int c = 0; c < 8; ++c)
+                  {
+                    const std::size_t di = c & 1u, dj = (c >> 1) & 1u, dk = (c >> 2) & 1u;
+                    if (centre)
+                    {
+                      check(p, false, i + di, j + dj, k + dk);
+                    }
+                    else if (i >= di && j >= dj && k >= dk && i - di + 1 < n[0] && j - dj + 1 < n[1] &&
+                             k - dk + 1 < n[2])
+                    {
+                      check(p, true, i - di, j - dj, k - dk);
+                    }
+                  }
+                }
+              }
+            }
+          }
+        }
+      },
+      nullptr);
+    if (beyond)
+    {
+      return false;
+    }
+    added.clear();
+    for (const auto & list : found)
+    {
+      added.insert(added.end(), list.begin(), list.end());
+    }
+    std::sort(added.begin(), added.end());
+    added.erase(std::unique(added.begin(), added.end()), added.end());
+    if (added.empty())
+    {
+      return true;
+    }
+    for (const auto b : added)
+    {
+      evaluated[b] = 1;
+    }
+  }
 }
 
 template <typename TLabelImage>
@@ -537,50 +812,50 @@ DiscGuidedInterpolationSurfaceFilter<TLabelImage>::EvaluateRow(const dgi::BCCLat
                                                                std::size_t                       l,
                                                                float                             far,
                                                                std::vector<float> &              row,
-                                                               std::size_t &                     count,
-                                                               std::atomic<bool> &               disagreed) const
+                                                               std::size_t &                     count) const
 {
-  const auto &      interpolators = this->GetDistance()->GetSequences();
-  const auto        dx = lattice.Axes[0] * lattice.Spacing;
   const std::size_t ni = row.size();
   // Runs of points to evaluate.
   for (std::size_t first = 0; first < ni;)
   {
-    if (kind[first] < 2)
+    if (kind[first] != 4)
     {
-      row[first] = kind[first] == 1 ? far : -far;
+      row[first] = kind[first] == 1 || kind[first] == 6 ? far : -far;
       ++first;
       continue;
     }
     std::size_t last = first;
-    while (last < ni && kind[last] >= 2)
+    while (last < ni && kind[last] == 4)
     {
       ++last;
     }
-    const dgi::section_math::Vec3 xs = x0 + (dx * (static_cast<double>(first + lattice.First[0])));
-    if (interpolators.size() == 1)
-    {
-      interpolators[0]->GetFunction().SurfaceDistanceRow(
-        xs, dx, last - first, l, interpolators[0]->GetCap(), row.data() + first);
-    }
-    else
-    {
-      for (std::size_t i = first; i < last; ++i)
-      {
-        row[i] = static_cast<float>(
-          this->GetDistance()->SurfaceDistance(x0 + (dx * (static_cast<double>(i + lattice.First[0]))), l));
-      }
-    }
+    this->EvaluateRun(lattice, x0, first, last, l, row.data() + first);
     count += last - first;
-    for (std::size_t i = first; i < last; ++i)
-    {
-      // Ring points must lie on their block's side (see BlockStates).
-      if (kind[i] >= 5 && (row[i] >= 0.0f) != (kind[i] == 6))
-      {
-        disagreed = true;
-      }
-    }
     first = last;
+  }
+}
+
+template <typename TLabelImage>
+void
+DiscGuidedInterpolationSurfaceFilter<TLabelImage>::EvaluateRun(const dgi::BCCLattice & lattice,
+                                                               const Vec3 &            x0,
+                                                               std::size_t             first,
+                                                               std::size_t             last,
+                                                               std::size_t             l,
+                                                               float *                 out) const
+{
+  const auto &                  interpolators = this->GetDistance()->GetSequences();
+  const auto                    dx = lattice.Axes[0] * lattice.Spacing;
+  const dgi::section_math::Vec3 xs = x0 + (dx * (static_cast<double>(first + lattice.First[0])));
+  if (interpolators.size() == 1)
+  {
+    interpolators[0]->GetFunction().SurfaceDistanceRow(xs, dx, last - first, l, interpolators[0]->GetCap(), out);
+    return;
+  }
+  for (std::size_t i = first; i < last; ++i)
+  {
+    out[i - first] = static_cast<float>(
+      this->GetDistance()->SurfaceDistance(x0 + (dx * (static_cast<double>(i + lattice.First[0]))), l));
   }
 }
 
@@ -589,6 +864,7 @@ template <typename TCapped>
 void
 DiscGuidedInterpolationSurfaceFilter<TLabelImage>::StoreRow(const Frame &              frame,
                                                             const LabelLattice &       labelLattice,
+                                                            const PointBlocks &        pointBlocks,
                                                             bool                       centre,
                                                             std::size_t                j,
                                                             std::size_t                k,
@@ -596,34 +872,48 @@ DiscGuidedInterpolationSurfaceFilter<TLabelImage>::StoreRow(const Frame &       
                                                             float *                    values,
                                                             TCapped &&                 capped) const
 {
-  // The row's extent on the lattice, and its points' frame coordinates (mm from the frame's origin).
   const dgi::BCCLattice & lattice = labelLattice.Lattice;
-  const std::size_t       ni = row.size();
+  for (std::size_t i = 0; i < row.size(); ++i)
+  {
+    values[centre ? lattice.CentreId(i, j, k) : lattice.CornerId(i, j, k)] = this->StoredValue(
+      frame, labelLattice, pointBlocks, centre, i, j, k, row[i], [&](double box, float v) { capped(i, box, v); });
+  }
+}
+
+template <typename TLabelImage>
+template <typename TCapped>
+float
+DiscGuidedInterpolationSurfaceFilter<TLabelImage>::StoredValue(const Frame &        frame,
+                                                               const LabelLattice & labelLattice,
+                                                               const PointBlocks &  pointBlocks,
+                                                               bool                 centre,
+                                                               std::size_t          i,
+                                                               std::size_t          j,
+                                                               std::size_t          k,
+                                                               float                v,
+                                                               TCapped &&           capped) const
+{
+  // The lattice's extent.
+  const dgi::BCCLattice & lattice = labelLattice.Lattice;
+  const std::size_t       ni = centre ? lattice.Size[0] - 1 : lattice.Size[0];
   const std::size_t       nj = centre ? lattice.Size[1] - 1 : lattice.Size[1];
   const std::size_t       nk = centre ? lattice.Size[2] - 1 : lattice.Size[2];
-  const double            off = centre ? 0.5 : 0.0;
   const double            h = frame.Cell;
-  for (std::size_t i = 0; i < ni; ++i)
+  // The grid's border closes objects that touch it half a voxel beyond the last voxels, where
+  // their voxels end (the far-point rule would extend them): the field is capped by the signed
+  // distance to the grid's box.
+  const auto & axisBox = centre ? pointBlocks.CentreBox : pointBlocks.CornerBox;
+  const double box = std::min({ axisBox[0][i], axisBox[1][j], axisBox[2][k] });
+  v = std::min(v, static_cast<float>(box));
+  capped(box, v);
+  // Two layers of corners and of centres: the tetrahedra end at the outer cells' centres, whose
+  // faces reach the second layer of corners.
+  const bool border = i < 2 || j < 2 || k < 2 || i + 2 >= ni || j + 2 >= nj || k + 2 >= nk;
+  if (border || !std::isfinite(v))
   {
-    float v = row[i];
-    // The grid's border closes objects that touch it half a voxel beyond the last
-    // voxels, where their voxels end (the far-point rule would extend them): the
-    // field is capped by the signed distance to the grid's box.
-    const double u[3] = { labelLattice.Coordinate(0, i + off),
-                          labelLattice.Coordinate(1, j + off),
-                          labelLattice.Coordinate(2, k + off) };
-    const double box = this->BoxDistance(frame, u);
-    v = std::min(v, static_cast<float>(box));
-    capped(i, box, v);
-    // Two layers of corners and of centres: the tetrahedra end at the outer cells'
-    // centres, whose faces reach the second layer of corners.
-    const bool border = i < 2 || j < 2 || k < 2 || i + 2 >= ni || j + 2 >= nj || k + 2 >= nk;
-    if (border || !std::isfinite(v))
-    {
-      v = std::min(std::isfinite(v) ? v : -static_cast<float>(h), -static_cast<float>(h));
-    }
-    values[centre ? lattice.CentreId(i, j, k) : lattice.CornerId(i, j, k)] = v;
+    v = std::min(std::isfinite(v) ? v : -static_cast<float>(h), -static_cast<float>(h));
   }
+  return v;
 }
 
 template <typename TLabelImage>
@@ -814,20 +1104,28 @@ DiscGuidedInterpolationSurfaceFilter<TLabelImage>::BlockMaterials(const Frame & 
       }
     },
     nullptr);
-  // Near: a block of several materials, or next to a block of another material or of several
-  // (the smallest and largest material over the 26 neighbours differ); evaluated: near or next to
-  // a near block. 4 near, 5 ring, 0 skipped.
-  const auto                lowest = this->FilterBlocks(result, material, false);
-  const auto                highest = this->FilterBlocks(result, material, true);
-  std::vector<std::uint8_t> near(material.size());
+  // On a boundary: a block of several materials, or of one next to a block of another one (26
+  // neighbours). Around them, where the band may grow (see SampleMaterials): the blocks next to
+  // a block of another material or of several (the smallest and largest material over the 26
+  // neighbours differ), and their neighbours. 4 on a boundary, 5 around them, 0 skipped.
+  std::vector<std::uint16_t> one(material.size());
   for (std::size_t b = 0; b < material.size(); ++b)
   {
-    near[b] = material[b] == Mixed || lowest[b] != highest[b];
+    one[b] = material[b] == Mixed ? 0 : material[b];
   }
-  const auto evaluated = this->FilterBlocks(result, near, true);
+  const auto                lowest = this->FilterBlocks(result, material, false); // Mixed counts as the largest
+  const auto                highest = this->FilterBlocks(result, material, true);
+  const auto                highestOne = this->FilterBlocks(result, one, true); // of the blocks of one material
+  std::vector<std::uint8_t> around(material.size());
   for (std::size_t b = 0; b < material.size(); ++b)
   {
-    result.State[b] = near[b] ? 4 : evaluated[b] ? 5 : 0;
+    around[b] = lowest[b] != highest[b];
+  }
+  around = this->FilterBlocks(result, around, true);
+  for (std::size_t b = 0; b < material.size(); ++b)
+  {
+    const bool on = material[b] == Mixed || lowest[b] != material[b] || highestOne[b] != material[b];
+    result.State[b] = on ? 4 : around[b] ? 5 : 0;
   }
   return result;
 }
@@ -852,72 +1150,86 @@ DiscGuidedInterpolationSurfaceFilter<TLabelImage>::SampleMaterials(const Frame &
   const auto &            interpolator = *this->GetDistance()->GetSequences()[0];
   const auto &            function = interpolator.GetFunction();
   const double            cap = interpolator.GetCap();
+  const PointBlocks       pointBlocks = this->MakePointBlocks(frame, labelLattice, blocks);
   // A skipped point's distance: no larger than its distance to a boundary (see SampleLattice).
   const float far =
     static_cast<float>(std::min({ block[0] * spacing[0], block[1] * spacing[1], block[2] * spacing[2] }));
-  std::atomic<bool>        disagreed{ false };
-  std::atomic<std::size_t> evaluated{ 0 };
-  this->ForEachLatticeSlice(lattice, from, to, [&](bool centre, std::size_t k) {
-    const std::size_t             ni = centre ? n[0] - 1 : n[0], nj = centre ? n[1] - 1 : n[1];
+  std::atomic<std::size_t>      evaluated{ 0 };
+  const dgi::section_math::Vec3 dx = lattice.Axes[0] * lattice.Spacing;
+  // Points first .. last-1 of row j of layer k: the union's distance and the material, stored.
+  auto evaluateRun = [&](bool centre, std::size_t first, std::size_t last, std::size_t j, std::size_t k) {
     const double                  off = centre ? 0.5 : 0.0;
-    std::vector<float>            row(ni);
-    std::vector<std::uint16_t>    rowMaterial(ni);
-    std::size_t                   counted = 0;
-    auto                          blockOf = [&](double u, unsigned int d) { return frame.VoxelOf(u, d) / block[d]; };
-    const dgi::section_math::Vec3 dx = lattice.Axes[0] * lattice.Spacing;
+    std::vector<float>            row(last - first);
+    std::vector<std::uint16_t>    rowMaterial(last - first);
+    const dgi::section_math::Vec3 xs = lattice.Position(off - static_cast<double>(lattice.First[0]), j + off, k + off) +
+                                       (dx * (static_cast<double>(first + lattice.First[0])));
+    function.SurfaceLabelRow(xs, dx, last - first, cap, row.data(), rowMaterial.data());
+    for (std::size_t i = first; i < last; ++i)
+    {
+      const std::uint32_t id = centre ? lattice.CentreId(i, j, k) : lattice.CornerId(i, j, k);
+      values[id] =
+        this->StoredValue(frame, labelLattice, pointBlocks, centre, i, j, k, row[i - first], [](double, float) {});
+      materials[id] = values[id] >= 0.0f ? rowMaterial[i - first] : std::uint16_t{ 0 };
+    }
+    evaluated += last - first;
+  };
+  // First the blocks on a boundary; every other point takes its block's material.
+  this->ForEachLatticeSlice(lattice, from, to, [&](bool centre, std::size_t k) {
+    const std::size_t ni = centre ? n[0] - 1 : n[0], nj = centre ? n[1] - 1 : n[1];
+    const auto &      blockOf = centre ? pointBlocks.Centre : pointBlocks.Corner;
     for (std::size_t j = 0; j < nj; ++j)
     {
-      const dgi::section_math::Vec3 x0 =
-        lattice.Position(off - static_cast<double>(lattice.First[0]), j + off, k + off);
-      const std::size_t by = blockOf(labelLattice.Coordinate(1, j + off), 1),
-                        bz = blockOf(labelLattice.Coordinate(2, k + off), 2);
-      auto blockAt = [&](std::size_t i) {
-        return blockOf(labelLattice.Coordinate(0, i + off), 0) + count[0] * (by + count[1] * bz);
-      };
-      // Runs of points to evaluate; the others take their block's material.
+      const std::size_t rowBlock = count[0] * (blockOf[1][j] + count[1] * blockOf[2][k]);
       for (std::size_t first = 0; first < ni;)
       {
-        if (!everywhere && blocks.State[blockAt(first)] < 2)
+        if (!everywhere && blocks.State[blockOf[0][first] + rowBlock] != 4)
         {
-          const std::uint16_t m = blocks.Material[blockAt(first)];
-          rowMaterial[first] = m;
-          row[first] = m != 0 ? far : -far;
+          const std::uint16_t m = blocks.Material[blockOf[0][first] + rowBlock];
+          const std::uint32_t id = centre ? lattice.CentreId(first, j, k) : lattice.CornerId(first, j, k);
+          values[id] = this->StoredValue(
+            frame, labelLattice, pointBlocks, centre, first, j, k, m != 0 ? far : -far, [](double, float) {});
+          materials[id] = values[id] >= 0.0f ? m : std::uint16_t{ 0 };
           ++first;
           continue;
         }
         std::size_t last = first + 1;
-        while (last < ni && (everywhere || blocks.State[blockAt(last)] >= 2))
+        while (last < ni && (everywhere || blocks.State[blockOf[0][last] + rowBlock] == 4))
         {
           ++last;
         }
-        const dgi::section_math::Vec3 xs = x0 + (dx * (static_cast<double>(first + lattice.First[0])));
-        function.SurfaceLabelRow(xs, dx, last - first, cap, row.data() + first, rowMaterial.data() + first);
-        counted += last - first;
+        evaluateRun(centre, first, last, j, k);
         first = last;
       }
-      // Ring points within the grid's box must have their block's material (beyond the box every
-      // point is outside, whatever the block of its nearest voxel holds).
-      this->StoreRow(frame, labelLattice, centre, j, k, row, values, [&](std::size_t i, double box, float v) {
-        if (!everywhere && box >= 0.0)
-        {
-          const std::size_t   b = blockAt(i);
-          const std::uint16_t m = v >= 0.0f ? rowMaterial[i] : std::uint16_t{ 0 };
-          if (blocks.State[b] == 5 && m != blocks.Material[b])
-          {
-            disagreed = true;
-          }
-        }
-      });
-      for (std::size_t i = 0; i < ni; ++i)
-      {
-        const std::uint32_t id = centre ? lattice.CentreId(i, j, k) : lattice.CornerId(i, j, k);
-        materials[id] = values[id] >= 0.0f ? rowMaterial[i] : std::uint16_t{ 0 };
-      }
     }
-    evaluated += counted;
   });
+  if (everywhere)
+  {
+    evaluatedPoints = evaluated;
+    return true;
+  }
+  // Then the band grows wherever an edge joins an evaluated point to one of another material that
+  // took its block's (see SampleLattice).
+  std::vector<std::uint8_t> done(blocks.State.size(), 0);
+  std::vector<std::size_t>  seeds;
+  for (std::size_t b = 0; b < blocks.State.size(); ++b)
+  {
+    if (blocks.State[b] == 4)
+    {
+      done[b] = 1;
+      seeds.push_back(b);
+    }
+  }
+  const bool grown = this->GrowBand(
+    labelLattice,
+    blocks,
+    pointBlocks,
+    done,
+    std::move(seeds),
+    [materials](std::uint32_t id) { return materials[id]; },
+    [&blocks](std::size_t b) { return blocks.State[b] == 5; },
+    evaluateRun);
   evaluatedPoints = evaluated;
-  return !disagreed;
+  return grown;
 }
 
 template <typename TLabelImage>

@@ -7,6 +7,7 @@
 
 #include "itkImageDuplicator.h"
 #include "itkImageFileReader.h"
+#include "itkImageRegionIteratorWithIndex.h"
 
 #include <gtest/gtest.h>
 
@@ -307,6 +308,30 @@ TEST(Surfaces, ObjectTouchingTheImageBorderStillCloses)
   ExpectClosedManifold(r.surfaces[0], 2);
   const double voxel = static_cast<double>(r.voxels[0]) * r.voxelVolume;
   EXPECT_NEAR(r.surfaces[0].Volume(), voxel, 0.05 * voxel);
+  // Two labels side by side in the slab (columns 0-5 and 6-11), their surfaces made together
+  // and each on its own lattice: each fills its columns out to the grid's faces.
+  for (itk::IndexValueType z : { 0, 8 })
+  {
+    for (itk::IndexValueType j = 0; j < 20; ++j)
+    {
+      for (itk::IndexValueType i = 6; i < 12; ++i)
+      {
+        image->SetPixel({ { i, j, z } }, 2);
+      }
+    }
+  }
+  for (const bool shared : { true, false })
+  {
+    SCOPED_TRACE(shared ? "shared" : "label by label");
+    const auto two = Extract(image, 1, true, 0.0, true, shared);
+    ASSERT_EQ(two.surfaces.size(), 2u);
+    for (std::size_t l = 0; l < 2; ++l)
+    {
+      ExpectClosedManifold(two.surfaces[l], 2);
+      const double v = static_cast<double>(two.voxels[l]) * two.voxelVolume;
+      EXPECT_NEAR(two.surfaces[l].Volume(), v, 0.06 * v) << "label " << l + 1;
+    }
+  }
 }
 
 TEST(Surfaces, DeterministicAcrossThreadsWithTheDefaultMethod)
@@ -340,7 +365,9 @@ TEST(Surfaces, DeterministicAcrossThreadsWithTheDefaultMethod)
 
 // The lattice is evaluated only near the label map's boundaries (SparseSurfaceSampling, on by
 // default): the meshes must be exactly those of sampling every lattice point, with far fewer
-// evaluations, for one and two labels, thin shells, a coarser lattice and fewer slices.
+// evaluations, for one and two labels, thin shells, a coarser lattice and fewer slices, objects
+// cut by the grid's faces (`cut`: the first 12 columns and 10 slices of the phantom left out),
+// and the tiled labels of a ball.
 TEST(Surfaces, SparseSamplingGivesTheMeshesOfSamplingEverywhere)
 {
   struct Case
@@ -348,18 +375,41 @@ TEST(Surfaces, SparseSamplingGivesTheMeshesOfSamplingEverywhere)
     Shape        shape;
     unsigned int size, every;
     double       spacing;
+    bool         cut;
   };
-  const Case cases[] = { { Shape::Sphere, 56, 6, 0.0 },
-                         { Shape::TorusStanding, 56, 4, 0.0 },
-                         { Shape::TwoBodiesTwoLabels, 48, 4, 0.0 },
-                         { Shape::ThinShell, 56, 4, 0.0 },
-                         { Shape::YBranch, 56, 8, 0.0 },
-                         { Shape::Sphere, 56, 6, 2.5 },
-                         { Shape::TwoLeaningTubes, 48, 8, 0.7 } };
+  const Case cases[] = { { Shape::Sphere, 56, 6, 0.0, false },
+                         { Shape::TorusStanding, 56, 4, 0.0, false },
+                         { Shape::TwoBodiesTwoLabels, 48, 4, 0.0, false },
+                         { Shape::ThinShell, 56, 4, 0.0, false },
+                         { Shape::YBranch, 56, 8, 0.0, false },
+                         { Shape::Sphere, 56, 6, 2.5, false },
+                         { Shape::TwoLeaningTubes, 48, 8, 0.7, false },
+                         { Shape::Sphere, 56, 5, 0.0, true },
+                         { Shape::TiledBall, 48, 4, 0.0, false },
+                         { Shape::TiledBall, 48, 4, 0.0, true } };
   for (const auto & c : cases)
   {
-    const auto truth = dgi::phantom::Rasterise(c.shape, c.size);
-    auto       sparse = dgi::phantom::DeepCopy(truth.GetPointer());
+    auto truth = dgi::phantom::Rasterise(c.shape, c.size);
+    if (c.cut)
+    {
+      // The phantom from column 12 and slice 10 on: the object meets the grid's faces x = 0 and
+      // z = 0, and the first slice (kept) holds it.
+      auto                 cut = LabelImage::New();
+      LabelImage::SizeType size = truth->GetLargestPossibleRegion().GetSize();
+      size[0] -= 12;
+      size[2] -= 10;
+      cut->SetRegions(size);
+      cut->Allocate();
+      for (itk::ImageRegionIteratorWithIndex<LabelImage> it(cut, cut->GetLargestPossibleRegion()); !it.IsAtEnd(); ++it)
+      {
+        auto from = it.GetIndex();
+        from[0] += 12;
+        from[2] += 10;
+        it.Set(truth->GetPixel(from));
+      }
+      truth = cut;
+    }
+    auto sparse = dgi::phantom::DeepCopy(truth.GetPointer());
     dgi::phantom::KeepEveryKthSlice(sparse.GetPointer(), 2, c.every);
     std::vector<dgi::TriangleMesh> meshes[2];
     itk::SizeValueType             evaluated[2], points[2];
@@ -377,7 +427,7 @@ TEST(Surfaces, SparseSamplingGivesTheMeshesOfSamplingEverywhere)
       points[run] = surfaceFilter->GetSurfaceLatticePoints();
     }
     SCOPED_TRACE("shape " + std::to_string(static_cast<int>(c.shape)) + " every " + std::to_string(c.every) +
-                 ", lattice " + std::to_string(c.spacing));
+                 ", lattice " + std::to_string(c.spacing) + (c.cut ? ", cut" : ""));
     // The sparse sampling's lattice is the part of the whole lattice around the evaluated blocks.
     EXPECT_LE(points[0], points[1]);
     EXPECT_EQ(evaluated[1], points[1]) << "sampling everywhere evaluates every point";
