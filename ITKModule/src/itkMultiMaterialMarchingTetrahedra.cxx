@@ -372,14 +372,14 @@ private:
     }
   }
 
-  /** The global id of the crossing of edge (p, q), whose materials differ. */
+  /** The global id of the crossing of edge (p, q), whose materials differ; a and b their
+   * lattice indices. */
   std::uint32_t
-  CrossingOf(std::uint32_t p, std::uint32_t q) const
+  CrossingOf(std::uint32_t p, const BCCLattice::PointIndex & a, std::uint32_t q, const BCCLattice::PointIndex & b) const
   {
-    const BCCLattice::PointIndex a = m_Lattice.IndexOf(p), b = m_Lattice.IndexOf(q);
-    std::uint32_t                owner;
-    unsigned int                 edge;
-    BCCLattice::PointIndex       o;
+    std::uint32_t          owner;
+    unsigned int           edge;
+    BCCLattice::PointIndex o;
     if (a.Centre == b.Centre)
     {
       const bool aFirst = p < q;
@@ -439,15 +439,19 @@ private:
               {
                 continue;
               }
-              std::uint32_t ids[6];
+              std::uint32_t          ids[6];
+              BCCLattice::PointIndex at[6];
               ids[0] = m_Lattice.CentreId(i, j, k);
+              at[0] = { true, i, j, k };
               ids[1] = m_Lattice.CentreId(c1[0], c1[1], c1[2]);
+              at[1] = { true, c1[0], c1[1], c1[2] };
               for (unsigned int m = 0; m < 4; ++m)
               {
                 std::size_t f[3] = { c1[0], c1[1], c1[2] };
                 f[u] += (m == 1 || m == 2);
                 f[v] += (m >= 2);
                 ids[2 + m] = m_Lattice.CornerId(f[0], f[1], f[2]);
+                at[2 + m] = { false, f[0], f[1], f[2] };
               }
               const std::uint16_t m0 = m_Materials[ids[0]];
               bool                same = true;
@@ -461,8 +465,9 @@ private:
               }
               for (unsigned int m = 0; m < 4; ++m)
               {
-                const std::uint32_t tet[4] = { ids[0], ids[1], ids[2 + m], ids[2 + (m + 1) % 4] };
-                this->Tetrahedron(tet, job);
+                const std::uint32_t          tet[4] = { ids[0], ids[1], ids[2 + m], ids[2 + (m + 1) % 4] };
+                const BCCLattice::PointIndex tetAt[4] = { at[0], at[1], at[2 + m], at[2 + (m + 1) % 4] };
+                this->Tetrahedron(tet, tetAt, job);
               }
             }
           }
@@ -475,7 +480,7 @@ private:
 
   /** The triangles of one tetrahedron (see MultiMaterialMarchingTetrahedra). */
   void
-  Tetrahedron(const std::uint32_t * v, Job & job) const
+  Tetrahedron(const std::uint32_t * v, const BCCLattice::PointIndex * at, Job & job) const
   {
     std::uint16_t mat[4];
     for (int q = 0; q < 4; ++q)
@@ -498,10 +503,14 @@ private:
     Vec3 pos[4];
     for (int q = 0; q < 4; ++q)
     {
-      pos[q] = m_Lattice.PointPosition(v[q]);
+      // As BCCLattice::PointPosition(v[q]).
+      const double off = at[q].Centre ? 0.5 : 0.0;
+      pos[q] = m_Lattice.Position(
+        static_cast<double>(at[q].I) + off, static_cast<double>(at[q].J) + off, static_cast<double>(at[q].K) + off);
     }
     auto mid = [&](int a, int b) { return Lerp(pos[a], pos[b], 0.5); };
-    auto crossing = [&](int a, int b) { return CrossingRef | this->CrossingOf(v[a], v[b]); };
+    auto crossingOf = [&](int a, int b) { return this->CrossingOf(v[a], at[a], v[b], at[b]); };
+    auto crossing = [&](int a, int b) { return CrossingRef | crossingOf(a, b); };
     // Adds triangle (r0, r1, r2) with proxies (p0, p1, p2), r0 the crossing of edge (x, y):
     // oriented so that its normal points from x's material to y's (as proxies: crossings at edge
     // midpoints, face points at face centres, the inner point at the mean of those, where
@@ -569,9 +578,7 @@ private:
         std::array<std::uint32_t, 3> key{ { v[fv[0]], v[fv[1]], v[fv[2]] } };
         std::sort(key.begin(), key.end());
         record.Key = key;
-        record.Crossings = { { this->CrossingOf(v[fv[0]], v[fv[1]]),
-                               this->CrossingOf(v[fv[1]], v[fv[2]]),
-                               this->CrossingOf(v[fv[0]], v[fv[2]]) } };
+        record.Crossings = { { crossingOf(fv[0], fv[1]), crossingOf(fv[1], fv[2]), crossingOf(fv[0], fv[2]) } };
         faceIndex[f] = static_cast<std::uint32_t>(job.Faces.size());
         job.Faces.push_back(record);
         cell.Faces[cell.NumberOfFaces++] = faceIndex[f];
@@ -623,13 +630,6 @@ private:
     owner = std::move(m_Owner);
     const std::size_t                                                            nCrossings = mesh.Points.size();
     std::unordered_map<std::array<std::uint32_t, 3>, std::uint32_t, FaceKeyHash> faceIds;
-    std::size_t                                                                  nTriangles = 0;
-    for (const auto & job : m_Jobs)
-    {
-      nTriangles += job.Triangles.size();
-    }
-    mesh.Triangles.reserve(nTriangles);
-    tags.reserve(nTriangles);
     auto nearest = [&](const std::array<double, 3> & x, const std::uint32_t * points, int n) {
       std::uint32_t best = points[0];
       double        bestDistance = std::numeric_limits<double>::max();
@@ -645,9 +645,21 @@ private:
       }
       return best;
     };
-    std::vector<std::uint32_t> faceGlobal, cellGlobal;
-    for (auto & job : m_Jobs)
+    // The points, job after job (each face point once): one pass, for the face points' order.
+    std::size_t added = 0;
+    for (const auto & job : m_Jobs)
     {
+      added += job.Faces.size() + job.Cells.size(); // at most
+    }
+    mesh.Points.reserve(nCrossings + added);
+    owner.reserve(nCrossings + added);
+    faceIds.reserve(added);
+    std::vector<std::vector<std::uint32_t>> faceIdsOfJob(m_Jobs.size()), cellIdsOfJob(m_Jobs.size());
+    for (std::size_t jobIndex = 0; jobIndex < m_Jobs.size(); ++jobIndex)
+    {
+      auto & job = m_Jobs[jobIndex];
+      auto & faceGlobal = faceIdsOfJob[jobIndex];
+      auto & cellGlobal = cellIdsOfJob[jobIndex];
       faceGlobal.resize(job.Faces.size());
       for (std::size_t f = 0; f < job.Faces.size(); ++f)
       {
@@ -688,20 +700,6 @@ private:
         mesh.Points.push_back(x);
         owner.push_back(nearest(x, cell.Points.data(), 4));
       }
-      for (const auto & t : job.Triangles)
-      {
-        std::array<std::uint32_t, 3> tri;
-        for (int q = 0; q < 3; ++q)
-        {
-          const std::uint64_t r = t.V[q], index = r & ~RefKind;
-          tri[q] = (r & RefKind) == CrossingRef ? static_cast<std::uint32_t>(index)
-                   : (r & RefKind) == FaceRef   ? faceGlobal[index]
-                                                : cellGlobal[index];
-        }
-        mesh.Triangles.push_back(tri);
-        tags.push_back(t.Tag);
-      }
-      std::vector<PendingTriangle>().swap(job.Triangles);
       std::vector<FaceRecord>().swap(job.Faces);
       std::vector<CellRecord>().swap(job.Cells);
     }
@@ -709,30 +707,73 @@ private:
     {
       itkGenericExceptionMacro("The surfaces have more than 2^31 vertices; raise the surface spacing.");
     }
-    // A vertex is a junction where its triangles lie on more than one interface (a pair of
-    // materials); the face and inner points always are.
-    junction.assign(mesh.Points.size(), 0);
-    std::fill(junction.begin() + static_cast<std::ptrdiff_t>(nCrossings), junction.end(), 1);
-    std::vector<std::uint32_t> pairOf(nCrossings, std::numeric_limits<std::uint32_t>::max());
-    for (std::size_t t = 0; t < mesh.Triangles.size(); ++t)
+    // The triangles, job after job, in parallel.
+    std::vector<std::size_t> firstTriangle(m_Jobs.size() + 1, 0);
+    for (std::size_t jobIndex = 0; jobIndex < m_Jobs.size(); ++jobIndex)
     {
-      const std::uint32_t in = tags[t] >> 16, out = tags[t] & 0xFFFFu;
-      const std::uint32_t pair = (std::min(in, out) << 16) | std::max(in, out);
-      for (const auto w : mesh.Triangles[t])
+      firstTriangle[jobIndex + 1] = firstTriangle[jobIndex] + m_Jobs[jobIndex].Triangles.size();
+    }
+    mesh.Triangles.resize(firstTriangle.back());
+    tags.resize(firstTriangle.back());
+    marching_detail::ForEachJob(m_Threader, m_Jobs.size(), [&](std::size_t jobIndex) {
+      auto &       job = m_Jobs[jobIndex];
+      const auto & faceGlobal = faceIdsOfJob[jobIndex];
+      const auto & cellGlobal = cellIdsOfJob[jobIndex];
+      std::size_t  at = firstTriangle[jobIndex];
+      for (const auto & t : job.Triangles)
       {
-        if (w < nCrossings)
+        auto & tri = mesh.Triangles[at];
+        for (int q = 0; q < 3; ++q)
         {
-          if (pairOf[w] == std::numeric_limits<std::uint32_t>::max())
+          const std::uint64_t r = t.V[q], index = r & ~RefKind;
+          tri[q] = (r & RefKind) == CrossingRef ? static_cast<std::uint32_t>(index)
+                   : (r & RefKind) == FaceRef   ? faceGlobal[index]
+                                                : cellGlobal[index];
+        }
+        tags[at++] = t.Tag;
+      }
+      std::vector<PendingTriangle>().swap(job.Triangles);
+    });
+    // A vertex is a junction where its triangles lie on more than one interface (a pair of
+    // materials); the face and inner points always are. Whatever the order the triangles are
+    // seen in, a crossing's first pair stays, and any other pair marks it.
+    constexpr std::uint32_t                 NoPair = std::numeric_limits<std::uint32_t>::max();
+    std::vector<std::atomic<std::uint32_t>> pairOf(nCrossings);
+    std::vector<std::atomic<char>>          marked(nCrossings);
+    const std::size_t                       chunk = 65536;
+    marching_detail::ForEachJob(m_Threader, (nCrossings + chunk - 1) / chunk, [&](std::size_t c) {
+      for (std::size_t w = c * chunk; w < std::min(nCrossings, (c + 1) * chunk); ++w)
+      {
+        pairOf[w].store(NoPair, std::memory_order_relaxed);
+        marked[w].store(0, std::memory_order_relaxed);
+      }
+    });
+    const std::size_t nTriangles = mesh.Triangles.size();
+    marching_detail::ForEachJob(m_Threader, (nTriangles + chunk - 1) / chunk, [&](std::size_t c) {
+      for (std::size_t t = c * chunk; t < std::min(nTriangles, (c + 1) * chunk); ++t)
+      {
+        const std::uint32_t in = tags[t] >> 16, out = tags[t] & 0xFFFFu;
+        const std::uint32_t pair = (std::min(in, out) << 16) | std::max(in, out);
+        for (const auto w : mesh.Triangles[t])
+        {
+          if (w < nCrossings)
           {
-            pairOf[w] = pair;
-          }
-          else if (pairOf[w] != pair)
-          {
-            junction[w] = 1;
+            std::uint32_t seen = NoPair;
+            if (!pairOf[w].compare_exchange_strong(seen, pair, std::memory_order_relaxed) && seen != pair)
+            {
+              marked[w].store(1, std::memory_order_relaxed);
+            }
           }
         }
       }
-    }
+    });
+    junction.assign(mesh.Points.size(), 1);
+    marching_detail::ForEachJob(m_Threader, (nCrossings + chunk - 1) / chunk, [&](std::size_t c) {
+      for (std::size_t w = c * chunk; w < std::min(nCrossings, (c + 1) * chunk); ++w)
+      {
+        junction[w] = marked[w].load(std::memory_order_relaxed);
+      }
+    });
   }
 
   /** Pass 6: each label's mesh: the triangles with the label inside as they are, those with it
