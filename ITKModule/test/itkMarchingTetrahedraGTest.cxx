@@ -376,17 +376,21 @@ TEST(Surfaces, SparseSamplingGivesTheMeshesOfSamplingEverywhere)
     unsigned int size, every;
     double       spacing;
     bool         cut;
+    double       band; // the largest share of the (cropped) lattice evaluated
   };
-  const Case cases[] = { { Shape::Sphere, 56, 6, 0.0, false },
-                         { Shape::TorusStanding, 56, 4, 0.0, false },
-                         { Shape::TwoBodiesTwoLabels, 48, 4, 0.0, false },
-                         { Shape::ThinShell, 56, 4, 0.0, false },
-                         { Shape::YBranch, 56, 8, 0.0, false },
-                         { Shape::Sphere, 56, 6, 2.5, false },
-                         { Shape::TwoLeaningTubes, 48, 8, 0.7, false },
-                         { Shape::Sphere, 56, 5, 0.0, true },
-                         { Shape::TiledBall, 48, 4, 0.0, false },
-                         { Shape::TiledBall, 48, 4, 0.0, true } };
+  // The band grows from the blocks on the boundary: 11-27% of the lattice is evaluated (38% on
+  // the cut tiled ball); a fixed band of the blocks next to the boundary and a ring around them
+  // evaluated 30-71% (the first seven cases).
+  const Case cases[] = { { Shape::Sphere, 56, 6, 0.0, false, 0.3 },
+                         { Shape::TorusStanding, 56, 4, 0.0, false, 0.3 },
+                         { Shape::TwoBodiesTwoLabels, 48, 4, 0.0, false, 0.3 },
+                         { Shape::ThinShell, 56, 4, 0.0, false, 0.3 },
+                         { Shape::YBranch, 56, 8, 0.0, false, 0.3 },
+                         { Shape::Sphere, 56, 6, 2.5, false, 0.3 },
+                         { Shape::TwoLeaningTubes, 48, 8, 0.7, false, 0.3 },
+                         { Shape::Sphere, 56, 5, 0.0, true, 0.3 },
+                         { Shape::TiledBall, 48, 4, 0.0, false, 0.35 },
+                         { Shape::TiledBall, 48, 4, 0.0, true, 0.45 } };
   for (const auto & c : cases)
   {
     auto truth = dgi::phantom::Rasterise(c.shape, c.size);
@@ -434,6 +438,8 @@ TEST(Surfaces, SparseSamplingGivesTheMeshesOfSamplingEverywhere)
     // Blocks grow with the lattice cell (at least one cell and a voxel): on a 56-voxel grid a
     // 2.5 mm lattice's band covers most of the box.
     EXPECT_LT(evaluated[0], c.spacing > 1.0 ? points[1] : points[1] * 3 / 4) << "the sparse sampling skips far points";
+    EXPECT_LT(static_cast<double>(evaluated[0]), c.band * static_cast<double>(points[0]))
+      << "the band evaluated " << evaluated[0] << " of " << points[0] << " points";
     ASSERT_EQ(meshes[0].size(), meshes[1].size());
     for (std::size_t l = 0; l < meshes[0].size(); ++l)
     {
