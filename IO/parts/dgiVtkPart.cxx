@@ -7,10 +7,10 @@
 #include "dgiPartExport.h"
 
 #include <vtkAbstractArray.h>
-#include <vtkAppendPolyData.h>
 #include <vtkCellArray.h>
 #include <vtkCellData.h>
 #include <vtkDataArray.h>
+#include <vtkDoubleArray.h>
 #include <vtkFloatArray.h>
 #include <vtkFlyingEdges2D.h>
 #include <vtkIdList.h>
@@ -28,6 +28,8 @@
 #include <vtkPolyDataWriter.h>
 #include <vtkSTLWriter.h>
 #include <vtkSmartPointer.h>
+#include <vtkTypeInt32Array.h>
+#include <vtkTypeInt64Array.h>
 #include <vtkStripper.h>
 #include <vtkXMLDataElement.h>
 #include <vtkXMLDataParser.h>
@@ -35,6 +37,7 @@
 #include <vtkXMLPolyDataWriter.h>
 
 #include <algorithm>
+#include <cstdint>
 #include <filesystem>
 #include <limits>
 #include <set>
@@ -44,29 +47,71 @@ namespace dgi
 {
 namespace
 {
-/** The mesh as vtkPolyData: points (physical LPS mm) and triangles, with point normals. */
-vtkSmartPointer<vtkPolyData>
-ToPolyData(const TriangleMesh & mesh)
+/** The cell array of triangles, corner ids offset by each mesh's first point, in ids of TId
+ * (VTK's 32-bit cell storage where the ids fit: half the bytes to write and compress). */
+template <typename TArray>
+vtkSmartPointer<vtkCellArray>
+TriangleCells(const std::vector<const TriangleMesh *> & meshes, std::size_t nTriangles)
 {
+  using Id = typename TArray::ValueType;
+  auto offsets = vtkSmartPointer<TArray>::New();
+  auto connectivity = vtkSmartPointer<TArray>::New();
+  offsets->SetNumberOfValues(static_cast<vtkIdType>(nTriangles + 1));
+  connectivity->SetNumberOfValues(static_cast<vtkIdType>(3 * nTriangles));
+  Id *        offset = offsets->GetPointer(0);
+  Id *        corner = connectivity->GetPointer(0);
+  std::size_t firstPoint = 0, t = 0;
+  for (const auto * mesh : meshes)
+  {
+    for (const auto & triangle : mesh->Triangles)
+    {
+      offset[t] = static_cast<Id>(3 * t);
+      for (int q = 0; q < 3; ++q)
+      {
+        corner[3 * t + q] = static_cast<Id>(firstPoint + triangle[q]);
+      }
+      ++t;
+    }
+    firstPoint += mesh->Points.size();
+  }
+  offset[nTriangles] = static_cast<Id>(3 * nTriangles);
+  auto cells = vtkSmartPointer<vtkCellArray>::New();
+  cells->SetData(offsets, connectivity);
+  return cells;
+}
+
+/** The meshes as one vtkPolyData: their points (physical LPS mm) and triangles one mesh after
+ * the other, with point normals. */
+vtkSmartPointer<vtkPolyData>
+ToPolyData(const std::vector<const TriangleMesh *> & meshes)
+{
+  std::size_t nPoints = 0, nTriangles = 0;
+  for (const auto * mesh : meshes)
+  {
+    nPoints += mesh->Points.size();
+    nTriangles += mesh->Triangles.size();
+  }
+  auto coordinates = vtkSmartPointer<vtkDoubleArray>::New();
+  coordinates->SetNumberOfComponents(3);
+  coordinates->SetNumberOfTuples(static_cast<vtkIdType>(nPoints));
+  double * xyz = coordinates->GetPointer(0);
+  for (const auto * mesh : meshes)
+  {
+    for (const auto & p : mesh->Points)
+    {
+      xyz = std::copy(p.begin(), p.end(), xyz);
+    }
+  }
   auto points = vtkSmartPointer<vtkPoints>::New();
-  points->SetDataTypeToDouble();
-  points->SetNumberOfPoints(static_cast<vtkIdType>(mesh.Points.size()));
-  for (std::size_t i = 0; i < mesh.Points.size(); ++i)
-  {
-    points->SetPoint(static_cast<vtkIdType>(i), mesh.Points[i].data());
-  }
-  auto polys = vtkSmartPointer<vtkCellArray>::New();
-  polys->AllocateExact(static_cast<vtkIdType>(mesh.Triangles.size()),
-                       static_cast<vtkIdType>(3 * mesh.Triangles.size()));
-  for (const auto & t : mesh.Triangles)
-  {
-    const vtkIdType ids[3] = { t[0], t[1], t[2] };
-    polys->InsertNextCell(3, ids);
-  }
+  points->SetData(coordinates);
+  const bool small = nPoints < static_cast<std::size_t>(std::numeric_limits<std::int32_t>::max()) &&
+                     3 * nTriangles < static_cast<std::size_t>(std::numeric_limits<std::int32_t>::max());
   auto polyData = vtkSmartPointer<vtkPolyData>::New();
   polyData->SetPoints(points);
-  polyData->SetPolys(polys);
-  // Point normals for shading; the triangles are already oriented outwards.
+  polyData->SetPolys(small ? TriangleCells<vtkTypeInt32Array>(meshes, nTriangles)
+                           : TriangleCells<vtkTypeInt64Array>(meshes, nTriangles));
+  // Point normals for shading; the triangles are already oriented outwards. The meshes share no
+  // points, so each point's normal is that of its own mesh.
   auto normals = vtkSmartPointer<vtkPolyDataNormals>::New();
   normals->SetInputData(polyData);
   normals->ComputePointNormalsOn();
@@ -90,42 +135,42 @@ ToLabelledPolyData(const std::vector<const TriangleMesh *> & meshes, const std::
   {
     throw std::invalid_argument("ToLabelledPolyData: one label per mesh");
   }
+  auto result = vtkSmartPointer<vtkPolyData>::New();
+  if (meshes.empty())
+  {
+    return result;
+  }
   const bool fitsInt = std::all_of(labels.begin(), labels.end(), [](long long l) {
     return l >= std::numeric_limits<int>::min() && l <= std::numeric_limits<int>::max();
   });
-  auto       append = vtkSmartPointer<vtkAppendPolyData>::New();
+  result = ToPolyData(meshes);
+  vtkSmartPointer<vtkDataArray> label;
+  if (fitsInt)
+  {
+    label = vtkSmartPointer<vtkIntArray>::New();
+  }
+  else
+  {
+    label = vtkSmartPointer<vtkLongLongArray>::New();
+  }
+  label->SetNumberOfTuples(result->GetNumberOfCells());
+  vtkIdType c = 0;
   for (std::size_t m = 0; m < meshes.size(); ++m)
   {
-    auto                          piece = ToPolyData(*meshes[m]);
-    const vtkIdType               cells = piece->GetNumberOfCells();
-    vtkSmartPointer<vtkDataArray> label;
-    if (fitsInt)
+    for (std::size_t t = 0; t < meshes[m]->Triangles.size(); ++t, ++c)
     {
-      auto a = vtkSmartPointer<vtkIntArray>::New();
-      a->SetNumberOfValues(cells);
-      a->Fill(static_cast<double>(labels[m]));
-      label = a;
-    }
-    else
-    {
-      auto a = vtkSmartPointer<vtkLongLongArray>::New();
-      a->SetNumberOfValues(cells);
-      for (vtkIdType c = 0; c < cells; ++c)
+      if (fitsInt)
       {
-        a->SetValue(c, labels[m]);
+        static_cast<vtkIntArray *>(label.GetPointer())->SetValue(c, static_cast<int>(labels[m]));
       }
-      label = a;
+      else
+      {
+        static_cast<vtkLongLongArray *>(label.GetPointer())->SetValue(c, labels[m]);
+      }
     }
-    label->SetName("Label");
-    piece->GetCellData()->AddArray(label);
-    append->AddInputData(piece);
   }
-  auto result = vtkSmartPointer<vtkPolyData>::New();
-  if (!meshes.empty())
-  {
-    append->Update();
-    result->ShallowCopy(append->GetOutput());
-  }
+  label->SetName("Label");
+  result->GetCellData()->AddArray(label);
   return result;
 }
 
@@ -151,6 +196,8 @@ WritePolyData(vtkPolyData * polyData, ModelFormat format, const std::string & fi
     // zlib's fastest level: a mesh of a 189-label atlas (55 MB) took a sixth of the whole run
     // at VTK's default level 5, for files about a tenth smaller.
     w->SetCompressionLevel(1);
+    // The appended data raw, not in base64: a quarter smaller, and no encoding pass.
+    w->EncodeAppendedDataOff();
     ok = w->Write();
   }
   else if (format == ModelFormat::STL)
@@ -314,7 +361,7 @@ WriteModel(const std::vector<const TriangleMesh *> & meshes,
     }
     else
     {
-      WritePolyData(ToPolyData(*meshes[0]), format, file);
+      WritePolyData(ToPolyData({ meshes[0] }), format, file);
     }
   });
 }
