@@ -443,22 +443,20 @@ private:
         std::size_t             j,
         std::size_t             k);
 
-  /** Grows the evaluated band until no lattice edge joins an evaluated point to a point that is
-   * not evaluated of another class (classOf(id): the side, or the material). `added` holds the
-   * blocks evaluated last (all marked in `evaluated`); evaluate(centre, first, last, j, k)
-   * evaluates and stores points first .. last-1 of row j of layer k; grows only into blocks that
+  /** Grows the evaluated band from the blocks on a boundary (state 4, whose points are
+   * evaluated already) until no lattice edge joins an evaluated point to a point that is not
+   * evaluated of another class (classOf(id): the side, or the material). evaluate(centre, first,
+   * last, j, k) evaluates and stores points first .. last-1 of row j of layer k; grows only into blocks that
    * `mayAdd`(block) allows, and returns false where it would have to grow into another (a point
    * that is outside whatever its distance, Fixed, does not ask for its block). */
   template <typename TClassOf, typename TMayAdd, typename TEvaluate>
   bool
-  GrowBand(const LabelLattice &        lattice,
-           const Blocks &              blocks,
-           const PointBlocks &         pointBlocks,
-           std::vector<std::uint8_t> & evaluated,
-           std::vector<std::size_t>    added,
-           TClassOf &&                 classOf,
-           TMayAdd &&                  mayAdd,
-           TEvaluate &&                evaluate);
+  GrowBand(const LabelLattice & lattice,
+           const Blocks &       blocks,
+           const PointBlocks &  pointBlocks,
+           TClassOf &&          classOf,
+           TMayAdd &&           mayAdd,
+           TEvaluate &&         evaluate);
 
   /** The stored value of lattice point (i, j, k) (of corners or of centres) whose distance is v,
    * as StoreRow stores it; capped(box, v) as there. */

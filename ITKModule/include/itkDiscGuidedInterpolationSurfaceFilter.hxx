@@ -549,22 +549,10 @@ DiscGuidedInterpolationSurfaceFilter<TLabelImage>::SampleLattice(const Frame &  
   // ends lie on different sides then has both ends evaluated, and the mesh is the one that
   // sampling everywhere gives, from far fewer points than a fixed band wide enough for every
   // case.
-  std::vector<std::uint8_t> done(state.size(), 0);
-  std::vector<std::size_t>  seeds;
-  for (std::size_t b = 0; b < state.size(); ++b)
-  {
-    if (state[b] == 4)
-    {
-      done[b] = 1;
-      seeds.push_back(b);
-    }
-  }
   const bool grown = this->GrowBand(
     labelLattice,
     blocks,
     pointBlocks,
-    done,
-    std::move(seeds),
     [values](std::uint32_t id) { return values[id] >= 0.0f; },
     [&state](std::size_t b) { return state[b] >= 5; },
     [&](bool centre, std::size_t first, std::size_t last, std::size_t j, std::size_t k) {
@@ -650,20 +638,29 @@ DiscGuidedInterpolationSurfaceFilter<TLabelImage>::Fixed(const PointBlocks &    
 template <typename TLabelImage>
 template <typename TClassOf, typename TMayAdd, typename TEvaluate>
 bool
-DiscGuidedInterpolationSurfaceFilter<TLabelImage>::GrowBand(const LabelLattice &        labelLattice,
-                                                            const Blocks &              blocks,
-                                                            const PointBlocks &         pointBlocks,
-                                                            std::vector<std::uint8_t> & evaluated,
-                                                            std::vector<std::size_t>    added,
-                                                            TClassOf &&                 classOf,
-                                                            TMayAdd &&                  mayAdd,
-                                                            TEvaluate &&                evaluate)
+DiscGuidedInterpolationSurfaceFilter<TLabelImage>::GrowBand(const LabelLattice & labelLattice,
+                                                            const Blocks &       blocks,
+                                                            const PointBlocks &  pointBlocks,
+                                                            TClassOf &&          classOf,
+                                                            TMayAdd &&           mayAdd,
+                                                            TEvaluate &&         evaluate)
 {
+  // The blocks evaluated so far, and those added last: at first the blocks on a boundary (4).
+  std::vector<std::uint8_t> evaluated(blocks.State.size(), 0);
+  std::vector<std::size_t>  added;
+  for (std::size_t b = 0; b < blocks.State.size(); ++b)
+  {
+    if (blocks.State[b] == 4)
+    {
+      evaluated[b] = 1;
+      added.push_back(b);
+    }
+  }
   const dgi::BCCLattice & lattice = labelLattice.Lattice;
   const auto &            n = lattice.Size;
   const auto &            count = blocks.Count;
   const std::size_t       jobs = 64;
-  // The blocks of the points of block b (corners, or centres), along each axis.
+  // The points of block b (corners, or centres) along axis d: [first, last).
   auto range = [&](std::size_t b, bool centre, unsigned int d, std::size_t & first, std::size_t & last) {
     const std::size_t at = d == 0 ? b % count[0] : d == 1 ? (b / count[0]) % count[1] : b / (count[0] * count[1]);
     first = (centre ? pointBlocks.CentreFrom : pointBlocks.CornerFrom)[d][at];
@@ -1209,22 +1206,10 @@ DiscGuidedInterpolationSurfaceFilter<TLabelImage>::SampleMaterials(const Frame &
   }
   // Then the band grows wherever an edge joins an evaluated point to one of another material that
   // took its block's (see SampleLattice).
-  std::vector<std::uint8_t> done(blocks.State.size(), 0);
-  std::vector<std::size_t>  seeds;
-  for (std::size_t b = 0; b < blocks.State.size(); ++b)
-  {
-    if (blocks.State[b] == 4)
-    {
-      done[b] = 1;
-      seeds.push_back(b);
-    }
-  }
   const bool grown = this->GrowBand(
     labelLattice,
     blocks,
     pointBlocks,
-    done,
-    std::move(seeds),
     [materials](std::uint32_t id) { return materials[id]; },
     [&blocks](std::size_t b) { return blocks.State[b] == 5; },
     evaluateRun);
