@@ -354,7 +354,8 @@ private:
   void
   SetLatticeBox(const Frame & frame, LabelLattice & result) const;
 
-  /** Shrinks a label's lattice to the blocks that are evaluated, and 3 cells around them. */
+  /** Shrinks a label's lattice to the blocks that may be evaluated and the blocks inside, and 3
+   * cells around them. */
   void
   CropToEvaluatedBlocks(const Frame & frame, const Blocks & blocks, LabelLattice & result) const;
 
@@ -433,8 +434,10 @@ private:
   PointBlocks
   MakePointBlocks(const Frame & frame, const LabelLattice & lattice, const Blocks & blocks) const;
 
-  /** Whether lattice point (i, j, k) (of corners or of centres) is outside whatever its distance:
-   * beyond the grid's box or on the lattice's border (see StoredValue). */
+  /** Whether lattice point (i, j, k) (of corners or of centres) lies on or beyond the grid box's
+   * faces, where the box caps its value to 0 or below (beyond them it is outside whatever its
+   * distance; on them the block's side stands, as the fixed band before left it), or on the
+   * lattice's border, forced outside (see StoredValue). */
   static bool
   Fixed(const PointBlocks &     pointBlocks,
         const dgi::BCCLattice & lattice,
@@ -445,10 +448,11 @@ private:
 
   /** Grows the evaluated band from the blocks on a boundary (state 4, whose points are
    * evaluated already) until no lattice edge joins an evaluated point to a point that is not
-   * evaluated of another class (classOf(id): the side, or the material). evaluate(centre, first,
-   * last, j, k) evaluates and stores points first .. last-1 of row j of layer k; grows only into blocks that
-   * `mayAdd`(block) allows, and returns false where it would have to grow into another (a point
-   * that is outside whatever its distance, Fixed, does not ask for its block). */
+   * evaluated of another class (classOf(id): the side, or the material). evaluate(centre,
+   * first, last, j, k) evaluates and stores points first .. last-1 of row j of layer k. Grows
+   * only into blocks that `mayAdd`(block) allows, and returns false where it would have to grow
+   * into another (a point on the grid box's faces or beyond, or on the lattice's border, Fixed,
+   * does not ask for its block). */
   template <typename TClassOf, typename TMayAdd, typename TEvaluate>
   bool
   GrowBand(const LabelLattice & lattice,
