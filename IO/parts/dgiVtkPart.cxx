@@ -47,7 +47,7 @@ namespace dgi
 {
 namespace
 {
-/** The cell array of triangles, corner ids offset by each mesh's first point, in ids of TId
+/** The cell array of triangles, corner ids offset by each mesh's first point, in TArray's ids
  * (VTK's 32-bit cell storage where the ids fit: half the bytes to write and compress). */
 template <typename TArray>
 vtkSmartPointer<vtkCellArray>
@@ -125,6 +125,26 @@ ToPolyData(const std::vector<const TriangleMesh *> & meshes)
   return result;
 }
 
+/** Each triangle's label, mesh after mesh, as a TArray. */
+template <typename TArray>
+vtkSmartPointer<vtkDataArray>
+LabelArray(const std::vector<const TriangleMesh *> & meshes, const std::vector<long long> & labels)
+{
+  std::size_t nTriangles = 0;
+  for (const auto * mesh : meshes)
+  {
+    nTriangles += mesh->Triangles.size();
+  }
+  auto array = vtkSmartPointer<TArray>::New();
+  array->SetNumberOfValues(static_cast<vtkIdType>(nTriangles));
+  auto * value = array->GetPointer(0);
+  for (std::size_t m = 0; m < meshes.size(); ++m)
+  {
+    value = std::fill_n(value, meshes[m]->Triangles.size(), static_cast<typename TArray::ValueType>(labels[m]));
+  }
+  return array;
+}
+
 /** The meshes as one vtkPolyData (their triangles appended in order, point normals) with the
  * cell array "Label" (int, or long long for labels beyond int) giving each triangle's label.
  * Each label's surface stays closed: the meshes share no points. */
@@ -135,40 +155,16 @@ ToLabelledPolyData(const std::vector<const TriangleMesh *> & meshes, const std::
   {
     throw std::invalid_argument("ToLabelledPolyData: one label per mesh");
   }
-  auto result = vtkSmartPointer<vtkPolyData>::New();
   if (meshes.empty())
   {
-    return result;
+    return vtkSmartPointer<vtkPolyData>::New();
   }
-  const bool fitsInt = std::all_of(labels.begin(), labels.end(), [](long long l) {
+  const bool                    fitsInt = std::all_of(labels.begin(), labels.end(), [](long long l) {
     return l >= std::numeric_limits<int>::min() && l <= std::numeric_limits<int>::max();
   });
-  result = ToPolyData(meshes);
-  vtkSmartPointer<vtkDataArray> label;
-  if (fitsInt)
-  {
-    label = vtkSmartPointer<vtkIntArray>::New();
-  }
-  else
-  {
-    label = vtkSmartPointer<vtkLongLongArray>::New();
-  }
-  label->SetNumberOfTuples(result->GetNumberOfCells());
-  vtkIdType c = 0;
-  for (std::size_t m = 0; m < meshes.size(); ++m)
-  {
-    for (std::size_t t = 0; t < meshes[m]->Triangles.size(); ++t, ++c)
-    {
-      if (fitsInt)
-      {
-        static_cast<vtkIntArray *>(label.GetPointer())->SetValue(c, static_cast<int>(labels[m]));
-      }
-      else
-      {
-        static_cast<vtkLongLongArray *>(label.GetPointer())->SetValue(c, labels[m]);
-      }
-    }
-  }
+  auto                          result = ToPolyData(meshes);
+  vtkSmartPointer<vtkDataArray> label =
+    fitsInt ? LabelArray<vtkIntArray>(meshes, labels) : LabelArray<vtkLongLongArray>(meshes, labels);
   label->SetName("Label");
   result->GetCellData()->AddArray(label);
   return result;

@@ -266,6 +266,15 @@ private:
       const double x = std::round(u / Spacing[d]);
       return x <= 0.0 ? 0 : std::min(Size[d] - 1, static_cast<std::size_t>(x));
     }
+
+    /** The signed distance of frame coordinate u (mm along axis d) to the nearer of the grid
+     * box's two faces across axis d, half a voxel beyond the first and the last voxel (positive
+     * inside). */
+    double
+    FaceDistance(double u, unsigned int d) const
+    {
+      return std::min(u + 0.5 * Spacing[d], (static_cast<double>(Size[d]) - 0.5) * Spacing[d] - u);
+    }
   };
 
   /** A label's lattice and its box in frame coordinates (mm along the axes from the origin);
@@ -422,9 +431,9 @@ private:
               float *                 out) const;
 
   /** The block of each lattice point, axis by axis (corners and centres), the points of each
-   * block along each axis ([CornerFrom, CornerTo) of corners, and of centres), and the smaller
-   * distance of each point's coordinate to the grid box's two faces across that axis (the box
-   * distance of a point is the smallest of its three: BoxDistance). */
+   * block along each axis ([CornerFrom, CornerTo) of corners, and of centres), and each point
+   * coordinate's Frame::FaceDistance (a point's box distance, BoxDistance, is the smallest of its
+   * three: BoxDistanceOf). */
   struct PointBlocks
   {
     std::array<std::vector<std::size_t>, 3> Corner, Centre;
@@ -434,9 +443,19 @@ private:
   PointBlocks
   MakePointBlocks(const Frame & frame, const LabelLattice & lattice, const Blocks & blocks) const;
 
+  /** BoxDistance of lattice point (i, j, k) (of corners or of centres), from the tables. */
+  static double
+  BoxDistanceOf(const PointBlocks & pointBlocks, bool centre, std::size_t i, std::size_t j, std::size_t k);
+
+  /** Whether lattice point (i, j, k) (of corners or of centres) lies on the lattice's two outer
+   * layers, where StoredValue forces it outside: the tetrahedra end at the outer cells' centres,
+   * whose faces reach the second layer of corners. */
+  static bool
+  OnBorder(const dgi::BCCLattice & lattice, bool centre, std::size_t i, std::size_t j, std::size_t k);
+
   /** Whether lattice point (i, j, k) (of corners or of centres) lies on or beyond the grid box's
    * faces, where the box caps its value to 0 or below (beyond them it is outside whatever its
-   * distance; on them the block's side stands, as the fixed band before left it), or on the
+   * distance; on them a point that took its block's side keeps it unchecked), or on the
    * lattice's border, forced outside (see StoredValue). */
   static bool
   Fixed(const PointBlocks &     pointBlocks,
@@ -463,35 +482,28 @@ private:
            TEvaluate &&         evaluate);
 
   /** The stored value of lattice point (i, j, k) (of corners or of centres) whose distance is v,
-   * as StoreRow stores it; capped(box, v) as there. */
-  template <typename TCapped>
+   * as StoreRow stores it. */
   float
-  StoredValue(const Frame &        frame,
-              const LabelLattice & labelLattice,
+  StoredValue(const LabelLattice & labelLattice,
               const PointBlocks &  pointBlocks,
               bool                 centre,
               std::size_t          i,
               std::size_t          j,
               std::size_t          k,
-              float                v,
-              TCapped &&           capped) const;
+              float                v) const;
 
   /** Writes a row of the lattice's values (row j of layer k, of corners or of centres): capped by
    * the signed distance to the label map's box, which closes objects that touch the grid's
    * border half a voxel beyond its last voxels, and forced outside on the lattice's two outer
-   * layers, where the tetrahedra end. capped(i, box, v) sees each point's value v once it is
-   * capped by the point's distance `box` to the grid's box, before the border forces it outside. */
-  template <typename TCapped>
+   * layers, where the tetrahedra end. */
   void
-  StoreRow(const Frame &              frame,
-           const LabelLattice &       labelLattice,
+  StoreRow(const LabelLattice &       labelLattice,
            const PointBlocks &        pointBlocks,
            bool                       centre,
            std::size_t                j,
            std::size_t                k,
            const std::vector<float> & row,
-           float *                    values,
-           TCapped &&                 capped) const;
+           float *                    values) const;
 
   double                            m_SurfaceSpacing{ 0.0 };
   dgi::MarchingTetrahedraParameters m_SurfaceParameters;

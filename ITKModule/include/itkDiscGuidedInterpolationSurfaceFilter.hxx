@@ -535,7 +535,7 @@ DiscGuidedInterpolationSurfaceFilter<TLabelImage>::SampleLattice(const Frame &  
         }
       }
       this->EvaluateRow(lattice, x0, kind, l, far, row, count);
-      this->StoreRow(frame, labelLattice, pointBlocks, centre, j, k, row, values, [](std::size_t, double, float) {});
+      this->StoreRow(labelLattice, pointBlocks, centre, j, k, row, values);
     }
     evaluated += count;
   });
@@ -567,7 +567,7 @@ DiscGuidedInterpolationSurfaceFilter<TLabelImage>::SampleLattice(const Frame &  
       for (std::size_t i = first; i < last; ++i)
       {
         values[centre ? lattice.CentreId(i, j, k) : lattice.CornerId(i, j, k)] =
-          this->StoredValue(frame, labelLattice, pointBlocks, centre, i, j, k, row[i - first], [](double, float) {});
+          this->StoredValue(labelLattice, pointBlocks, centre, i, j, k, row[i - first]);
       }
       evaluated += last - first;
     });
@@ -599,13 +599,10 @@ DiscGuidedInterpolationSurfaceFilter<TLabelImage>::MakePointBlocks(const Frame &
       last.assign(count, 0);
       for (std::size_t i = 0; i < points; ++i)
       {
-        // BoxDistance's two terms for axis d.
         const double u = labelLattice.Coordinate(d, static_cast<double>(i) + (centre ? 0.5 : 0.0));
-        box[i] =
-          std::min(u + 0.5 * frame.Spacing[d], (static_cast<double>(frame.Size[d]) - 0.5) * frame.Spacing[d] - u);
+        box[i] = frame.FaceDistance(u, d);
         // Non-decreasing in i: each block's points along the axis are a range.
-        const std::size_t b =
-          frame.VoxelOf(labelLattice.Coordinate(d, static_cast<double>(i) + (centre ? 0.5 : 0.0)), d) / blocks.Size[d];
+        const std::size_t b = frame.VoxelOf(u, d) / blocks.Size[d];
         of[i] = b;
         if (first[b] == last[b])
         {
@@ -627,12 +624,7 @@ DiscGuidedInterpolationSurfaceFilter<TLabelImage>::Fixed(const PointBlocks &    
                                                          std::size_t             j,
                                                          std::size_t             k)
 {
-  // On or beyond the grid box's faces (capped to 0 or below) or on the lattice's two outer layers
-  // (see StoredValue).
-  const auto &      axisBox = centre ? pointBlocks.CentreBox : pointBlocks.CornerBox;
-  const std::size_t e = centre ? 1 : 0;
-  return std::min({ axisBox[0][i], axisBox[1][j], axisBox[2][k] }) <= 0.0 || i < 2 || j < 2 || k < 2 ||
-         i + 2 + e >= lattice.Size[0] || j + 2 + e >= lattice.Size[1] || k + 2 + e >= lattice.Size[2];
+  return BoxDistanceOf(pointBlocks, centre, i, j, k) <= 0.0 || OnBorder(lattice, centre, i, j, k);
 }
 
 template <typename TLabelImage>
@@ -660,11 +652,23 @@ DiscGuidedInterpolationSurfaceFilter<TLabelImage>::GrowBand(const LabelLattice &
   const auto &            n = lattice.Size;
   const auto &            count = blocks.Count;
   const std::size_t       jobs = 64;
-  // The points of block b (corners, or centres) along axis d: [first, last).
-  auto range = [&](std::size_t b, bool centre, unsigned int d, std::size_t & first, std::size_t & last) {
-    const std::size_t at = d == 0 ? b % count[0] : d == 1 ? (b / count[0]) % count[1] : b / (count[0] * count[1]);
-    first = (centre ? pointBlocks.CentreFrom : pointBlocks.CornerFrom)[d][at];
-    last = (centre ? pointBlocks.CentreTo : pointBlocks.CornerTo)[d][at];
+  // fn(j, k, first, last) for each row j of layer k of block b's points (corners, or centres):
+  // points first .. last-1.
+  auto forEachRow = [&](std::size_t b, bool centre, auto && fn) {
+    const std::size_t at[3] = { b % count[0], (b / count[0]) % count[1], b / (count[0] * count[1]) };
+    const auto &      from = centre ? pointBlocks.CentreFrom : pointBlocks.CornerFrom;
+    const auto &      to = centre ? pointBlocks.CentreTo : pointBlocks.CornerTo;
+    if (to[0][at[0]] <= from[0][at[0]])
+    {
+      return;
+    }
+    for (std::size_t k = from[2][at[2]]; k < to[2][at[2]]; ++k)
+    {
+      for (std::size_t j = from[1][at[1]]; j < to[1][at[1]]; ++j)
+      {
+        fn(j, k, from[0][at[0]], to[0][at[0]]);
+      }
+    }
   };
   auto blockOf = [&](bool centre, std::size_t i, std::size_t j, std::size_t k) {
     const auto & of = centre ? pointBlocks.Centre : pointBlocks.Corner;
@@ -684,20 +688,9 @@ DiscGuidedInterpolationSurfaceFilter<TLabelImage>::GrowBand(const LabelLattice &
           {
             for (const bool centre : { false, true })
             {
-              std::size_t i0, i1, j0, j1, k0, k1;
-              range(added[a], centre, 0, i0, i1);
-              range(added[a], centre, 1, j0, j1);
-              range(added[a], centre, 2, k0, k1);
-              for (std::size_t k = k0; k < k1; ++k)
-              {
-                for (std::size_t j = j0; j < j1; ++j)
-                {
-                  if (i1 > i0)
-                  {
-                    evaluate(centre, i0, i1, j, k);
-                  }
-                }
-              }
+              forEachRow(added[a], centre, [&](std::size_t j, std::size_t k, std::size_t i0, std::size_t i1) {
+                evaluate(centre, i0, i1, j, k);
+              });
             }
           }
         },
@@ -731,50 +724,41 @@ DiscGuidedInterpolationSurfaceFilter<TLabelImage>::GrowBand(const LabelLattice &
         {
           for (const bool centre : { false, true })
           {
-            std::size_t i0, i1, j0, j1, k0, k1;
-            range(added[a], centre, 0, i0, i1);
-            range(added[a], centre, 1, j0, j1);
-            range(added[a], centre, 2, k0, k1);
             const std::size_t ni = centre ? n[0] - 1 : n[0], nj = centre ? n[1] - 1 : n[1],
                               nk = centre ? n[2] - 1 : n[2];
-            for (std::size_t k = k0; k < k1; ++k)
-            {
-              for (std::size_t j = j0; j < j1; ++j)
+            forEachRow(added[a], centre, [&](std::size_t j, std::size_t k, std::size_t i0, std::size_t i1) {
+              for (std::size_t i = i0; i < i1; ++i)
               {
-                for (std::size_t i = i0; i < i1; ++i)
+                const auto p = classOf(centre ? lattice.CentreId(i, j, k) : lattice.CornerId(i, j, k));
+                // The six neighbours of the same kind along the axes.
+                if (i > 0)
+                  check(p, centre, i - 1, j, k);
+                if (i + 1 < ni)
+                  check(p, centre, i + 1, j, k);
+                if (j > 0)
+                  check(p, centre, i, j - 1, k);
+                if (j + 1 < nj)
+                  check(p, centre, i, j + 1, k);
+                if (k > 0)
+                  check(p, centre, i, j, k - 1);
+                if (k + 1 < nk)
+                  check(p, centre, i, j, k + 1);
+                // The eight of the other kind: a corner's centres are the cells i-1 or i (each
+                // axis), a centre's corners the points i or i+1.
+                for (unsigned int c = 0; c < 8; ++c)
                 {
-                  const auto p = classOf(centre ? lattice.CentreId(i, j, k) : lattice.CornerId(i, j, k));
-                  // The six neighbours of the same kind along the axes.
-                  if (i > 0)
-                    check(p, centre, i - 1, j, k);
-                  if (i + 1 < ni)
-                    check(p, centre, i + 1, j, k);
-                  if (j > 0)
-                    check(p, centre, i, j - 1, k);
-                  if (j + 1 < nj)
-                    check(p, centre, i, j + 1, k);
-                  if (k > 0)
-                    check(p, centre, i, j, k - 1);
-                  if (k + 1 < nk)
-                    check(p, centre, i, j, k + 1);
-                  // The eight of the other kind: a corner's centres are the cells i-1 or i (each
-                  // axis), a centre's corners the points i or i+1.
-                  for (unsigned int c = 0; c < 8; ++c)
+                  const std::size_t di = c & 1u, dj = (c >> 1) & 1u, dk = (c >> 2) & 1u;
+                  if (centre)
                   {
-                    const std::size_t di = c & 1u, dj = (c >> 1) & 1u, dk = (c >> 2) & 1u;
-                    if (centre)
-                    {
-                      check(p, false, i + di, j + dj, k + dk);
-                    }
-                    else if (i >= di && j >= dj && k >= dk && i - di + 1 < n[0] && j - dj + 1 < n[1] &&
-                             k - dk + 1 < n[2])
-                    {
-                      check(p, true, i - di, j - dj, k - dk);
-                    }
+                    check(p, false, i + di, j + dj, k + dk);
+                  }
+                  else if (i >= di && j >= dj && k >= dk && i - di + 1 < n[0] && j - dj + 1 < n[1] && k - dk + 1 < n[2])
+                  {
+                    check(p, true, i - di, j - dj, k - dk);
                   }
                 }
               }
-            }
+            });
           }
         }
       },
@@ -857,60 +841,68 @@ DiscGuidedInterpolationSurfaceFilter<TLabelImage>::EvaluateRun(const dgi::BCCLat
 }
 
 template <typename TLabelImage>
-template <typename TCapped>
 void
-DiscGuidedInterpolationSurfaceFilter<TLabelImage>::StoreRow(const Frame &              frame,
-                                                            const LabelLattice &       labelLattice,
+DiscGuidedInterpolationSurfaceFilter<TLabelImage>::StoreRow(const LabelLattice &       labelLattice,
                                                             const PointBlocks &        pointBlocks,
                                                             bool                       centre,
                                                             std::size_t                j,
                                                             std::size_t                k,
                                                             const std::vector<float> & row,
-                                                            float *                    values,
-                                                            TCapped &&                 capped) const
+                                                            float *                    values) const
 {
   const dgi::BCCLattice & lattice = labelLattice.Lattice;
   for (std::size_t i = 0; i < row.size(); ++i)
   {
-    values[centre ? lattice.CentreId(i, j, k) : lattice.CornerId(i, j, k)] = this->StoredValue(
-      frame, labelLattice, pointBlocks, centre, i, j, k, row[i], [&](double box, float v) { capped(i, box, v); });
+    values[centre ? lattice.CentreId(i, j, k) : lattice.CornerId(i, j, k)] =
+      this->StoredValue(labelLattice, pointBlocks, centre, i, j, k, row[i]);
   }
 }
 
 template <typename TLabelImage>
-template <typename TCapped>
 float
-DiscGuidedInterpolationSurfaceFilter<TLabelImage>::StoredValue(const Frame &        frame,
-                                                               const LabelLattice & labelLattice,
+DiscGuidedInterpolationSurfaceFilter<TLabelImage>::StoredValue(const LabelLattice & labelLattice,
                                                                const PointBlocks &  pointBlocks,
                                                                bool                 centre,
                                                                std::size_t          i,
                                                                std::size_t          j,
                                                                std::size_t          k,
-                                                               float                v,
-                                                               TCapped &&           capped) const
+                                                               float                v) const
 {
-  // The lattice's extent.
-  const dgi::BCCLattice & lattice = labelLattice.Lattice;
-  const std::size_t       ni = centre ? lattice.Size[0] - 1 : lattice.Size[0];
-  const std::size_t       nj = centre ? lattice.Size[1] - 1 : lattice.Size[1];
-  const std::size_t       nk = centre ? lattice.Size[2] - 1 : lattice.Size[2];
-  const double            h = frame.Cell;
   // The grid's border closes objects that touch it half a voxel beyond the last voxels, where
   // their voxels end (the far-point rule would extend them): the field is capped by the signed
-  // distance to the grid's box.
-  const auto & axisBox = centre ? pointBlocks.CentreBox : pointBlocks.CornerBox;
-  const double box = std::min({ axisBox[0][i], axisBox[1][j], axisBox[2][k] });
-  v = std::min(v, static_cast<float>(box));
-  capped(box, v);
-  // Two layers of corners and of centres: the tetrahedra end at the outer cells' centres, whose
-  // faces reach the second layer of corners.
-  const bool border = i < 2 || j < 2 || k < 2 || i + 2 >= ni || j + 2 >= nj || k + 2 >= nk;
-  if (border || !std::isfinite(v))
+  // distance to the grid's box. Outside on the lattice's border.
+  const auto h = static_cast<float>(labelLattice.Lattice.Spacing);
+  v = std::min(v, static_cast<float>(BoxDistanceOf(pointBlocks, centre, i, j, k)));
+  if (OnBorder(labelLattice.Lattice, centre, i, j, k) || !std::isfinite(v))
   {
-    v = std::min(std::isfinite(v) ? v : -static_cast<float>(h), -static_cast<float>(h));
+    v = std::min(std::isfinite(v) ? v : -h, -h);
   }
   return v;
+}
+
+template <typename TLabelImage>
+double
+DiscGuidedInterpolationSurfaceFilter<TLabelImage>::BoxDistanceOf(const PointBlocks & pointBlocks,
+                                                                 bool                centre,
+                                                                 std::size_t         i,
+                                                                 std::size_t         j,
+                                                                 std::size_t         k)
+{
+  const auto & axisBox = centre ? pointBlocks.CentreBox : pointBlocks.CornerBox;
+  return std::min({ axisBox[0][i], axisBox[1][j], axisBox[2][k] });
+}
+
+template <typename TLabelImage>
+bool
+DiscGuidedInterpolationSurfaceFilter<TLabelImage>::OnBorder(const dgi::BCCLattice & lattice,
+                                                            bool                    centre,
+                                                            std::size_t             i,
+                                                            std::size_t             j,
+                                                            std::size_t             k)
+{
+  const std::size_t e = centre ? 1 : 0; // a layer of centres has one point less along each axis
+  return i < 2 || j < 2 || k < 2 || i + 2 + e >= lattice.Size[0] || j + 2 + e >= lattice.Size[1] ||
+         k + 2 + e >= lattice.Size[2];
 }
 
 template <typename TLabelImage>
@@ -962,13 +954,7 @@ template <typename TLabelImage>
 double
 DiscGuidedInterpolationSurfaceFilter<TLabelImage>::BoxDistance(const Frame & frame, const double u[3]) const
 {
-  double box = std::numeric_limits<double>::max();
-  for (unsigned int d = 0; d < 3; ++d)
-  {
-    box = std::min(
-      { box, u[d] + 0.5 * frame.Spacing[d], (static_cast<double>(frame.Size[d]) - 0.5) * frame.Spacing[d] - u[d] });
-  }
-  return box;
+  return std::min({ frame.FaceDistance(u[0], 0), frame.FaceDistance(u[1], 1), frame.FaceDistance(u[2], 2) });
 }
 
 template <typename TLabelImage>
@@ -1164,8 +1150,7 @@ DiscGuidedInterpolationSurfaceFilter<TLabelImage>::SampleMaterials(const Frame &
     for (std::size_t i = first; i < last; ++i)
     {
       const std::uint32_t id = centre ? lattice.CentreId(i, j, k) : lattice.CornerId(i, j, k);
-      values[id] =
-        this->StoredValue(frame, labelLattice, pointBlocks, centre, i, j, k, row[i - first], [](double, float) {});
+      values[id] = this->StoredValue(labelLattice, pointBlocks, centre, i, j, k, row[i - first]);
       materials[id] = values[id] >= 0.0f ? rowMaterial[i - first] : std::uint16_t{ 0 };
     }
     evaluated += last - first;
@@ -1183,8 +1168,7 @@ DiscGuidedInterpolationSurfaceFilter<TLabelImage>::SampleMaterials(const Frame &
         {
           const std::uint16_t m = blocks.Material[blockOf[0][first] + rowBlock];
           const std::uint32_t id = centre ? lattice.CentreId(first, j, k) : lattice.CornerId(first, j, k);
-          values[id] = this->StoredValue(
-            frame, labelLattice, pointBlocks, centre, first, j, k, m != 0 ? far : -far, [](double, float) {});
+          values[id] = this->StoredValue(labelLattice, pointBlocks, centre, first, j, k, m != 0 ? far : -far);
           materials[id] = values[id] >= 0.0f ? m : std::uint16_t{ 0 };
           ++first;
           continue;

@@ -139,6 +139,13 @@ struct BCCLattice
   /** Position of a lattice point by id (corners first, then centres). */
   Vec3
   PointPosition(std::uint32_t id) const;
+  /** Position of a lattice point by its kind and integer coordinates. */
+  Vec3
+  PointPosition(const PointIndex & p) const
+  {
+    const double off = p.Centre ? 0.5 : 0.0;
+    return Position(static_cast<double>(p.I) + off, static_cast<double>(p.J) + off, static_cast<double>(p.K) + off);
+  }
 };
 
 /** \class MarchingTetrahedraParameters

@@ -100,9 +100,7 @@ TriangleMesh::MinimumAngles() const
 BCCLattice::Vec3
 BCCLattice::PointPosition(std::uint32_t id) const
 {
-  const PointIndex p = IndexOf(id);
-  const double     off = p.Centre ? 0.5 : 0.0;
-  return Position(static_cast<double>(p.I) + off, static_cast<double>(p.J) + off, static_cast<double>(p.K) + off);
+  return PointPosition(IndexOf(id));
 }
 
 namespace marching_detail

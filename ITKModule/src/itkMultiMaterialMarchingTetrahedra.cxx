@@ -503,10 +503,7 @@ private:
     Vec3 pos[4];
     for (int q = 0; q < 4; ++q)
     {
-      // As BCCLattice::PointPosition(v[q]).
-      const double off = at[q].Centre ? 0.5 : 0.0;
-      pos[q] = m_Lattice.Position(
-        static_cast<double>(at[q].I) + off, static_cast<double>(at[q].J) + off, static_cast<double>(at[q].K) + off);
+      pos[q] = m_Lattice.PointPosition(at[q]);
     }
     auto mid = [&](int a, int b) { return Lerp(pos[a], pos[b], 0.5); };
     auto crossingOf = [&](int a, int b) { return this->CrossingOf(v[a], at[a], v[b], at[b]); };
