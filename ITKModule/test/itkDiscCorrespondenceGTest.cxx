@@ -882,6 +882,21 @@ TEST(DiscGuidedMethods, TwoLeaningTubesStayApart)
   EXPECT_EQ(Evaluate(truth, 8, Method::ShapeBased).ResultComponents, 1u); // shape-based merges them
 }
 
+TEST(DiscGuidedMethods, ConvergingTubesStayApart)
+{
+  // Two tubes leaning towards each other, their gap closing from 74 voxels to 4 (issue 20's
+  // held-out case: 0.965 in two pieces, target 0.97). Measured 0.9782 at k = 8 and k = 12
+  // (shape-based 0.9703 and 0.9698).
+  const auto truth = dgi::phantom::Rasterise(Shape::ConvergingTubes, 160);
+  for (const unsigned int k : { 8u, 12u })
+  {
+    const auto s = Evaluate(truth, k, Method::DiscGuidedAligned);
+    EXPECT_EQ(s.TruthComponents, 2u) << k;
+    EXPECT_EQ(s.ResultComponents, 2u) << k;
+    EXPECT_GE(s.Dice, 0.975) << k;
+  }
+}
+
 TEST(DiscGuidedMethods, ThinTiltedTubeStaysConnected)
 {
   // Radius 3, tilted 70 degrees: sections 22 voxels apart in-plane at k = 8, not overlapping.

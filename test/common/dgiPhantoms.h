@@ -34,6 +34,7 @@ enum class Shape
   ThinShell,          // spherical shell `ShellVoxels` thick
   ShiftedCylinder,    // circular axial sections whose centre moves linearly with z
   TwoLeaningTubes,    // two tubes side by side along x, `GapVoxels` apart, leaning along x
+  ConvergingTubes,    // two tubes side by side along x leaning towards each other, `GapVoxels` apart at the top
   ThinObliqueSheet,   // a round plate `SheetVoxels` thick, oblique to all three axes
   TiledBall           // a ball tiled by labels: a core (6) and five wedges (1-5) that twist along z
 };
@@ -64,6 +65,7 @@ Names()
     { "thin-shell", Shape::ThinShell },
     { "shifted-cylinder", Shape::ShiftedCylinder },
     { "two-leaning-tubes", Shape::TwoLeaningTubes },
+    { "converging-tubes", Shape::ConvergingTubes },
     { "thin-oblique-sheet", Shape::ThinObliqueSheet },
     { "tiled-ball", Shape::TiledBall },
   };
@@ -149,6 +151,17 @@ LabelAt(Shape shape, const Vec3 & u, double voxel, const Parameters & p)
       const double shift = p.LeanVoxelsPerSlice * z; // voxels per voxel along z
       const double half = r + 0.5 * p.GapVoxels * voxel;
       return std::pow(x - shift + half, 2) + y * y <= r * r || std::pow(x - shift - half, 2) + y * y <= r * r;
+    }
+    case Shape::ConvergingTubes: {
+      // Each tube moves towards the other by half the lean, so their gap closes by
+      // LeanVoxelsPerSlice voxels a slice, from the bottom (z = -0.7) to `GapVoxels` at the top.
+      if (std::abs(z) > 0.7)
+      {
+        return 0;
+      }
+      const double r = p.LeaningTubeRadiusVoxels * voxel;
+      const double half = r + 0.5 * p.GapVoxels * voxel + 0.5 * p.LeanVoxelsPerSlice * (0.7 - z);
+      return std::pow(x + half, 2) + y * y <= r * r || std::pow(x - half, 2) + y * y <= r * r;
     }
     case Shape::ThinObliqueSheet: {
       // Normal (1, 1, 0.6): every axial section is a line at 45 degrees, a chain of diagonal
