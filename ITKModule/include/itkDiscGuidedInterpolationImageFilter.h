@@ -342,7 +342,8 @@ public:
   /** Disc-guided methods: between two neighbouring sections the distance follows a quadratic
    * along the correspondence where the sections before and after the pair agree on how it
    * bends (doc/methods.md, "Curvature between sections"), instead of the paper's straight
-   * blend, which cuts every convex body's chords short. Default on. */
+   * blend, which cuts every convex body's chords short: the union's distance, and each label's
+   * where several labels meet. Default on. */
   itkSetMacro(Curvature, bool);
   itkGetConstMacro(Curvature, bool);
   itkBooleanMacro(Curvature);

@@ -874,7 +874,7 @@ private:
     if (m_Guidance.Curvature > 0.0 &&
         (exact || std::abs(moved) <= ray.T * (1.0 - ray.T) * m_Guidance.Curvature * ray.Gap * (1.0 + 1e-6)))
     {
-      moved += this->CurvatureTerm(ray, movedA, movedB);
+      moved += this->CurvatureTerm(ray, *m_Union, movedA, movedB);
     }
     // The sections' intersection (see InterpolationGuidance::KeepIntersection): the value is
     // max(moved, min(d_A, d_B) on the plain ray), and where the intersection decides, the
@@ -901,14 +901,18 @@ private:
     return moved;
   }
 
-  /** The distance of the section before the ray's pair (side -1) or after it (side +1) at the
-   * point that corresponds to the ray's moved point on its nearer section, and the gap to it
-   * along that pair's direction (mm); false where there is no such section, it is empty (the
-   * object ends there), or the two planes face each other. The point is the near point moved
-   * by the near section's field towards the far one and projected onto the far plane along
-   * that pair's direction. */
+  /** The distance of `sections` (the union's, or one label's) on the section before the ray's
+   * pair (side -1) or after it (side +1) at the point that corresponds to the ray's moved point
+   * on its nearer section, and the gap to it along that pair's direction (mm); false where there
+   * is no such section, it is empty (the object ends there), or the two planes face each other.
+   * The point is the near point moved by the near section's field (the union's correspondence)
+   * towards the far one and projected onto the far plane along that pair's direction. */
   bool
-  NeighbourSample(const SectionSequence::Ray & moved, int side, double & distance, double & gap) const
+  NeighbourSample(const SectionSequence::Ray &      moved,
+                  int                               side,
+                  const std::vector<CrossSection> & sections,
+                  double &                          distance,
+                  double &                          gap) const
   {
     const auto &      poses = m_Sequence->GetPoses();
     const std::size_t nearIndex = side < 0 ? moved.Pair : moved.Pair + 1;
@@ -917,7 +921,7 @@ private:
       return false;
     }
     const std::size_t farIndex = side < 0 ? nearIndex - 1 : nearIndex + 1;
-    const auto &      farSection = (*m_Union)[farIndex];
+    const auto &      farSection = sections[farIndex];
     if (farSection.IsEmpty())
     {
       return false;
@@ -947,8 +951,9 @@ private:
     return true;
   }
 
-  /** The curvature term of a moved ray whose two sections' distances are dA and dB
-   * (doc/methods.md, "Curvature between sections"). Along the path that the correspondences
+  /** The curvature term of a moved ray whose two sections of `sections` (the union's, or one
+   * label's) have the distances dA and dB (doc/methods.md, "Curvature between sections"). Along
+   * the path that the correspondences
    * give through four sections (NeighbourSample), the second differences at A (the section
    * before, A and B) and at B (A, B and the section after) estimate how the distance bends, k
    * (mm^-1); the term -k Gap^2 t (1 - t) / 2 makes the blend the quadratic through the two
@@ -965,7 +970,10 @@ private:
    *   (a thin tilted tube at 64^3 every 8th slice lost 0.10 of Dice without the limit);
    * - limited to Curvature Gap, the bound the band and SurelyOutside assume. */
   double
-  CurvatureTerm(const SectionSequence::Ray & ray, double dA, double dB) const
+  CurvatureTerm(const SectionSequence::Ray &      ray,
+                const std::vector<CrossSection> & sections,
+                double                            dA,
+                double                            dB) const
   {
     const double h = ray.Gap;
     if (!(h > 0.0))
@@ -974,8 +982,8 @@ private:
     }
     const double slope = (dB - dA) / h;
     double       before, hBefore, after, hAfter;
-    const bool   hasBefore = this->NeighbourSample(ray, -1, before, hBefore);
-    const bool   hasAfter = this->NeighbourSample(ray, +1, after, hAfter);
+    const bool   hasBefore = this->NeighbourSample(ray, -1, sections, before, hBefore);
+    const bool   hasAfter = this->NeighbourSample(ray, +1, sections, after, hAfter);
     if (!hasBefore && !hasAfter)
     {
       return 0.0;
@@ -987,8 +995,8 @@ private:
     {
       k = (kA > 0.0) != (kB > 0.0) ? 0.0 : (std::abs(kA) < std::abs(kB) ? kA : kB);
     }
-    const CrossSection & a = (*m_Union)[ray.Pair];
-    const CrossSection & b = (*m_Union)[ray.Pair + 1];
+    const CrossSection & a = sections[ray.Pair];
+    const CrossSection & b = sections[ray.Pair + 1];
     const double         pixel =
       std::min({ a.GetPose().Spacing[0], a.GetPose().Spacing[1], b.GetPose().Spacing[0], b.GetPose().Spacing[1] });
     const double depth = std::max({ a.IsEmpty() ? 0.0 : static_cast<double>(a.GetMaxDistance()),
@@ -1001,12 +1009,71 @@ private:
     return std::min(limit, std::max(-limit, shrunk)) * ray.T * (1.0 - ray.T);
   }
 
-  /** One label's interpolated distance along a ray. */
-  double
-  LabelDistance(const SectionSequence::Ray & ray, std::size_t l) const
+  /** One label's linear blend along a ray, and its two samples where the curvature term
+   * applies to it (LabelDistance). */
+  struct LabelSample
   {
-    const auto & s = (*m_LabelSections)[l];
-    return InterpolateLabelAlongRay(ray, s[ray.Pair], s[ray.Pair + 1]);
+    double Linear;
+    double A;
+    double B;
+    /** The most the term can move this label's value (0: no term). */
+    double Slack;
+    bool   Curved;
+  };
+
+  LabelSample
+  SampleLabel(const SectionSequence::Ray & ray, std::size_t l) const
+  {
+    const auto &         s = (*m_LabelSections)[l];
+    const CrossSection & a = s[ray.Pair];
+    const CrossSection & b = s[ray.Pair + 1];
+    if (m_Guidance.Curvature > 0.0 && m_Guidance.Correspondence && !a.IsEmpty() && !b.IsEmpty())
+    {
+      const double dA = a.SampleOnPixel(ray.A[0], ray.A[1]);
+      const double dB = b.SampleOnPixel(ray.B[0], ray.B[1]);
+      // CurvatureTerm's limit for this label: the gap's share or its depth's, the smaller.
+      const double depth =
+        std::max({ static_cast<double>(a.GetMaxDistance()), static_cast<double>(b.GetMaxDistance()), 0.0 });
+      const double slack =
+        ray.T * (1.0 - ray.T) * std::min(m_Guidance.Curvature * ray.Gap, m_Guidance.CurvatureDepth * depth);
+      return { BlendAlongRay(ray, dA, dB), dA, dB, slack, true };
+    }
+    return { InterpolateLabelAlongRay(ray, a, b), 0.0, 0.0, 0.0, false };
+  }
+
+  /** LabelDistance from the label's sample. */
+  double
+  CurvedLabel(const SectionSequence::Ray & ray, std::size_t l, const LabelSample & sample) const
+  {
+    return sample.Curved ? sample.Linear + this->CurvatureTerm(ray, (*m_LabelSections)[l], sample.A, sample.B)
+                         : sample.Linear;
+  }
+
+  /** One label's interpolated distance along a ray. With a correspondence and the curvature
+   * term on, a label present on both sections bends as the union does (CurvatureTerm on the
+   * label's own sections, along the union's path): where the neighbouring sections agree, the
+   * chords of a label are no longer cut short where it meets another label, which the union's
+   * term does not reach. A label absent from one of the two sections fades out as before
+   * (InterpolateLabelAlongRay). The term adds at most LabelCurvatureSlack: where the linear
+   * blend plus that is below `floor`, the linear blend is returned (below `floor`, as the full
+   * value is), since the callers only compare such a value with `floor`. */
+  double
+  LabelDistance(const SectionSequence::Ray & ray,
+                std::size_t                  l,
+                double                       floor = -std::numeric_limits<double>::infinity()) const
+  {
+    const LabelSample sample = this->SampleLabel(ray, l);
+    return sample.Linear + sample.Slack < floor ? sample.Linear : this->CurvedLabel(ray, l, sample);
+  }
+
+  /** The most the curvature term can add to a label's distance along the ray (CurvatureTerm's
+   * bound, t (1 - t) Curvature Gap; 0 without the term): the slack of the candidates' bounds. */
+  double
+  LabelCurvatureSlack(const SectionSequence::Ray & ray) const
+  {
+    return m_Guidance.Curvature > 0.0 && m_Guidance.Correspondence
+             ? ray.T * (1.0 - ray.T) * m_Guidance.Curvature * ray.Gap
+             : 0.0;
   }
 
   /** A label near the ray (listed on either section's tile) and an upper bound of its
@@ -1078,15 +1145,21 @@ private:
 
   /** The largest distance along the ray over the candidates other than label `excluded`
    * (NoLabel: none), and in `which` the first label in label order that reaches it;
-   * -infinity (and NoLabel) without such candidates. The candidate of largest bound is sampled
-   * first; after it, only candidates whose bound reaches the largest distance found: a label
-   * skipped lies below it, so it is neither the largest nor tied with it. */
+   * -infinity (and NoLabel) without such candidates. The linear blends come first: the
+   * candidate of largest bound, then only the candidates whose bound reaches within twice the
+   * curvature term's slack of the largest blend found (a label skipped lies below it, so it is
+   * neither the largest nor tied with it), and the term is added only to the blends within that
+   * margin of the largest, the only labels that can reach it. Where one label is left and its
+   * blend less the slack exceeds `exactAbove`, that blend is returned without its term: the
+   * value is exact, or it and the exact value both exceed `exactAbove` (all a caller asking for
+   * the label needs). */
   double
   LargestCandidate(const SectionSequence::Ray & ray,
                    const Candidate *            candidates,
                    std::size_t                  n,
                    std::size_t                  excluded,
-                   std::size_t &                which) const
+                   std::size_t &                which,
+                   double                       exactAbove = std::numeric_limits<double>::infinity()) const
   {
     std::size_t seed = n;
     for (std::size_t c = 0; c < n; ++c)
@@ -1101,15 +1174,55 @@ private:
     {
       return -std::numeric_limits<double>::infinity();
     }
-    const double seedValue = this->LabelDistance(ray, candidates[seed].Label);
-    double       largest = -std::numeric_limits<double>::infinity();
+    const double margin = 2.0 * this->LabelCurvatureSlack(ray);
+    LabelSample  samples[MaximumCandidates];
+    bool         read[MaximumCandidates] = {};
+    samples[seed] = this->SampleLabel(ray, candidates[seed].Label);
+    read[seed] = true;
+    double top = samples[seed].Linear;
     for (std::size_t c = 0; c < n; ++c)
     {
-      if (candidates[c].Label == excluded || candidates[c].Bound < std::max(largest, seedValue) - BoundSlack)
+      if (c == seed || candidates[c].Label == excluded || candidates[c].Bound < top - margin - BoundSlack)
       {
         continue;
       }
-      const double v = c == seed ? seedValue : this->LabelDistance(ray, candidates[c].Label);
+      samples[c] = this->SampleLabel(ray, candidates[c].Label);
+      read[c] = true;
+      top = std::max(top, samples[c].Linear);
+    }
+    // The largest value is at least the largest blend less its label's slack; a label whose blend
+    // plus its own slack stays below that cannot reach it.
+    double least = -std::numeric_limits<double>::infinity();
+    for (std::size_t c = 0; c < n; ++c)
+    {
+      if (read[c])
+      {
+        least = std::max(least, samples[c].Linear - samples[c].Slack);
+      }
+    }
+    std::size_t left = 0, last = n;
+    for (std::size_t c = 0; c < n; ++c)
+    {
+      read[c] = read[c] && !(samples[c].Linear + samples[c].Slack < least);
+      if (read[c])
+      {
+        ++left;
+        last = c;
+      }
+    }
+    if (left == 1 && samples[last].Linear - samples[last].Slack > exactAbove)
+    {
+      which = candidates[last].Label;
+      return samples[last].Linear;
+    }
+    double largest = -std::numeric_limits<double>::infinity();
+    for (std::size_t c = 0; c < n; ++c)
+    {
+      if (!read[c])
+      {
+        continue;
+      }
+      const double v = this->CurvedLabel(ray, candidates[c].Label, samples[c]);
       if (v > largest)
       {
         largest = v;
@@ -1134,12 +1247,13 @@ private:
     {
       std::size_t  which;
       const double other = this->LargestCandidate(ray, candidates, n, labelIndex, which);
-      // The unlisted labels lie below -reach.
-      if (other > -reach + BoundSlack)
+      // The unlisted labels lie below -reach (plus the curvature term's slack).
+      const double unlisted = -reach + this->LabelCurvatureSlack(ray);
+      if (other > unlisted + BoundSlack)
       {
         return own - other;
       }
-      if (own - std::max(other, -reach) >= limit + BoundSlack)
+      if (own - std::max(other, unlisted) >= limit + BoundSlack)
       {
         return limit;
       }
@@ -1149,7 +1263,7 @@ private:
     {
       if (l != labelIndex)
       {
-        other = std::max(other, this->LabelDistance(ray, l));
+        other = std::max(other, this->LabelDistance(ray, l, other));
       }
     }
     return own - other;
@@ -1174,8 +1288,9 @@ private:
     if (this->Candidates(ray, candidates, n, reach))
     {
       std::size_t best;
-      // The unlisted labels lie below -reach.
-      if (this->LargestCandidate(ray, candidates, n, NoLabel, best) > -reach + BoundSlack)
+      // The unlisted labels lie below -reach (plus the curvature term's slack).
+      const double unlisted = -reach + this->LabelCurvatureSlack(ray) + BoundSlack;
+      if (this->LargestCandidate(ray, candidates, n, NoLabel, best, unlisted) > unlisted)
       {
         return best;
       }
@@ -1184,7 +1299,7 @@ private:
     double      bestValue = -std::numeric_limits<double>::infinity();
     for (std::size_t l = 0; l < m_Labels.size(); ++l)
     {
-      const double v = this->LabelDistance(ray, l);
+      const double v = this->LabelDistance(ray, l, bestValue);
       if (v > bestValue)
       {
         bestValue = v;

@@ -49,8 +49,9 @@ struct SectionInterpolationParameters
   bool   KeepIntersection{ true };
   double IntersectionOverlap{ 0.5 };
   /** With a correspondence: a curvature term where the sections before and after a pair agree
-   * on how the distance bends (InterpolatedLabelFunction::CurvatureTerm), at most
-   * CurvatureLimit times the gap; false blends each pair linearly, as the paper does. */
+   * on how the distance bends (InterpolatedLabelFunction::CurvatureTerm), on the union's
+   * distance and on each label's (LabelDistance), at most CurvatureLimit times the gap; false
+   * blends each pair linearly, as the paper does. */
   bool   Curvature{ true };
   double CurvatureLimit{ 1.0 };
 };

@@ -965,6 +965,35 @@ TEST(DiscGuidedMethods, CurvatureRestoresTheChordsOfConvexBodies)
   }
 }
 
+TEST(DiscGuidedMethods, CurvatureBendsWhereLabelsMeet)
+{
+  // The tiled ball's core (label 6) meets only other labels: its outline comes from the labels'
+  // distances alone, which the union's term does not reach. Measured (96^3, linear -> curved):
+  // k=8 Dice 0.9469 -> 0.9588, volume -4.96% -> -2.28%; k=12 0.8811 -> 0.9269, -10.55% -> -2.57%.
+  struct Case
+  {
+    unsigned int k;
+    double       gain; // least Dice gain
+  };
+  const auto truth = dgi::phantom::Rasterise(Shape::TiledBall, 96);
+  for (const Case & c : { Case{ 8, 0.008 }, Case{ 12, 0.03 } })
+  {
+    const auto linear = Evaluate(truth, c.k, Method::DiscGuidedAligned, 6, false);
+    const auto curved = Evaluate(truth, c.k, Method::DiscGuidedAligned, 6, true);
+    EXPECT_GE(curved.Dice, linear.Dice + c.gain) << c.k;
+    EXPECT_LT(std::abs(curved.VolumeErrorPercent), 0.6 * std::abs(linear.VolumeErrorPercent)) << c.k;
+  }
+  // Labels that move with their object: a vessel's lumen inside its wall, whose sections lie
+  // beside each other, follows the union's correspondence, curved or not (measured 0.9240
+  // linear, 0.9250 curved, one piece; along the plain ray instead it breaks, 0.58 in 8 pieces).
+  const auto vessel = dgi::phantom::Rasterise(Shape::TiltedVessel, 160);
+  const auto linearLumen = Evaluate(vessel, 8, Method::DiscGuidedAligned, 2, false);
+  const auto curvedLumen = Evaluate(vessel, 8, Method::DiscGuidedAligned, 2, true);
+  EXPECT_EQ(curvedLumen.ResultComponents, 1u);
+  EXPECT_GE(curvedLumen.Dice, 0.91);
+  EXPECT_GE(curvedLumen.Dice, linearLumen.Dice - 0.002);
+}
+
 TEST(DiscGuidedMethods, CurvatureLeavesThinBodiesAndTiesAlone)
 {
   // On bodies a few voxels thick the neighbouring sections' correspondence can land beside
@@ -1198,29 +1227,86 @@ TEST(LabelCandidates, TheSameLabelsAndSurfaceDistancesAsSamplingEveryLabel)
 {
   // The search of the largest label distance through the tiles gives, bit for bit, the label
   // and every label's surface distance of the search over all labels, at points between the
-  // sections (off their pixels), on them, and beyond the end sections.
-  const TiledSections        tiled;
-  dgi::InterpolationGuidance indexed;
-  indexed.Candidates = &tiled.Candidates;
-  const dgi::InterpolatedLabelFunction<unsigned char> all(
-    &tiled.Sequence, &tiled.Union, tiled.Labels, &tiled.LabelSections);
-  const dgi::InterpolatedLabelFunction<unsigned char> fast(
-    &tiled.Sequence, &tiled.Union, tiled.Labels, &tiled.LabelSections, indexed);
-  std::mt19937                           random(3);
-  std::uniform_real_distribution<double> ux(-5.0, 53.0), uy(-5.0, 42.0), uz(-2.0, 10.0);
-  std::size_t                            labelled = 0;
-  for (int n = 0; n < 20000; ++n)
+  // sections (off their pixels), on them, and beyond the end sections; also with the curvature
+  // term (here along a zero correspondence), which the search leaves out of the labels that
+  // cannot reach the largest distance, and which raises the tiles' bounds by its slack.
+  const TiledSections                        tiled;
+  const std::vector<dgi::PairCorrespondence> zero(tiled.Poses.size() - 1);
+  for (const bool curved : { false, true })
   {
-    const auto x =
-      dgi::section_math::MakeVec3(ux(random), uy(random), n % 4 == 0 ? std::round(uz(random)) : uz(random));
-    double     dAll, dFast;
-    const auto label = all.Evaluate(x, dAll);
-    ASSERT_EQ(label, fast.Evaluate(x, dFast)) << x;
-    labelled += label != 0;
-    for (std::size_t l = 0; l < tiled.Labels.size(); ++l)
+    dgi::InterpolationGuidance plain;
+    if (curved)
     {
-      ASSERT_EQ(all.SurfaceDistance(x, l, 2.0), fast.SurfaceDistance(x, l, 2.0)) << "label " << l << " at " << x;
+      plain.Correspondence = &zero;
+      plain.Curvature = 1.0;
+    }
+    dgi::InterpolationGuidance indexed = plain;
+    indexed.Candidates = &tiled.Candidates;
+    const dgi::InterpolatedLabelFunction<unsigned char> all(
+      &tiled.Sequence, &tiled.Union, tiled.Labels, &tiled.LabelSections, plain);
+    const dgi::InterpolatedLabelFunction<unsigned char> fast(
+      &tiled.Sequence, &tiled.Union, tiled.Labels, &tiled.LabelSections, indexed);
+    std::mt19937                           random(3);
+    std::uniform_real_distribution<double> ux(-5.0, 53.0), uy(-5.0, 42.0), uz(-2.0, 10.0);
+    std::size_t                            labelled = 0;
+    for (int n = 0; n < 20000; ++n)
+    {
+      const auto x =
+        dgi::section_math::MakeVec3(ux(random), uy(random), n % 4 == 0 ? std::round(uz(random)) : uz(random));
+      double     dAll, dFast;
+      const auto label = all.Evaluate(x, dAll);
+      ASSERT_EQ(label, fast.Evaluate(x, dFast)) << x << (curved ? " curved" : "");
+      labelled += label != 0;
+      for (std::size_t l = 0; l < tiled.Labels.size(); ++l)
+      {
+        ASSERT_EQ(all.SurfaceDistance(x, l, 2.0), fast.SurfaceDistance(x, l, 2.0))
+          << "label " << l << " at " << x << (curved ? " curved" : "");
+      }
+    }
+    EXPECT_GT(labelled, 5000u);
+  }
+}
+
+TEST(LabelCandidates, TheCurvatureTermMovesWhereLabelsMeet)
+{
+  // With the term, some points between the sections change label (the labels' own sections
+  // bend their distances), none on the sections, and only a few of the points inside.
+  const TiledSections                        tiled;
+  const std::vector<dgi::PairCorrespondence> zero(tiled.Poses.size() - 1);
+  dgi::InterpolationGuidance                 curvedGuidance;
+  curvedGuidance.Correspondence = &zero;
+  curvedGuidance.Curvature = 1.0;
+  curvedGuidance.Candidates = &tiled.Candidates;
+  dgi::InterpolationGuidance linearGuidance = curvedGuidance;
+  linearGuidance.Curvature = 0.0;
+  const dgi::InterpolatedLabelFunction<unsigned char> linear(
+    &tiled.Sequence, &tiled.Union, tiled.Labels, &tiled.LabelSections, linearGuidance);
+  const dgi::InterpolatedLabelFunction<unsigned char> curved(
+    &tiled.Sequence, &tiled.Union, tiled.Labels, &tiled.LabelSections, curvedGuidance);
+  std::size_t changed = 0, inside = 0;
+  for (double z = 0.0; z <= 8.0; z += 0.5)
+  {
+    for (double y = 0.0; y < 37.0; y += 0.8)
+    {
+      for (double x = 0.0; x < 48.0; x += 0.8)
+      {
+        const auto x3 = dgi::section_math::MakeVec3(x, y, z);
+        double     uLinear, uCurved;
+        const auto a = linear.Evaluate(x3, uLinear);
+        const auto b = curved.Evaluate(x3, uCurved);
+        if (a == 0 || b == 0)
+        {
+          continue; // the union's own term moves its outline; only labels inside it count here
+        }
+        ++inside;
+        if (a != b)
+        {
+          ++changed;
+          EXPECT_NE(std::fmod(z, 4.0), 0.0) << x3; // a section's labels stay as drawn
+        }
+      }
     }
   }
-  EXPECT_GT(labelled, 5000u);
+  EXPECT_GT(changed, 0u);
+  EXPECT_LT(changed, inside / 5);
 }

@@ -35,6 +35,7 @@ enum class Shape
   ShiftedCylinder,    // circular axial sections whose centre moves linearly with z
   TwoLeaningTubes,    // two tubes side by side along x, `GapVoxels` apart, leaning along x
   ConvergingTubes,    // two tubes side by side along x leaning towards each other, `GapVoxels` apart at the top
+  TiltedVessel,       // a tube tilted 60 degrees from z: a lumen (2) of half its radius inside a wall (1)
   ThinObliqueSheet,   // a round plate `SheetVoxels` thick, oblique to all three axes
   TiledBall           // a ball tiled by labels: a core (6) and five wedges (1-5) that twist along z
 };
@@ -66,6 +67,7 @@ Names()
     { "shifted-cylinder", Shape::ShiftedCylinder },
     { "two-leaning-tubes", Shape::TwoLeaningTubes },
     { "converging-tubes", Shape::ConvergingTubes },
+    { "tilted-vessel", Shape::TiltedVessel },
     { "thin-oblique-sheet", Shape::ThinObliqueSheet },
     { "tiled-ball", Shape::TiledBall },
   };
@@ -135,6 +137,16 @@ LabelAt(Shape shape, const Vec3 & u, double voxel, const Parameters & p)
       const Vec3   axis{ 0.8 * std::sin(t), 0.0, 0.8 * std::cos(t) };
       const Vec3   a{ -axis[0], -axis[1], -axis[2] };
       return SegmentDistance(u, a, axis) <= p.TubeRadiusVoxels * voxel;
+    }
+    case Shape::TiltedVessel: {
+      // Two labels that move with their object: every 8th axial section of the lumen lies
+      // beside the one before (it moves 8 tan 60 = 14 voxels, across 12), the wall's overlap.
+      const double t = 60.0 * M_PI / 180.0;
+      const Vec3   axis{ 0.7 * std::sin(t), 0.0, 0.7 * std::cos(t) };
+      const Vec3   a{ -axis[0], -axis[1], -axis[2] };
+      const double d = SegmentDistance(u, a, axis);
+      const double r = p.LeaningTubeRadiusVoxels * voxel;
+      return d <= 0.5 * r ? 2 : d <= r ? 1 : 0;
     }
     case Shape::ThinShell: {
       const double r = std::sqrt(x * x + y * y + z * z);
