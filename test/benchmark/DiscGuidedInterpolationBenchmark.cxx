@@ -114,7 +114,7 @@ using dgi::tools::SplitList;
 
 const char * const DefaultPhantoms = "sphere,ellipsoid,torus-lying,torus-standing,y-branch,two-bodies,"
                                      "two-bodies-two-labels,thin-tilted-tube,thin-shell,shifted-cylinder,"
-                                     "two-leaning-tubes,converging-tubes,thin-oblique-sheet,tiled-ball";
+                                     "two-leaning-tubes,converging-tubes,thin-oblique-sheet,tiled-ball,tilted-vessel";
 const char * const QuickPhantoms = "sphere,two-bodies-two-labels";
 
 // ------------------------------------------------------------------------------------------
