@@ -953,14 +953,12 @@ private:
 
   /** The curvature term of a moved ray whose two sections of `sections` (the union's, or one
    * label's) have the distances dA and dB (doc/methods.md, "Curvature between sections"). Along
-   * the path that the correspondences
-   * give through four sections (NeighbourSample), the second differences at A (the section
-   * before, A and B) and at B (A, B and the section after) estimate how the distance bends, k
-   * (mm^-1); the term -k Gap^2 t (1 - t) / 2 makes the blend the quadratic through the two
-   * samples with that curvature. With both estimates, k is the smaller where they have the same
-   * sign and 0 where they differ (minmod: a bend both sides agree on, not one a branching or a
-   * body's end suggests); at the first and last pair, the one estimate there is. The amplitude
-   * -k Gap^2 / 2 is then
+   * the path that the correspondences give through four sections (NeighbourSample), the second
+   * differences at A (the section before, A and B) and at B (A, B and the section after)
+   * estimate how the distance bends, k (mm^-1); the term -k Gap^2 t (1 - t) / 2 makes the blend the quadratic through
+   * the two samples with that curvature. With both estimates, k is the smaller where they have the same sign and 0
+   * where they differ (minmod: a bend both sides agree on, not one a branching or a body's end suggests); at the first
+   * and last pair, the one estimate there is. The amplitude -k Gap^2 / 2 is then
    * - shrunk towards 0 by CurvatureNoise pixels, what the sections' pixelated distances alone
    *   give a second difference (without it, the middle slices of gaps of 2, full of exact ties,
    *   moved by noise: two leaning tubes 0.987 -> 0.976);
@@ -1054,9 +1052,10 @@ private:
    * label's own sections, along the union's path): where the neighbouring sections agree, the
    * chords of a label are no longer cut short where it meets another label, which the union's
    * term does not reach. A label absent from one of the two sections fades out as before
-   * (InterpolateLabelAlongRay). The term adds at most LabelCurvatureSlack: where the linear
-   * blend plus that is below `floor`, the linear blend is returned (below `floor`, as the full
-   * value is), since the callers only compare such a value with `floor`. */
+   * (InterpolateLabelAlongRay). The term moves the value by at most the sample's Slack (no more
+   * than LabelCurvatureSlack): where the linear blend plus that is below `floor`, the linear
+   * blend is returned (below `floor`, as the full value is), since the callers only compare such
+   * a value with `floor`. */
   double
   LabelDistance(const SectionSequence::Ray & ray,
                 std::size_t                  l,
