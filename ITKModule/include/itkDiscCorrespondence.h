@@ -410,7 +410,10 @@ struct PairCorrespondence
   CorrespondenceField OnB;
   /** A bound on the length of the moving vector of any ray of the pair, (c_A - c_B) / 2: the
    * mean of the two fields' longest vectors. */
-  double                         Reach{ 0.0 };
+  double Reach{ 0.0 };
+  /** With the curvature term: the largest gap between the two planes over the sections' boxes
+   * (LargestGap), which bounds the term; 0 without it. */
+  double                         LargestGap{ 0.0 };
   std::vector<CorrespondingDisc> DiscsA;
   std::vector<CorrespondingDisc> DiscsB;
 };

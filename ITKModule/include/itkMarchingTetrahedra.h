@@ -175,6 +175,13 @@ using SurfaceProgress = std::function<void(double)>;
 
 namespace marching_detail
 {
+/** The number of threads the threader may run at once (1 without a threader). */
+inline std::size_t
+ThreadCount(const itk::MultiThreaderBase * threader)
+{
+  return threader != nullptr ? std::max<std::size_t>(1, threader->GetMaximumNumberOfThreads()) : 1;
+}
+
 /** Runs fn(job) for every job in [0, n): on the threader's work units when one is given, else
  * in order. Each job writes only results of its own, so the outcome does not depend on the
  * number of threads. */
@@ -212,7 +219,7 @@ ForEachJobReporting(itk::MultiThreaderBase * threader,
     return;
   }
   // Each batch holds at least a job per thread: a batch is a barrier.
-  const std::size_t threads = threader != nullptr ? std::max<std::size_t>(1, threader->GetMaximumNumberOfThreads()) : 1;
+  const std::size_t threads = ThreadCount(threader);
   const std::size_t batches = std::max<std::size_t>(1, std::min<std::size_t>(n / threads, 16));
   for (std::size_t b = 0; b < batches; ++b)
   {

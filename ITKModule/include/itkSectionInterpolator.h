@@ -571,9 +571,9 @@ private:
     // shortest diagonal against the Euclidean): half of it bounds how far the term moves the
     // zero level.
     double gap = 0.0;
-    for (std::size_t k = 0; k + 1 < nSections; ++k)
+    for (const auto & pair : m_Correspondences)
     {
-      gap = std::max(gap, LargestGap(m_Union[k], m_Union[k + 1]));
+      gap = std::max(gap, pair.LargestGap);
     }
     m_Reach += 0.5 * this->CurvatureLimit(parameters) * gap;
   }

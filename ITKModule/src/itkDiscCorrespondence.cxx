@@ -1009,7 +1009,8 @@ BuildPairCorrespondence(const CrossSection &           sectionA,
     bandMarginPixels * std::max({ poseA.Spacing[0], poseA.Spacing[1], poseB.Spacing[0], poseB.Spacing[1] });
 
   const double lipschitz = sectionA.GetLipschitzBound() + sectionB.GetLipschitzBound();
-  const double curved = curvature > 0.0 ? curvature * LargestGap(sectionA, sectionB) : 0.0;
+  result.LargestGap = curvature > 0.0 ? LargestGap(sectionA, sectionB) : 0.0;
+  const double curved = curvature * result.LargestGap;
   auto         bandBound = [&](double reach) {
     // The relative margin covers the rounding of the bound's terms.
     return correspondence_detail::BandBound{ (reach * lipschitz + curved) * (1.0 + 1e-6), margin };

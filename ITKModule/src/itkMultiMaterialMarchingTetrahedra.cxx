@@ -16,6 +16,7 @@ namespace
 {
 using marching_detail::ForEachJob;
 using marching_detail::ForEachJobReporting;
+using marching_detail::ThreadCount;
 using section_math::Vec3;
 
 /** The crossings of the edges owned by the points of one layer (corners or centres) whose
@@ -799,10 +800,9 @@ private:
     // The labels are dealt to one job per thread, each with a point table as large as the
     // mesh's: a label's points are found, sorted (mesh order) and renumbered through it.
     std::vector<TriangleMesh> meshes(m_Labels);
-    const std::size_t         threads =
-      m_Threader != nullptr ? std::max<std::size_t>(1, m_Threader->GetMaximumNumberOfThreads()) : 1;
-    std::atomic<std::size_t> next{ 0 };
-    constexpr std::uint32_t  None = std::numeric_limits<std::uint32_t>::max();
+    const std::size_t         threads = ThreadCount(m_Threader);
+    std::atomic<std::size_t>  next{ 0 };
+    constexpr std::uint32_t   None = std::numeric_limits<std::uint32_t>::max();
     ForEachJob(m_Threader, std::min(threads, m_Labels), [&](std::size_t) {
       std::vector<std::uint32_t> local(mesh.Points.size(), None);
       std::vector<std::uint32_t> used;
