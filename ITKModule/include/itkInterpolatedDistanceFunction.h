@@ -997,14 +997,22 @@ private:
     const CrossSection & b = sections[ray.Pair + 1];
     const double         pixel =
       std::min({ a.GetPose().Spacing[0], a.GetPose().Spacing[1], b.GetPose().Spacing[0], b.GetPose().Spacing[1] });
-    const double depth = std::max({ a.IsEmpty() ? 0.0 : static_cast<double>(a.GetMaxDistance()),
-                                    b.IsEmpty() ? 0.0 : static_cast<double>(b.GetMaxDistance()),
-                                    0.0 });
-    const double limit = std::min(m_Guidance.Curvature * h, m_Guidance.CurvatureDepth * depth);
+    const double limit = this->CurvatureLimit(a, b, h);
     const double noise = m_Guidance.CurvatureNoise * pixel;
     const double amplitude = -0.5 * k * h * h;
     const double shrunk = amplitude > 0.0 ? std::max(0.0, amplitude - noise) : std::min(0.0, amplitude + noise);
     return std::min(limit, std::max(-limit, shrunk)) * ray.T * (1.0 - ray.T);
+  }
+
+  /** The largest amplitude of CurvatureTerm between sections a and b, `h` mm apart: Curvature
+   * times the gap, or CurvatureDepth times the deeper section's largest distance, the smaller. */
+  double
+  CurvatureLimit(const CrossSection & a, const CrossSection & b, double h) const
+  {
+    const double depth = std::max({ a.IsEmpty() ? 0.0 : static_cast<double>(a.GetMaxDistance()),
+                                    b.IsEmpty() ? 0.0 : static_cast<double>(b.GetMaxDistance()),
+                                    0.0 });
+    return std::min(m_Guidance.Curvature * h, m_Guidance.CurvatureDepth * depth);
   }
 
   /** One label's linear blend along a ray, and its two samples where the curvature term
@@ -1029,11 +1037,7 @@ private:
     {
       const double dA = a.SampleOnPixel(ray.A[0], ray.A[1]);
       const double dB = b.SampleOnPixel(ray.B[0], ray.B[1]);
-      // CurvatureTerm's limit for this label: the gap's share or its depth's, the smaller.
-      const double depth =
-        std::max({ static_cast<double>(a.GetMaxDistance()), static_cast<double>(b.GetMaxDistance()), 0.0 });
-      const double slack =
-        ray.T * (1.0 - ray.T) * std::min(m_Guidance.Curvature * ray.Gap, m_Guidance.CurvatureDepth * depth);
+      const double slack = ray.T * (1.0 - ray.T) * this->CurvatureLimit(a, b, ray.Gap);
       return { BlendAlongRay(ray, dA, dB), dA, dB, slack, true };
     }
     return { InterpolateLabelAlongRay(ray, a, b), 0.0, 0.0, 0.0, false };
