@@ -94,9 +94,13 @@ ReadImage(const ImageHeader & header)
                [path = header.Path, bytes = static_cast<double>(header.IO->GetImageSizeInBytes()), role = header.Role] {
                  CheckPixelDataComplete(path, bytes, role);
                });
-  auto reader = itk::ImageFileReader<TImage>::New();
+  // The pixels are read through a fresh ImageIO of the header's kind, which goes with the
+  // reader: ITK's NIfTI IO keeps the file's whole decoded buffer until it is destroyed, and the
+  // header's IO lives as long as the header (134 MB more at the peak of a 512^3 map).
+  itk::ImageIOBase::Pointer io = dynamic_cast<itk::ImageIOBase *>(header.IO->CreateAnother().GetPointer());
+  auto                      reader = itk::ImageFileReader<TImage>::New();
   reader->SetFileName(header.Path);
-  reader->SetImageIO(header.IO);
+  reader->SetImageIO(io ? io : header.IO);
   std::optional<std::string> failure; // ITK's error, reported after the check's verdict
   {
     CaptureConsole console;

@@ -990,13 +990,13 @@ DiscGuidedInterpolationImageFilter<TLabelImage>::InterpolateSequences(std::vecto
   {
     // The sequences take progress from 0 to 0.4.
     const float share = 0.4f / static_cast<float>(sequences.size());
-    interpolators.push_back(std::make_unique<InterpolatorType>(sequences[q],
+    interpolators.push_back(std::make_unique<InterpolatorType>(std::move(sequences[q]),
                                                                sequenceLabels.empty() ? labels : sequenceLabels[q],
                                                                parameters,
                                                                this,
                                                                share * static_cast<float>(q),
                                                                share * static_cast<float>(q + 1)));
-    sequences[q] = {}; // the sections' pixels are no longer needed
+    sequences[q] = {}; // the interpolator took the sections and freed their pixels
   }
   return interpolators;
 }

@@ -32,11 +32,11 @@ struct SectionRegion
 };
 
 /** The connected regions of a section (inside: signed distance > 0) and the region label of
- * every pixel of its box (-1 outside). */
+ * every pixel of the object's bounding box (-1 outside; LabelAt is -1 beyond the box too). */
 struct SectionRegions
 {
   std::vector<SectionRegion> Regions;
-  std::vector<int>           Label; // over the section's box
+  std::vector<int>           Label; // over the object's bounding box, BoxIndex and BoxSize (grid pixels)
   std::array<std::size_t, 2> BoxIndex{ { 0, 0 } };
   std::array<std::size_t, 2> BoxSize{ { 0, 0 } };
 

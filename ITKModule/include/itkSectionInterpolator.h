@@ -107,8 +107,9 @@ public:
   /** Builds everything for `sections` (sweep order, at least two) and the sorted labels, in
    * the passes below: the union's distances, each label's distances (several labels), then the
    * guidance between neighbouring sections (centroid-guided pairs, or maximal discs and the
-   * disc and point correspondences), and the interpolated label function over them. */
-  SectionInterpolator(const SectionList &                    sections,
+   * disc and point correspondences), and the interpolated label function over them. The
+   * disc-guided methods free the sections' pixels once they are read. */
+  SectionInterpolator(SectionList &&                         sections,
                       const std::vector<TLabel> &            labels,
                       const SectionInterpolationParameters & parameters,
                       itk::ProcessObject *                   filter,
@@ -156,6 +157,9 @@ public:
       std::vector<std::vector<CorrespondingDisc>> discs(sections.size());
       std::vector<std::vector<CorrespondingDisc>> discsOfPairAfter(sections.size() - 1);
       this->ComputeDiscsAndRegions(sections, parameters, filter, discs, discsOfPairAfter);
+      // The sections' pixels were read for the last time: freed before the correspondences'
+      // bands are built, where a large grid's run peaks.
+      SectionList().swap(sections);
       this->ComputePairCorrespondences(parameters, filter, discs, discsOfPairAfter);
     }
     m_Guidance.Curvature = this->CurvatureLimit(parameters);

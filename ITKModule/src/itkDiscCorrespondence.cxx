@@ -445,19 +445,8 @@ public:
     , m_Size(size)
     , m_Lo{ size[0], size[1] }
   {
-    // Room for every pixel (the lists are per thread and reused).
-    const std::size_t pixels = size[0] * size[1];
-    for (auto * list : { &band.I, &band.J, &band.D, &band.OutsideI, &band.OutsideJ, &band.OutsideD })
-    {
-      list->resize(pixels);
-    }
-    m_BandI = band.I.data();
-    m_BandJ = band.J.data();
-    m_BandD = band.D.data();
-    m_OutsideI = band.OutsideI.data();
-    m_OutsideJ = band.OutsideJ.data();
-    m_OutsideD = band.OutsideD.data();
     m_RowFirst = size[0];
+    this->RoomForARow();
   }
 
   void
@@ -488,6 +477,7 @@ public:
     }
     m_RowFirst = m_Size[0];
     m_RowLast = 0;
+    this->RoomForARow();
   }
 
   /** Appends the outside pixels after the inside ones and returns the field over the band's
@@ -508,6 +498,34 @@ public:
   }
 
 private:
+  /** The lists (per thread, reused) grow to the largest band seen, not to the grid: a small
+   * object's band on a 512 x 512 grid is a few thousand pixels, and room for every pixel took
+   * 12.6 MB per thread. Before each row there is room for a whole row more, so that Take needs
+   * no test; the inside lists also hold the outside pixels at the end (Finish). */
+  void
+  RoomForARow()
+  {
+    auto grow = [](std::vector<double> & list, std::size_t needed) {
+      if (list.size() < needed)
+      {
+        list.resize(std::max(needed, 2 * list.size()));
+      }
+    };
+    const std::size_t all = m_Inside + m_Outside + m_Size[0];
+    grow(m_Band.I, all);
+    grow(m_Band.J, all);
+    grow(m_Band.D, all);
+    grow(m_Band.OutsideI, m_Outside + m_Size[0]);
+    grow(m_Band.OutsideJ, m_Outside + m_Size[0]);
+    grow(m_Band.OutsideD, m_Outside + m_Size[0]);
+    m_BandI = m_Band.I.data();
+    m_BandJ = m_Band.J.data();
+    m_BandD = m_Band.D.data();
+    m_OutsideI = m_Band.OutsideI.data();
+    m_OutsideJ = m_Band.OutsideJ.data();
+    m_OutsideD = m_Band.OutsideD.data();
+  }
+
   correspondence_detail::BandPixels & m_Band;
   std::array<std::size_t, 2>          m_Size;
   std::array<std::size_t, 2>          m_Lo;

@@ -51,24 +51,31 @@ SectionRegions
 FindSectionRegions(const CrossSection & section)
 {
   SectionRegions result;
-  result.BoxIndex = section.GetBoxIndex();
-  result.BoxSize = section.GetBoxSize();
-  const auto & size = result.BoxSize;
-  result.Label.assign(size[0] * size[1], -1);
-  if (section.IsEmpty())
+  // The region labels cover the object's bounding box only (LabelAt is -1 beyond it): the
+  // distance box of a small object on a large grid is mostly outside, and the labels are kept
+  // for the whole run (the intersection test of the dense sampling reads them).
+  std::array<std::size_t, 2> lo, hi;
+  if (!section.GetObjectBox(lo, hi))
   {
+    result.BoxIndex = section.GetBoxIndex();
     return result;
   }
+  const std::size_t stride = section.GetBoxSize()[0];
+  result.BoxIndex = { section.GetBoxIndex()[0] + lo[0], section.GetBoxIndex()[1] + lo[1] };
+  result.BoxSize = { hi[0] - lo[0], hi[1] - lo[1] };
+  const auto & size = result.BoxSize;
+  result.Label.assign(size[0] * size[1], -1);
   // The stack and each region's pixels are gathered in per-thread buffers, and a region keeps
   // an exactly sized copy (as BandScratch: growing each region's list afresh touched new
   // pages at every doubling).
-  // The stack holds box coordinates (no division per pixel).
+  // The stack holds coordinates in the object's box (no division per pixel).
   thread_local std::vector<std::array<std::size_t, 2>> stack;
   thread_local std::vector<std::array<std::size_t, 2>> pixels;
-  const float *                                        data = section.GetBoxData();
+  const float * const                                  data = section.GetBoxData() + lo[0] + lo[1] * stride;
+  auto inside = [&](std::size_t i, std::size_t j) { return data[i + j * stride] > 0.0f; };
   for (std::size_t start = 0; start < result.Label.size(); ++start)
   {
-    if (result.Label[start] >= 0 || !(data[start] > 0.0f))
+    if (result.Label[start] >= 0 || !inside(start % size[0], start / size[0]))
     {
       continue;
     }
@@ -101,7 +108,7 @@ FindSectionRegions(const CrossSection & section)
             continue;
           }
           const std::size_t q = static_cast<std::size_t>(ni) + static_cast<std::size_t>(nj) * size[0];
-          if (result.Label[q] < 0 && data[q] > 0.0f)
+          if (result.Label[q] < 0 && inside(static_cast<std::size_t>(ni), static_cast<std::size_t>(nj)))
           {
             result.Label[q] = label;
             stack.push_back({ static_cast<std::size_t>(ni), static_cast<std::size_t>(nj) });
