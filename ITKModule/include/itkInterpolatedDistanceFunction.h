@@ -811,7 +811,7 @@ private:
     const auto & a = (*m_Union)[ray.Pair];
     const auto & b = (*m_Union)[ray.Pair + 1];
     const double lipschitz = ray.T * (1.0 - ray.T) * (a.GetLipschitzBound() + b.GetLipschitzBound());
-    const double curvature = ray.T * (1.0 - ray.T) * m_Guidance.Curvature * ray.Gap; // CurvatureTerm's bound
+    const double curvature = this->CurvatureBound(ray);
     samples = { a.SampleOnPixel(ray.A[0], ray.A[1]), b.SampleOnPixel(ray.B[0], ray.B[1]), true };
     const double plain = BlendAlongRay(ray, samples.A, samples.B);
     // The margin covers the rounding of the bound's terms.
@@ -869,10 +869,9 @@ private:
     const double movedA = a.SampleOnPixel(ray.A[0], ray.A[1]);
     const double movedB = b.SampleOnPixel(ray.B[0], ray.B[1]);
     double       moved = BlendAlongRay(ray, movedA, movedB);
-    // The curvature term changes the value by at most t (1 - t) Curvature Gap: where the linear
-    // value is farther from 0 than that and only its sign is asked for, it cannot matter.
-    if (m_Guidance.Curvature > 0.0 &&
-        (exact || std::abs(moved) <= ray.T * (1.0 - ray.T) * m_Guidance.Curvature * ray.Gap * (1.0 + 1e-6)))
+    // The curvature term changes the value by at most CurvatureBound: where the linear value is
+    // farther from 0 than that and only its sign is asked for, it cannot matter.
+    if (m_Guidance.Curvature > 0.0 && (exact || std::abs(moved) <= this->CurvatureBound(ray) * (1.0 + 1e-6)))
     {
       moved += this->CurvatureTerm(ray, *m_Union, movedA, movedB);
     }
@@ -1057,7 +1056,7 @@ private:
    * chords of a label are no longer cut short where it meets another label, which the union's
    * term does not reach. A label absent from one of the two sections fades out as before
    * (InterpolateLabelAlongRay). The term moves the value by at most the sample's Slack (no more
-   * than LabelCurvatureSlack): where the linear blend plus that is below `floor`, the linear
+   * than CurvatureBound): where the linear blend plus that is below `floor`, the linear
    * blend is returned (below `floor`, as the full value is), since the callers only compare such
    * a value with `floor`. */
   double
@@ -1069,10 +1068,11 @@ private:
     return sample.Linear + sample.Slack < floor ? sample.Linear : this->CurvedLabel(ray, l, sample);
   }
 
-  /** The most the curvature term can add to a label's distance along the ray (CurvatureTerm's
-   * bound, t (1 - t) Curvature Gap; 0 without the term): the slack of the candidates' bounds. */
+  /** The most the curvature term can change a distance along the ray, the union's or a
+   * label's (CurvatureTerm's bound, t (1 - t) Curvature Gap; 0 without the term): the outside
+   * test's allowance, and the slack of the label candidates' bounds. */
   double
-  LabelCurvatureSlack(const SectionSequence::Ray & ray) const
+  CurvatureBound(const SectionSequence::Ray & ray) const
   {
     return m_Guidance.Curvature > 0.0 && m_Guidance.Correspondence
              ? ray.T * (1.0 - ray.T) * m_Guidance.Curvature * ray.Gap
@@ -1177,7 +1177,7 @@ private:
     {
       return -std::numeric_limits<double>::infinity();
     }
-    const double margin = 2.0 * this->LabelCurvatureSlack(ray);
+    const double margin = 2.0 * this->CurvatureBound(ray);
     LabelSample  samples[MaximumCandidates];
     bool         read[MaximumCandidates] = {};
     samples[seed] = this->SampleLabel(ray, candidates[seed].Label);
@@ -1251,7 +1251,7 @@ private:
       std::size_t  which;
       const double other = this->LargestCandidate(ray, candidates, n, labelIndex, which);
       // The unlisted labels lie below -reach (plus the curvature term's slack).
-      const double unlisted = -reach + this->LabelCurvatureSlack(ray);
+      const double unlisted = -reach + this->CurvatureBound(ray);
       if (other > unlisted + BoundSlack)
       {
         return own - other;
@@ -1292,7 +1292,7 @@ private:
     {
       std::size_t best;
       // The unlisted labels lie below -reach (plus the curvature term's slack).
-      const double unlisted = -reach + this->LabelCurvatureSlack(ray) + BoundSlack;
+      const double unlisted = -reach + this->CurvatureBound(ray) + BoundSlack;
       if (this->LargestCandidate(ray, candidates, n, NoLabel, best, unlisted) > unlisted)
       {
         return best;

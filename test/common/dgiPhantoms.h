@@ -99,6 +99,16 @@ SegmentDistance(const Vec3 & p, const Vec3 & a, const Vec3 & b)
   return std::sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2]);
 }
 
+/** Distance from `u` to a segment through the centre, of half-length `halfLength`, tilted
+ * `degrees` from z towards x: the axis of a capsule (rounded ends) that ends inside the grid. */
+inline double
+TiltedAxisDistance(const Vec3 & u, double degrees, double halfLength)
+{
+  const double t = degrees * M_PI / 180.0;
+  const Vec3   axis{ halfLength * std::sin(t), 0.0, halfLength * std::cos(t) };
+  return SegmentDistance(u, { -axis[0], -axis[1], -axis[2] }, axis);
+}
+
 /** The label of a point. `u` is in units of half the grid's smallest physical extent about
  * its centre (u in [-1, 1]^3 on a cube); `voxel` is the spacing in the same units. */
 inline unsigned char
@@ -131,20 +141,12 @@ LabelAt(Shape shape, const Vec3 & u, double voxel, const Parameters & p)
         return 2;
       }
       return x * x + y * y + std::pow(z + 0.3, 2) <= 0.35 * 0.35 ? 1 : 0;
-    case Shape::ThinTiltedTube: {
-      // A capsule (rounded ends) whose axis runs through the centre, ending inside the grid.
-      const double t = p.TiltDegrees * M_PI / 180.0;
-      const Vec3   axis{ 0.8 * std::sin(t), 0.0, 0.8 * std::cos(t) };
-      const Vec3   a{ -axis[0], -axis[1], -axis[2] };
-      return SegmentDistance(u, a, axis) <= p.TubeRadiusVoxels * voxel;
-    }
+    case Shape::ThinTiltedTube:
+      return TiltedAxisDistance(u, p.TiltDegrees, 0.8) <= p.TubeRadiusVoxels * voxel;
     case Shape::TiltedVessel: {
       // Two labels that move with their object: every 8th axial section of the lumen lies
       // beside the one before (it moves 8 tan 60 = 14 voxels, across 12), the wall's overlap.
-      const double t = 60.0 * M_PI / 180.0;
-      const Vec3   axis{ 0.7 * std::sin(t), 0.0, 0.7 * std::cos(t) };
-      const Vec3   a{ -axis[0], -axis[1], -axis[2] };
-      const double d = SegmentDistance(u, a, axis);
+      const double d = TiltedAxisDistance(u, 60.0, 0.7);
       const double r = p.LeaningTubeRadiusVoxels * voxel;
       return d <= 0.5 * r ? 2 : d <= r ? 1 : 0;
     }
