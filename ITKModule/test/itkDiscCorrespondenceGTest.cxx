@@ -768,6 +768,50 @@ TEST(RegionAlignment, MatchesShiftedTubeSectionsButNotABranching)
   EXPECT_TRUE(dgi::MatchRegions(trunk, dgi::FindSectionRegions(trunk), c, dgi::FindSectionRegions(c)).empty());
 }
 
+TEST(RegionAlignment, RegionLabelsCoverTheObjectsBoxOnly)
+{
+  // Two regions (a disc and a bar, 8-connected pieces) on a 200 x 150 grid: the labels are kept
+  // for the whole run, so they cover the objects' bounding box, not the grid; LabelAt gives -1
+  // outside the objects and beyond the box, and each region's label on its pixels.
+  const SectionPose          pose = Pose(200, 150, 0.0);
+  std::vector<unsigned char> mask(200 * 150, 0);
+  for (std::size_t j = 0; j < 150; ++j)
+  {
+    for (std::size_t i = 0; i < 200; ++i)
+    {
+      mask[i + j * 200] = std::pow(i - 60.0, 2) + std::pow(j - 70.0, 2) <= 36.0 || (i >= 80 && i <= 95 && j == 74);
+    }
+  }
+  const CrossSection section(pose, mask, { 0, 0 }, pose.Size, Chamfer34, 1000.0f);
+  const auto         regions = dgi::FindSectionRegions(section);
+  ASSERT_EQ(regions.Regions.size(), 2u);
+  EXPECT_EQ(regions.BoxIndex, (std::array<std::size_t, 2>{ { 54, 64 } }));
+  EXPECT_EQ(regions.BoxSize, (std::array<std::size_t, 2>{ { 42, 13 } }));
+  EXPECT_EQ(regions.Label.size(), 42u * 13u);
+  std::size_t labelled = 0;
+  for (std::size_t j = 0; j < 150; ++j)
+  {
+    for (std::size_t i = 0; i < 200; ++i)
+    {
+      const int l = regions.LabelAt(static_cast<double>(i), static_cast<double>(j));
+      ASSERT_EQ(l >= 0, mask[i + j * 200] != 0) << i << ", " << j;
+      if (l >= 0)
+      {
+        ++labelled;
+        EXPECT_EQ(l, i >= 80 ? 1 : 0) << i << ", " << j;
+      }
+    }
+  }
+  EXPECT_EQ(labelled, regions.Regions[0].Pixels.size() + regions.Regions[1].Pixels.size());
+  EXPECT_EQ(regions.Nearest(100.0, 74.0, pose.Spacing), 1);
+  EXPECT_EQ(regions.Nearest(10.0, 10.0, pose.Spacing), 0);
+  // An empty section: no region, and -1 everywhere.
+  const CrossSection empty(pose, std::vector<unsigned char>(200 * 150, 0), { 0, 0 }, pose.Size, Chamfer34, 1000.0f);
+  const auto         none = dgi::FindSectionRegions(empty);
+  EXPECT_TRUE(none.Regions.empty());
+  EXPECT_EQ(none.LabelAt(60.0, 70.0), -1);
+}
+
 TEST(DiscGuidedMethods, APointInsideBothSectionsStaysInside)
 {
   // Three axial slices of the vertebrae (test/data/vb-seg_crop_z61-63.nii.gz): a vertebra's
