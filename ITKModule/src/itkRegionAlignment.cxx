@@ -73,53 +73,56 @@ FindSectionRegions(const CrossSection & section)
   thread_local std::vector<std::array<std::size_t, 2>> pixels;
   const float * const                                  data = section.GetBoxData() + lo[0] + lo[1] * stride;
   auto inside = [&](std::size_t i, std::size_t j) { return data[i + j * stride] > 0.0f; };
-  for (std::size_t start = 0; start < result.Label.size(); ++start)
+  for (std::size_t sj = 0, start = 0; sj < size[1]; ++sj)
   {
-    if (result.Label[start] >= 0 || !inside(start % size[0], start / size[0]))
+    for (std::size_t si = 0; si < size[0]; ++si, ++start)
     {
-      continue;
-    }
-    const int     label = static_cast<int>(result.Regions.size());
-    SectionRegion region;
-    region.Lo[0] = region.Lo[1] = std::numeric_limits<double>::max();
-    region.Hi[0] = region.Hi[1] = std::numeric_limits<double>::lowest();
-    stack.assign(1, { start % size[0], start / size[0] });
-    pixels.clear();
-    result.Label[start] = label;
-    while (!stack.empty())
-    {
-      const auto [i, j] = stack.back();
-      stack.pop_back();
-      const std::size_t gi = i + result.BoxIndex[0], gj = j + result.BoxIndex[1];
-      pixels.push_back({ gi, gj });
-      region.Centroid[0] += static_cast<double>(gi);
-      region.Centroid[1] += static_cast<double>(gj);
-      region.Lo[0] = std::min(region.Lo[0], static_cast<double>(gi));
-      region.Lo[1] = std::min(region.Lo[1], static_cast<double>(gj));
-      region.Hi[0] = std::max(region.Hi[0], static_cast<double>(gi));
-      region.Hi[1] = std::max(region.Hi[1], static_cast<double>(gj));
-      for (int dj = -1; dj <= 1; ++dj)
+      if (result.Label[start] >= 0 || !inside(si, sj))
       {
-        for (int di = -1; di <= 1; ++di)
+        continue;
+      }
+      const int     label = static_cast<int>(result.Regions.size());
+      SectionRegion region;
+      region.Lo[0] = region.Lo[1] = std::numeric_limits<double>::max();
+      region.Hi[0] = region.Hi[1] = std::numeric_limits<double>::lowest();
+      stack.assign(1, { si, sj });
+      pixels.clear();
+      result.Label[start] = label;
+      while (!stack.empty())
+      {
+        const auto [i, j] = stack.back();
+        stack.pop_back();
+        const std::size_t gi = i + result.BoxIndex[0], gj = j + result.BoxIndex[1];
+        pixels.push_back({ gi, gj });
+        region.Centroid[0] += static_cast<double>(gi);
+        region.Centroid[1] += static_cast<double>(gj);
+        region.Lo[0] = std::min(region.Lo[0], static_cast<double>(gi));
+        region.Lo[1] = std::min(region.Lo[1], static_cast<double>(gj));
+        region.Hi[0] = std::max(region.Hi[0], static_cast<double>(gi));
+        region.Hi[1] = std::max(region.Hi[1], static_cast<double>(gj));
+        for (int dj = -1; dj <= 1; ++dj)
         {
-          const long ni = static_cast<long>(i) + di, nj = static_cast<long>(j) + dj;
-          if (ni < 0 || nj < 0 || ni >= static_cast<long>(size[0]) || nj >= static_cast<long>(size[1]))
+          for (int di = -1; di <= 1; ++di)
           {
-            continue;
-          }
-          const std::size_t q = static_cast<std::size_t>(ni) + static_cast<std::size_t>(nj) * size[0];
-          if (result.Label[q] < 0 && inside(static_cast<std::size_t>(ni), static_cast<std::size_t>(nj)))
-          {
-            result.Label[q] = label;
-            stack.push_back({ static_cast<std::size_t>(ni), static_cast<std::size_t>(nj) });
+            const long ni = static_cast<long>(i) + di, nj = static_cast<long>(j) + dj;
+            if (ni < 0 || nj < 0 || ni >= static_cast<long>(size[0]) || nj >= static_cast<long>(size[1]))
+            {
+              continue;
+            }
+            const std::size_t q = static_cast<std::size_t>(ni) + static_cast<std::size_t>(nj) * size[0];
+            if (result.Label[q] < 0 && inside(static_cast<std::size_t>(ni), static_cast<std::size_t>(nj)))
+            {
+              result.Label[q] = label;
+              stack.push_back({ static_cast<std::size_t>(ni), static_cast<std::size_t>(nj) });
+            }
           }
         }
       }
+      region.Pixels.assign(pixels.begin(), pixels.end());
+      region.Centroid[0] /= static_cast<double>(region.Pixels.size());
+      region.Centroid[1] /= static_cast<double>(region.Pixels.size());
+      result.Regions.push_back(std::move(region));
     }
-    region.Pixels.assign(pixels.begin(), pixels.end());
-    region.Centroid[0] /= static_cast<double>(region.Pixels.size());
-    region.Centroid[1] /= static_cast<double>(region.Pixels.size());
-    result.Regions.push_back(std::move(region));
   }
   return result;
 }
