@@ -411,7 +411,7 @@ struct PairCorrespondence
   /** A bound on the length of the moving vector of any ray of the pair, (c_A - c_B) / 2: the
    * mean of the two fields' longest vectors. */
   double Reach{ 0.0 };
-  /** With the curvature term: the largest gap between the two planes over the sections' boxes
+  /** With the curvature term: the largest gap between the two planes over the sections' grids
    * (LargestGap), which bounds the term; 0 without it. */
   double                         LargestGap{ 0.0 };
   std::vector<CorrespondingDisc> DiscsA;
@@ -530,8 +530,8 @@ BuildPairCorrespondence(const CrossSection &           sectionA,
                         double                         curvature = 0.0);
 
 /** The largest gap (mm) between two sections' planes along their average normal, over the
- * boxes of both sections' distances (0 where both are empty): the gap at a point of one plane
- * is affine in the point, so the largest is at a corner of a box. */
+ * grids of both sections (0 where both are empty): the gap at a point of one plane is affine
+ * in the point, so the largest is at a corner of a grid. */
 double
 LargestGap(const CrossSection & sectionA, const CrossSection & sectionB);
 

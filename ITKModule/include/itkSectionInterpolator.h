@@ -278,8 +278,10 @@ private:
     return v != TLabel{} && it != m_Labels.end() && *it == v ? static_cast<int>(it - m_Labels.begin()) : -1;
   }
 
-  /** The union's signed distance on every section: the pixels of the interpolated labels.
-   * `masks`, if given, receives each section's union mask (1 on those pixels). */
+  /** The union's signed distance on every section: the pixels of the interpolated labels,
+   * over the union's box (its bounding box over the sections of the same grid size, plus the
+   * margin, as each label's; the far-point rule beyond). `masks`, if given, receives each
+   * section's union mask over its whole grid (1 on those pixels). */
   void
   ComputeUnionDistances(const SectionList &                       sections,
                         const SectionInterpolationParameters &    parameters,
@@ -288,31 +290,85 @@ private:
                         itk::ProcessObject *                      progress,
                         std::vector<std::vector<unsigned char>> * masks)
   {
-    const std::size_t        nSections = sections.size();
-    itk::MultiThreaderBase * threader = filter->GetMultiThreader();
-    m_Union.resize(nSections);
-    if (masks)
-    {
-      masks->assign(nSections, {});
-    }
+    const std::size_t                       nSections = sections.size();
+    itk::MultiThreaderBase *                threader = filter->GetMultiThreader();
+    std::vector<std::vector<unsigned char>> unionMasks(nSections);
+    std::vector<std::array<std::size_t, 4>> objectBoxes(nSections); // lo i, lo j, hi i, hi j (inclusive)
     threader->ParallelizeArray(
       0,
       nSections,
       [&](itk::SizeValueType k) {
         ThrowIfAborted(filter);
-        const auto &               s = sections[k];
-        std::vector<unsigned char> mask(s.Pixels.size());
-        for (std::size_t p = 0; p < mask.size(); ++p)
+        const auto & s = sections[k];
+        auto &       mask = unionMasks[k];
+        mask.resize(s.Pixels.size());
+        std::array<std::size_t, 4> b{ s.Pose.Size[0], s.Pose.Size[1], 0, 0 };
+        for (std::size_t j = 0, p = 0; j < s.Pose.Size[1]; ++j)
         {
-          mask[p] = this->LabelIndex(s.Pixels[p]) >= 0 ? 1 : 0;
+          for (std::size_t i = 0; i < s.Pose.Size[0]; ++i, ++p)
+          {
+            mask[p] = this->LabelIndex(s.Pixels[p]) >= 0 ? 1 : 0;
+            if (mask[p])
+            {
+              b = { std::min(b[0], i), std::min(b[1], j), std::max(b[2], i), std::max(b[3], j) };
+            }
+          }
         }
-        m_Union[k] = CrossSection(s.Pose, mask, { 0, 0 }, s.Pose.Size, parameters.ChamferMask, farValue);
-        if (masks)
+        objectBoxes[k] = b;
+      },
+      nullptr);
+    using Size2 = std::array<std::size_t, 2>;
+    std::map<Size2, std::array<std::size_t, 4>> boxes;
+    for (std::size_t k = 0; k < nSections; ++k)
+    {
+      const auto & b = objectBoxes[k];
+      if (b[0] > b[2])
+      {
+        continue; // no pixel of the union
+      }
+      auto   it = boxes.emplace(sections[k].Pose.Size, b).first;
+      auto & u = it->second;
+      u = { std::min(u[0], b[0]), std::min(u[1], b[1]), std::max(u[2], b[2]), std::max(u[3], b[3]) };
+    }
+    m_Union.resize(nSections);
+    threader->ParallelizeArray(
+      0,
+      nSections,
+      [&](itk::SizeValueType k) {
+        ThrowIfAborted(filter);
+        const auto & s = sections[k];
+        const auto   it = boxes.find(s.Pose.Size);
+        Size2        lo{ 0, 0 }, size = s.Pose.Size;
+        if (it != boxes.end())
         {
-          (*masks)[k] = std::move(mask);
+          Size2 hi;
+          MarginBox(it->second, s.Pose.Size, parameters.SectionMargin, lo, hi);
+          size = { hi[0] - lo[0], hi[1] - lo[1] };
+        }
+        m_Union[k] = CrossSection(s.Pose, unionMasks[k], lo, size, parameters.ChamferMask, farValue);
+        if (!masks)
+        {
+          std::vector<unsigned char>().swap(unionMasks[k]);
         }
       },
       progress);
+    if (masks)
+    {
+      *masks = std::move(unionMasks);
+    }
+  }
+
+  /** A bounding box (lo i, lo j, hi i, hi j, inclusive) grown by `margin` pixels and clipped to
+   * the grid: `lo` inclusive, `hi` exclusive. */
+  static void
+  MarginBox(const std::array<std::size_t, 4> & b,
+            const std::array<std::size_t, 2> & grid,
+            std::size_t                        margin,
+            std::array<std::size_t, 2> &       lo,
+            std::array<std::size_t, 2> &       hi)
+  {
+    lo = { b[0] > margin ? b[0] - margin : 0, b[1] > margin ? b[1] - margin : 0 };
+    hi = { std::min(grid[0], b[2] + 1 + margin), std::min(grid[1], b[3] + 1 + margin) };
   }
 
   /** Each label's signed distance on every section, over the label's box (empty where the label
@@ -370,9 +426,8 @@ private:
           m_LabelSections[l][k] = CrossSection::Empty(s.Pose, farValue);
           return;
         }
-        const auto & b = it->second;
-        const Size2  lo{ b[0] > margin ? b[0] - margin : 0, b[1] > margin ? b[1] - margin : 0 };
-        const Size2  hi{ std::min(s.Pose.Size[0], b[2] + 1 + margin), std::min(s.Pose.Size[1], b[3] + 1 + margin) };
+        Size2 lo, hi;
+        MarginBox(it->second, s.Pose.Size, margin, lo, hi);
         // The label's pixels, over its box (all the section reads); the union's pixels of the
         // other labels are occupied: no corner contact of this label runs through them
         // (CrossSection).

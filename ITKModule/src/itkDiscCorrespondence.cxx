@@ -542,36 +542,65 @@ private:
   double *                            m_OutsideD;
 };
 
-/** Whether a section's field covers its whole grid (then its box data is the grid's). */
+/** Whether two non-empty sections of one grid hold their fields over the same box, and no
+ * pixel beyond it can be in the band: the box covers the grid, or every value beyond it is
+ * below the largest on the box's border (the far-point rule subtracts the distance to the
+ * box), and two such values cannot be inside (CanBeInside rises with both). */
 bool
-CoversWholeGrid(const CrossSection & section, const std::array<std::size_t, 2> & size)
+BandLiesInTheSameBox(const CrossSection &                     selfSection,
+                     const CrossSection &                     otherSection,
+                     const std::array<std::size_t, 2> &       size,
+                     const correspondence_detail::BandBound & bound)
 {
-  return !section.IsEmpty() && section.GetBoxIndex()[0] == 0 && section.GetBoxIndex()[1] == 0 &&
-         section.GetBoxSize() == size;
+  if (selfSection.IsEmpty() || otherSection.IsEmpty() || selfSection.GetBoxIndex() != otherSection.GetBoxIndex() ||
+      selfSection.GetBoxSize() != otherSection.GetBoxSize())
+  {
+    return false;
+  }
+  const auto & index = selfSection.GetBoxIndex();
+  const auto & box = selfSection.GetBoxSize();
+  if (index[0] == 0 && index[1] == 0 && box == size)
+  {
+    return true;
+  }
+  auto border = [&](const CrossSection & section) {
+    float largest = std::numeric_limits<float>::lowest();
+    for (std::size_t i = 0; i < box[0]; ++i)
+    {
+      largest = std::max({ largest, section.GetBoxValue(i, 0), section.GetBoxValue(i, box[1] - 1) });
+    }
+    for (std::size_t j = 0; j < box[1]; ++j)
+    {
+      largest = std::max({ largest, section.GetBoxValue(0, j), section.GetBoxValue(box[0] - 1, j) });
+    }
+    return static_cast<double>(largest);
+  };
+  return !bound.CanBeInside(border(selfSection), border(otherSection));
 }
 
-/** The band scan where both sections lie on one grid pixel onto pixel and cover it: straight
- * from their boxes. */
+/** The band scan where both sections lie on one grid pixel onto pixel and the band lies in
+ * their common box (BandLiesInTheSameBox): straight from their boxes. */
 void
-ScanSameGrid(const CrossSection &                     selfSection,
-             const CrossSection &                     otherSection,
-             const std::array<std::size_t, 2> &       size,
-             const correspondence_detail::BandBound & bound,
-             BandCollector &                          collector)
+ScanSameBox(const CrossSection &                     selfSection,
+            const CrossSection &                     otherSection,
+            const correspondence_detail::BandBound & bound,
+            BandCollector &                          collector)
 {
   const float * selfData = selfSection.GetBoxData();
   const float * otherData = otherSection.GetBoxData();
-  for (std::size_t j = 0, p = 0; j < size[1]; ++j)
+  const auto &  index = selfSection.GetBoxIndex();
+  const auto &  box = selfSection.GetBoxSize();
+  for (std::size_t j = 0, p = 0; j < box[1]; ++j)
   {
-    for (std::size_t i = 0; i < size[0]; ++i, ++p)
+    for (std::size_t i = 0; i < box[0]; ++i, ++p)
     {
       const double v = selfData[p];
       if (v + bound.Margin >= 0.0 || bound.CanBeInside(v, otherData[p]))
       {
-        collector.Take(i, j, v);
+        collector.Take(i + index[0], j + index[1], v);
       }
     }
-    collector.EndRow(j);
+    collector.EndRow(j + index[1]);
   }
 }
 
@@ -931,9 +960,9 @@ FindBand(const SectionPose &        self,
   const bool onPixels = projection.StepI[0] == 1.0 && projection.StepI[1] == 0.0 && projection.StepJ[0] == 0.0 &&
                         projection.StepJ[1] == 1.0 && projection.Origin[0] == 0.0 && projection.Origin[1] == 0.0 &&
                         other.Size == size;
-  if (onPixels && CoversWholeGrid(selfSection, size) && CoversWholeGrid(otherSection, size))
+  if (onPixels && BandLiesInTheSameBox(selfSection, otherSection, size, bound))
   {
-    ScanSameGrid(selfSection, otherSection, size, bound, collector);
+    ScanSameBox(selfSection, otherSection, bound, collector);
   }
   else
   {
@@ -989,11 +1018,11 @@ LargestGap(const CrossSection & sectionA, const CrossSection & sectionB)
     {
       return;
     }
-    const auto & index = self.GetBoxIndex();
-    const auto & size = self.GetBoxSize();
-    for (const std::size_t i : { index[0], index[0] + size[0] })
+    // Over the whole grid, not the field's box: rays beyond the box can be in the band.
+    const auto & size = self.GetPose().Size;
+    for (const std::size_t i : { std::size_t{ 0 }, size[0] })
     {
-      for (const std::size_t j : { index[1], index[1] + size[1] })
+      for (const std::size_t j : { std::size_t{ 0 }, size[1] })
       {
         const section_math::Vec3 x = self.GetPose().ToPhysical(static_cast<double>(i), static_cast<double>(j));
         gap = std::max(gap, std::abs(other.Height(x)) / along * length);
