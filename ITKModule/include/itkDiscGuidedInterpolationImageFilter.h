@@ -178,9 +178,10 @@ public:
   itkSetEnumMacro(ChamferMask, ChamferMaskEnum);
   itkGetEnumMacro(ChamferMask, ChamferMaskEnum);
 
-  /** Margin in pixels around a label's bounding box within which its section distances are
-   * computed where several labels are interpolated (beyond it the far-point rule
-   * approximates them). The union's distances always cover the whole slice. Default 16. */
+  /** Margin in pixels around the bounding box (over the sections of one grid size) of the
+   * union of the interpolated labels, and of each label where several are interpolated, within
+   * which the section distances are computed; beyond it the far-point rule approximates them.
+   * Default 16. */
   itkSetMacro(SectionMargin, unsigned int);
   itkGetConstMacro(SectionMargin, unsigned int);
 
