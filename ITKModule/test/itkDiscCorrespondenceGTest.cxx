@@ -912,6 +912,55 @@ TEST(DiscGuidedMethods, TheDenseMapNeedsNoBandMargin)
   }
 }
 
+TEST(DiscGuidedMethods, DistanceBoxesGiveTheLabelsOfWholeGridFields)
+{
+  // The union's and the labels' distances cover their bounding box over the sections plus the
+  // section margin (16 pixels), the far-point rule beyond. A margin larger than the grid makes
+  // every field cover its whole grid: the same labels, voxel for voxel, on the thin tilted tube
+  // (its sections move 22 voxels apart at k = 8), two converging tubes and the tiled ball (four
+  // labels), on a 160^3 grid where the objects' boxes leave much of each section out.
+  for (const Shape shape : { Shape::ThinTiltedTube, Shape::ConvergingTubes, Shape::TiledBall })
+  {
+    auto sparse = dgi::phantom::Rasterise(shape, 160);
+    dgi::phantom::KeepEveryKthSlice(sparse.GetPointer(), 2, 8);
+    std::vector<LabelImage::Pointer> outputs;
+    for (const unsigned int margin : { 16u, 1000u })
+    {
+      auto filter = Filter::New();
+      filter->SetInput(sparse);
+      filter->SetSliceAxis(2);
+      filter->SetSectionMargin(margin);
+      filter->SetKeepIntermediates(true);
+      filter->Update();
+      outputs.push_back(filter->GetOutput());
+      const auto & sections = filter->GetSections();
+      ASSERT_FALSE(sections.empty());
+      for (const auto & section : sections)
+      {
+        const bool whole = section.GetBoxIndex()[0] == 0 && section.GetBoxIndex()[1] == 0 &&
+                           section.GetBoxSize() == section.GetPose().Size;
+        if (margin == 1000u)
+        {
+          EXPECT_TRUE(whole) << static_cast<int>(shape);
+        }
+        else if (shape == Shape::ThinTiltedTube)
+        {
+          EXPECT_FALSE(whole); // the tube's box leaves most of each section out
+        }
+      }
+    }
+    const auto  n = outputs[0]->GetLargestPossibleRegion().GetNumberOfPixels();
+    std::size_t differ = 0, inside = 0;
+    for (std::size_t v = 0; v < n; ++v)
+    {
+      differ += outputs[0]->GetBufferPointer()[v] != outputs[1]->GetBufferPointer()[v];
+      inside += outputs[0]->GetBufferPointer()[v] != 0;
+    }
+    EXPECT_EQ(differ, 0u) << static_cast<int>(shape);
+    EXPECT_GT(inside, 1000u) << static_cast<int>(shape);
+  }
+}
+
 // Issue targets on phantoms at 160^3 (k = 8 unless said otherwise).
 TEST(DiscGuidedMethods, TwoLeaningTubesStayApart)
 {
