@@ -261,6 +261,7 @@ template <typename TImage>
 std::array<std::vector<IndexValueType>, 3>
 DetectSlicesPerAxis(const TImage *                                  image,
                     const std::vector<typename TImage::PixelType> & labels,
+                    const LabelOccupancy<TImage> &                  occupancy,
                     std::size_t                                     minimumVoxels = 4)
 {
   using LabelType = typename TImage::PixelType;
@@ -273,6 +274,22 @@ DetectSlicesPerAxis(const TImage *                                  image,
     const LabelType v = p[offset];
     return v != LabelType{} && set.Contains(v);
   };
+  // The slices along the last index axis that hold one of the labels (LabelOccupancy): the
+  // counts skip the others, which hold no voxel to count (most of a sparse map's memory).
+  std::vector<std::size_t> occupiedK;
+  for (std::size_t k = 0; k < size[2]; ++k)
+  {
+    bool any = false;
+    for (const LabelType label : labels)
+    {
+      const int l = occupancy.Find(label);
+      any = any || (l >= 0 && occupancy.Occupied[static_cast<std::size_t>(l)][2][k]);
+    }
+    if (any)
+    {
+      occupiedK.push_back(k);
+    }
+  }
   // found[a][s]: slice s along a was found by the first count (empty: the first count).
   auto count = [&](const std::array<std::vector<char>, 3> & found) {
     std::array<std::vector<std::size_t>, 3> total, isolated;
@@ -281,7 +298,7 @@ DetectSlicesPerAxis(const TImage *                                  image,
       total[a].assign(size[a], 0);
       isolated[a].assign(size[a], 0);
     }
-    for (std::size_t k = 0; k < size[2]; ++k)
+    for (const std::size_t k : occupiedK)
     {
       for (std::size_t j = 0; j < size[1]; ++j)
       {
@@ -831,7 +848,7 @@ DiscGuidedInterpolationImageFilter<TLabelImage>::LabelMapSequences(const LabelIm
   unsigned int                 annotatedAxes = 0;
   if (m_SliceAxis < 0 && m_AnnotatedSlices.empty() && m_LabelAnnotatedSlices.empty())
   {
-    axisSlices = interpolation_detail::DetectSlicesPerAxis(input, labels);
+    axisSlices = interpolation_detail::DetectSlicesPerAxis(input, labels, occupancy);
     for (const auto & list : axisSlices)
     {
       annotatedAxes += list.size() >= 2;
