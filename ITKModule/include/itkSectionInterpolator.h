@@ -310,7 +310,7 @@ private:
             mask[p] = this->LabelIndex(s.Pixels[p]) >= 0 ? 1 : 0;
             if (mask[p])
             {
-              b = { std::min(b[0], i), std::min(b[1], j), std::max(b[2], i), std::max(b[3], j) };
+              GrowBox(b, { i, j, i, j });
             }
           }
         }
@@ -326,9 +326,7 @@ private:
       {
         continue; // no pixel of the union
       }
-      auto   it = boxes.emplace(sections[k].Pose.Size, b).first;
-      auto & u = it->second;
-      u = { std::min(u[0], b[0]), std::min(u[1], b[1]), std::max(u[2], b[2]), std::max(u[3], b[3]) };
+      GrowBox(boxes.try_emplace(sections[k].Pose.Size, b).first->second, b);
     }
     m_Union.resize(nSections);
     threader->ParallelizeArray(
@@ -356,6 +354,15 @@ private:
     {
       *masks = std::move(unionMasks);
     }
+  }
+
+  /** Grows a bounding box (lo i, lo j, hi i, hi j, inclusive) to hold another. */
+  static void
+  GrowBox(std::array<std::size_t, 4> & box, const std::array<std::size_t, 4> & other)
+  {
+    box = {
+      std::min(box[0], other[0]), std::min(box[1], other[1]), std::max(box[2], other[2]), std::max(box[3], other[3])
+    };
   }
 
   /** A bounding box (lo i, lo j, hi i, hi j, inclusive) grown by `margin` pixels and clipped to
@@ -400,13 +407,8 @@ private:
           {
             continue;
           }
-          auto it = boxes[l].find(s.Pose.Size);
-          if (it == boxes[l].end())
-          {
-            it = boxes[l].emplace(s.Pose.Size, std::array<std::size_t, 4>{ i, j, i, j }).first;
-          }
-          auto & b = it->second;
-          b = { std::min(b[0], i), std::min(b[1], j), std::max(b[2], i), std::max(b[3], j) };
+          const std::array<std::size_t, 4> pixel{ i, j, i, j };
+          GrowBox(boxes[l].try_emplace(s.Pose.Size, pixel).first->second, pixel);
         }
       }
     }
