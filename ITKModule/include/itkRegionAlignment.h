@@ -69,9 +69,12 @@ struct RegionAlignmentParameters
   /** ...and, once their centroids coincide, at least this fraction of the smaller one lies in
    * the larger (a tube's thin end still matches the tube). */
   double MinimumAlignedOverlap{ 0.5 };
-  /** A match must be unambiguous: the second-nearest region of the other section must lie at
-   * least this many times farther (plus one pixel) than the nearest. Branchings, where one
-   * region faces two alike at the same distance, keep no prior and rely on the discs. */
+  /** A match must be unambiguous: every other region of the other section nearer than this
+   * many times the nearest's distance (plus one pixel) competes, and a region with competitors
+   * matches only where each competitor but its partner is claimed by another region of its own
+   * section (whose own nearest it is, unambiguously) and its partner by none. Two tubes side by
+   * side that move by half their spacing pair up that way; branchings, where one region faces
+   * two alike at the same distance, keep no prior and rely on the discs. */
   double AmbiguityRatio{ 1.5 };
   /** Regions that already overlap by this fraction of the larger one, as they lie, need no
    * prior: the disc correspondences handle them, and a prior would only add risk where shapes
@@ -121,8 +124,9 @@ struct RegionMatch
 
 /** Region-level alignment of two neighbouring sections (an extension beyond the paper): each
  * region of A is matched with the region of B that has a compatible area and shape (the smaller
- * mostly inside the larger once their centroids are aligned), is the nearest such region, is unambiguously nearer than
- * any other region of B, and reciprocally, and does not already overlap it much. The translation that best aligns the
+ * mostly inside the larger once their centroids are aligned), is unambiguously its partner both ways (nearer than any
+ * other region of B, or than every other that a region of A claims; RegionAlignmentParameters::AmbiguityRatio), and
+ * does not already overlap it much. The translation that best aligns the
  * pair's distance maps (from the centroids' translation) is the prior that the disc correspondences then refine
  * locally; it is dropped unless it aligns them clearly better than no translation. */
 std::vector<RegionMatch>

@@ -258,24 +258,70 @@ public:
     }
   }
 
-  /** Each region of A with its unambiguous, reciprocal, alike partner in B that it does not
+  /** Each region of A with its alike partner in B, unambiguous both ways, that it does not
    * already overlap much, where a translation aligns their distance maps clearly better. */
   std::vector<RegionMatch>
   Match()
   {
-    std::vector<RegionMatch> matches;
-    for (std::size_t a = 0; a < m_RegionsA.Regions.size(); ++a)
+    const std::size_t                     nA = m_RegionsA.Regions.size(), nB = m_RegionsB.Regions.size();
+    std::vector<std::vector<std::size_t>> nearA(nA), nearB(nB);
+    for (std::size_t a = 0; a < nA; ++a)
     {
-      const int b = this->Partner(a, true);
-      if (b < 0 || this->Partner(static_cast<std::size_t>(b), false) != static_cast<int>(a) ||
-          this->OverlapAsTheyLie(a, static_cast<std::size_t>(b)) >= m_Parameters.MaximumOverlapForPrior)
+      nearA[a] = this->Competitors(a, true);
+    }
+    for (std::size_t b = 0; b < nB; ++b)
+    {
+      nearB[b] = this->Competitors(b, false);
+    }
+    // A region's claim: its only competitor, when that one is alike. takenA[b] counts the regions
+    // of A that claim region b of B; takenB[a] those of B that claim region a of A.
+    std::vector<int> claimA(nA, -1), claimB(nB, -1);
+    std::vector<int> takenA(nB, 0), takenB(nA, 0);
+    for (std::size_t a = 0; a < nA; ++a)
+    {
+      if (nearA[a].size() == 1 && this->Alike(a, nearA[a][0]))
       {
-        continue;
+        claimA[a] = static_cast<int>(nearA[a][0]);
+        ++takenA[nearA[a][0]];
       }
-      RegionMatch m;
-      if (this->Align(a, static_cast<std::size_t>(b), m))
+    }
+    for (std::size_t b = 0; b < nB; ++b)
+    {
+      if (nearB[b].size() == 1 && this->Alike(nearB[b][0], b))
       {
-        matches.push_back(m);
+        claimB[b] = static_cast<int>(nearB[b][0]);
+        ++takenB[nearB[b][0]];
+      }
+    }
+    // One side of a pair holds where the region has no other competitor, or where every other
+    // competitor is claimed by another region of its own section and the partner by none: two
+    // tubes side by side that move by half their spacing each face both tubes of the other
+    // section at the same distance, and the outer one of each section settles the inner one.
+    auto holds =
+      [](const std::vector<std::size_t> & near, std::size_t partner, const std::vector<int> & taken, int ownClaim) {
+        if (near.size() == 1)
+        {
+          return near[0] == partner;
+        }
+        auto claimedByOther = [&](std::size_t o) { return taken[o] > (ownClaim == static_cast<int>(o) ? 1 : 0); };
+        return std::find(near.begin(), near.end(), partner) != near.end() && !claimedByOther(partner) &&
+               std::all_of(near.begin(), near.end(), [&](std::size_t o) { return o == partner || claimedByOther(o); });
+      };
+    std::vector<RegionMatch> matches;
+    for (std::size_t a = 0; a < nA; ++a)
+    {
+      for (const std::size_t b : nearA[a])
+      {
+        if (!holds(nearA[a], b, takenA, claimA[a]) || !holds(nearB[b], a, takenB, claimB[b]) || !this->Alike(a, b))
+        {
+          continue;
+        }
+        RegionMatch m;
+        if (this->OverlapAsTheyLie(a, b) < m_Parameters.MaximumOverlapForPrior && this->Align(a, b, m))
+        {
+          matches.push_back(m);
+        }
+        break; // a region of A has one partner at most
       }
     }
     return matches;
@@ -364,34 +410,38 @@ private:
     return static_cast<double>(overlap) >= m_Parameters.MinimumAlignedOverlap * std::min(areaA, areaB);
   }
 
-  /** The unambiguous nearest alike partner of a region of A (fromA) or of B, or -1. */
-  int
-  Partner(std::size_t self, bool fromA)
+  /** The regions of the other section that compete to be a region's partner (of A if fromA):
+   * those nearer than AmbiguityRatio times the nearest's distance plus a pixel, the nearest
+   * first. One competitor: the nearest is unambiguous. */
+  std::vector<std::size_t>
+  Competitors(std::size_t self, bool fromA) const
   {
-    const std::size_t n = fromA ? m_RegionsB.Regions.size() : m_RegionsA.Regions.size();
-    int               best = -1;
-    double            d1 = std::numeric_limits<double>::max(), d2 = std::numeric_limits<double>::max();
+    const std::size_t   n = fromA ? m_RegionsB.Regions.size() : m_RegionsA.Regions.size();
+    std::vector<double> d(n);
+    std::size_t         best = 0;
     for (std::size_t o = 0; o < n; ++o)
     {
-      const double d = fromA ? this->Distance(self, o) : this->Distance(o, self);
-      if (d < d1)
+      d[o] = fromA ? this->Distance(self, o) : this->Distance(o, self);
+      if (d[o] < d[best])
       {
-        d2 = d1;
-        d1 = d;
-        best = static_cast<int>(o);
-      }
-      else if (d < d2)
-      {
-        d2 = d;
+        best = o;
       }
     }
-    if (best < 0 || d2 < m_Parameters.AmbiguityRatio * d1 + m_Pixel)
+    std::vector<std::size_t> near;
+    if (n == 0)
     {
-      return -1;
+      return near;
     }
-    const bool ok =
-      fromA ? this->Alike(self, static_cast<std::size_t>(best)) : this->Alike(static_cast<std::size_t>(best), self);
-    return ok ? best : -1;
+    near.push_back(best);
+    const double reach = m_Parameters.AmbiguityRatio * d[best] + m_Pixel;
+    for (std::size_t o = 0; o < n; ++o)
+    {
+      if (o != best && d[o] < reach)
+      {
+        near.push_back(o);
+      }
+    }
+    return near;
   }
 
   /** The translation (pixels of A, from the centroids') that best aligns the distance maps

@@ -768,6 +768,33 @@ TEST(RegionAlignment, MatchesShiftedTubeSectionsButNotABranching)
   EXPECT_TRUE(dgi::MatchRegions(trunk, dgi::FindSectionRegions(trunk), c, dgi::FindSectionRegions(c)).empty());
 }
 
+TEST(RegionAlignment, TwoTubesMovedByHalfTheirSpacingPairUp)
+{
+  // Two tubes side by side, 20 pixels apart, both moved by 10 pixels between the sections: the
+  // inner tube of each section lies as near to both tubes of the other, and only the outer
+  // ones' unambiguous claims settle it. Both pairs get the translation of 10 pixels; unsettled,
+  // the inner tubes kept no prior and the interpolation bridged the two tubes.
+  const SectionPose  pa = Pose(96, 40, 0.0), pb = Pose(96, 40, 12.0);
+  const CrossSection a = Section(pa, { { 20, 20, 5 }, { 40, 20, 5 } });
+  const CrossSection b = Section(pb, { { 30, 20, 5 }, { 50, 20, 5 } });
+  const auto         regionsA = dgi::FindSectionRegions(a);
+  const auto         regionsB = dgi::FindSectionRegions(b);
+  ASSERT_EQ(regionsA.Regions.size(), 2u);
+  ASSERT_EQ(regionsB.Regions.size(), 2u);
+  const auto m = dgi::MatchRegions(a, regionsA, b, regionsB);
+  ASSERT_EQ(m.size(), 2u);
+  for (const auto & match : m)
+  {
+    EXPECT_NEAR(regionsB.Regions[match.RegionB].Centroid[0] - regionsA.Regions[match.RegionA].Centroid[0], 10.0, 0.5);
+    EXPECT_NEAR(match.Translation[0], 10.0, 0.5);
+    EXPECT_NEAR(match.Translation[1], 0.0, 0.5);
+  }
+  // A third tube on B beyond the outer one: each tube of A faces two of B at the same distance,
+  // no claim of A settles either tie, and no pair gets a prior.
+  const CrossSection c = Section(pb, { { 10, 20, 5 }, { 30, 20, 5 }, { 50, 20, 5 } });
+  EXPECT_TRUE(dgi::MatchRegions(a, regionsA, c, dgi::FindSectionRegions(c)).empty());
+}
+
 TEST(RegionAlignment, RegionLabelsCoverTheObjectsBoxOnly)
 {
   // Two regions (a disc and a bar, 8-connected pieces) on a 200 x 150 grid: the labels are kept
@@ -973,6 +1000,12 @@ TEST(DiscGuidedMethods, TwoLeaningTubesStayApart)
     EXPECT_GE(s.Dice, 0.97) << m; // measured 0.972
   }
   EXPECT_EQ(Evaluate(truth, 8, Method::ShapeBased).ResultComponents, 1u); // shape-based merges them
+  // Every 12th slice each tube moves by about half the tubes' spacing: the inner tube of each
+  // section is as near to both of the other's, and only the outer tubes' claims pair them up
+  // (MatchRegions). Measured 0.9837 in two pieces; without the claims 0.9556 in one.
+  const auto k12 = Evaluate(truth, 12, Method::DiscGuidedAligned);
+  EXPECT_EQ(k12.ResultComponents, 2u);
+  EXPECT_GE(k12.Dice, 0.98);
 }
 
 TEST(DiscGuidedMethods, ConvergingTubesStayApart)
