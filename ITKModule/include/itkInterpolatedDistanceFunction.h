@@ -379,6 +379,14 @@ struct InterpolationGuidance
    * distance, and is shrunk towards 0 by CurvatureNoise pixels (CurvatureTerm). */
   double CurvatureDepth{ 0.5 };
   double CurvatureNoise{ 0.5 };
+  /** Several labels with a correspondence: per pair of sections, whether the labels are
+   * compared along the plain ray (1) instead of the ray the union's correspondence moved (0).
+   * The union's correspondence comes from the union's discs, fitted to its outline: where the
+   * labels tile a body that barely moves (a brain atlas), it moves the boundaries between labels
+   * by its noise; where the labels are the bodies that move (tracts, organs), they must follow it.
+   * SectionInterpolator sets it from the sections' own labels (ChooseLabelRays); none: the moved ray
+   * on every pair. */
+  const std::vector<char> * LabelsAlongPlainRays{ nullptr };
 };
 
 /** \class InterpolatedLabelFunction
@@ -390,8 +398,10 @@ struct InterpolationGuidance
  * first on ties); elsewhere background. Labels that touch or tile a region therefore leave no
  * gaps and no overlaps (the union is interpolated first, and labels are assigned inside it),
  * and a label missing from one section fades out towards the middle of the gap. The labels
- * follow the union's correspondence (the same moved ray); with the centroid-guided method,
- * whose pairs move contours separately, they are assigned along the plain ray.
+ * follow the union's correspondence (the same moved ray), except on the pairs where it does not
+ * bring their labels into better agreement than none (InterpolationGuidance::LabelsAlongPlainRays)
+ * and with the centroid-guided method, whose pairs move contours separately: there they are
+ * assigned along the plain ray (LabelRay).
  *
  * A point exactly on the zero level is inside. With the zero level half a pixel from the
  * pixels on either side, such ties are frequent where t is a binary fraction: a boundary that
@@ -542,7 +552,7 @@ public:
     {
       const SectionSequence::Ray plain = ray;
       this->UnionDistanceOnRay(ray, true);
-      const SectionSequence::Ray & r = m_Guidance.Centroid ? plain : ray;
+      const SectionSequence::Ray & r = this->LabelRay(plain, ray);
       return this->LabelDistance(r, a) - this->LabelDistance(r, b);
     }
     SectionSequence::Ray flat;
@@ -614,6 +624,19 @@ public:
     section_math::Vec3 Moving = section_math::MakeVec3(0.0, 0.0, 0.0);
   };
 
+  /** The ray the labels are compared along, from a point's plain ray and the ray the union's
+   * distance moved: the plain one with the centroid-guided method (its pairs move contours
+   * separately) and on the pairs where the union's correspondence does not bring the labels of
+   * the two sections into better agreement than none (InterpolationGuidance::LabelsAlongPlainRays),
+   * the moved one elsewhere. */
+  const SectionSequence::Ray &
+  LabelRay(const SectionSequence::Ray & plain, const SectionSequence::Ray & moved) const
+  {
+    const bool alongPlain =
+      m_Guidance.Centroid || (m_Guidance.LabelsAlongPlainRays && (*m_Guidance.LabelsAlongPlainRays)[plain.Pair] != 0);
+    return alongPlain ? plain : moved;
+  }
+
   /** The label at x and the union distance, from a ray already computed for x (`samples`: its
    * plain distances, if read). */
   TLabel
@@ -629,7 +652,7 @@ public:
     {
       return m_Labels[0];
     }
-    return this->BestLabel(m_Guidance.Centroid ? plain : ray);
+    return this->BestLabel(this->LabelRay(plain, ray));
   }
 
   /** The labels of a row of points x0 + s dx, s = 0 .. n-1, written to `out` where `keep` is
@@ -712,7 +735,7 @@ public:
   {
     const SectionSequence::Ray plain = ray;
     const double               u = this->UnionDistanceOnRay(ray, true);
-    return m_Labels.size() == 1 ? u : std::min(u, this->LabelMargin(m_Guidance.Centroid ? plain : ray, labelIndex, u));
+    return m_Labels.size() == 1 ? u : std::min(u, this->LabelMargin(this->LabelRay(plain, ray), labelIndex, u));
   }
 
   /** SurfaceLabel from the ray of a point within the span of the sections. */
@@ -721,9 +744,7 @@ public:
   {
     const SectionSequence::Ray plain = ray;
     const double               u = this->UnionDistanceOnRay(ray, true);
-    labelIndex = !(u >= 0.0)            ? NoLabel
-                 : m_Labels.size() == 1 ? 0
-                                        : this->BestLabelIndex(m_Guidance.Centroid ? plain : ray);
+    labelIndex = !(u >= 0.0) ? NoLabel : m_Labels.size() == 1 ? 0 : this->BestLabelIndex(this->LabelRay(plain, ray));
     return u;
   }
 

@@ -54,6 +54,11 @@ struct SectionInterpolationParameters
    * blends each pair linearly, as the paper does. */
   bool   Curvature{ true };
   double CurvatureLimit{ 1.0 };
+  /** Several labels with a correspondence: a pair's labels are compared along the plain ray
+   * where the plain projection lands more of the two sections' labelled pixels on their own
+   * label than the union's correspondence does, by at least this fraction (ChooseLabelRays;
+   * InterpolationGuidance::LabelsAlongPlainRays). Clearly more: near ties keep the moved ray. */
+  double PlainLabelRayMargin{ 0.03 };
 };
 
 /** \class AnnotatedSection
@@ -157,10 +162,20 @@ public:
       std::vector<std::vector<CorrespondingDisc>> discs(sections.size());
       std::vector<std::vector<CorrespondingDisc>> discsOfPairAfter(sections.size() - 1);
       this->ComputeDiscsAndRegions(sections, parameters, filter, discs, discsOfPairAfter);
-      // The sections' pixels were read for the last time: freed before the correspondences'
-      // bands are built, where a large grid's run peaks.
-      SectionList().swap(sections);
+      // The sections' pixels are read once more with several labels (ChooseLabelRays); a single
+      // label's are freed before the correspondences' bands are built, where a large grid's run
+      // peaks.
+      if (!multiLabel)
+      {
+        SectionList().swap(sections);
+      }
       this->ComputePairCorrespondences(parameters, filter, discs, discsOfPairAfter);
+      if (multiLabel)
+      {
+        this->ChooseLabelRays(sections, parameters.PlainLabelRayMargin, filter);
+        m_Guidance.LabelsAlongPlainRays = &m_LabelsAlongPlainRays;
+        SectionList().swap(sections);
+      }
     }
     m_Guidance.Curvature = this->CurvatureLimit(parameters);
     m_Guidance.MaximumSlope = std::tan(parameters.MaximumDirectionAngle * 3.14159265358979323846 / 180.0);
@@ -571,6 +586,63 @@ private:
       nullptr);
   }
 
+  /** Per pair of sections, whether its labels are compared along the plain ray
+   * (InterpolationGuidance::LabelsAlongPlainRays): where the plain projection of each labelled
+   * pixel of either section onto the other lands on its own label at least 1 + margin times as
+   * often as the union's correspondence from that pixel does. On the development maps
+   * (doc/methods.md, "Several labels") the tiled brain atlases' pairs mostly choose the plain
+   * ray, the tract atlas's and the organ maps' the moved one. */
+  void
+  ChooseLabelRays(const SectionList & sections, double margin, itk::ProcessObject * filter)
+  {
+    const std::size_t nPairs = m_Correspondences.size();
+    m_LabelsAlongPlainRays.assign(nPairs, 0);
+    ParallelizeInterleaved(filter->GetMultiThreader(), nPairs, [&](itk::SizeValueType k) {
+      ThrowIfAborted(filter);
+      std::size_t plainAgree = 0, movedAgree = 0;
+      for (const bool fromA : { true, false })
+      {
+        const auto &              self = sections[fromA ? k : k + 1];
+        const auto &              other = sections[fromA ? k + 1 : k];
+        const auto &              field = fromA ? m_Correspondences[k].OnA : m_Correspondences[k].OnB;
+        const SectionPairGeometry geometry(self.Pose, other.Pose);
+        const auto &              size = self.Pose.Size;
+        const auto &              otherSize = other.Pose.Size;
+        auto                      labelAt = [&](double i, double j) {
+          const long x = std::lround(i), y = std::lround(j);
+          if (x < 0 || y < 0 || x >= static_cast<long>(otherSize[0]) || y >= static_cast<long>(otherSize[1]))
+          {
+            return -1;
+          }
+          return this->LabelIndex(
+            other.Pixels[static_cast<std::size_t>(x) + static_cast<std::size_t>(y) * otherSize[0]]);
+        };
+        for (std::size_t j = 0; j < size[1]; ++j)
+        {
+          for (std::size_t i = 0; i < size[0]; ++i)
+          {
+            const int l = this->LabelIndex(self.Pixels[i + j * size[0]]);
+            if (l < 0)
+            {
+              continue;
+            }
+            const double x = static_cast<double>(i), y = static_cast<double>(j);
+            double       oi, oj, di = 0.0, dj = 0.0;
+            geometry.AToB(x, y, oi, oj);
+            if (!field.IsEmpty())
+            {
+              SectionPairGeometry::ToPixelVector(other.Pose, field.Sample(x, y), di, dj);
+            }
+            plainAgree += labelAt(oi, oj) == l;
+            movedAgree += labelAt(oi + di, oj + dj) == l;
+          }
+        }
+      }
+      m_LabelsAlongPlainRays[k] =
+        static_cast<double>(plainAgree) >= (1.0 + margin) * static_cast<double>(movedAgree) ? 1 : 0;
+    });
+  }
+
   /** Each pair's correspondence (disc and point correspondences, or local centroids), its
    * region matches (aligned method) and bodies (KeepIntersection), and the reach of the
    * largest correspondence. */
@@ -675,8 +747,9 @@ private:
   std::vector<std::vector<CrossSection>>             m_LabelSections;
   std::vector<LabelCandidates>                       m_Candidates; // several labels: per section
   std::vector<PairCorrespondence>                    m_Correspondences;
-  std::vector<SectionRegions>                        m_Regions; // disc-guided: per section
-  std::vector<RegionPairs>                           m_Bodies;  // KeepIntersection: per pair
+  std::vector<char>                                  m_LabelsAlongPlainRays; // several labels: per pair
+  std::vector<SectionRegions>                        m_Regions;              // disc-guided: per section
+  std::vector<RegionPairs>                           m_Bodies;               // KeepIntersection: per pair
   std::vector<CentroidGuidedPair>                    m_Centroid;
   std::vector<std::array<std::size_t, 2>>            m_DiscCounts;
   InterpolationGuidance                              m_Guidance;

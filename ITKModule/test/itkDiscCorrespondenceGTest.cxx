@@ -8,12 +8,14 @@
 
 #include "itkImageDuplicator.h"
 #include "itkImageFileReader.h"
+#include "itkImageRegionConstIterator.h"
 #include "itkImageRegionConstIteratorWithIndex.h"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <random>
+#include <set>
 
 namespace
 {
@@ -1222,6 +1224,36 @@ TEST(DiscGuidedMethods, RealMultiLabelMapAboveShapeBased)
   const double shape = mean(Method::ShapeBased);
   EXPECT_GT(mean(Method::DiscGuided), shape);
   EXPECT_GT(mean(Method::DiscGuidedAligned), shape);
+}
+
+TEST(DiscGuidedMethods, TiledAtlasLabelsStayWhereDrawnWhereTheUnionBarelyMoves)
+{
+  // A 40^3 block of the JHU atlas (48 labels that tile 89% of it), every 4th axial slice. The
+  // union's correspondence comes from the union's outline; on most pairs it lands fewer of a
+  // section's labelled pixels on their own label of the other section than the plain projection,
+  // and the labels are compared along the plain ray there (ChooseLabelRays). Mean per-label
+  // Dice measured 0.8231; along the moved ray on every pair 0.8166. (The tilted vessel's lumen,
+  // which moves with its wall, keeps the moved ray: CurvatureBendsWhereLabelsMeet.)
+  auto reader = itk::ImageFileReader<LabelImage>::New();
+  reader->SetFileName(DGI_TEST_DATA_DIR "/jhu189_crop40.nii.gz");
+  reader->Update();
+  const LabelImage *              truth = reader->GetOutput();
+  const auto                      r = Interpolate(truth, 4, Method::DiscGuidedAligned);
+  std::set<LabelImage::PixelType> labels;
+  for (itk::ImageRegionConstIterator<LabelImage> it(truth, r.second); !it.IsAtEnd(); ++it)
+  {
+    if (it.Get() != 0)
+    {
+      labels.insert(it.Get());
+    }
+  }
+  ASSERT_EQ(labels.size(), 48u);
+  double sum = 0.0;
+  for (const auto l : labels)
+  {
+    sum += dgi::evaluation::Compare(r.first.GetPointer(), truth, l, r.second).Dice;
+  }
+  EXPECT_GE(sum / static_cast<double>(labels.size()), 0.821);
 }
 
 namespace
