@@ -195,9 +195,18 @@ DiscGuidedInterpolationSurfaceFilter<TLabelImage>::MakeLabelLattice(const Frame 
   bool any = false;
   for (const auto * interpolator : this->GetDistance()->GetSequences())
   {
+    // A sequence's labels are indexed among its own: with labels annotated on different slices
+    // (SequenceCombination::LabelGroups) each sequence holds only its group's labels.
+    const auto & own = interpolator->GetLabels();
     for (std::size_t label = l == AllLabels ? 0 : l; label < (l == AllLabels ? m_Labels.size() : l + 1); ++label)
     {
-      any = interpolator->GrowLabelBox(label, frame.Origin, frame.Axes, lo, hi) || any;
+      const auto it = std::find(own.begin(), own.end(), m_Labels[label]);
+      if (it != own.end())
+      {
+        any =
+          interpolator->GrowLabelBox(static_cast<std::size_t>(it - own.begin()), frame.Origin, frame.Axes, lo, hi) ||
+          any;
+      }
     }
   }
   if (!any)

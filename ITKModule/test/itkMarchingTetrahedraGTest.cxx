@@ -552,7 +552,10 @@ TEST(Surfaces, SurfaceFilterNeedsTheKeptDistance)
 }
 
 // Per-label slices (labels interpolated apart, SequenceCombination::LabelGroups): each label's
-// surface is closed, and its volume is its voxels'.
+// surface is closed, and its volume is its voxels'. Labels 1 and 3 share their slices (one
+// sequence of two labels), label 2 has its own: each sequence indexes its own labels, and the
+// lattice box of label 3 comes from the first sequence's second label (it once read past that
+// sequence's labels).
 TEST(Surfaces, LabelsInterpolatedApartHaveClosedSurfaces)
 {
   auto image = LabelImage::New();
@@ -573,6 +576,7 @@ TEST(Surfaces, LabelsInterpolatedApartHaveClosedSurfaces)
   for (itk::IndexValueType z : { 4, 16, 28 })
   {
     disc(z, 14, 14, 8, 1);
+    disc(z, 36, 10, 5, 3);
   }
   for (itk::IndexValueType z : { 10, 22 })
   {
@@ -584,9 +588,9 @@ TEST(Surfaces, LabelsInterpolatedApartHaveClosedSurfaces)
   surfaceFilter->Update();
   EXPECT_EQ(filter->GetUsedLabelSlices(), Filter::LabelSlicesEnum::PerLabel);
   const auto & surfaces = surfaceFilter->GetSurfaces();
-  ASSERT_EQ(surfaces.size(), 2u);
+  ASSERT_EQ(surfaces.size(), 3u);
   const auto * out = filter->GetOutput();
-  for (std::size_t l = 0; l < 2; ++l)
+  for (std::size_t l = 0; l < 3; ++l)
   {
     ExpectClosedManifold(surfaces[l], 2);
     std::size_t n = 0;
