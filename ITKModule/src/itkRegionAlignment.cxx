@@ -275,13 +275,11 @@ public:
     }
     // A region's claim: its only competitor, when that one is alike. takenA[b] counts the regions
     // of A that claim region b of B; takenB[a] those of B that claim region a of A.
-    std::vector<int> claimA(nA, -1), claimB(nB, -1);
     std::vector<int> takenA(nB, 0), takenB(nA, 0);
     for (std::size_t a = 0; a < nA; ++a)
     {
       if (nearA[a].size() == 1 && this->Alike(a, nearA[a][0]))
       {
-        claimA[a] = static_cast<int>(nearA[a][0]);
         ++takenA[nearA[a][0]];
       }
     }
@@ -289,30 +287,28 @@ public:
     {
       if (nearB[b].size() == 1 && this->Alike(nearB[b][0], b))
       {
-        claimB[b] = static_cast<int>(nearB[b][0]);
         ++takenB[nearB[b][0]];
       }
     }
     // One side of a pair holds where the region has no other competitor, or where every other
-    // competitor is claimed by another region of its own section and the partner by none: two
-    // tubes side by side that move by half their spacing each face both tubes of the other
-    // section at the same distance, and the outer one of each section settles the inner one.
-    auto holds =
-      [](const std::vector<std::size_t> & near, std::size_t partner, const std::vector<int> & taken, int ownClaim) {
-        if (near.size() == 1)
-        {
-          return near[0] == partner;
-        }
-        auto claimedByOther = [&](std::size_t o) { return taken[o] > (ownClaim == static_cast<int>(o) ? 1 : 0); };
-        return std::find(near.begin(), near.end(), partner) != near.end() && !claimedByOther(partner) &&
-               std::all_of(near.begin(), near.end(), [&](std::size_t o) { return o == partner || claimedByOther(o); });
-      };
+    // competitor is claimed by another region of its own section and the partner by none (a
+    // region with several competitors claims nothing itself): two tubes side by side that move
+    // by half their spacing each face both tubes of the other section at the same distance, and
+    // the outer one of each section settles the inner one.
+    auto holds = [](const std::vector<std::size_t> & near, std::size_t partner, const std::vector<int> & taken) {
+      if (near.size() == 1)
+      {
+        return near[0] == partner;
+      }
+      return std::find(near.begin(), near.end(), partner) != near.end() && taken[partner] == 0 &&
+             std::all_of(near.begin(), near.end(), [&](std::size_t o) { return o == partner || taken[o] > 0; });
+    };
     std::vector<RegionMatch> matches;
     for (std::size_t a = 0; a < nA; ++a)
     {
       for (const std::size_t b : nearA[a])
       {
-        if (!holds(nearA[a], b, takenA, claimA[a]) || !holds(nearB[b], a, takenB, claimB[b]) || !this->Alike(a, b))
+        if (!holds(nearA[a], b, takenA) || !holds(nearB[b], a, takenB) || !this->Alike(a, b))
         {
           continue;
         }
@@ -416,7 +412,12 @@ private:
   std::vector<std::size_t>
   Competitors(std::size_t self, bool fromA) const
   {
-    const std::size_t   n = fromA ? m_RegionsB.Regions.size() : m_RegionsA.Regions.size();
+    const std::size_t        n = fromA ? m_RegionsB.Regions.size() : m_RegionsA.Regions.size();
+    std::vector<std::size_t> near;
+    if (n == 0)
+    {
+      return near;
+    }
     std::vector<double> d(n);
     std::size_t         best = 0;
     for (std::size_t o = 0; o < n; ++o)
@@ -426,11 +427,6 @@ private:
       {
         best = o;
       }
-    }
-    std::vector<std::size_t> near;
-    if (n == 0)
-    {
-      return near;
     }
     near.push_back(best);
     const double reach = m_Parameters.AmbiguityRatio * d[best] + m_Pixel;
