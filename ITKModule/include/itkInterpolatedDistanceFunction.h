@@ -365,6 +365,10 @@ struct InterpolationGuidance
    * one body (RegionPairs). */
   const std::vector<SectionRegions> * Regions{ nullptr };
   const std::vector<RegionPairs> *    Bodies{ nullptr };
+  /** With a correspondence: per pair of sections, its loose islands (LooseIslands); near one,
+   * the interpolated distance is max(moved, plain), the plain ray's where it is larger (and
+   * the labels are then read along the plain ray). None: the moved value everywhere. */
+  const std::vector<LooseIslands> * Islands{ nullptr };
   /** Several labels: each section's index of the labels near its points, so that the largest
    * label distance is found without sampling every label (LabelCandidates); one per section,
    * or none (every label is sampled). */
@@ -895,6 +899,20 @@ private:
     if (m_Guidance.Curvature > 0.0 && (exact || std::abs(moved) <= this->CurvatureBound(ray) * (1.0 + 1e-6)))
     {
       moved += this->CurvatureTerm(ray, *m_Union, movedA, movedB);
+    }
+    // Near a loose island (InterpolationGuidance::Islands) the plain ray's value where it is
+    // larger; it is at least min(d_A, d_B) on the plain ray, so the intersection adds nothing
+    // then.
+    if (m_Guidance.Islands && (exact || moved < 0.0) &&
+        (*m_Guidance.Islands)[ray.Pair].Near(plain.A[0], plain.A[1], plain.B[0], plain.B[1]))
+    {
+      const double plainValue =
+        samples.Valid ? BlendAlongRay(plain, samples.A, samples.B) : InterpolateAlongRay(plain, a, b);
+      if (plainValue > moved)
+      {
+        ray = plain;
+        return plainValue;
+      }
     }
     // The sections' intersection (see InterpolationGuidance::KeepIntersection): the value is
     // max(moved, min(d_A, d_B) on the plain ray), and where the intersection decides, the

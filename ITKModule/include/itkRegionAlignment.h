@@ -174,6 +174,85 @@ private:
   std::size_t                m_NB{ 0 };
 };
 
+/** The loose islands of a pair of sections and the pixels near them, on both sections. An
+ * island is a small piece of one section's object (at most `maximumPixels` pixels), thinner
+ * than the maximal discs' minimum radius (no pixel deeper than `thinDepth`, physical), that no
+ * region match places (`matches`, the aligned method's; may be empty) and that lies, projected
+ * along the plain direction, wholly outside the other section's object: a region of its own,
+ * or a bit that hangs from a body by a corner only (its own 4-connected piece of the object;
+ * the 3-D result's pieces are face-connected). Neither a disc of its own (a small one at most)
+ * nor a match says where such a fragment goes, so the correspondence around it is the field of
+ * the bodies nearby, which carries it away from them. In a thin structure cut by the sections
+ * (a skull's bone) the island is a bit of the body that the section cuts where the bone bends
+ * out of the plane, and the plain interpolation joins it to its neighbours as it lies.
+ * InterpolatedLabelFunction takes the plain ray's value where it is larger within
+ * `reachPixels` pixels of an island (Near). Not islands (doc/methods.md, "Loose islands"):
+ * long thin regions (the section lines of an oblique sheet, 19-101 pixels on the thin oblique
+ * sheet phantom, move with the sheet), and pieces that meet the other section's object (a
+ * label of a few voxels drawn on one slice of an atlas ends there; the plain ray would carry
+ * it through the gap inside the other section's object). */
+class LooseIslands
+{
+public:
+  LooseIslands() = default;
+  LooseIslands(const CrossSection &             sectionA,
+               const SectionRegions &           regionsA,
+               const CrossSection &             sectionB,
+               const SectionRegions &           regionsB,
+               const std::vector<RegionMatch> & matches,
+               double                           thinDepth,
+               std::size_t                      maximumPixels,
+               long                             reachPixels);
+  /** True if the plain ray's point (ai, aj) on A or (bi, bj) on B lies near an island of its
+   * section. */
+  bool
+  Near(double ai, double aj, double bi, double bj) const
+  {
+    return m_Sides[0].Near(ai, aj) || m_Sides[1].Near(bi, bj);
+  }
+  bool
+  IsEmpty() const
+  {
+    return m_Sides[0].Bits.empty() && m_Sides[1].Bits.empty();
+  }
+  /** The number of islands on A (side 0) or B (side 1). */
+  std::size_t
+  Count(int side) const
+  {
+    return m_Sides[side].Islands;
+  }
+
+private:
+  struct Side
+  {
+    std::array<long, 2>        Lo{ { 0, 0 } };
+    long                       Width{ 0 }, Height{ 0 };
+    std::vector<unsigned char> Bits; // over [Lo, Lo + (Width, Height)), section pixels
+    std::size_t                Islands{ 0 };
+    bool
+    Near(double i, double j) const
+    {
+      if (Bits.empty())
+      {
+        return false;
+      }
+      const long x = std::lround(i) - Lo[0], y = std::lround(j) - Lo[1];
+      return x >= 0 && y >= 0 && x < Width && y < Height && Bits[static_cast<std::size_t>(x + y * Width)] != 0;
+    }
+  };
+  static Side
+                      Find(const CrossSection &             self,
+                           const SectionRegions &           regions,
+                           const CrossSection &             other,
+                           const SectionRegions &           otherRegions,
+                           const std::vector<RegionMatch> & matches,
+                           bool                             selfIsA,
+                           double                           thinDepth,
+                           std::size_t                      maximumPixels,
+                           long                             reachPixels);
+  std::array<Side, 2> m_Sides;
+};
+
 /** The region of every disc of a section, once per section (the same for both of its
  * pairs): the region it lies in (internal discs) or is nearest to (external discs). */
 void

@@ -48,6 +48,13 @@ struct SectionInterpolationParameters
    * RegionPairs). */
   bool   KeepIntersection{ true };
   double IntersectionOverlap{ 0.5 };
+  /** With a correspondence: within IslandReachPixels pixels of a loose island (a piece of a
+   * section of at most IslandMaximumPixels pixels, thinner than the discs' minimum radius,
+   * outside the other section's object as it lies, that no region match places; LooseIslands)
+   * the plain ray's value where it is larger
+   * (InterpolationGuidance::Islands); a negative reach: the moved value everywhere. */
+  long        IslandReachPixels{ 2 };
+  std::size_t IslandMaximumPixels{ 16 };
   /** With a correspondence: a curvature term where the sections before and after a pair agree
    * on how the distance bends (InterpolatedLabelFunction::CurvatureTerm), on the union's
    * distance and on each label's (LabelDistance), at most CurvatureLimit times the gap; false
@@ -660,6 +667,8 @@ private:
                                                                       : CorrespondenceFieldKind::PointCorrespondence;
     m_Correspondences.resize(nSections - 1);
     m_Bodies.resize(parameters.KeepIntersection ? nSections - 1 : 0);
+    const bool islands = parameters.IslandReachPixels >= 0 && !regions.empty();
+    m_Islands.assign(islands ? nSections - 1 : 0, LooseIslands());
     ParallelizeInterleaved(threader, nSections - 1, [&](itk::SizeValueType k) {
       ThrowIfAborted(filter);
       std::vector<CorrespondingDisc> discsA = std::move(discsOfPairAfter[k]);
@@ -669,11 +678,24 @@ private:
         m_Bodies[k] =
           RegionPairs(m_Union[k], regions[k], m_Union[k + 1], regions[k + 1], parameters.IntersectionOverlap);
       }
+      std::vector<RegionMatch> matches;
       if (aligned)
       {
-        const auto matches = MatchRegions(m_Union[k], regions[k], m_Union[k + 1], regions[k + 1], parameters.Alignment);
+        matches = MatchRegions(m_Union[k], regions[k], m_Union[k + 1], regions[k + 1], parameters.Alignment);
         SetAlignmentPriors(discsA, matches, true);
         SetAlignmentPriors(discsB, matches, false);
+      }
+      if (islands)
+      {
+        const auto & spacing = m_Union[k].GetPose().Spacing;
+        m_Islands[k] = LooseIslands(m_Union[k],
+                                    regions[k],
+                                    m_Union[k + 1],
+                                    regions[k + 1],
+                                    matches,
+                                    parameters.Disc.MinimumRadiusPixels * std::min(spacing[0], spacing[1]),
+                                    parameters.IslandMaximumPixels,
+                                    parameters.IslandReachPixels);
       }
       m_Correspondences[k] = BuildPairCorrespondence(m_Union[k],
                                                      m_Union[k + 1],
@@ -684,6 +706,11 @@ private:
                                                      this->CurvatureLimit(parameters));
     });
     m_Guidance.Correspondence = &m_Correspondences;
+    m_Guidance.Islands = nullptr;
+    if (std::any_of(m_Islands.begin(), m_Islands.end(), [](const LooseIslands & i) { return !i.IsEmpty(); }))
+    {
+      m_Guidance.Islands = &m_Islands;
+    }
     if (!m_Bodies.empty())
     {
       m_Guidance.Regions = &m_Regions;
@@ -750,6 +777,7 @@ private:
   std::vector<char>                                  m_LabelsAlongPlainRays; // several labels: per pair
   std::vector<SectionRegions>                        m_Regions;              // disc-guided: per section
   std::vector<RegionPairs>                           m_Bodies;               // KeepIntersection: per pair
+  std::vector<LooseIslands>                          m_Islands;              // disc-guided: per pair
   std::vector<CentroidGuidedPair>                    m_Centroid;
   std::vector<std::array<std::size_t, 2>>            m_DiscCounts;
   InterpolationGuidance                              m_Guidance;

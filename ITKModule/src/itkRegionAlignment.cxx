@@ -199,6 +199,178 @@ RegionPairs::RegionPairs(const CrossSection &   sectionA,
   m_NB = nb;
 }
 
+LooseIslands::LooseIslands(const CrossSection &             sectionA,
+                           const SectionRegions &           regionsA,
+                           const CrossSection &             sectionB,
+                           const SectionRegions &           regionsB,
+                           const std::vector<RegionMatch> & matches,
+                           double                           thinDepth,
+                           std::size_t                      maximumPixels,
+                           long                             reachPixels)
+{
+  m_Sides[0] = Find(sectionA, regionsA, sectionB, regionsB, matches, true, thinDepth, maximumPixels, reachPixels);
+  m_Sides[1] = Find(sectionB, regionsB, sectionA, regionsA, matches, false, thinDepth, maximumPixels, reachPixels);
+}
+
+LooseIslands::Side
+LooseIslands::Find(const CrossSection &             self,
+                   const SectionRegions &           regions,
+                   const CrossSection &             other,
+                   const SectionRegions &           otherRegions,
+                   const std::vector<RegionMatch> & matches,
+                   bool                             selfIsA,
+                   double                           thinDepth,
+                   std::size_t                      maximumPixels,
+                   long                             reachPixels)
+{
+  Side side;
+  if (regions.Regions.empty() || reachPixels < 0)
+  {
+    return side;
+  }
+  std::vector<char> matched(regions.Regions.size(), 0);
+  for (const auto & m : matches)
+  {
+    const int r = selfIsA ? m.RegionA : m.RegionB;
+    if (r >= 0 && static_cast<std::size_t>(r) < matched.size())
+    {
+      matched[static_cast<std::size_t>(r)] = 1;
+    }
+  }
+  using Pixel = std::array<std::size_t, 2>;
+  auto depth = [&](const Pixel & p) { return self.SampleAtPixel(p[0], p[1]); };
+  // True where no pixel of a piece, projected along the plain direction, lies inside the other
+  // section's object.
+  const SectionPairGeometry geometry(self.GetPose(), other.GetPose());
+  auto                      alone = [&](const std::vector<Pixel> & pixels) {
+    for (const auto & p : pixels)
+    {
+      double oi, oj;
+      geometry.AToB(static_cast<double>(p[0]), static_cast<double>(p[1]), oi, oj);
+      if (otherRegions.LabelAt(oi, oj) >= 0)
+      {
+        return false;
+      }
+    }
+    return true;
+  };
+  std::vector<std::vector<Pixel>> islands;
+  std::vector<char>               visited; // over the regions' box, for the corner-hung bits
+  std::vector<Pixel>              piece, queue;
+  for (std::size_t r = 0; r < regions.Regions.size(); ++r)
+  {
+    const auto & pixels = regions.Regions[r].Pixels;
+    if (matched[r])
+    {
+      continue;
+    }
+    const bool deep = std::any_of(pixels.begin(), pixels.end(), [&](const Pixel & p) { return depth(p) >= thinDepth; });
+    if (pixels.size() <= maximumPixels)
+    {
+      // A small region: loose unless deep enough for a disc of the minimum radius (whose
+      // correspondence places it) or it meets the other section's object as it lies. Such a
+      // region is a structure of its own that may end at this section (a label of a few
+      // voxels drawn on one slice of an atlas); the plain ray would carry it on through the
+      // gap inside the other section's object.
+      if (!deep && alone(pixels))
+      {
+        islands.push_back(pixels);
+      }
+      continue;
+    }
+    if (!deep)
+    {
+      continue; // a long thin region (a sheet's section line) moves as a whole
+    }
+    // A body: its thin bits that hang from it by a corner only (their own 4-connected pieces
+    // of the object, small and thin) are as loose as islands; the 3-D result, whose pieces
+    // are face-connected, keeps them only if the interpolation joins them.
+    if (visited.empty())
+    {
+      visited.assign(regions.BoxSize[0] * regions.BoxSize[1], 0);
+    }
+    auto at = [&](const Pixel & p) -> char & {
+      return visited[(p[0] - regions.BoxIndex[0]) + (p[1] - regions.BoxIndex[1]) * regions.BoxSize[0]];
+    };
+    for (const auto & start : pixels)
+    {
+      if (at(start) || depth(start) >= thinDepth)
+      {
+        continue;
+      }
+      // The whole 4-connected piece, once: an island if it is small and has no deep pixel.
+      piece.clear();
+      queue.assign(1, start);
+      at(start) = 1;
+      bool thin = true;
+      while (!queue.empty())
+      {
+        const Pixel p = queue.back();
+        queue.pop_back();
+        piece.push_back(p);
+        thin = thin && depth(p) < thinDepth;
+        const long x = static_cast<long>(p[0]), y = static_cast<long>(p[1]);
+        for (const auto & o : { std::array<long, 2>{ { 1, 0 } },
+                                std::array<long, 2>{ { -1, 0 } },
+                                std::array<long, 2>{ { 0, 1 } },
+                                std::array<long, 2>{ { 0, -1 } } })
+        {
+          if (regions.LabelAt(static_cast<double>(x + o[0]), static_cast<double>(y + o[1])) == static_cast<int>(r))
+          {
+            const Pixel q{ { static_cast<std::size_t>(x + o[0]), static_cast<std::size_t>(y + o[1]) } };
+            if (!at(q))
+            {
+              at(q) = 1;
+              queue.push_back(q);
+            }
+          }
+        }
+      }
+      if (thin && piece.size() <= maximumPixels && alone(piece))
+      {
+        islands.push_back(piece);
+      }
+    }
+  }
+  side.Islands = islands.size();
+  if (islands.empty())
+  {
+    return side;
+  }
+  std::array<long, 2> lo{ { std::numeric_limits<long>::max(), std::numeric_limits<long>::max() } };
+  std::array<long, 2> hi{ { std::numeric_limits<long>::min(), std::numeric_limits<long>::min() } };
+  for (const auto & island : islands)
+  {
+    for (const auto & p : island)
+    {
+      for (int d = 0; d < 2; ++d)
+      {
+        lo[d] = std::min(lo[d], static_cast<long>(p[d]) - reachPixels);
+        hi[d] = std::max(hi[d], static_cast<long>(p[d]) + reachPixels);
+      }
+    }
+  }
+  side.Lo = lo;
+  side.Width = hi[0] - lo[0] + 1;
+  side.Height = hi[1] - lo[1] + 1;
+  side.Bits.assign(static_cast<std::size_t>(side.Width * side.Height), 0);
+  for (const auto & island : islands)
+  {
+    for (const auto & p : island)
+    {
+      const long x0 = static_cast<long>(p[0]) - lo[0], y0 = static_cast<long>(p[1]) - lo[1];
+      for (long y = y0 - reachPixels; y <= y0 + reachPixels; ++y)
+      {
+        for (long x = x0 - reachPixels; x <= x0 + reachPixels; ++x)
+        {
+          side.Bits[static_cast<std::size_t>(x + y * side.Width)] = 1;
+        }
+      }
+    }
+  }
+  return side;
+}
+
 void
 AssignDiscRegions(std::vector<CorrespondingDisc> & discs,
                   const SectionRegions &           regions,

@@ -797,6 +797,67 @@ TEST(RegionAlignment, TwoTubesMovedByHalfTheirSpacingPairUp)
   EXPECT_TRUE(dgi::MatchRegions(a, regionsA, c, dgi::FindSectionRegions(c)).empty());
 }
 
+TEST(RegionAlignment, LooseIslandsAreSmallThinAndAlone)
+{
+  // A disc that moves by 2 pixels and, on A only, a 2 x 2 island beside it: the island is
+  // loose (thin, small, outside B's object as it lies, unmatched), and Near holds on it and
+  // within 2 pixels of it (Chebyshev), on A's side only.
+  const SectionPose pa = Pose(64, 48, 0.0), pb = Pose(64, 48, 6.0);
+  const auto        b = Section(pb, { { 22, 20, 6 } });
+  const auto        regionsB = dgi::FindSectionRegions(b);
+  auto              islands = [&](const CrossSection & a, const std::vector<dgi::RegionMatch> & matches = {}) {
+    return dgi::LooseIslands(a, dgi::FindSectionRegions(a), b, regionsB, matches, 1.0, 16, 2);
+  };
+  const auto a = Section(pa, { { 20, 20, 6 } }, { { 40, 20, 42, 22 } });
+  const auto regionsA = dgi::FindSectionRegions(a);
+  ASSERT_EQ(regionsA.Regions.size(), 2u);
+  const auto loose = islands(a);
+  EXPECT_EQ(loose.Count(0), 1u);
+  EXPECT_EQ(loose.Count(1), 0u);
+  const double far = -100.0;
+  EXPECT_TRUE(loose.Near(40, 20, far, far));
+  EXPECT_TRUE(loose.Near(43, 23, far, far));
+  EXPECT_FALSE(loose.Near(44, 20, far, far));
+  EXPECT_FALSE(loose.Near(20, 20, far, far));
+  EXPECT_FALSE(loose.Near(far, far, 40, 20)); // B has none
+  // Not loose: an island that meets B's object as it lies, one deep enough for a disc of the
+  // minimum radius (4 x 4: 1.5 pixels deep), one longer than 16 pixels (a sheet's line), and
+  // one that a region match places.
+  const auto touching = Section(pa, { { 20, 20, 6 } }, { { 28, 20, 30, 22 } });
+  ASSERT_EQ(dgi::FindSectionRegions(touching).Regions.size(), 2u);
+  EXPECT_EQ(islands(touching).Count(0), 0u);
+  EXPECT_EQ(islands(Section(pa, { { 20, 20, 6 } }, { { 40, 20, 44, 24 } })).Count(0), 0u);
+  EXPECT_EQ(islands(Section(pa, { { 20, 20, 6 } }, { { 30, 34, 50, 35 } })).Count(0), 0u);
+  EXPECT_EQ(islands(Section(pa, { { 20, 20, 6 } }, { { 30, 34, 45, 35 } })).Count(0), 1u); // 15 pixels
+  const int        island = regionsA.LabelAt(40, 20);
+  dgi::RegionMatch match;
+  match.RegionA = island;
+  match.RegionB = 0;
+  EXPECT_EQ(islands(a, { match }).Count(0), 0u);
+  // A thin bit that hangs from a body by a corner (one 8-connected region, two 4-connected
+  // pieces) and lies outside B's object is loose too; a long diagonal line, thin everywhere,
+  // is not (a sheet's section).
+  const auto hung = Section(pa, {}, { { 10, 10, 20, 20 }, { 20, 20, 22, 21 } });
+  ASSERT_EQ(dgi::FindSectionRegions(hung).Regions.size(), 1u);
+  const auto blockB = Section(pb, {}, { { 12, 10, 22, 20 } });
+  const auto hungIslands =
+    dgi::LooseIslands(hung, dgi::FindSectionRegions(hung), blockB, dgi::FindSectionRegions(blockB), {}, 1.0, 16, 2);
+  EXPECT_EQ(hungIslands.Count(0), 1u);
+  EXPECT_TRUE(hungIslands.Near(21, 22, far, far));
+  EXPECT_FALSE(hungIslands.Near(15, 15, far, far));
+  std::vector<std::array<double, 4>> steps{ { 10, 10, 20, 20 } };
+  for (double i = 0; i < 25; ++i)
+  {
+    steps.push_back({ { 30 + i, 10 + i, 31 + i, 11 + i } });
+  }
+  const auto line = Section(pa, {}, steps);
+  EXPECT_EQ(dgi::FindSectionRegions(line).Regions.size(), 2u);
+  EXPECT_EQ(
+    dgi::LooseIslands(line, dgi::FindSectionRegions(line), blockB, dgi::FindSectionRegions(blockB), {}, 1.0, 16, 2)
+      .Count(0),
+    0u);
+}
+
 TEST(RegionAlignment, RegionLabelsCoverTheObjectsBoxOnly)
 {
   // Two regions (a disc and a bar, 8-connected pieces) on a 200 x 150 grid: the labels are kept
@@ -1023,6 +1084,24 @@ TEST(DiscGuidedMethods, ConvergingTubesStayApart)
     EXPECT_EQ(s.ResultComponents, 2u) << k;
     EXPECT_GE(s.Dice, 0.975) << k;
   }
+}
+
+TEST(DiscGuidedMethods, SkullFragmentsJoinTheirNeighbours)
+{
+  // The thin skull (headsq): bits of bone on a kept slice, cut off where the bone bends out of
+  // the plane or hanging from it by a corner, used to be carried away from their neighbours by
+  // the bodies' correspondence (LooseIslands). Measured, pieces (Dice): every 4th slice 17
+  // (0.9008) -> 8 (0.9011), every 6th 13 (0.8518) -> 10 (0.8517); shape-based 7 and 8. The
+  // truth is one piece (two in the span at k = 6).
+  auto reader = itk::ImageFileReader<LabelImage>::New();
+  reader->SetFileName(DGI_TEST_DATA_DIR "/headsq_bone_thr1250_lcc.nii.gz");
+  reader->Update();
+  const auto k4 = Evaluate(reader->GetOutput(), 4, Method::DiscGuidedAligned);
+  EXPECT_LE(k4.ResultComponents, 8u);
+  EXPECT_GE(k4.Dice, 0.9008);
+  const auto k6 = Evaluate(reader->GetOutput(), 6, Method::DiscGuidedAligned);
+  EXPECT_LE(k6.ResultComponents, 10u);
+  EXPECT_GE(k6.Dice, 0.8515);
 }
 
 TEST(DiscGuidedMethods, ThinTiltedTubeStaysConnected)
