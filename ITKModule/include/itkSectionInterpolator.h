@@ -53,7 +53,7 @@ struct SectionInterpolationParameters
    * outside the other section's object as it lies, that no region match places; LooseIslands)
    * the plain ray's value where it is larger
    * (InterpolationGuidance::Islands); a negative reach: the moved value everywhere. */
-  long        IslandReachPixels{ 2 };
+  long        IslandReachPixels{ 4 };
   std::size_t IslandMaximumPixels{ 16 };
   /** With a correspondence: a curvature term where the sections before and after a pair agree
    * on how the distance bends (InterpolatedLabelFunction::CurvatureTerm), on the union's

@@ -1091,7 +1091,7 @@ TEST(DiscGuidedMethods, SkullFragmentsJoinTheirNeighbours)
   // The thin skull (headsq): bits of bone on a kept slice, cut off where the bone bends out of
   // the plane or hanging from it by a corner, used to be carried away from their neighbours by
   // the bodies' correspondence (LooseIslands). Measured, pieces (Dice): every 4th slice 17
-  // (0.9008) -> 8 (0.9011), every 6th 13 (0.8518) -> 10 (0.8517); shape-based 7 and 8. The
+  // (0.9008) -> 8 (0.9012), every 6th 13 (0.8518) -> 9 (0.8518); shape-based 7 and 8. The
   // truth is one piece (two in the span at k = 6).
   auto reader = itk::ImageFileReader<LabelImage>::New();
   reader->SetFileName(DGI_TEST_DATA_DIR "/headsq_bone_thr1250_lcc.nii.gz");
@@ -1100,7 +1100,7 @@ TEST(DiscGuidedMethods, SkullFragmentsJoinTheirNeighbours)
   EXPECT_LE(k4.ResultComponents, 8u);
   EXPECT_GE(k4.Dice, 0.9008);
   const auto k6 = Evaluate(reader->GetOutput(), 6, Method::DiscGuidedAligned);
-  EXPECT_LE(k6.ResultComponents, 10u);
+  EXPECT_LE(k6.ResultComponents, 9u);
   EXPECT_GE(k6.Dice, 0.8515);
 }
 
